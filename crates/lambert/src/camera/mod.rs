@@ -1,0 +1,117 @@
+//! Cameras: the notes' viewing transformation and projection.
+//!
+//! # Convention
+//! Lambert uses ONE convention everywhere (the notes mix two, see `../shared/seed/README.md`):
+//! **right-handed world and eye space, the camera looks down −z, +y is up, +x is right;
+//! OpenGL clip space** (x, y, z ∈ [−w, w]) **with w = −z_eye**, so a point in front of the camera
+//! has w > 0 and, inside the frustum, lands in NDC [−1, 1]³ (near plane at z_ndc = −1, far at +1).
+//! Window coordinates put pixel (0, 0) at the top-left corner of the image, pixel centres at
+//! half-integers, and window depth z_w = (z_ndc + 1) / 2 ∈ [0, 1] (OpenGL's default depth range).
+//!
+//! - [`viewing`]: look-at R_v and V = R_v T(−eye).
+//! - [`projection`]: perspective (field of view or general frustum) and orthographic matrices.
+//! - [`viewport`]: NDC to window coordinates.
+//! - [`intrinsics`]: pinhole K-matrix cameras (OpenCV or OpenGL poses), both ways.
+
+pub mod intrinsics;
+pub mod projection;
+pub mod viewing;
+pub mod viewport;
+
+pub use intrinsics::{Intrinsics, PoseConvention};
+pub use projection::Projection;
+pub use viewport::Viewport;
+
+use crate::math::{Mat4, Transform, Vec3};
+use crate::{Error, Result};
+
+/// A camera: where it is (a rigid pose) and how it projects.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    /// A name, for `info` and for choosing among the scene's cameras.
+    pub name: String,
+    /// World from camera (eye) space. The camera sits at its origin looking down −z.
+    pub world_from_camera: Transform,
+    /// The projection.
+    pub projection: Projection,
+}
+
+impl Camera {
+    /// A look-at camera (eye point, look-at point, up vector) with a projection.
+    ///
+    /// # Errors
+    /// When eye == look-at, or `up` is parallel to the view direction (see [`viewing::look_at`]).
+    pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, projection: Projection) -> Result<Self> {
+        let camera_from_world = viewing::look_at(eye, target, up)?;
+        Ok(Self {
+            name: String::new(),
+            world_from_camera: camera_from_world.inverse(),
+            projection,
+        })
+    }
+
+    /// A camera from a world-from-camera pose (OpenGL axes: looking down −z).
+    ///
+    /// # Errors
+    /// When the pose is singular or not finite.
+    pub fn from_pose(world_from_camera: Mat4, projection: Projection) -> Result<Self> {
+        let t = Transform::from_matrix(world_from_camera)
+            .ok_or_else(|| Error::invalid("camera pose", "matrix is singular or not finite"))?;
+        Ok(Self { name: String::new(), world_from_camera: t, projection })
+    }
+
+    /// Eye (camera) space from world space: the viewing matrix V.
+    pub fn camera_from_world(&self) -> Transform {
+        self.world_from_camera.inverse()
+    }
+
+    /// The eye point in world space.
+    pub fn eye(&self) -> Vec3 {
+        self.world_from_camera.point(Vec3::ZERO)
+    }
+
+    /// The unit view direction in world space.
+    pub fn forward(&self) -> Vec3 {
+        self.world_from_camera.vector(-Vec3::Z).normalize()
+    }
+
+    /// Clip space from eye space for an image of `width / height` = `aspect`.
+    pub fn clip_from_camera(&self, aspect: f32) -> Mat4 {
+        self.projection.matrix(aspect)
+    }
+
+    /// Clip space from world space: P V.
+    pub fn clip_from_world(&self, aspect: f32) -> Mat4 {
+        self.clip_from_camera(aspect) * self.camera_from_world().matrix()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_point_in_front_gets_positive_w_and_lands_in_ndc() {
+        let cam = Camera::look_at(
+            Vec3::new(1.0, 2.0, 5.0),
+            Vec3::new(0.0, 0.5, 0.0),
+            Vec3::Y,
+            Projection::Perspective { vfov_deg: 50.0, near: 0.1, far: 100.0 },
+        )
+        .unwrap();
+        let m = cam.clip_from_world(16.0 / 9.0);
+        // The look-at point, and points around it, are in front of the camera.
+        for p in [Vec3::new(0.0, 0.5, 0.0), Vec3::new(0.3, 0.2, -1.0), Vec3::new(-0.5, 1.0, 0.5)] {
+            let c = m * p.extend(1.0);
+            assert!(c.w > 0.0);
+            let ndc = c.truncate() / c.w;
+            assert!(ndc.abs().max_element() <= 1.0, "{p} -> {ndc}");
+        }
+        // The look-at point is at the centre of the image.
+        let c = m * Vec3::new(0.0, 0.5, 0.0).extend(1.0);
+        assert!((c.x / c.w).abs() < 1e-5 && (c.y / c.w).abs() < 1e-5);
+        // A point behind the eye gets w < 0.
+        let behind = m * Vec3::new(2.0, 3.5, 10.0).extend(1.0);
+        assert!(behind.w < 0.0);
+    }
+}

@@ -1,0 +1,144 @@
+//! Indexed triangle meshes: the one geometry representation both renderers consume.
+
+use super::Aabb;
+use crate::math::{Vec2, Vec3};
+use crate::{Error, Result};
+
+/// A triangle mesh with optional per-vertex attributes. All attribute arrays, when present,
+/// have one entry per position. Triangles are counter-clockwise when seen from the front.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// A name (from the file), for messages and `info`.
+    pub name: String,
+    /// Vertex positions, object space.
+    pub positions: Vec<Vec3>,
+    /// Unit vertex normals, object space; computed by [`Mesh::compute_normals`] if absent.
+    pub normals: Option<Vec<Vec3>>,
+    /// Texture coordinates, (0, 0) at the bottom-left of the image (OBJ's convention; the
+    /// glTF loader flips v).
+    pub uvs: Option<Vec<Vec2>>,
+    /// Linear RGB vertex colours, multiplied into the material's diffuse colour.
+    pub colors: Option<Vec<Vec3>>,
+    /// Triangles as indices into the vertex arrays.
+    pub indices: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// The bounding box of the referenced vertices.
+    pub fn bounds(&self) -> Aabb {
+        Aabb::from_points(&self.positions)
+    }
+
+    /// Checks the invariants the renderers rely on: finite positions, indices in range,
+    /// attribute arrays of the right length, finite normals/uvs/colours.
+    ///
+    /// Zero-area triangles are allowed (the rasterizer covers no pixel with them).
+    ///
+    /// # Errors
+    /// [`Error::DegenerateGeometry`] naming the mesh and the first offending element.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |what: String| Err(Error::DegenerateGeometry { what: format!("mesh '{}': {what}", self.name) });
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return bad(format!("vertex {i} has a non-finite position {}", self.positions[i]));
+        }
+        let n = self.positions.len();
+        for (name, len) in [
+            ("normals", self.normals.as_ref().map(Vec::len)),
+            ("uvs", self.uvs.as_ref().map(Vec::len)),
+            ("colors", self.colors.as_ref().map(Vec::len)),
+        ] {
+            if let Some(len) = len {
+                if len != n {
+                    return bad(format!("{len} {name} for {n} positions"));
+                }
+            }
+        }
+        if let Some(i) = self.normals.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
+            return bad(format!("vertex {i} has a non-finite normal"));
+        }
+        if let Some(i) = self.uvs.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
+            return bad(format!("vertex {i} has a non-finite uv"));
+        }
+        if let Some(i) = self.colors.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
+            return bad(format!("vertex {i} has a non-finite color"));
+        }
+        if let Some((t, tri)) = self.indices.iter().enumerate().find(|(_, t)| t.iter().any(|&i| i as usize >= n)) {
+            return bad(format!("triangle {t} has index {tri:?} out of range (vertex count {n})"));
+        }
+        Ok(())
+    }
+
+    /// Computes area-weighted vertex normals (the sum of the unnormalized face normals
+    /// (v₁ − v₀) × (v₂ − v₀) around each vertex, normalized). Vertices of only zero-area
+    /// triangles get +z.
+    pub fn compute_normals(&mut self) {
+        let mut acc = vec![Vec3::ZERO; self.positions.len()];
+        for t in &self.indices {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            let n = crate::math::vector::triangle_normal(a, b, c);
+            for &i in t {
+                acc[i as usize] += n;
+            }
+        }
+        for n in &mut acc {
+            *n = crate::math::vector::normalize(*n).unwrap_or(Vec3::Z);
+        }
+        self.normals = Some(acc);
+    }
+
+    /// Normalizes normals in place, replacing zero ones with the computed vertex normal.
+    pub fn normalize_normals(&mut self) {
+        let Some(normals) = &self.normals else { return };
+        if normals.iter().all(|n| (n.length_squared() - 1.0).abs() < 1e-4) {
+            return;
+        }
+        let mut fallback = self.clone();
+        fallback.compute_normals();
+        let computed = fallback.normals.unwrap_or_default();
+        if let Some(normals) = &mut self.normals {
+            for (n, c) in normals.iter_mut().zip(computed) {
+                *n = crate::math::vector::normalize(*n).unwrap_or(c);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad() -> Mesh {
+        Mesh {
+            name: "quad".into(),
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
+            indices: vec![[0, 1, 2], [0, 2, 3]],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn normals_of_a_ccw_quad_face_z() {
+        let mut m = quad();
+        m.compute_normals();
+        assert!(m.normals.unwrap().iter().all(|n| (*n - Vec3::Z).length() < 1e-6));
+    }
+
+    #[test]
+    fn validation_catches_bad_meshes() {
+        let mut m = quad();
+        assert!(m.validate().is_ok());
+        m.indices.push([0, 1, 7]);
+        assert!(m.validate().unwrap_err().to_string().contains("out of range"));
+        let mut m = quad();
+        m.positions[2].x = f32::NAN;
+        assert!(m.validate().unwrap_err().to_string().contains("vertex 2"));
+        let mut m = quad();
+        m.uvs = Some(vec![Vec2::ZERO]);
+        assert!(m.validate().is_err());
+    }
+}

@@ -1,0 +1,1 @@
+//! Image files (filled in by the io work).

@@ -1,0 +1,1 @@
+//! Image metrics (filled in by the metrics work).

@@ -1,0 +1,1 @@
+//! Automatic framing (filled in by the loader work).

@@ -1,0 +1,1 @@
+//! Loaders (filled in by the loader work).

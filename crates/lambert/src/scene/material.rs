@@ -1,0 +1,109 @@
+//! Materials: the notes' empirical model (ambient, diffuse, specular colours and a
+//! shininess exponent), plus the fields later pipelines use.
+
+use crate::math::Vec3;
+use crate::shading::ShadingMode;
+
+/// Index of a texture in [`crate::scene::Scene::textures`].
+pub type TextureId = u32;
+
+/// A texture slot: which texture, and which uv set (only set 0 exists today).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TextureSlot {
+    /// The texture.
+    pub texture: TextureId,
+}
+
+/// The textures a material may reference. Loaders fill these; the texturing pipeline
+/// samples them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TextureSlots {
+    /// Multiplies the diffuse (and ambient) colour.
+    pub diffuse: Option<TextureSlot>,
+    /// Multiplies the specular colour.
+    pub specular: Option<TextureSlot>,
+    /// Tangent-space normal map.
+    pub normal: Option<TextureSlot>,
+    /// Height map for bump mapping.
+    pub bump: Option<TextureSlot>,
+    /// Multiplies the emission.
+    pub emission: Option<TextureSlot>,
+}
+
+/// A surface material.
+///
+/// | field | default | meaning |
+/// | --- | --- | --- |
+/// | `ambient` | diffuse | surface_a, multiplied by the ambient light |
+/// | `diffuse` | (0.8, 0.8, 0.8) | surface_d |
+/// | `specular` | (0, 0, 0) | surface_s |
+/// | `shininess` | 32 | n_shiny, the specular exponent |
+/// | `emission` | 0 | added to the result unlit |
+/// | `reflectivity` | 0 | mirror weight (ray tracer) |
+/// | `transparency` | 0 | transmitted weight (ray tracer) |
+/// | `ior` | 1.5 | index of refraction |
+/// | `glossiness` | 0 | blur of reflections (distributed ray tracing) |
+/// | `shading` | the render setting | flat, gouraud or phong for this material |
+/// | `double_sided` | true | shade back faces with the flipped normal |
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// A name, for messages and `info`.
+    pub name: String,
+    /// Ambient reflectance (linear RGB).
+    pub ambient: Vec3,
+    /// Diffuse reflectance (linear RGB).
+    pub diffuse: Vec3,
+    /// Specular reflectance (linear RGB).
+    pub specular: Vec3,
+    /// Specular exponent n_shiny.
+    pub shininess: f32,
+    /// Emitted radiance (linear RGB).
+    pub emission: Vec3,
+    /// Mirror reflection weight in [0, 1].
+    pub reflectivity: f32,
+    /// Transmission weight in [0, 1].
+    pub transparency: f32,
+    /// Index of refraction.
+    pub ior: f32,
+    /// Glossiness of reflections in [0, 1] (0 = perfect mirror).
+    pub glossiness: f32,
+    /// Texture slots.
+    pub textures: TextureSlots,
+    /// A per-material shading mode that overrides the render setting.
+    pub shading: Option<ShadingMode>,
+    /// Whether back faces are shaded with the flipped normal (else they are culled by the
+    /// rasterizer when culling is on, and shaded as seen).
+    pub double_sided: bool,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self::diffuse("default", Vec3::splat(0.8))
+    }
+}
+
+impl Material {
+    /// A matte material of the given diffuse colour (ambient = diffuse).
+    pub fn diffuse(name: &str, color: Vec3) -> Self {
+        Self {
+            name: name.into(),
+            ambient: color,
+            diffuse: color,
+            specular: Vec3::ZERO,
+            shininess: 32.0,
+            emission: Vec3::ZERO,
+            reflectivity: 0.0,
+            transparency: 0.0,
+            ior: 1.5,
+            glossiness: 0.0,
+            textures: TextureSlots::default(),
+            shading: None,
+            double_sided: true,
+        }
+    }
+
+    /// A plastic-like material: diffuse colour plus a white highlight.
+    pub fn plastic(name: &str, color: Vec3, specular: f32, shininess: f32) -> Self {
+        Self { specular: Vec3::splat(specular), shininess, ..Self::diffuse(name, color) }
+    }
+}
