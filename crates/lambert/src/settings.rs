@@ -256,7 +256,9 @@ mod tests {
     #[test]
     fn overrides_parse_toml_or_fall_back_to_strings() {
         let mut t = toml::Table::new();
-        for a in ["width=64", "shading=gouraud", "cull_backfaces=true", "aovs=[\"depth\", \"object_id\"]", "exposure = -1.5"] {
+        for a in
+            ["width=64", "shading=gouraud", "cull_backfaces=true", "aovs=[\"depth\", \"object_id\"]", "exposure = -1.5"]
+        {
             apply_override(&mut t, a).unwrap();
         }
         let s = RenderSettings::from_table(&t).unwrap();

@@ -43,11 +43,7 @@ impl Camera {
     /// When eye == look-at, or `up` is parallel to the view direction (see [`viewing::look_at`]).
     pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, projection: Projection) -> Result<Self> {
         let camera_from_world = viewing::look_at(eye, target, up)?;
-        Ok(Self {
-            name: String::new(),
-            world_from_camera: camera_from_world.inverse(),
-            projection,
-        })
+        Ok(Self { name: String::new(), world_from_camera: camera_from_world.inverse(), projection })
     }
 
     /// A camera from a world-from-camera pose (OpenGL axes: looking down −z).

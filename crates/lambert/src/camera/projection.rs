@@ -139,7 +139,9 @@ impl Projection {
     /// The same projection with other near and far planes (a frustum keeps its angles).
     pub fn with_near_far(&self, new_near: f32, new_far: f32) -> Projection {
         match *self {
-            Projection::Perspective { vfov_deg, .. } => Projection::Perspective { vfov_deg, near: new_near, far: new_far },
+            Projection::Perspective { vfov_deg, .. } => {
+                Projection::Perspective { vfov_deg, near: new_near, far: new_far }
+            }
             Projection::Frustum { left, right, bottom, top, near, .. } => {
                 let s = new_near / near;
                 Projection::Frustum {

@@ -36,11 +36,7 @@ impl Viewport {
 
     /// NDC of a window point (the inverse of [`Viewport::window_from_ndc`]).
     pub fn ndc_from_window(&self, w: Vec3) -> Vec3 {
-        Vec3::new(
-            w.x / self.width as f32 * 2.0 - 1.0,
-            1.0 - w.y / self.height as f32 * 2.0,
-            w.z * 2.0 - 1.0,
-        )
+        Vec3::new(w.x / self.width as f32 * 2.0 - 1.0, 1.0 - w.y / self.height as f32 * 2.0, w.z * 2.0 - 1.0)
     }
 }
 

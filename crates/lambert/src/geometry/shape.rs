@@ -75,7 +75,8 @@ impl Shape {
     /// # Errors
     /// Names the shape and the parameter.
     pub fn validate(&self) -> Result<()> {
-        let err = |what: &str| Err(Error::invalid(format!("{}.{what}", self.kind()), "must be finite and non-degenerate"));
+        let err =
+            |what: &str| Err(Error::invalid(format!("{}.{what}", self.kind()), "must be finite and non-degenerate"));
         match *self {
             Shape::Sphere { center, radius } => {
                 if !center.is_finite() {
@@ -136,7 +137,9 @@ impl Shape {
     /// A triangle mesh approximating the shape, with normals and uvs.
     pub fn tessellate(&self) -> Mesh {
         match *self {
-            Shape::Sphere { center, radius } => sphere_mesh(center, radius, TESSELLATION_SEGMENTS, TESSELLATION_SEGMENTS / 2),
+            Shape::Sphere { center, radius } => {
+                sphere_mesh(center, radius, TESSELLATION_SEGMENTS, TESSELLATION_SEGMENTS / 2)
+            }
             Shape::Plane { point, normal, size } => {
                 let n = normal.normalize();
                 let (t, b) = n.any_orthonormal_pair();
@@ -144,7 +147,9 @@ impl Shape {
                 quad_mesh(point - t * h - b * h, t * size, b * size)
             }
             Shape::Quad { corner, edge_u, edge_v } => quad_mesh(corner, edge_u, edge_v),
-            Shape::Disk { center, normal, radius } => disk_mesh(center, normal.normalize(), radius, TESSELLATION_SEGMENTS),
+            Shape::Disk { center, normal, radius } => {
+                disk_mesh(center, normal.normalize(), radius, TESSELLATION_SEGMENTS)
+            }
             Shape::Cuboid { min, max } => box_mesh(min, max),
         }
     }
@@ -166,10 +171,10 @@ fn box_mesh(min: Vec3, max: Vec3) -> Mesh {
     let e = max - min;
     let faces = [
         (Vec3::new(max.x, min.y, max.z), Vec3::new(0.0, 0.0, -e.z), Vec3::new(0.0, e.y, 0.0)), // +x
-        (min, Vec3::new(0.0, 0.0, e.z), Vec3::new(0.0, e.y, 0.0)),                           // -x
+        (min, Vec3::new(0.0, 0.0, e.z), Vec3::new(0.0, e.y, 0.0)),                             // -x
         (Vec3::new(min.x, max.y, max.z), Vec3::new(e.x, 0.0, 0.0), Vec3::new(0.0, 0.0, -e.z)), // +y
-        (min, Vec3::new(e.x, 0.0, 0.0), Vec3::new(0.0, 0.0, e.z)),                           // -y
-        (Vec3::new(min.x, min.y, max.z), Vec3::new(e.x, 0.0, 0.0), Vec3::new(0.0, e.y, 0.0)), // +z
+        (min, Vec3::new(e.x, 0.0, 0.0), Vec3::new(0.0, 0.0, e.z)),                             // -y
+        (Vec3::new(min.x, min.y, max.z), Vec3::new(e.x, 0.0, 0.0), Vec3::new(0.0, e.y, 0.0)),  // +z
         (Vec3::new(max.x, min.y, min.z), Vec3::new(-e.x, 0.0, 0.0), Vec3::new(0.0, e.y, 0.0)), // -z
     ];
     let mut m = Mesh { name: "box".into(), normals: Some(vec![]), uvs: Some(vec![]), ..Default::default() };

@@ -83,7 +83,13 @@ impl Scene {
     }
 
     /// Adds an object.
-    pub fn add_object(&mut self, name: impl Into<String>, geometry: Geometry, world_from_object: Transform, material: MaterialId) {
+    pub fn add_object(
+        &mut self,
+        name: impl Into<String>,
+        geometry: Geometry,
+        world_from_object: Transform,
+        material: MaterialId,
+    ) {
         self.objects.push(Object { name: name.into(), geometry, world_from_object, material });
     }
 
@@ -120,7 +126,10 @@ impl Scene {
         for (i, o) in self.objects.iter().enumerate() {
             let name = if o.name.is_empty() { format!("object {i}") } else { format!("object '{}'", o.name) };
             if o.material as usize >= self.materials.len() {
-                return Err(Error::invalid(format!("{name}.material"), format!("material {} does not exist", o.material)));
+                return Err(Error::invalid(
+                    format!("{name}.material"),
+                    format!("material {} does not exist", o.material),
+                ));
             }
             match &o.geometry {
                 Geometry::Mesh(id) if *id as usize >= self.meshes.len() => {
