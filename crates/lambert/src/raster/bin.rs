@@ -1,0 +1,243 @@
+//! Primitive assembly, clipping, culling and binning: the triangle stage.
+//!
+//! Triangles are processed in fixed-size chunks ([`CHUNK`]) in parallel. Each chunk
+//! (an [`Item`]) keeps, for every screen tile, the list of its triangles that may cover it,
+//! in submission order. The tile stage walks the items in order, so each tile sees the
+//! triangles in exactly the order they were submitted, whatever the thread count.
+
+use super::clip::{clip_triangle, Outcode};
+use super::edge::SUBPIXEL_BITS;
+use super::vertex::{surface_material, Draw, ScreenVertex, Viewer, WindowMap};
+use crate::math::Vec3;
+use crate::scene::Light;
+use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfacePoint};
+use rayon::prelude::*;
+
+/// Triangles per item.
+pub const CHUNK: usize = 4096;
+/// Tile side in pixels.
+pub const TILE: u32 = 64;
+/// Flag in a triangle reference: the reference is to [`Item::clipped`].
+pub const CLIPPED_FLAG: u32 = 1 << 30;
+
+/// A triangle made by clipping: its window vertices and their barycentric coordinates in the
+/// original triangle.
+#[derive(Clone, Copy, Debug)]
+pub struct ClippedTri {
+    /// Index of the original triangle within the item.
+    pub parent: u32,
+    /// Window vertices.
+    pub v: [ScreenVertex; 3],
+    /// Barycentrics of each vertex in the original triangle.
+    pub bary: [Vec3; 3],
+}
+
+/// One chunk of one object's triangles, binned.
+pub struct Item {
+    /// Index into the draws.
+    pub draw: u32,
+    /// First triangle of the chunk within the object's mesh.
+    pub first_tri: u32,
+    /// `refs[tile_start[t]..tile_start[t + 1]]` are the triangles that may cover tile t.
+    pub tile_start: Vec<u32>,
+    /// Triangle references: a local index (< [`CHUNK`]) or [`CLIPPED_FLAG`] | clipped index.
+    pub refs: Vec<u32>,
+    /// Triangles made by clipping.
+    pub clipped: Vec<ClippedTri>,
+    /// Flat shading: one colour per local triangle (front, back), when the draw is flat.
+    pub flat: Vec<[Vec3; 2]>,
+}
+
+/// The tile grid of an image.
+#[derive(Clone, Copy, Debug)]
+pub struct TileGrid {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Tiles across.
+    pub cols: u32,
+    /// Tiles down.
+    pub rows: u32,
+}
+
+impl TileGrid {
+    /// The grid covering `width × height`.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self { width, height, cols: width.div_ceil(TILE), rows: height.div_ceil(TILE) }
+    }
+
+    /// Number of tiles.
+    pub fn count(&self) -> usize {
+        (self.cols * self.rows) as usize
+    }
+}
+
+/// Signed doubled area in fixed point, (v₁ − v₀) × (v₂ − v₀), window coordinates (y down):
+/// negative for triangles counter-clockwise in NDC.
+#[inline]
+pub fn signed_area2(v: &[ScreenVertex; 3]) -> i64 {
+    let (x0, y0) = (v[0].x as i64, v[0].y as i64);
+    (v[1].x as i64 - x0) * (v[2].y as i64 - y0) - (v[1].y as i64 - y0) * (v[2].x as i64 - x0)
+}
+
+/// Whether a triangle of window area `area2` is front-facing for a draw.
+#[inline]
+pub fn is_front(area2: i64, front_ccw: bool) -> bool {
+    (area2 < 0) == front_ccw
+}
+
+/// The pixel rectangle [x0, x1] × [y0, y1] (inclusive) whose samples may fall inside the
+/// triangle, clamped to the image; `None` if empty.
+#[inline]
+pub fn pixel_bounds(v: &[ScreenVertex; 3], width: u32, height: u32) -> Option<[i32; 4]> {
+    let min_x = v[0].x.min(v[1].x).min(v[2].x);
+    let max_x = v[0].x.max(v[1].x).max(v[2].x);
+    let min_y = v[0].y.min(v[1].y).min(v[2].y);
+    let max_y = v[0].y.max(v[1].y).max(v[2].y);
+    // Sample offsets lie in [0, 1) pixel: pixel px can only hold samples in
+    // [px·256, px·256 + 255].
+    let x0 = (min_x >> SUBPIXEL_BITS).max(0);
+    let y0 = (min_y >> SUBPIXEL_BITS).max(0);
+    let x1 = (max_x >> SUBPIXEL_BITS).min(width as i32 - 1);
+    let y1 = (max_y >> SUBPIXEL_BITS).min(height as i32 - 1);
+    (x0 <= x1 && y0 <= y1).then_some([x0, y0, x1, y1])
+}
+
+/// What the triangle stage needs besides the draws.
+pub struct TriangleContext<'a> {
+    /// Clip → window mapping.
+    pub window: WindowMap,
+    /// The tile grid.
+    pub grid: TileGrid,
+    /// Lights (for flat shading).
+    pub lights: &'a [Light],
+    /// The viewer (for flat shading).
+    pub viewer: Viewer,
+    /// Specular model.
+    pub specular: SpecularModel,
+}
+
+/// Runs the triangle stage over all draws.
+pub fn bin_all(ctx: &TriangleContext, draws: &[Draw]) -> Vec<Item> {
+    let mut work = Vec::new();
+    for (d, draw) in draws.iter().enumerate() {
+        let n = draw.mesh.indices.len();
+        for start in (0..n).step_by(CHUNK) {
+            work.push((d as u32, start as u32, (n - start).min(CHUNK) as u32));
+        }
+    }
+    work.par_iter().map(|&(d, first, count)| bin_chunk(ctx, &draws[d as usize], d, first, count)).collect()
+}
+
+fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32) -> Item {
+    let grid = ctx.grid;
+    let mut clipped = Vec::new();
+    let mut flat = Vec::new();
+    if draw.mode == ShadingMode::Flat {
+        flat = vec![[Vec3::ZERO; 2]; count as usize];
+    }
+    // (tile range, reference) per surviving triangle, then a counting sort by tile.
+    let mut entries: Vec<([u16; 4], u32)> = Vec::with_capacity(count as usize);
+    let tile_shift = TILE.trailing_zeros();
+    let push = |b: [i32; 4], r: u32, entries: &mut Vec<([u16; 4], u32)>| {
+        entries.push((
+            [
+                (b[0] as u32 >> tile_shift) as u16,
+                (b[1] as u32 >> tile_shift) as u16,
+                (b[2] as u32 >> tile_shift) as u16,
+                (b[3] as u32 >> tile_shift) as u16,
+            ],
+            r,
+        ));
+    };
+    for local in 0..count {
+        let tri = draw.mesh.indices[(first + local) as usize];
+        let [i0, i1, i2] = tri.map(|i| i as usize);
+        let codes: [Outcode; 3] = [draw.outcode[i0], draw.outcode[i1], draw.outcode[i2]];
+        if codes[0] & codes[1] & codes[2] != 0 {
+            continue; // trivially outside one plane
+        }
+        let mut any = false;
+        if codes[0] | codes[1] | codes[2] == 0 {
+            let v = [draw.screen[i0], draw.screen[i1], draw.screen[i2]];
+            let area = signed_area2(&v);
+            if area == 0 || (draw.cull_back && !is_front(area, draw.front_ccw)) {
+                continue;
+            }
+            if let Some(b) = pixel_bounds(&v, grid.width, grid.height) {
+                push(b, local, &mut entries);
+                any = true;
+            }
+        } else {
+            let poly = clip_triangle([draw.clip[i0], draw.clip[i1], draw.clip[i2]], codes);
+            let pv = poly.vertices();
+            if pv.len() >= 3 {
+                let sv: Vec<ScreenVertex> = pv.iter().map(|c| ctx.window.to_screen(c.pos)).collect();
+                for k in 1..pv.len() - 1 {
+                    let v = [sv[0], sv[k], sv[k + 1]];
+                    let area = signed_area2(&v);
+                    if area == 0 || (draw.cull_back && !is_front(area, draw.front_ccw)) {
+                        continue;
+                    }
+                    if let Some(b) = pixel_bounds(&v, grid.width, grid.height) {
+                        let idx = clipped.len() as u32;
+                        clipped.push(ClippedTri { parent: local, v, bary: [pv[0].bary, pv[k].bary, pv[k + 1].bary] });
+                        push(b, CLIPPED_FLAG | idx, &mut entries);
+                        any = true;
+                    }
+                }
+            }
+        }
+        if any && draw.mode == ShadingMode::Flat {
+            flat[local as usize] = flat_color(ctx, draw, [i0, i1, i2]);
+        }
+    }
+    // Counting sort by tile, keeping submission order within each tile.
+    let mut tile_start = vec![0u32; grid.count() + 1];
+    for (r, _) in &entries {
+        for ty in r[1]..=r[3] {
+            for tx in r[0]..=r[2] {
+                tile_start[(ty as u32 * grid.cols + tx as u32) as usize + 1] += 1;
+            }
+        }
+    }
+    for t in 0..grid.count() {
+        tile_start[t + 1] += tile_start[t];
+    }
+    let mut fill = tile_start.clone();
+    let mut refs = vec![0u32; tile_start[grid.count()] as usize];
+    for (r, id) in &entries {
+        for ty in r[1]..=r[3] {
+            for tx in r[0]..=r[2] {
+                let t = (ty as u32 * grid.cols + tx as u32) as usize;
+                refs[fill[t] as usize] = *id;
+                fill[t] += 1;
+            }
+        }
+    }
+    Item { draw: d, first_tri: first, tile_start, refs, clipped, flat }
+}
+
+/// Flat shading: one illumination evaluation per polygon, at its centroid
+/// (1/3 Σ pᵢ, notes: "Use centroid for illumination") with the face normal, for the front
+/// and the back side.
+fn flat_color(ctx: &TriangleContext, draw: &Draw, idx: [usize; 3]) -> [Vec3; 2] {
+    let [p0, p1, p2] = idx.map(|i| draw.world_pos[i]);
+    let centroid = (p0 + p1 + p2) / 3.0;
+    let mut n = crate::math::vector::triangle_unit_normal(p0, p1, p2).unwrap_or(Vec3::Z);
+    if !draw.front_ccw {
+        n = -n;
+    }
+    let vc = match &draw.mesh.colors {
+        Some(c) => (c[idx[0]] + c[idx[1]] + c[idx[2]]) / 3.0,
+        None => Vec3::ONE,
+    };
+    let sm = surface_material(draw.material, vc);
+    let to_eye = ctx.viewer.to_eye(centroid);
+    let front = SurfacePoint { position: centroid, normal: n, to_eye };
+    let back = SurfacePoint { normal: -n, ..front };
+    let f = illuminate(&front, &sm, ctx.lights, ctx.specular, &NoOcclusion);
+    let b = if draw.material.double_sided { illuminate(&back, &sm, ctx.lights, ctx.specular, &NoOcclusion) } else { f };
+    [f, b]
+}

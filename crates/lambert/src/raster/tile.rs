@@ -1,0 +1,313 @@
+//! Scan conversion of one tile (notes: "rasterization with edge equations", "z-buffer").
+//!
+//! For each triangle binned to the tile, in submission order: orient it so its interior is
+//! where all three edge functions are positive, form the edge equations of the notes, walk
+//! the samples of its bounding box inside the tile, and for each covered sample (top-left
+//! rule on ties) interpolate depth with the plane equation z = A_z x + B_z y + C_z and apply
+//! the z-buffer test. A passing sample records the triangle and its screen-space barycentrics
+//! λ₁, λ₂ (the notes' interpolation planes of the constant attributes 0/1 at the vertices);
+//! shading happens once per visible sample afterwards ([`super::shade`]).
+
+use super::bin::{is_front, signed_area2, CLIPPED_FLAG};
+use super::edge::{EdgeFunction, FIXED_ONE, SUBPIXEL_BITS};
+use super::vertex::ScreenVertex;
+use super::zbuffer::{clear_key, depth_key, polygon_offset, DepthFormat};
+
+/// Flag in a sample's triangle reference: the triangle is back-facing.
+pub const BACK_FLAG: u32 = 1 << 31;
+/// A sample no triangle covers.
+pub const EMPTY: u32 = u32::MAX;
+
+/// The per-sample buffers of one tile.
+pub struct SampleBuffer {
+    /// Tile width in pixels.
+    pub width: u32,
+    /// Tile height in pixels.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Z-buffer keys (see [`super::zbuffer`]).
+    pub depth: Vec<u32>,
+    /// Item index of the visible triangle, or [`EMPTY`].
+    pub item: Vec<u32>,
+    /// Triangle reference within the item, with [`BACK_FLAG`].
+    pub tri: Vec<u32>,
+    /// Screen-space barycentric of the triangle's second original vertex.
+    pub l1: Vec<f32>,
+    /// Screen-space barycentric of the triangle's third original vertex.
+    pub l2: Vec<f32>,
+}
+
+impl SampleBuffer {
+    /// A cleared buffer.
+    pub fn new(width: u32, height: u32, spp: u32, format: DepthFormat) -> Self {
+        let n = (width * height * spp) as usize;
+        Self {
+            width,
+            height,
+            spp,
+            depth: vec![clear_key(format); n],
+            item: vec![EMPTY; n],
+            tri: vec![0; n],
+            l1: vec![0.0; n],
+            l2: vec![0.0; n],
+        }
+    }
+}
+
+/// Where the tile is and how its samples are placed.
+pub struct TileRaster<'a> {
+    /// Top-left pixel of the tile.
+    pub x0: i32,
+    /// Top-left pixel of the tile.
+    pub y0: i32,
+    /// Sample offsets in fixed point, `spp` per pixel, row-major over the tile's pixels
+    /// (or just `spp` entries when every pixel uses the same pattern).
+    pub offsets: &'a [[i32; 2]],
+    /// Whether `offsets` holds one pattern for all pixels.
+    pub shared_pattern: bool,
+    /// Depth storage.
+    pub format: DepthFormat,
+    /// Polygon offset factor.
+    pub bias_factor: f32,
+    /// Polygon offset units.
+    pub bias_units: f32,
+}
+
+impl TileRaster<'_> {
+    /// Rasterizes one triangle into `buf`. `reference` identifies it (item-local index,
+    /// possibly with [`CLIPPED_FLAG`]); `bounds` is its pixel rectangle (inclusive).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn triangle(
+        &self,
+        buf: &mut SampleBuffer,
+        v: [ScreenVertex; 3],
+        bounds: [i32; 4],
+        front_ccw: bool,
+        item: u32,
+        reference: u32,
+    ) {
+        debug_assert!(reference & BACK_FLAG == 0 && (reference & !CLIPPED_FLAG) < CLIPPED_FLAG);
+        let mut area = signed_area2(&v);
+        if area == 0 {
+            return;
+        }
+        let back = !is_front(area, front_ccw);
+        // Orient counter-clockwise in window space (interior positive); remember the swap so
+        // barycentrics refer to the original vertex order.
+        let (v, swapped) = if area < 0 {
+            area = -area;
+            ([v[0], v[2], v[1]], true)
+        } else {
+            (v, false)
+        };
+        let p = v.map(|s| [s.x, s.y]);
+        let e0 = EdgeFunction::new(p[1], p[2]);
+        let e1 = EdgeFunction::new(p[2], p[0]);
+        let e2 = EdgeFunction::new(p[0], p[1]);
+        let (b0, b1, b2) = (e0.bias(), e1.bias(), e2.bias());
+
+        // Clip the bounding box to the tile.
+        let tx1 = self.x0 + buf.width as i32 - 1;
+        let ty1 = self.y0 + buf.height as i32 - 1;
+        let (px0, py0) = (bounds[0].max(self.x0), bounds[1].max(self.y0));
+        let (px1, py1) = (bounds[2].min(tx1), bounds[3].min(ty1));
+        if px0 > px1 || py0 > py1 {
+            return;
+        }
+
+        // Depth plane z = A_z x + B_z y + C_z from the edge coefficients (notes: the plane of
+        // an attribute is (1/ΣC) [A B C] of the opposite edges times the vertex values),
+        // written relative to v0 for precision: z = z0 + A_z (x − x0) + B_z (y − y0).
+        let inv_area = 1.0 / area as f64;
+        let (dz1, dz2) = ((v[1].z - v[0].z) as f64, (v[2].z - v[0].z) as f64);
+        let a_z = ((e1.a as f64 * dz1 + e2.a as f64 * dz2) * inv_area) as f32;
+        let b_z = ((e1.b as f64 * dz1 + e2.b as f64 * dz2) * inv_area) as f32;
+        let max_z = v[0].z.max(v[1].z).max(v[2].z);
+        let offset = polygon_offset(
+            self.format,
+            self.bias_factor,
+            self.bias_units,
+            a_z * FIXED_ONE as f32,
+            b_z * FIXED_ONE as f32,
+            max_z,
+        );
+        let z0 = v[0].z + offset;
+        let inv_area32 = inv_area as f32;
+        let tri_ref = reference | if back { BACK_FLAG } else { 0 };
+        let spp = buf.spp as usize;
+        let tw = buf.width as usize;
+        let (x0f, y0f) = (p[0][0] as i64, p[0][1] as i64);
+
+        for py in py0..=py1 {
+            for px in px0..=px1 {
+                let pix = (py - self.y0) as usize * tw + (px - self.x0) as usize;
+                let offs = if self.shared_pattern { &self.offsets[..spp] } else { &self.offsets[pix * spp..pix * spp + spp] };
+                for (s, off) in offs.iter().enumerate() {
+                    let sx = ((px as i64) << SUBPIXEL_BITS) + off[0] as i64;
+                    let sy = ((py as i64) << SUBPIXEL_BITS) + off[1] as i64;
+                    let w0 = e0.eval(sx, sy);
+                    let w1 = e1.eval(sx, sy);
+                    let w2 = e2.eval(sx, sy);
+                    if ((w0 + b0) | (w1 + b1) | (w2 + b2)) < 0 {
+                        continue;
+                    }
+                    let z = z0 + a_z * (sx - x0f) as f32 + b_z * (sy - y0f) as f32;
+                    let key = depth_key(self.format, z);
+                    let i = pix * spp + s;
+                    if key < buf.depth[i] {
+                        buf.depth[i] = key;
+                        buf.item[i] = item;
+                        buf.tri[i] = tri_ref;
+                        let (l1, l2) = (w1 as f32 * inv_area32, w2 as f32 * inv_area32);
+                        if swapped {
+                            buf.l1[i] = l2;
+                            buf.l2[i] = l1;
+                        } else {
+                            buf.l1[i] = l1;
+                            buf.l2[i] = l2;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::bin::pixel_bounds;
+    use crate::sampling::Rng;
+
+    fn raster(format: DepthFormat, offsets: &[[i32; 2]]) -> TileRaster<'_> {
+        TileRaster { x0: 0, y0: 0, offsets, shared_pattern: true, format, bias_factor: 0.0, bias_units: 0.0 }
+    }
+
+    /// A grid of jittered vertices (sub-pixel positions, some exactly on sample points)
+    /// extending past the tile, split into triangles with both diagonal directions.
+    fn jittered_mesh(seed: u64, n: usize, size: i32) -> (Vec<ScreenVertex>, Vec<[usize; 3]>) {
+        let mut rng = Rng::new(&[seed]);
+        let step = size * FIXED_ONE / (n as i32 - 3);
+        let mut verts = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let jit = |r: &mut Rng| {
+                    // Snap a third of the vertices exactly onto pixel centres.
+                    if r.next_u32() % 3 == 0 {
+                        0
+                    } else {
+                        (r.next_f32() * step as f32 * 0.4) as i32 - (step as f32 * 0.2) as i32
+                    }
+                };
+                let x = (i as i32 - 1) * step + FIXED_ONE / 2 + jit(&mut rng);
+                let y = (j as i32 - 1) * step + FIXED_ONE / 2 + jit(&mut rng);
+                verts.push(ScreenVertex { x, y, z: 0.5, inv_w: 1.0 });
+            }
+        }
+        let mut tris = Vec::new();
+        for j in 0..n - 1 {
+            for i in 0..n - 1 {
+                let (a, b, c, d) = (j * n + i, j * n + i + 1, (j + 1) * n + i, (j + 1) * n + i + 1);
+                if (i + j) % 2 == 0 {
+                    tris.push([a, b, d]);
+                    tris.push([a, d, c]);
+                } else {
+                    tris.push([a, b, c]);
+                    tris.push([b, d, c]);
+                }
+            }
+        }
+        (verts, tris)
+    }
+
+    fn coverage_counts(size: u32, spp_offsets: &[[i32; 2]], seed: u64) -> Vec<u32> {
+        let (verts, tris) = jittered_mesh(seed, 12, size as i32);
+        let r = raster(DepthFormat::Float32, spp_offsets);
+        let spp = spp_offsets.len() as u32;
+        let mut counts = vec![0u32; (size * size * spp) as usize];
+        for (k, t) in tris.iter().enumerate() {
+            let v = t.map(|i| verts[i]);
+            let Some(b) = pixel_bounds(&v, size, size) else { continue };
+            let mut buf = SampleBuffer::new(size, size, spp, DepthFormat::Float32);
+            r.triangle(&mut buf, v, b, true, 0, k as u32);
+            for (c, it) in counts.iter_mut().zip(&buf.item) {
+                *c += (*it != EMPTY) as u32;
+            }
+        }
+        counts
+    }
+
+    #[test]
+    fn shared_edges_cover_every_sample_exactly_once() {
+        for seed in 0..20 {
+            let counts = coverage_counts(48, &[[FIXED_ONE / 2, FIXED_ONE / 2]], seed);
+            let bad: Vec<_> = counts.iter().enumerate().filter(|(_, &c)| c != 1).collect();
+            assert!(bad.is_empty(), "seed {seed}: samples covered other than once: {bad:?}");
+        }
+        let pattern: Vec<[i32; 2]> = crate::sampling::pattern::rotated_grid(4)
+            .into_iter()
+            .map(|o| [(o[0] * FIXED_ONE as f32) as i32, (o[1] * FIXED_ONE as f32) as i32])
+            .collect();
+        for seed in 0..5 {
+            let counts = coverage_counts(32, &pattern, seed);
+            assert!(counts.iter().all(|&c| c == 1), "seed {seed} (4 spp)");
+        }
+    }
+
+    #[test]
+    fn depth_is_the_plane_through_the_vertices() {
+        let offsets = [[FIXED_ONE / 2, FIXED_ONE / 2]];
+        let r = raster(DepthFormat::Float32, &offsets);
+        let v = [
+            ScreenVertex { x: 2 * FIXED_ONE, y: FIXED_ONE, z: 0.2, inv_w: 1.0 },
+            ScreenVertex { x: 30 * FIXED_ONE, y: 3 * FIXED_ONE, z: 0.9, inv_w: 1.0 },
+            ScreenVertex { x: 5 * FIXED_ONE, y: 29 * FIXED_ONE, z: 0.5, inv_w: 1.0 },
+        ];
+        let mut buf = SampleBuffer::new(32, 32, 1, DepthFormat::Float32);
+        r.triangle(&mut buf, v, [0, 0, 31, 31], true, 0, 0);
+        // The plane through the three (x, y, z) points.
+        let p = v.map(|s| crate::math::Vec3::new(s.x as f32 / 256.0, s.y as f32 / 256.0, s.z));
+        let n = (p[1] - p[0]).cross(p[2] - p[0]);
+        let mut covered = 0;
+        for y in 0..32 {
+            for x in 0..32 {
+                let i = (y * 32 + x) as usize;
+                if buf.item[i] == EMPTY {
+                    continue;
+                }
+                covered += 1;
+                let (sx, sy) = (x as f32 + 0.5, y as f32 + 0.5);
+                let z = p[0].z - (n.x * (sx - p[0].x) + n.y * (sy - p[0].y)) / n.z;
+                assert!((f32::from_bits(buf.depth[i]) - z).abs() < 1e-6);
+                // Barycentrics reproduce the position.
+                let (l1, l2) = (buf.l1[i], buf.l2[i]);
+                let q = p[0] * (1.0 - l1 - l2) + p[1] * l1 + p[2] * l2;
+                assert!((q.x - sx).abs() < 1e-3 && (q.y - sy).abs() < 1e-3);
+            }
+        }
+        assert!(covered > 300);
+    }
+
+    #[test]
+    fn nearer_fragment_wins_whatever_the_order() {
+        let offsets = [[FIXED_ONE / 2, FIXED_ONE / 2]];
+        let r = raster(DepthFormat::Fixed24, &offsets);
+        let tri = |z: f32| {
+            [
+                ScreenVertex { x: 0, y: 0, z, inv_w: 1.0 },
+                ScreenVertex { x: 16 * FIXED_ONE, y: 0, z, inv_w: 1.0 },
+                ScreenVertex { x: 0, y: 16 * FIXED_ONE, z, inv_w: 1.0 },
+            ]
+        };
+        for order in [[0.3f32, 0.6], [0.6, 0.3]] {
+            let mut buf = SampleBuffer::new(16, 16, 1, DepthFormat::Fixed24);
+            for (k, z) in order.iter().enumerate() {
+                r.triangle(&mut buf, tri(*z), [0, 0, 15, 15], true, k as u32, 0);
+            }
+            let near_item = order.iter().position(|&z| z == 0.3).unwrap() as u32;
+            assert_eq!(buf.item[0], near_item);
+        }
+    }
+}

@@ -1,0 +1,195 @@
+//! The vertex stage: object → world → camera → clip space, then the perspective divide and
+//! the viewport, for every vertex of every object (notes: "Viewing Transformation",
+//! "Normalize Perspective"). Gouraud-shaded objects are also lit here, once per vertex.
+
+use super::edge::snap;
+use crate::camera::Viewport;
+use crate::geometry::Mesh;
+use crate::math::{Mat4, Vec3, Vec4};
+use crate::scene::{Light, Material};
+use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
+use rayon::prelude::*;
+
+/// A vertex after the viewport transform: fixed-point window x, y, window depth, 1/w.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ScreenVertex {
+    /// x, fixed point (see [`super::edge::SUBPIXEL_BITS`]).
+    pub x: i32,
+    /// y, fixed point, pointing down.
+    pub y: i32,
+    /// Window depth z_w = (z_ndc + 1)/2.
+    pub z: f32,
+    /// 1/w, for perspective-correct interpolation.
+    pub inv_w: f32,
+}
+
+/// The clip-space to window mapping of one render.
+#[derive(Clone, Copy, Debug)]
+pub struct WindowMap {
+    half_w: f32,
+    half_h: f32,
+}
+
+impl WindowMap {
+    /// For a viewport.
+    pub fn new(vp: Viewport) -> Self {
+        Self { half_w: vp.width as f32 * 0.5, half_h: vp.height as f32 * 0.5 }
+    }
+
+    /// Perspective divide and viewport: clip → window (x, y snapped to fixed point).
+    #[inline]
+    pub fn to_screen(&self, c: Vec4) -> ScreenVertex {
+        let inv_w = 1.0 / c.w;
+        let (x, y, z) = (c.x * inv_w, c.y * inv_w, c.z * inv_w);
+        ScreenVertex {
+            x: snap((x + 1.0) * self.half_w),
+            y: snap((1.0 - y) * self.half_h),
+            z: (z + 1.0) * 0.5,
+            inv_w,
+        }
+    }
+}
+
+/// How the viewer sees the scene, for lighting.
+#[derive(Clone, Copy, Debug)]
+pub struct Viewer {
+    /// Eye position, world space.
+    pub eye: Vec3,
+    /// Unit view direction, world space.
+    pub forward: Vec3,
+    /// Perspective (the eye is a point) or orthographic (a direction).
+    pub perspective: bool,
+}
+
+impl Viewer {
+    /// The unit vector from `p` towards the viewer.
+    #[inline]
+    pub fn to_eye(&self, p: Vec3) -> Vec3 {
+        if self.perspective {
+            (self.eye - p).normalize_or(-self.forward)
+        } else {
+            -self.forward
+        }
+    }
+}
+
+/// One object, ready for the triangle stage.
+pub struct Draw<'a> {
+    /// Index of the object in the scene.
+    pub object: u32,
+    /// The object's triangles.
+    pub mesh: &'a Mesh,
+    /// Its material.
+    pub material: &'a Material,
+    /// The material's index.
+    pub material_id: u32,
+    /// The shading mode in effect.
+    pub mode: ShadingMode,
+    /// Whether counter-clockwise (in NDC) triangles are front faces (false when the
+    /// object's transform mirrors).
+    pub front_ccw: bool,
+    /// Whether back faces are dropped.
+    pub cull_back: bool,
+    /// Clip-space positions.
+    pub clip: Vec<Vec4>,
+    /// Outcodes of `clip` (see [`super::clip::outcode`]).
+    pub outcode: Vec<u8>,
+    /// Window positions (meaningful where `outcode` is 0).
+    pub screen: Vec<ScreenVertex>,
+    /// World positions.
+    pub world_pos: Vec<Vec3>,
+    /// Unit world normals.
+    pub world_normal: Vec<Vec3>,
+    /// Gouraud colours per vertex, for the front and the back side.
+    pub gouraud: Option<Vec<[Vec3; 2]>>,
+}
+
+/// The reflectances of `material` at a vertex of colour `vertex_color` (multiplies ambient
+/// and diffuse).
+#[inline]
+pub fn surface_material(material: &Material, vertex_color: Vec3) -> SurfaceMaterial {
+    SurfaceMaterial {
+        ambient: material.ambient * vertex_color,
+        diffuse: material.diffuse * vertex_color,
+        specular: material.specular,
+        shininess: material.shininess,
+        emission: material.emission,
+    }
+}
+
+/// Everything the vertex stage needs besides the object.
+pub struct VertexContext<'a> {
+    /// Clip from world.
+    pub clip_from_world: Mat4,
+    /// Window mapping.
+    pub window: WindowMap,
+    /// The viewer.
+    pub viewer: Viewer,
+    /// The scene's lights.
+    pub lights: &'a [Light],
+    /// Specular model.
+    pub specular: SpecularModel,
+}
+
+/// Runs the vertex stage for one object.
+pub fn process(
+    ctx: &VertexContext,
+    object: u32,
+    mesh: &Mesh,
+    world_from_object: &crate::math::Transform,
+) -> (Vec<Vec4>, Vec<u8>, Vec<ScreenVertex>, Vec<Vec3>, Vec<Vec3>) {
+    let m = world_from_object.matrix();
+    let nm = world_from_object.normal_matrix();
+    let clip_from_object = ctx.clip_from_world * m;
+    let n = mesh.positions.len();
+    let _ = object;
+    let mut clip = vec![Vec4::ZERO; n];
+    let mut codes = vec![0u8; n];
+    let mut screen = vec![ScreenVertex::default(); n];
+    let mut world = vec![Vec3::ZERO; n];
+    let mut normals = vec![Vec3::ZERO; n];
+    const CHUNK: usize = 4096;
+    let mesh_normals = mesh.normals.as_deref();
+    clip.par_chunks_mut(CHUNK)
+        .zip(codes.par_chunks_mut(CHUNK))
+        .zip(screen.par_chunks_mut(CHUNK))
+        .zip(world.par_chunks_mut(CHUNK))
+        .zip(normals.par_chunks_mut(CHUNK))
+        .enumerate()
+        .for_each(|(ci, ((((c, o), s), w), nr))| {
+            let base = ci * CHUNK;
+            for k in 0..c.len() {
+                let p = mesh.positions[base + k];
+                let cp = clip_from_object * p.extend(1.0);
+                c[k] = cp;
+                o[k] = super::clip::outcode(cp);
+                if o[k] == 0 {
+                    s[k] = ctx.window.to_screen(cp);
+                }
+                w[k] = m.transform_point3(p);
+                let on = mesh_normals.map_or(Vec3::Z, |ns| ns[base + k]);
+                nr[k] = (nm * on).normalize_or(Vec3::Z);
+            }
+        });
+    (clip, codes, screen, world, normals)
+}
+
+/// Gouraud: illumination once per vertex, for the front side (normal n) and the back side
+/// (normal −n, used by double-sided materials).
+pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, world: &[Vec3], normals: &[Vec3]) -> Vec<[Vec3; 2]> {
+    let mut out = vec![[Vec3::ZERO; 2]; world.len()];
+    out.par_chunks_mut(4096).enumerate().for_each(|(ci, chunk)| {
+        for (k, o) in chunk.iter_mut().enumerate() {
+            let i = ci * 4096 + k;
+            let vc = mesh.colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
+            let sm = surface_material(material, vc);
+            let p = world[i];
+            let to_eye = ctx.viewer.to_eye(p);
+            let front = SurfacePoint { position: p, normal: normals[i], to_eye };
+            let back = SurfacePoint { normal: -normals[i], ..front };
+            o[0] = illuminate(&front, &sm, ctx.lights, ctx.specular, &NoOcclusion);
+            o[1] = if material.double_sided { illuminate(&back, &sm, ctx.lights, ctx.specular, &NoOcclusion) } else { o[0] };
+        }
+    });
+    out
+}

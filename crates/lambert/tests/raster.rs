@@ -1,0 +1,352 @@
+//! Rasterizer integration tests against analytic answers: perspective-correct
+//! interpolation, clipping, each shading mode, each light type, determinism.
+
+use lambert::camera::{Camera, Projection};
+use lambert::geometry::{Mesh, Shape};
+use lambert::math::{Transform, Vec2, Vec3};
+use lambert::scene::{Attenuation, Geometry, Light, Material, Scene};
+use lambert::settings::{Aov, DepthFormat, RenderSettings, SamplePattern};
+use lambert::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
+use lambert::{AovImage, Film};
+
+fn settings(w: u32, h: u32) -> RenderSettings {
+    RenderSettings { width: w, height: h, ..Default::default() }
+}
+
+fn scalar(film: &Film, aov: Aov) -> &lambert::image::Image<f32> {
+    match film.aov(aov) {
+        Some(AovImage::Scalar(im)) => im,
+        other => panic!("no scalar {aov:?}: {other:?}"),
+    }
+}
+
+fn ids(film: &Film, aov: Aov) -> &lambert::image::Image<u32> {
+    match film.aov(aov) {
+        Some(AovImage::Id(im)) => im,
+        other => panic!("no id {aov:?}: {other:?}"),
+    }
+}
+
+/// The world-space ray through the centre of pixel (x, y).
+fn pixel_ray(cam: &Camera, w: u32, h: u32, x: u32, y: u32) -> (Vec3, Vec3) {
+    let aspect = w as f32 / h as f32;
+    let inv = cam.clip_from_world(aspect).inverse();
+    let ndc_x = (x as f32 + 0.5) / w as f32 * 2.0 - 1.0;
+    let ndc_y = 1.0 - (y as f32 + 0.5) / h as f32 * 2.0;
+    let near = inv.project_point3(Vec3::new(ndc_x, ndc_y, -1.0));
+    let far = inv.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
+    (near, (far - near).normalize())
+}
+
+fn triangle_mesh(p: [Vec3; 3]) -> Mesh {
+    let mut m = Mesh { name: "tri".into(), positions: p.to_vec(), indices: vec![[0, 1, 2]], ..Default::default() };
+    m.compute_normals();
+    m
+}
+
+/// Ray–triangle intersection (Möller–Trumbore), for reference values.
+fn hit_triangle(o: Vec3, d: Vec3, p: [Vec3; 3]) -> Option<f32> {
+    let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+    let pv = d.cross(e2);
+    let det = e1.dot(pv);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let tv = o - p[0];
+    let u = tv.dot(pv) / det;
+    let qv = tv.cross(e1);
+    let v = d.dot(qv) / det;
+    let t = e2.dot(qv) / det;
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
+}
+
+fn one_object_scene(mesh: Mesh, material: Material, camera: Camera, lights: Vec<Light>) -> Scene {
+    let mut s = Scene::default();
+    let m = s.add_material(material);
+    let id = s.add_mesh(mesh);
+    s.add_object("obj", Geometry::Mesh(id), Transform::IDENTITY, m);
+    s.cameras.push(camera);
+    s.lights = lights;
+    s
+}
+
+#[test]
+fn eye_space_depth_is_perspective_correct_and_clipping_is_exact() {
+    // A large tilted triangle that crosses the near plane and extends behind the eye.
+    let p = [Vec3::new(-3.0, -1.0, 1.0), Vec3::new(4.0, -1.5, -8.0), Vec3::new(-1.0, 3.0, -6.0)];
+    let cam = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Perspective { vfov_deg: 60.0, near: 0.5, far: 50.0 })
+        .unwrap();
+    let scene = one_object_scene(triangle_mesh(p), Material::default(), cam.clone(), vec![]);
+    let (w, h) = (96, 64);
+    let film = lambert::render(&scene, &RenderSettings { aovs: vec![Aov::ZEye, Aov::Distance, Aov::Depth], ..settings(w, h) })
+        .unwrap();
+    let (z_eye, dist, depth) = (scalar(&film, Aov::ZEye), scalar(&film, Aov::Distance), scalar(&film, Aov::Depth));
+    let (mut covered, mut mismatched) = (0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = pixel_ray(&cam, w, h, x, y);
+            // The part of the triangle in front of the near plane is what the camera sees.
+            let expected = hit_triangle(cam.eye(), (o - cam.eye()).normalize(), p)
+                .map(|t| cam.eye() + (o - cam.eye()).normalize() * t)
+                .filter(|q| -q.z > 0.5);
+            let got = z_eye.get(x, y).is_finite();
+            match (expected, got) {
+                (Some(q), true) => {
+                    covered += 1;
+                    assert!((z_eye.get(x, y) - q.z).abs() < 1e-3 * q.z.abs(), "z_eye at {x},{y}: {} vs {}", z_eye.get(x, y), q.z);
+                    assert!((dist.get(x, y) - q.length()).abs() < 1e-3 * q.length());
+                    let zw = (lambert::camera::projection::ndc_depth(-q.z, 0.5, 50.0) + 1.0) * 0.5;
+                    assert!((depth.get(x, y) - zw).abs() < 2e-5, "depth {} vs {zw}", depth.get(x, y));
+                }
+                (None, false) => {
+                    assert_eq!(*depth.get(x, y), 1.0);
+                    assert_eq!(*z_eye.get(x, y), f32::NEG_INFINITY);
+                }
+                _ => mismatched += 1,
+            }
+            let _ = d;
+        }
+    }
+    assert!(covered > 1000, "{covered}");
+    // Only samples within rounding distance of an edge may disagree.
+    assert!(mismatched * 200 <= (w * h) as usize, "{mismatched} coverage mismatches");
+}
+
+#[test]
+fn camera_inside_a_closed_mesh_sees_it_everywhere() {
+    let cam = Camera::look_at(Vec3::ZERO, Vec3::new(0.3, 0.1, -1.0), Vec3::Y, Projection::Perspective {
+        vfov_deg: 90.0,
+        near: 0.01,
+        far: 100.0,
+    })
+    .unwrap();
+    let mut s = Scene::default();
+    let m = s.add_material(Material::default());
+    s.add_object("ball", Geometry::Shape(Shape::Sphere { center: Vec3::ZERO, radius: 5.0 }), Transform::IDENTITY, m);
+    s.cameras.push(cam);
+    let film = lambert::render(&s, &RenderSettings { aovs: vec![Aov::ObjectId, Aov::Distance], ..settings(40, 30) }).unwrap();
+    assert!(ids(&film, Aov::ObjectId).pixels().iter().all(|&i| i == 0));
+    // The tessellated sphere lies between the inscribed and the circumscribed radius.
+    assert!(scalar(&film, Aov::Distance).pixels().iter().all(|&d| (4.9..=5.001).contains(&d)));
+}
+
+fn plane_scene(mode: ShadingMode, lights: Vec<Light>, specular: f32) -> (Scene, Camera) {
+    let cam = Camera::look_at(Vec3::new(0.0, 3.0, 3.0), Vec3::ZERO, Vec3::Y, Projection::Perspective {
+        vfov_deg: 50.0,
+        near: 0.1,
+        far: 20.0,
+    })
+    .unwrap();
+    let mut mat = Material::plastic("m", Vec3::new(0.7, 0.5, 0.3), specular, 20.0);
+    mat.shading = Some(mode);
+    let mesh = Shape::Quad { corner: Vec3::new(-4.0, 0.0, 4.0), edge_u: Vec3::new(8.0, 0.0, 0.0), edge_v: Vec3::new(0.0, 0.0, -8.0) }
+        .tessellate();
+    (one_object_scene(mesh, mat, cam.clone(), lights), cam)
+}
+
+fn expected_on_plane(scene: &Scene, cam: &Camera, w: u32, h: u32, x: u32, y: u32, model: SpecularModel) -> Option<Vec3> {
+    let (o, d) = pixel_ray(cam, w, h, x, y);
+    let t = -o.y / d.y;
+    let p = o + d * t;
+    if t <= 0.0 || p.x.abs() > 3.9 || p.z.abs() > 3.9 {
+        return None;
+    }
+    let m = &scene.materials[0];
+    let sm = SurfaceMaterial {
+        ambient: m.ambient,
+        diffuse: m.diffuse,
+        specular: m.specular,
+        shininess: m.shininess,
+        emission: m.emission,
+    };
+    let sp = SurfacePoint { position: p, normal: Vec3::Y, to_eye: (cam.eye() - p).normalize() };
+    Some(illuminate(&sp, &sm, &scene.lights, model, &NoOcclusion))
+}
+
+fn all_lights() -> Vec<Vec<Light>> {
+    vec![
+        vec![Light::Ambient { color: Vec3::new(0.2, 0.3, 0.4), intensity: 1.0 }],
+        vec![Light::Directional { direction: Vec3::new(-1.0, -2.0, -0.5).normalize(), color: Vec3::ONE, intensity: 1.2 }],
+        vec![Light::Point {
+            position: Vec3::new(0.5, 1.0, 0.2),
+            color: Vec3::new(1.0, 0.9, 0.8),
+            intensity: 2.0,
+            attenuation: Attenuation::INVERSE_SQUARE,
+            range: f32::INFINITY,
+        }],
+        vec![Light::Spot {
+            position: Vec3::new(0.0, 2.0, 0.0),
+            direction: Vec3::new(0.2, -1.0, 0.1).normalize(),
+            inner_angle: 0.3,
+            outer_angle: 0.5,
+            color: Vec3::ONE,
+            intensity: 3.0,
+            attenuation: Attenuation::NONE,
+            range: 10.0,
+        }],
+    ]
+}
+
+#[test]
+fn phong_shading_matches_per_pixel_illumination_for_every_light_and_specular_model() {
+    let (w, h) = (64, 48);
+    for lights in all_lights() {
+        for model in [SpecularModel::Phong, SpecularModel::Blinn] {
+            let (scene, cam) = plane_scene(ShadingMode::Phong, lights.clone(), 0.6);
+            let film = lambert::render(&scene, &RenderSettings { specular: model, ..settings(w, h) }).unwrap();
+            let mut checked = 0;
+            for y in 0..h {
+                for x in 0..w {
+                    if let Some(e) = expected_on_plane(&scene, &cam, w, h, x, y, model) {
+                        let got = *film.color.get(x, y);
+                        assert!((got - e).abs().max_element() < 2e-3, "{} {model}: {got} vs {e} at {x},{y}", lights[0].kind());
+                        checked += 1;
+                    }
+                }
+            }
+            assert!(checked > 1000);
+        }
+    }
+}
+
+#[test]
+fn gouraud_interpolates_vertex_colours_and_flat_is_constant_per_face() {
+    let (w, h) = (64, 48);
+    let lights = all_lights()[2].clone();
+    let (scene, cam) = plane_scene(ShadingMode::Gouraud, lights.clone(), 0.6);
+    let film = lambert::render(&scene, &settings(w, h)).unwrap();
+    // The quad's four corners lit per vertex; the interior is their (perspective-correct)
+    // barycentric blend, so it differs from per-pixel lighting under a close point light.
+    let phong = lambert::render(&plane_scene(ShadingMode::Phong, lights.clone(), 0.6).0, &settings(w, h)).unwrap();
+    let diff: f32 = film.color.pixels().iter().zip(phong.color.pixels()).map(|(a, b)| (*a - *b).abs().max_element()).sum();
+    assert!(diff > 1.0, "Gouraud should miss the point light's highlight: {diff}");
+    // Gouraud colours stay within the range of the vertex colours.
+    let corners = [Vec3::new(-4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, -4.0), Vec3::new(-4.0, 0.0, -4.0)];
+    let m = &scene.materials[0];
+    let sm = SurfaceMaterial { ambient: m.ambient, diffuse: m.diffuse, specular: m.specular, shininess: m.shininess, emission: m.emission };
+    let vc: Vec<Vec3> = corners
+        .iter()
+        .map(|&p| {
+            illuminate(
+                &SurfacePoint { position: p, normal: Vec3::Y, to_eye: (cam.eye() - p).normalize() },
+                &sm,
+                &lights,
+                SpecularModel::Blinn,
+                &NoOcclusion,
+            )
+        })
+        .collect();
+    let (lo, hi) = vc.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), c| (a.min(*c), b.max(*c)));
+    for c in film.color.pixels() {
+        if *c != Vec3::ZERO {
+            assert!(c.cmpge(lo - 1e-4).all() && c.cmple(hi + 1e-4).all(), "{c} outside [{lo}, {hi}]");
+        }
+    }
+
+    // Flat: a low-poly sphere; every pixel of one triangle has the same colour.
+    let mut s = Scene::default();
+    let mut mat = Material::plastic("m", Vec3::new(0.2, 0.6, 0.9), 0.5, 10.0);
+    mat.shading = Some(ShadingMode::Flat);
+    let mid = s.add_material(mat);
+    s.add_object("ball", Geometry::Shape(Shape::Sphere { center: Vec3::ZERO, radius: 1.0 }), Transform::IDENTITY, mid);
+    s.cameras.push(
+        Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov_deg: 45.0, near: 0.1, far: 10.0 })
+            .unwrap(),
+    );
+    s.lights = all_lights()[1].clone();
+    let film = lambert::render(&s, &RenderSettings { aovs: vec![Aov::PrimitiveId], ..settings(64, 64) }).unwrap();
+    let prim = ids(&film, Aov::PrimitiveId);
+    let mut colour_of = std::collections::HashMap::new();
+    for (c, p) in film.color.pixels().iter().zip(prim.pixels()) {
+        if *p != u32::MAX {
+            let prev = colour_of.entry(*p).or_insert(*c);
+            assert_eq!(*prev, *c, "triangle {p} is not flat");
+        }
+    }
+    assert!(colour_of.len() > 50);
+}
+
+#[test]
+fn lambert_sphere_matches_the_closed_form() {
+    // Orthographic view of a unit sphere lit by a directional light: I = k_d · max(n·l, 0).
+    let cam = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Orthographic {
+        half_height: 1.2,
+        near: 0.1,
+        far: 10.0,
+    })
+    .unwrap();
+    let mut s = Scene::default();
+    let mid = s.add_material(Material::diffuse("white", Vec3::splat(0.9)));
+    let id = s.add_mesh(Shape::Sphere { center: Vec3::ZERO, radius: 1.0 }.tessellate());
+    s.add_object("ball", Geometry::Mesh(id), Transform::IDENTITY, mid);
+    s.cameras.push(cam);
+    let l = Vec3::new(1.0, 1.0, 1.0).normalize();
+    s.lights = vec![Light::Directional { direction: -l, color: Vec3::ONE, intensity: 1.0 }];
+    let n = 96;
+    let film = lambert::render(&s, &settings(n, n)).unwrap();
+    let mut checked = 0;
+    for y in 0..n {
+        for x in 0..n {
+            let px = ((x as f32 + 0.5) / n as f32 * 2.0 - 1.0) * 1.2;
+            let py = (1.0 - (y as f32 + 0.5) / n as f32 * 2.0) * 1.2;
+            let r2 = px * px + py * py;
+            if r2 > 0.9 {
+                continue;
+            }
+            let normal = Vec3::new(px, py, (1.0 - r2).sqrt());
+            let e = 0.9 * normal.dot(l).max(0.0);
+            let got = film.color.get(x, y).x;
+            assert!((got - e).abs() < 0.01, "{got} vs {e} at {x},{y}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 4000);
+}
+
+#[test]
+fn image_is_bit_identical_for_any_thread_count() {
+    let mut s = Scene::default();
+    let a = s.add_material(Material::plastic("a", Vec3::new(0.8, 0.2, 0.2), 0.5, 30.0));
+    let b = s.add_material(Material { shading: Some(ShadingMode::Gouraud), ..Material::diffuse("b", Vec3::new(0.2, 0.8, 0.2)) });
+    for i in 0..6 {
+        let c = Vec3::new(i as f32 * 0.4 - 1.0, 0.1 * i as f32, -(i as f32) * 0.3);
+        s.add_object(format!("s{i}"), Geometry::Shape(Shape::Sphere { center: c, radius: 0.6 }), Transform::IDENTITY, if i % 2 == 0 { a } else { b });
+    }
+    s.cameras.push(
+        Camera::look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov_deg: 50.0, near: 0.1, far: 20.0 })
+            .unwrap(),
+    );
+    s.lights = all_lights().into_iter().flatten().collect();
+    let base = RenderSettings {
+        spp: 4,
+        sample_pattern: SamplePattern::Stratified,
+        depth_format: DepthFormat::Fixed24,
+        aovs: vec![Aov::Depth, Aov::ObjectId],
+        ..settings(150, 100)
+    };
+    let one = lambert::render(&s, &RenderSettings { threads: 1, ..base.clone() }).unwrap();
+    let two = lambert::render(&s, &RenderSettings { threads: 2, ..base.clone() }).unwrap();
+    let four = lambert::render(&s, &RenderSettings { threads: 4, ..base }).unwrap();
+    assert!(one.color.pixels().iter().zip(two.color.pixels()).all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)));
+    assert_eq!(one.color, four.color);
+    assert_eq!(one.aovs, two.aovs);
+}
+
+#[test]
+fn antialiasing_averages_edges_but_never_ids() {
+    let mut s = Scene::default();
+    let white = s.add_material(Material { ambient: Vec3::ONE, ..Material::diffuse("w", Vec3::ONE) });
+    s.add_object(
+        "q",
+        Geometry::Shape(Shape::Quad { corner: Vec3::new(-0.37, -2.0, 0.0), edge_u: Vec3::new(5.0, 0.0, 0.0), edge_v: Vec3::new(0.0, 4.0, 0.0) }),
+        Transform::rotate_axis(Vec3::Z, 0.3).unwrap(),
+        white,
+    );
+    s.cameras.push(Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y, Projection::Orthographic { half_height: 1.0, near: 0.1, far: 10.0 }).unwrap());
+    s.lights = vec![Light::Ambient { color: Vec3::ONE, intensity: 1.0 }];
+    let film = lambert::render(&s, &RenderSettings { spp: 16, aovs: vec![Aov::ObjectId], ..settings(32, 32) }).unwrap();
+    let partial = film.color.pixels().iter().filter(|c| c.x > 0.01 && c.x < 0.99).count();
+    assert!(partial >= 20, "edge pixels should be fractional: {partial}");
+    assert!(ids(&film, Aov::ObjectId).pixels().iter().all(|&i| i == 0 || i == u32::MAX));
+    let _ = Vec2::ZERO;
+}
