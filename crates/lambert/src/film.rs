@@ -25,6 +25,9 @@ pub struct Film {
     pub color: Image<Vec3>,
     /// The requested AOVs, in the order asked for.
     pub aovs: Vec<(Aov, AovImage)>,
+    /// What the renderer measured and counted (stage times in ms, triangle counts, ...), in
+    /// pipeline order, for `--stats` and for learners.
+    pub stats: Vec<(String, f64)>,
 }
 
 impl Film {

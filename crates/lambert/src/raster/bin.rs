@@ -154,13 +154,14 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
     for local in 0..count {
         let tri = draw.mesh.indices[(first + local) as usize];
         let [i0, i1, i2] = tri.map(|i| i as usize);
-        let codes: [Outcode; 3] = [draw.outcode[i0], draw.outcode[i1], draw.outcode[i2]];
+        let vs = [&draw.verts[i0], &draw.verts[i1], &draw.verts[i2]];
+        let codes: [Outcode; 3] = vs.map(|v| v.outcode);
         if codes[0] & codes[1] & codes[2] != 0 {
             continue; // trivially outside one plane
         }
         let mut any = false;
         if codes[0] | codes[1] | codes[2] == 0 {
-            let v = [draw.screen[i0], draw.screen[i1], draw.screen[i2]];
+            let v = vs.map(|v| v.screen);
             let area = signed_area2(&v);
             if area == 0 || (draw.cull_back && !is_front(area, draw.front_ccw)) {
                 continue;
@@ -170,7 +171,7 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
                 any = true;
             }
         } else {
-            let poly = clip_triangle([draw.clip[i0], draw.clip[i1], draw.clip[i2]], codes);
+            let poly = clip_triangle(vs.map(|v| v.clip), codes);
             let pv = poly.vertices();
             if pv.len() >= 3 {
                 let sv: Vec<ScreenVertex> = pv.iter().map(|c| ctx.window.to_screen(c.pos)).collect();
@@ -223,7 +224,7 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
 /// (1/3 Σ pᵢ, notes: "Use centroid for illumination") with the face normal, for the front
 /// and the back side.
 fn flat_color(ctx: &TriangleContext, draw: &Draw, idx: [usize; 3]) -> [Vec3; 2] {
-    let [p0, p1, p2] = idx.map(|i| draw.world_pos[i]);
+    let [p0, p1, p2] = idx.map(|i| draw.verts[i].world);
     let centroid = (p0 + p1 + p2) / 3.0;
     let mut n = crate::math::vector::triangle_unit_normal(p0, p1, p2).unwrap_or(Vec3::Z);
     if !draw.front_ccw {

@@ -40,7 +40,7 @@ use crate::scene::{Geometry, Scene};
 use crate::settings::{Aov, RenderSettings, SamplePattern};
 use crate::shading::ShadingMode;
 use crate::{Error, Result};
-use bin::{pixel_bounds, TileGrid, CLIPPED_FLAG, TILE};
+use bin::{TileGrid, CLIPPED_FLAG, TILE};
 use edge::FIXED_ONE;
 use rayon::prelude::*;
 use shade::{Sample, ShadeContext};
@@ -54,7 +54,9 @@ struct TileOut {
     y0: u32,
     w: u32,
     h: u32,
-    pixels: Vec<Sample>,
+    color: Vec<Vec3>,
+    /// Per-pixel AOV values, when AOVs were asked for.
+    samples: Option<Vec<Sample>>,
 }
 
 /// Renders `scene` with the z-buffer pipeline.
@@ -65,6 +67,12 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     let camera = scene.cameras.get(settings.camera).ok_or_else(|| {
         Error::invalid("camera", format!("camera {} does not exist (the scene has {})", settings.camera, scene.cameras.len()))
     })?;
+    let mut stats = Vec::new();
+    let mut clock = std::time::Instant::now();
+    let mut lap = |name: &str, stats: &mut Vec<(String, f64)>| {
+        stats.push((format!("{name} ms"), clock.elapsed().as_secs_f64() * 1e3));
+        clock = std::time::Instant::now();
+    };
     let vp = Viewport::new(settings.width, settings.height);
     let window = WindowMap::new(vp);
     let clip_from_world = camera.clip_from_world(vp.aspect());
@@ -100,9 +108,8 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
             };
             let material = &scene.materials[o.material as usize];
             let mode = material.shading.unwrap_or(settings.shading);
-            let (clip, outcode, screen, world_pos, world_normal) = vertex::process(&vctx, i as u32, mesh, &o.world_from_object);
-            let gouraud =
-                (mode == ShadingMode::Gouraud).then(|| vertex::gouraud_colors(&vctx, mesh, material, &world_pos, &world_normal));
+            let verts = vertex::process(&vctx, mesh, &o.world_from_object);
+            let gouraud = (mode == ShadingMode::Gouraud).then(|| vertex::gouraud_colors(&vctx, mesh, material, &verts));
             Draw {
                 object: i as u32,
                 mesh,
@@ -111,19 +118,20 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                 mode,
                 front_ccw: !o.world_from_object.swaps_handedness(),
                 cull_back: settings.cull_backfaces || !material.double_sided,
-                clip,
-                outcode,
-                screen,
-                world_pos,
-                world_normal,
+                verts,
                 gouraud,
             }
         })
         .collect();
 
+    lap("vertex", &mut stats);
     let grid = TileGrid::new(settings.width, settings.height);
     let tctx = bin::TriangleContext { window, grid, lights: &scene.lights, viewer, specular: settings.specular };
     let items = bin::bin_all(&tctx, &draws);
+    lap("triangle setup and binning", &mut stats);
+    stats.push(("triangles submitted".into(), draws.iter().map(|d| d.mesh.indices.len()).sum::<usize>() as f64));
+    stats.push(("triangle-tile pairs binned".into(), items.iter().map(|i| i.refs.len()).sum::<usize>() as f64));
+    stats.push(("triangles made by clipping".into(), items.iter().map(|i| i.clipped.len()).sum::<usize>() as f64));
 
     let sctx = ShadeContext {
         draws: &draws,
@@ -147,7 +155,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
 
     let tiles: Vec<TileOut> = (0..grid.count())
         .into_par_iter()
-        .map(|t| {
+        .map_init(|| SampleBuffer::new(0, 0, 1, settings.depth_format), |buf, t| {
             let (tx, ty) = (t as u32 % grid.cols, t as u32 / grid.cols);
             let (x0, y0) = (tx * TILE, ty * TILE);
             let (w, h) = (TILE.min(settings.width - x0), TILE.min(settings.height - y0));
@@ -169,7 +177,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                 bias_factor: settings.depth_bias_factor,
                 bias_units: settings.depth_bias_units,
             };
-            let mut buf = SampleBuffer::new(w, h, spp, settings.depth_format);
+            buf.reset(w, h, spp, settings.depth_format);
             for (ii, item) in items.iter().enumerate() {
                 let draw = &draws[item.draw as usize];
                 let refs = &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize];
@@ -177,27 +185,43 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                     let v = if r & CLIPPED_FLAG != 0 {
                         item.clipped[(r & !CLIPPED_FLAG) as usize].v
                     } else {
-                        draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.screen[k as usize])
+                        draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.verts[k as usize].screen)
                     };
-                    if let Some(b) = pixel_bounds(&v, settings.width, settings.height) {
-                        raster.triangle(&mut buf, v, b, draw.front_ccw, ii as u32, r);
-                    }
+                    raster.triangle(buf, v, draw.front_ccw, ii as u32, r);
                 }
             }
-            let pixels = resolve(&sctx, &buf, &offsets, shared);
+            let (color, samples) = resolve(&sctx, buf, &offsets, shared);
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.advance(d, total);
-            TileOut { x0, y0, w, h, pixels }
+            TileOut { x0, y0, w, h, color, samples }
         })
         .collect();
 
-    Ok(assemble(settings, &tiles, scene.background))
+    lap("raster and shade", &mut stats);
+    let mut film = assemble(settings, &tiles, scene.background);
+    lap("film", &mut stats);
+    film.stats = stats;
+    Ok(film)
 }
 
-/// Shades every sample of a tile and averages each pixel's samples.
-fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared: bool) -> Vec<Sample> {
+/// Shades every sample of a tile and averages each pixel's samples: the pixel colours, and
+/// the per-pixel AOV values when AOVs are wanted.
+fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared: bool) -> (Vec<Vec3>, Option<Vec<Sample>>) {
     let spp = buf.spp as usize;
     let n = (buf.width * buf.height) as usize;
+    let mut color = Vec::with_capacity(n);
+    if !ctx.want_aovs {
+        let inv = 1.0 / spp as f32;
+        for pix in 0..n {
+            if spp == 1 {
+                color.push(ctx.shade_color(buf, pix));
+            } else {
+                let sum = (0..spp).fold(Vec3::ZERO, |acc, s| acc + ctx.shade_color(buf, pix * spp + s));
+                color.push(sum * inv);
+            }
+        }
+        return (color, None);
+    }
     let nearest_centre = |offs: &[[i32; 2]]| {
         let d = |o: &[i32; 2]| {
             let (dx, dy) = ((o[0] - FIXED_ONE / 2) as i64, (o[1] - FIXED_ONE / 2) as i64);
@@ -208,16 +232,12 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
     let shared_rep = nearest_centre(&offsets[..spp.min(offsets.len())]);
     let mut out = Vec::with_capacity(n);
     for pix in 0..n {
-        if spp == 1 {
-            out.push(ctx.shade(buf, pix));
-            continue;
-        }
         let rep = if shared { shared_rep } else { nearest_centre(&offsets[pix * spp..pix * spp + spp]) };
         let mut acc = Sample::background(Vec3::ZERO);
-        let (mut color, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+        let (mut c, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         for s in 0..spp {
             let smp = ctx.shade(buf, pix * spp + s);
-            color += smp.color;
+            c += smp.color;
             nw += smp.n_world;
             nc += smp.n_camera;
             albedo += smp.albedo;
@@ -226,28 +246,29 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
             }
         }
         let inv = 1.0 / spp as f32;
-        acc.color = color * inv;
+        acc.color = c * inv;
         acc.n_world = nw * inv;
         acc.n_camera = nc * inv;
         acc.albedo = albedo * inv;
+        color.push(acc.color);
         out.push(acc);
     }
-    out
+    (color, Some(out))
 }
 
 /// Copies the tiles into the film's images.
 fn assemble(settings: &RenderSettings, tiles: &[TileOut], background: Vec3) -> Film {
     let (w, h) = (settings.width, settings.height);
     let mut color = Image::new(w, h, background);
-    let mut samples: Option<Image<Sample>> = (!settings.aovs.is_empty()).then(|| Image::new(w, h, Sample::background(background)));
+    let mut samples: Option<Image<Sample>> =
+        (!settings.aovs.is_empty()).then(|| Image::new(w, h, Sample::background(background)));
     for t in tiles {
         for y in 0..t.h {
-            for x in 0..t.w {
-                let s = &t.pixels[(y * t.w + x) as usize];
-                *color.get_mut(t.x0 + x, t.y0 + y) = s.color;
-                if let Some(im) = &mut samples {
-                    *im.get_mut(t.x0 + x, t.y0 + y) = *s;
-                }
+            let row = ((t.y0 + y) * w + t.x0) as usize;
+            let src = (y * t.w) as usize..((y + 1) * t.w) as usize;
+            color.pixels_mut()[row..row + t.w as usize].copy_from_slice(&t.color[src.clone()]);
+            if let (Some(im), Some(s)) = (&mut samples, &t.samples) {
+                im.pixels_mut()[row..row + t.w as usize].copy_from_slice(&s[src]);
             }
         }
     }
@@ -272,5 +293,5 @@ fn assemble(settings: &RenderSettings, tiles: &[TileOut], background: Vec3) -> F
             })
             .collect(),
     };
-    Film { color, aovs }
+    Film { color, aovs, stats: Vec::new() }
 }

@@ -83,75 +83,115 @@ impl Sample {
     }
 }
 
-impl ShadeContext<'_> {
-    /// Shades sample `i` of `buf`.
+/// A visible sample, located in its original triangle.
+struct Fragment<'d> {
+    draw: &'d Draw<'d>,
+    item: &'d Item,
+    local: u32,
+    prim: u32,
+    idx: [usize; 3],
+    /// Perspective-correct barycentrics in the original triangle.
+    b: Vec3,
+    back: bool,
+}
+
+impl<'a> ShadeContext<'a> {
+    /// Finds the triangle and the eye-space barycentrics of a covered sample.
     #[inline]
-    pub fn shade(&self, buf: &SampleBuffer, i: usize) -> Sample {
-        let item_idx = buf.item[i];
-        if item_idx == EMPTY {
-            return Sample::background(self.background);
-        }
-        let item = &self.items[item_idx as usize];
+    fn locate(&self, buf: &SampleBuffer, i: usize) -> Fragment<'a> {
+        let item = &self.items[buf.item[i] as usize];
         let draw = &self.draws[item.draw as usize];
         let r = buf.tri[i];
         let back = r & BACK_FLAG != 0;
         let r = r & !BACK_FLAG;
         let (l1, l2) = (buf.l1[i], buf.l2[i]);
         let l0 = 1.0 - l1 - l2;
-
-        // Perspective-correct barycentrics in the original triangle.
-        let (local, b) = if r & CLIPPED_FLAG != 0 {
+        if r & CLIPPED_FLAG != 0 {
             let c = &item.clipped[(r & !CLIPPED_FLAG) as usize];
             let q = Vec3::new(l0 * c.v[0].inv_w, l1 * c.v[1].inv_w, l2 * c.v[2].inv_w);
             let q = q / (q.x + q.y + q.z);
-            (c.parent, c.bary[0] * q.x + c.bary[1] * q.y + c.bary[2] * q.z)
+            let b = c.bary[0] * q.x + c.bary[1] * q.y + c.bary[2] * q.z;
+            let prim = item.first_tri + c.parent;
+            let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
+            Fragment { draw, item, local: c.parent, prim, idx, b, back }
         } else {
-            let tri = draw.mesh.indices[(item.first_tri + r) as usize];
-            let s = tri.map(|k| draw.screen[k as usize].inv_w);
-            let q = Vec3::new(l0 * s[0], l1 * s[1], l2 * s[2]);
-            (r, q / (q.x + q.y + q.z))
-        };
-        let prim = item.first_tri + local;
-        let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
-        let lerp3 = |a: &[Vec3]| a[idx[0]] * b.x + a[idx[1]] * b.y + a[idx[2]] * b.z;
-        let p = lerp3(&draw.world_pos);
-        let side = back as usize;
-        let flip = back && draw.material.double_sided;
+            let prim = item.first_tri + r;
+            let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
+            let q = Vec3::new(
+                l0 * draw.verts[idx[0]].screen.inv_w,
+                l1 * draw.verts[idx[1]].screen.inv_w,
+                l2 * draw.verts[idx[2]].screen.inv_w,
+            );
+            Fragment { draw, item, local: r, prim, idx, b: q / (q.x + q.y + q.z), back }
+        }
+    }
 
+    /// The colour and shading normal of a fragment, by the draw's shading mode.
+    #[inline]
+    fn color(&self, f: &Fragment) -> (Vec3, Vec3, Vec3) {
+        let (draw, b, idx) = (f.draw, f.b, f.idx);
+        let vs = idx.map(|k| &draw.verts[k]);
+        let side = f.back as usize;
+        let flip = f.back && draw.material.double_sided;
+        let p = vs[0].world * b.x + vs[1].world * b.y + vs[2].world * b.z;
+        let normal_lerp = || (vs[0].normal * b.x + vs[1].normal * b.y + vs[2].normal * b.z).normalize_or(Vec3::Z);
         let (color, normal) = match draw.mode {
             ShadingMode::Flat => {
-                let [p0, p1, p2] = idx.map(|k| draw.world_pos[k]);
-                let mut n = crate::math::vector::triangle_unit_normal(p0, p1, p2).unwrap_or(Vec3::Z);
+                let mut n =
+                    crate::math::vector::triangle_unit_normal(vs[0].world, vs[1].world, vs[2].world).unwrap_or(Vec3::Z);
                 if !draw.front_ccw {
                     n = -n;
                 }
-                (item.flat[local as usize][side], if flip { -n } else { n })
+                (f.item.flat[f.local as usize][side], if flip { -n } else { n })
             }
             ShadingMode::Gouraud => {
-                let g = draw.gouraud.as_deref().unwrap_or(&[]);
-                let c = if g.is_empty() {
-                    Vec3::ZERO
-                } else {
-                    g[idx[0]][side] * b.x + g[idx[1]][side] * b.y + g[idx[2]][side] * b.z
+                let c = match draw.gouraud.as_deref() {
+                    Some(g) => g[idx[0]][side] * b.x + g[idx[1]][side] * b.y + g[idx[2]][side] * b.z,
+                    None => Vec3::ZERO,
                 };
-                let n = lerp3(&draw.world_normal).normalize_or(Vec3::Z);
+                let n = normal_lerp();
                 (c, if flip { -n } else { n })
             }
             ShadingMode::Phong => {
-                let mut n = lerp3(&draw.world_normal).normalize_or(Vec3::Z);
+                let mut n = normal_lerp();
                 if flip {
                     n = -n;
                 }
-                let vc = draw.mesh.colors.as_deref().map_or(Vec3::ONE, lerp3);
+                let vc = match draw.mesh.colors.as_deref() {
+                    Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
+                    None => Vec3::ONE,
+                };
                 let sm = surface_material(draw.material, vc);
                 let sp = SurfacePoint { position: p, normal: n, to_eye: self.viewer.to_eye(p) };
                 (illuminate(&sp, &sm, self.lights, self.specular, &NoOcclusion), n)
             }
         };
-        if !self.want_aovs {
-            return Sample { color, ..Sample::background(Vec3::ZERO) };
+        (color, normal, p)
+    }
+
+    /// The colour of sample `i` of `buf`.
+    #[inline]
+    pub fn shade_color(&self, buf: &SampleBuffer, i: usize) -> Vec3 {
+        if buf.item[i] == EMPTY {
+            return self.background;
         }
-        let vc = draw.mesh.colors.as_deref().map_or(Vec3::ONE, lerp3);
+        let f = self.locate(buf, i);
+        self.color(&f).0
+    }
+
+    /// Shades sample `i` of `buf`, with every AOV value.
+    #[inline]
+    pub fn shade(&self, buf: &SampleBuffer, i: usize) -> Sample {
+        if buf.item[i] == EMPTY {
+            return Sample::background(self.background);
+        }
+        let f = self.locate(buf, i);
+        let (color, normal, p) = self.color(&f);
+        let (draw, b, idx) = (f.draw, f.b, f.idx);
+        let vc = match draw.mesh.colors.as_deref() {
+            Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
+            None => Vec3::ONE,
+        };
         let p_eye = self.camera_from_world.transform_point3(p);
         Sample {
             color,
@@ -163,7 +203,7 @@ impl ShadeContext<'_> {
             albedo: draw.material.diffuse * vc,
             object: draw.object,
             material: draw.material_id,
-            primitive: prim,
+            primitive: f.prim,
         }
     }
 }

@@ -41,17 +41,26 @@ pub struct SampleBuffer {
 impl SampleBuffer {
     /// A cleared buffer.
     pub fn new(width: u32, height: u32, spp: u32, format: DepthFormat) -> Self {
+        let mut b =
+            Self { width: 0, height: 0, spp: 0, depth: vec![], item: vec![], tri: vec![], l1: vec![], l2: vec![] };
+        b.reset(width, height, spp, format);
+        b
+    }
+
+    /// Clears the buffer for a tile of `width × height` pixels, reusing its memory. Only
+    /// the depth and the coverage are cleared: the other fields are read only where a
+    /// triangle was written.
+    pub fn reset(&mut self, width: u32, height: u32, spp: u32, format: DepthFormat) {
         let n = (width * height * spp) as usize;
-        Self {
-            width,
-            height,
-            spp,
-            depth: vec![clear_key(format); n],
-            item: vec![EMPTY; n],
-            tri: vec![0; n],
-            l1: vec![0.0; n],
-            l2: vec![0.0; n],
+        (self.width, self.height, self.spp) = (width, height, spp);
+        self.depth.clear();
+        self.depth.resize(n, clear_key(format));
+        self.item.clear();
+        self.item.resize(n, EMPTY);
+        for v in [&mut self.l1, &mut self.l2] {
+            v.resize(n, 0.0);
         }
+        self.tri.resize(n, 0);
     }
 }
 
@@ -76,19 +85,29 @@ pub struct TileRaster<'a> {
 
 impl TileRaster<'_> {
     /// Rasterizes one triangle into `buf`. `reference` identifies it (item-local index,
-    /// possibly with [`CLIPPED_FLAG`]); `bounds` is its pixel rectangle (inclusive).
-    #[allow(clippy::too_many_arguments)]
+    /// possibly with [`CLIPPED_FLAG`]).
     #[inline]
-    pub fn triangle(
-        &self,
-        buf: &mut SampleBuffer,
-        v: [ScreenVertex; 3],
-        bounds: [i32; 4],
-        front_ccw: bool,
-        item: u32,
-        reference: u32,
-    ) {
+    pub fn triangle(&self, buf: &mut SampleBuffer, v: [ScreenVertex; 3], front_ccw: bool, item: u32, reference: u32) {
         debug_assert!(reference & BACK_FLAG == 0 && (reference & !CLIPPED_FLAG) < CLIPPED_FLAG);
+        // The pixels whose samples may lie in the bounding box, clipped to the tile. With one
+        // shared sample position the range is exact, which rejects most sub-pixel triangles
+        // before any edge set-up.
+        let (min_x, max_x) = (v[0].x.min(v[1].x).min(v[2].x), v[0].x.max(v[1].x).max(v[2].x));
+        let (min_y, max_y) = (v[0].y.min(v[1].y).min(v[2].y), v[0].y.max(v[1].y).max(v[2].y));
+        let (lo, hi) = if self.shared_pattern && buf.spp == 1 {
+            let o = self.offsets[0];
+            ([o[0], o[1]], [o[0], o[1]])
+        } else {
+            ([FIXED_ONE - 1, FIXED_ONE - 1], [0, 0])
+        };
+        let px0 = ((min_x - lo[0] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(self.x0);
+        let py0 = ((min_y - lo[1] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(self.y0);
+        let px1 = ((max_x - hi[0]) >> SUBPIXEL_BITS).min(self.x0 + buf.width as i32 - 1);
+        let py1 = ((max_y - hi[1]) >> SUBPIXEL_BITS).min(self.y0 + buf.height as i32 - 1);
+        if px0 > px1 || py0 > py1 {
+            return;
+        }
+
         let mut area = signed_area2(&v);
         if area == 0 {
             return;
@@ -108,37 +127,64 @@ impl TileRaster<'_> {
         let e2 = EdgeFunction::new(p[0], p[1]);
         let (b0, b1, b2) = (e0.bias(), e1.bias(), e2.bias());
 
-        // Clip the bounding box to the tile.
-        let tx1 = self.x0 + buf.width as i32 - 1;
-        let ty1 = self.y0 + buf.height as i32 - 1;
-        let (px0, py0) = (bounds[0].max(self.x0), bounds[1].max(self.y0));
-        let (px1, py1) = (bounds[2].min(tx1), bounds[3].min(ty1));
-        if px0 > px1 || py0 > py1 {
-            return;
-        }
-
         // Depth plane z = A_z x + B_z y + C_z from the edge coefficients (notes: the plane of
         // an attribute is (1/ΣC) [A B C] of the opposite edges times the vertex values),
         // written relative to v0 for precision: z = z0 + A_z (x − x0) + B_z (y − y0).
-        let inv_area = 1.0 / area as f64;
-        let (dz1, dz2) = ((v[1].z - v[0].z) as f64, (v[2].z - v[0].z) as f64);
-        let a_z = ((e1.a as f64 * dz1 + e2.a as f64 * dz2) * inv_area) as f32;
-        let b_z = ((e1.b as f64 * dz1 + e2.b as f64 * dz2) * inv_area) as f32;
-        let max_z = v[0].z.max(v[1].z).max(v[2].z);
-        let offset = polygon_offset(
-            self.format,
-            self.bias_factor,
-            self.bias_units,
-            a_z * FIXED_ONE as f32,
-            b_z * FIXED_ONE as f32,
-            max_z,
-        );
+        let inv_area32 = 1.0 / area as f32;
+        let (dz1, dz2) = (v[1].z - v[0].z, v[2].z - v[0].z);
+        let a_z = (e1.a as f32 * dz1 + e2.a as f32 * dz2) * inv_area32;
+        let b_z = (e1.b as f32 * dz1 + e2.b as f32 * dz2) * inv_area32;
+        let offset = if self.bias_factor == 0.0 && self.bias_units == 0.0 {
+            0.0
+        } else {
+            let max_z = v[0].z.max(v[1].z).max(v[2].z);
+            polygon_offset(self.format, self.bias_factor, self.bias_units, a_z * FIXED_ONE as f32, b_z * FIXED_ONE as f32, max_z)
+        };
         let z0 = v[0].z + offset;
-        let inv_area32 = inv_area as f32;
         let tri_ref = reference | if back { BACK_FLAG } else { 0 };
         let spp = buf.spp as usize;
         let tw = buf.width as usize;
         let (x0f, y0f) = (p[0][0] as i64, p[0][1] as i64);
+
+        let mut write = |i: usize, key: u32, l1: f32, l2: f32| {
+            if key < buf.depth[i] {
+                buf.depth[i] = key;
+                buf.item[i] = item;
+                buf.tri[i] = tri_ref;
+                let (l1, l2) = if swapped { (l2, l1) } else { (l1, l2) };
+                buf.l1[i] = l1;
+                buf.l2[i] = l2;
+            }
+        };
+
+        if spp == 1 && self.shared_pattern {
+            // One sample per pixel: step the edge functions incrementally along each row
+            // (E(x + 1, y) = E(x, y) + A), the classic scan-conversion loop.
+            let off = self.offsets[0];
+            let step = FIXED_ONE as i64;
+            let (sa0, sa1, sa2) = (e0.a * step, e1.a * step, e2.a * step);
+            let a_z_step = a_z * FIXED_ONE as f32;
+            for py in py0..=py1 {
+                let sy = ((py as i64) << SUBPIXEL_BITS) + off[1] as i64;
+                let sx = ((px0 as i64) << SUBPIXEL_BITS) + off[0] as i64;
+                let mut w0 = e0.eval(sx, sy) + b0;
+                let mut w1 = e1.eval(sx, sy) + b1;
+                let mut w2 = e2.eval(sx, sy) + b2;
+                let z_row = z0 + a_z * (sx - x0f) as f32 + b_z * (sy - y0f) as f32;
+                let row = (py - self.y0) as usize * tw + (px0 - self.x0) as usize;
+                for k in 0..=(px1 - px0) as usize {
+                    if (w0 | w1 | w2) >= 0 {
+                        let z = z_row + a_z_step * k as f32;
+                        let key = depth_key(self.format, z);
+                        write(row + k, key, (w1 - b1) as f32 * inv_area32, (w2 - b2) as f32 * inv_area32);
+                    }
+                    w0 += sa0;
+                    w1 += sa1;
+                    w2 += sa2;
+                }
+            }
+            return;
+        }
 
         for py in py0..=py1 {
             for px in px0..=px1 {
@@ -155,20 +201,7 @@ impl TileRaster<'_> {
                     }
                     let z = z0 + a_z * (sx - x0f) as f32 + b_z * (sy - y0f) as f32;
                     let key = depth_key(self.format, z);
-                    let i = pix * spp + s;
-                    if key < buf.depth[i] {
-                        buf.depth[i] = key;
-                        buf.item[i] = item;
-                        buf.tri[i] = tri_ref;
-                        let (l1, l2) = (w1 as f32 * inv_area32, w2 as f32 * inv_area32);
-                        if swapped {
-                            buf.l1[i] = l2;
-                            buf.l2[i] = l1;
-                        } else {
-                            buf.l1[i] = l1;
-                            buf.l2[i] = l2;
-                        }
-                    }
+                    write(pix * spp + s, key, w1 as f32 * inv_area32, w2 as f32 * inv_area32);
                 }
             }
         }
@@ -178,7 +211,6 @@ impl TileRaster<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::raster::bin::pixel_bounds;
     use crate::sampling::Rng;
 
     fn raster(format: DepthFormat, offsets: &[[i32; 2]]) -> TileRaster<'_> {
@@ -229,9 +261,8 @@ mod tests {
         let mut counts = vec![0u32; (size * size * spp) as usize];
         for (k, t) in tris.iter().enumerate() {
             let v = t.map(|i| verts[i]);
-            let Some(b) = pixel_bounds(&v, size, size) else { continue };
             let mut buf = SampleBuffer::new(size, size, spp, DepthFormat::Float32);
-            r.triangle(&mut buf, v, b, true, 0, k as u32);
+            r.triangle(&mut buf, v, true, 0, k as u32);
             for (c, it) in counts.iter_mut().zip(&buf.item) {
                 *c += (*it != EMPTY) as u32;
             }
@@ -266,7 +297,7 @@ mod tests {
             ScreenVertex { x: 5 * FIXED_ONE, y: 29 * FIXED_ONE, z: 0.5, inv_w: 1.0 },
         ];
         let mut buf = SampleBuffer::new(32, 32, 1, DepthFormat::Float32);
-        r.triangle(&mut buf, v, [0, 0, 31, 31], true, 0, 0);
+        r.triangle(&mut buf, v, true, 0, 0);
         // The plane through the three (x, y, z) points.
         let p = v.map(|s| crate::math::Vec3::new(s.x as f32 / 256.0, s.y as f32 / 256.0, s.z));
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
@@ -304,7 +335,7 @@ mod tests {
         for order in [[0.3f32, 0.6], [0.6, 0.3]] {
             let mut buf = SampleBuffer::new(16, 16, 1, DepthFormat::Fixed24);
             for (k, z) in order.iter().enumerate() {
-                r.triangle(&mut buf, tri(*z), [0, 0, 15, 15], true, k as u32, 0);
+                r.triangle(&mut buf, tri(*z), true, k as u32, 0);
             }
             let near_item = order.iter().position(|&z| z == 0.3).unwrap() as u32;
             assert_eq!(buf.item[0], near_item);

@@ -50,6 +50,22 @@ impl WindowMap {
     }
 }
 
+/// A vertex after the vertex stage. Everything later stages read of one vertex sits in one
+/// cache line.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PostVertex {
+    /// Clip-space position.
+    pub clip: Vec4,
+    /// Window position (meaningful when `outcode` is 0).
+    pub screen: ScreenVertex,
+    /// World position.
+    pub world: Vec3,
+    /// Unit world normal.
+    pub normal: Vec3,
+    /// Outcode of `clip` (see [`super::clip::outcode`]).
+    pub outcode: u8,
+}
+
 /// How the viewer sees the scene, for lighting.
 #[derive(Clone, Copy, Debug)]
 pub struct Viewer {
@@ -90,16 +106,8 @@ pub struct Draw<'a> {
     pub front_ccw: bool,
     /// Whether back faces are dropped.
     pub cull_back: bool,
-    /// Clip-space positions.
-    pub clip: Vec<Vec4>,
-    /// Outcodes of `clip` (see [`super::clip::outcode`]).
-    pub outcode: Vec<u8>,
-    /// Window positions (meaningful where `outcode` is 0).
-    pub screen: Vec<ScreenVertex>,
-    /// World positions.
-    pub world_pos: Vec<Vec3>,
-    /// Unit world normals.
-    pub world_normal: Vec<Vec3>,
+    /// The transformed vertices.
+    pub verts: Vec<PostVertex>,
     /// Gouraud colours per vertex, for the front and the back side.
     pub gouraud: Option<Vec<[Vec3; 2]>>,
 }
@@ -132,61 +140,40 @@ pub struct VertexContext<'a> {
 }
 
 /// Runs the vertex stage for one object.
-pub fn process(
-    ctx: &VertexContext,
-    object: u32,
-    mesh: &Mesh,
-    world_from_object: &crate::math::Transform,
-) -> (Vec<Vec4>, Vec<u8>, Vec<ScreenVertex>, Vec<Vec3>, Vec<Vec3>) {
+pub fn process(ctx: &VertexContext, mesh: &Mesh, world_from_object: &crate::math::Transform) -> Vec<PostVertex> {
     let m = world_from_object.matrix();
     let nm = world_from_object.normal_matrix();
     let clip_from_object = ctx.clip_from_world * m;
-    let n = mesh.positions.len();
-    let _ = object;
-    let mut clip = vec![Vec4::ZERO; n];
-    let mut codes = vec![0u8; n];
-    let mut screen = vec![ScreenVertex::default(); n];
-    let mut world = vec![Vec3::ZERO; n];
-    let mut normals = vec![Vec3::ZERO; n];
-    const CHUNK: usize = 4096;
-    let mesh_normals = mesh.normals.as_deref();
-    clip.par_chunks_mut(CHUNK)
-        .zip(codes.par_chunks_mut(CHUNK))
-        .zip(screen.par_chunks_mut(CHUNK))
-        .zip(world.par_chunks_mut(CHUNK))
-        .zip(normals.par_chunks_mut(CHUNK))
+    let normals = mesh.normals.as_deref();
+    let mut out = Vec::with_capacity(mesh.positions.len());
+    mesh.positions
+        .par_iter()
         .enumerate()
-        .for_each(|(ci, ((((c, o), s), w), nr))| {
-            let base = ci * CHUNK;
-            for k in 0..c.len() {
-                let p = mesh.positions[base + k];
-                let cp = clip_from_object * p.extend(1.0);
-                c[k] = cp;
-                o[k] = super::clip::outcode(cp);
-                if o[k] == 0 {
-                    s[k] = ctx.window.to_screen(cp);
-                }
-                w[k] = m.transform_point3(p);
-                let on = mesh_normals.map_or(Vec3::Z, |ns| ns[base + k]);
-                nr[k] = (nm * on).normalize_or(Vec3::Z);
-            }
-        });
-    (clip, codes, screen, world, normals)
+        .with_min_len(1024)
+        .map(|(i, &p)| {
+            let clip = clip_from_object * p.extend(1.0);
+            let outcode = super::clip::outcode(clip);
+            let screen = if outcode == 0 { ctx.window.to_screen(clip) } else { ScreenVertex::default() };
+            let on = normals.map_or(Vec3::Z, |ns| ns[i]);
+            PostVertex { clip, screen, world: m.transform_point3(p), normal: (nm * on).normalize_or(Vec3::Z), outcode }
+        })
+        .collect_into_vec(&mut out);
+    out
 }
 
 /// Gouraud: illumination once per vertex, for the front side (normal n) and the back side
 /// (normal −n, used by double-sided materials).
-pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, world: &[Vec3], normals: &[Vec3]) -> Vec<[Vec3; 2]> {
-    let mut out = vec![[Vec3::ZERO; 2]; world.len()];
+pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, verts: &[PostVertex]) -> Vec<[Vec3; 2]> {
+    let mut out = vec![[Vec3::ZERO; 2]; verts.len()];
     out.par_chunks_mut(4096).enumerate().for_each(|(ci, chunk)| {
         for (k, o) in chunk.iter_mut().enumerate() {
             let i = ci * 4096 + k;
             let vc = mesh.colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
             let sm = surface_material(material, vc);
-            let p = world[i];
+            let p = verts[i].world;
             let to_eye = ctx.viewer.to_eye(p);
-            let front = SurfacePoint { position: p, normal: normals[i], to_eye };
-            let back = SurfacePoint { normal: -normals[i], ..front };
+            let front = SurfacePoint { position: p, normal: verts[i].normal, to_eye };
+            let back = SurfacePoint { normal: -verts[i].normal, ..front };
             o[0] = illuminate(&front, &sm, ctx.lights, ctx.specular, &NoOcclusion);
             o[1] = if material.double_sided { illuminate(&back, &sm, ctx.lights, ctx.specular, &NoOcclusion) } else { o[0] };
         }

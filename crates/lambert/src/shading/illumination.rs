@@ -70,10 +70,10 @@ impl Occluder for NoOcclusion {
 /// light cannot reach (outside a spot cone or beyond its range).
 #[inline]
 pub fn incident(light: &Light, p: Vec3) -> Option<(Vec3, f32, Vec3)> {
-    match *light {
+    match light {
         Light::Ambient { .. } => None,
-        Light::Directional { direction, color, intensity } => Some((-direction, f32::INFINITY, color * intensity)),
-        Light::Point { position, color, intensity, attenuation, range } => {
+        &Light::Directional { direction, color, intensity } => Some((-direction, f32::INFINITY, color * intensity)),
+        &Light::Point { position, color, intensity, attenuation, range } => {
             let d = position - p;
             let dist = d.length();
             if dist <= 0.0 || dist >= range {
@@ -82,7 +82,7 @@ pub fn incident(light: &Light, p: Vec3) -> Option<(Vec3, f32, Vec3)> {
             let f = attenuation.factor(dist) * range_window(dist, range);
             Some((d / dist, dist, color * (intensity * f)))
         }
-        Light::Spot { position, direction, inner_angle, outer_angle, color, intensity, attenuation, range } => {
+        &Light::Spot { position, direction, inner_angle, outer_angle, color, intensity, attenuation, range } => {
             let d = position - p;
             let dist = d.length();
             if dist <= 0.0 || dist >= range {
@@ -141,8 +141,52 @@ pub fn specular_factor(model: SpecularModel, n: Vec3, to_light: Vec3, to_eye: Ve
     if base <= 0.0 {
         0.0
     } else {
-        base.powf(shininess)
+        pow_unit(base, shininess)
     }
+}
+
+/// x^n for x ∈ (0, 1] and n ≥ 0, as 2^(n log₂ x) with polynomial log₂ and exp2
+/// (relative error below 2·10⁻⁵ · max(1, n·|log₂ x|), far under one 8-bit step), several
+/// times faster than `powf`, which dominated per-pixel lighting.
+#[inline]
+pub fn pow_unit(x: f32, n: f32) -> f32 {
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let y = n * log2_approx(x);
+    if y < -126.0 {
+        return 0.0;
+    }
+    exp2_approx(y)
+}
+
+/// log₂ x for a positive normal float: exponent plus a degree-7 polynomial of the mantissa
+/// m ∈ [√½, √2) in t = (m − 1)/(m + 1) (log₂ m = 2/ln2 · atanh t, |t| ≤ 0.172), error below
+/// 10⁻⁷.
+#[inline]
+fn log2_approx(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let mut e = ((bits >> 23) & 0xFF) as i32 - 127;
+    let mut m = f32::from_bits((bits & 0x007F_FFFF) | 0x3F80_0000);
+    if m > std::f32::consts::SQRT_2 {
+        m *= 0.5;
+        e += 1;
+    }
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    // 2/ln 2 · (t + t³/3 + t⁵/5 + t⁷/7)
+    let p = t * (2.885_39 + t2 * (0.961_797_6 + t2 * (0.577_078 + t2 * 0.412_198_6)));
+    e as f32 + p
+}
+
+/// 2^y for y ∈ [−126, 0]: the nearest integer into the exponent, a degree-5 Taylor
+/// polynomial for the fraction f ∈ [−½, ½] (error below 3·10⁻⁷ relative).
+#[inline]
+fn exp2_approx(y: f32) -> f32 {
+    let fi = y.round();
+    let f = y - fi;
+    let p = 1.0 + f * (0.693_147_2 + f * (0.240_226_5 + f * (0.055_504_1 + f * (0.009_618_1 + f * 0.001_333_6))));
+    f32::from_bits((((fi as i32) + 127).max(1) as u32) << 23) * p
 }
 
 /// r̂ = 2(n̂·l̂)n̂ − l̂: the mirror direction of `to_light` (pointing away from the surface)
@@ -164,8 +208,8 @@ pub fn illuminate<O: Occluder>(
 ) -> Vec3 {
     let mut total = m.emission;
     for (i, light) in lights.iter().enumerate() {
-        if let Light::Ambient { color, intensity } = *light {
-            total += m.ambient * color * intensity;
+        if let Light::Ambient { color, intensity } = light {
+            total += m.ambient * *color * *intensity;
             continue;
         }
         let Some((to_light, dist, radiance)) = incident(light, sp.position) else { continue };
@@ -248,6 +292,19 @@ mod tests {
             specular_factor(SpecularModel::Blinn, Vec3::Y, to_light, v, 20.0)
                 > specular_factor(SpecularModel::Phong, Vec3::Y, to_light, v, 20.0)
         );
+    }
+
+    #[test]
+    fn fast_pow_matches_powf() {
+        for i in 1..=1000 {
+            let x = i as f32 / 1000.0;
+            for n in [0.0f32, 1.0, 2.5, 8.0, 32.0, 128.0, 1000.0] {
+                let (a, b) = (pow_unit(x, n), x.powf(n));
+                assert!((a - b).abs() <= 2e-5 * b.max(1e-30) * (1.0 + n * x.log2().abs()) + 1e-30, "{x}^{n}: {a} vs {b}");
+            }
+        }
+        assert_eq!(pow_unit(1.0, 50.0), 1.0);
+        assert_eq!(pow_unit(1e-30, 100.0), 0.0);
     }
 
     #[test]
