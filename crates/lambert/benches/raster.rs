@@ -1,1 +1,37 @@
-fn main() {}
+//! Criterion benches of the z-buffer rasterizer on the peers' benchmark scenes
+//! (`lambert::testing::benchmark_scene`: 1920×1080, Blinn-Phong per pixel, one directional
+//! light), with and without back-face culling:
+//!
+//! - `raster/zbuffer/sphere_20k/1920x1080/{nocull,cull}` (20,480 triangles)
+//! - `raster/zbuffer/sphere_1m/1920x1080/{nocull,cull}` (1,310,720 triangles)
+//!
+//! Run: `cargo bench -p lambert --bench raster` (`-- sphere_20k` for one group).
+
+use criterion::Criterion;
+use lambert::testing::{benchmark_scene, displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
+use std::time::Duration;
+
+fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32, samples: usize) {
+    let (scene, settings) = benchmark_scene(displaced_icosphere(subdivisions));
+    let mut group = c.benchmark_group(format!("raster/zbuffer/{name}/{}x{}", settings.width, settings.height));
+    group.sample_size(samples).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
+    for cull in [false, true] {
+        let settings = lambert::RenderSettings { cull_backfaces: cull, ..settings.clone() };
+        group.bench_function(if cull { "cull" } else { "nocull" }, |b| {
+            b.iter(|| lambert::render(&scene, &settings).expect("benchmark scene renders"))
+        });
+    }
+    group.finish();
+}
+
+fn raster(c: &mut Criterion) {
+    bench_mesh(c, "sphere_20k", SPHERE_20K_SUBDIVISIONS, 20);
+    bench_mesh(c, "sphere_1m", SPHERE_1M_SUBDIVISIONS, 10);
+}
+
+// criterion_main! would generate an undocumented `pub fn` (missing_docs); this is its body.
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    raster(&mut c);
+    c.final_summary();
+}

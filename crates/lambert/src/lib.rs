@@ -26,6 +26,7 @@ pub mod sampling;
 pub mod scene;
 pub mod settings;
 pub mod shading;
+pub mod testing;
 
 pub use camera::Camera;
 pub use error::{Error, FileLoc, Result};

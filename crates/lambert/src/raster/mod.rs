@@ -48,17 +48,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use tile::{SampleBuffer, TileRaster};
 use vertex::{Draw, VertexContext, Viewer, WindowMap};
 
-/// The pixels of one finished tile.
-struct TileOut {
-    x0: u32,
-    y0: u32,
-    w: u32,
-    h: u32,
-    color: Vec<Vec3>,
-    /// Per-pixel AOV values, when AOVs were asked for.
-    samples: Option<Vec<Sample>>,
-}
-
 /// Renders `scene` with the z-buffer pipeline.
 ///
 /// # Errors
@@ -153,75 +142,99 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     let done = AtomicU64::new(0);
     let total = grid.count() as u64;
 
-    let tiles: Vec<TileOut> = (0..grid.count())
-        .into_par_iter()
-        .map_init(|| SampleBuffer::new(0, 0, 1, settings.depth_format), |buf, t| {
-            let (tx, ty) = (t as u32 % grid.cols, t as u32 / grid.cols);
-            let (x0, y0) = (tx * TILE, ty * TILE);
-            let (w, h) = (TILE.min(settings.width - x0), TILE.min(settings.height - y0));
-            let offsets: Vec<[i32; 2]> = if shared {
-                shared_offsets.clone()
-            } else {
-                (0..h)
-                    .flat_map(|y| (0..w).map(move |x| (x, y)))
-                    .flat_map(|(x, y)| sample_offsets(settings.sample_pattern, spp, settings.seed, x0 + x, y0 + y))
-                    .map(to_fixed)
-                    .collect()
-            };
-            let raster = TileRaster {
-                x0: x0 as i32,
-                y0: y0 as i32,
-                offsets: &offsets,
-                shared_pattern: shared,
-                format: settings.depth_format,
-                bias_factor: settings.depth_bias_factor,
-                bias_units: settings.depth_bias_units,
-            };
-            buf.reset(w, h, spp, settings.depth_format);
-            for (ii, item) in items.iter().enumerate() {
-                let draw = &draws[item.draw as usize];
-                let refs = &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize];
-                for &r in refs {
-                    let v = if r & CLIPPED_FLAG != 0 {
-                        item.clipped[(r & !CLIPPED_FLAG) as usize].v
-                    } else {
-                        draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.verts[k as usize].screen)
-                    };
-                    raster.triangle(buf, v, draw.front_ccw, ii as u32, r);
+    // The image is split into bands one tile high, which are disjoint slices of the film;
+    // each band's tiles are rendered in turn by one worker and resolved straight into it.
+    let (width, height) = (settings.width as usize, settings.height as usize);
+    let mut color = vec![scene.background; width * height];
+    let mut aov_samples: Vec<Sample> =
+        if settings.aovs.is_empty() { Vec::new() } else { vec![Sample::background(scene.background); width * height] };
+    let band = width * TILE as usize;
+    let sample_bands: Vec<Option<&mut [Sample]>> = if aov_samples.is_empty() {
+        (0..grid.rows).map(|_| None).collect()
+    } else {
+        aov_samples.chunks_mut(band).map(Some).collect()
+    };
+    color.par_chunks_mut(band).zip(sample_bands).enumerate().for_each_init(
+        || SampleBuffer::new(0, 0, 1, settings.depth_format),
+        |buf, (ty, (color_band, mut sample_band))| {
+            for tx in 0..grid.cols {
+                let t = ty * grid.cols as usize + tx as usize;
+                let (x0, y0) = (tx * TILE, ty as u32 * TILE);
+                let (w, h) = (TILE.min(settings.width - x0), TILE.min(settings.height - y0));
+                let offsets: Vec<[i32; 2]> = if shared {
+                    shared_offsets.clone()
+                } else {
+                    (0..h)
+                        .flat_map(|y| (0..w).map(move |x| (x, y)))
+                        .flat_map(|(x, y)| sample_offsets(settings.sample_pattern, spp, settings.seed, x0 + x, y0 + y))
+                        .map(to_fixed)
+                        .collect()
+                };
+                let raster = TileRaster {
+                    x0: x0 as i32,
+                    y0: y0 as i32,
+                    offsets: &offsets,
+                    shared_pattern: shared,
+                    format: settings.depth_format,
+                    bias_factor: settings.depth_bias_factor,
+                    bias_units: settings.depth_bias_units,
+                };
+                buf.reset(w, h, spp, settings.depth_format);
+                for (ii, item) in items.iter().enumerate() {
+                    let draw = &draws[item.draw as usize];
+                    let refs = &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize];
+                    for &r in refs {
+                        let v = if r & CLIPPED_FLAG != 0 {
+                            item.clipped[(r & !CLIPPED_FLAG) as usize].v
+                        } else {
+                            draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.verts[k as usize].screen)
+                        };
+                        raster.triangle(buf, v, draw.front_ccw, ii as u32, r);
+                    }
                 }
+                let out = Resolved { color: color_band, samples: sample_band.as_deref_mut(), stride: width, x0: x0 as usize };
+                resolve(&sctx, buf, &offsets, shared, out);
+                let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress.advance(d, total);
             }
-            let (color, samples) = resolve(&sctx, buf, &offsets, shared);
-            let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-            progress.advance(d, total);
-            TileOut { x0, y0, w, h, color, samples }
-        })
-        .collect();
+        },
+    );
 
     lap("raster and shade", &mut stats);
-    let mut film = assemble(settings, &tiles, scene.background);
+    let mut film = assemble(settings, color, aov_samples);
     lap("film", &mut stats);
     film.stats = stats;
     Ok(film)
 }
 
-/// Shades every sample of a tile and averages each pixel's samples: the pixel colours, and
-/// the per-pixel AOV values when AOVs are wanted.
-fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared: bool) -> (Vec<Vec3>, Option<Vec<Sample>>) {
+/// Where a tile's resolved pixels go: its band of the film.
+struct Resolved<'a> {
+    color: &'a mut [Vec3],
+    samples: Option<&'a mut [Sample]>,
+    stride: usize,
+    x0: usize,
+}
+
+/// Shades every sample of a tile and averages each pixel's samples into the film: the
+/// colour, and the per-pixel AOV values when AOVs are wanted.
+fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared: bool, out: Resolved) {
     let spp = buf.spp as usize;
-    let n = (buf.width * buf.height) as usize;
-    let mut color = Vec::with_capacity(n);
-    if !ctx.want_aovs {
-        let inv = 1.0 / spp as f32;
-        for pix in 0..n {
-            if spp == 1 {
-                color.push(ctx.shade_color(buf, pix));
-            } else {
-                let sum = (0..spp).fold(Vec3::ZERO, |acc, s| acc + ctx.shade_color(buf, pix * spp + s));
-                color.push(sum * inv);
+    let (tw, th) = (buf.width as usize, buf.height as usize);
+    let inv = 1.0 / spp as f32;
+    let Some(samples) = out.samples else {
+        for y in 0..th {
+            let row = &mut out.color[y * out.stride + out.x0..y * out.stride + out.x0 + tw];
+            for (x, c) in row.iter_mut().enumerate() {
+                let pix = y * tw + x;
+                *c = if spp == 1 {
+                    ctx.shade_color(buf, pix)
+                } else {
+                    (0..spp).fold(Vec3::ZERO, |acc, s| acc + ctx.shade_color(buf, pix * spp + s)) * inv
+                };
             }
         }
-        return (color, None);
-    }
+        return;
+    };
     let nearest_centre = |offs: &[[i32; 2]]| {
         let d = |o: &[i32; 2]| {
             let (dx, dy) = ((o[0] - FIXED_ONE / 2) as i64, (o[1] - FIXED_ONE / 2) as i64);
@@ -230,48 +243,38 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
         (0..offs.len()).min_by_key(|&s| d(&offs[s])).unwrap_or(0)
     };
     let shared_rep = nearest_centre(&offsets[..spp.min(offsets.len())]);
-    let mut out = Vec::with_capacity(n);
-    for pix in 0..n {
-        let rep = if shared { shared_rep } else { nearest_centre(&offsets[pix * spp..pix * spp + spp]) };
-        let mut acc = Sample::background(Vec3::ZERO);
-        let (mut c, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
-        for s in 0..spp {
-            let smp = ctx.shade(buf, pix * spp + s);
-            c += smp.color;
-            nw += smp.n_world;
-            nc += smp.n_camera;
-            albedo += smp.albedo;
-            if s == rep {
-                acc = smp;
+    for y in 0..th {
+        for x in 0..tw {
+            let pix = y * tw + x;
+            let rep = if shared { shared_rep } else { nearest_centre(&offsets[pix * spp..pix * spp + spp]) };
+            let mut acc = Sample::background(Vec3::ZERO);
+            let (mut c, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+            for s in 0..spp {
+                let smp = ctx.shade(buf, pix * spp + s);
+                c += smp.color;
+                nw += smp.n_world;
+                nc += smp.n_camera;
+                albedo += smp.albedo;
+                if s == rep {
+                    acc = smp;
+                }
             }
+            acc.color = c * inv;
+            acc.n_world = nw * inv;
+            acc.n_camera = nc * inv;
+            acc.albedo = albedo * inv;
+            let o = y * out.stride + out.x0 + x;
+            out.color[o] = acc.color;
+            samples[o] = acc;
         }
-        let inv = 1.0 / spp as f32;
-        acc.color = c * inv;
-        acc.n_world = nw * inv;
-        acc.n_camera = nc * inv;
-        acc.albedo = albedo * inv;
-        color.push(acc.color);
-        out.push(acc);
     }
-    (color, Some(out))
 }
 
-/// Copies the tiles into the film's images.
-fn assemble(settings: &RenderSettings, tiles: &[TileOut], background: Vec3) -> Film {
+/// Wraps the resolved pixels into the film's images.
+fn assemble(settings: &RenderSettings, color: Vec<Vec3>, samples: Vec<Sample>) -> Film {
     let (w, h) = (settings.width, settings.height);
-    let mut color = Image::new(w, h, background);
-    let mut samples: Option<Image<Sample>> =
-        (!settings.aovs.is_empty()).then(|| Image::new(w, h, Sample::background(background)));
-    for t in tiles {
-        for y in 0..t.h {
-            let row = ((t.y0 + y) * w + t.x0) as usize;
-            let src = (y * t.w) as usize..((y + 1) * t.w) as usize;
-            color.pixels_mut()[row..row + t.w as usize].copy_from_slice(&t.color[src.clone()]);
-            if let (Some(im), Some(s)) = (&mut samples, &t.samples) {
-                im.pixels_mut()[row..row + t.w as usize].copy_from_slice(&s[src]);
-            }
-        }
-    }
+    let color = Image::from_vec(w, h, color).expect("the colour buffer has width × height pixels");
+    let samples = (!samples.is_empty()).then(|| Image::from_vec(w, h, samples).expect("one sample per pixel"));
     let aovs = match &samples {
         None => Vec::new(),
         Some(im) => settings

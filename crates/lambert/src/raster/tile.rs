@@ -227,7 +227,7 @@ mod tests {
             for i in 0..n {
                 let jit = |r: &mut Rng| {
                     // Snap a third of the vertices exactly onto pixel centres.
-                    if r.next_u32() % 3 == 0 {
+                    if r.next_u32().is_multiple_of(3) {
                         0
                     } else {
                         (r.next_f32() * step as f32 * 0.4) as i32 - (step as f32 * 0.2) as i32

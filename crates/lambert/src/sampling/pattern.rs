@@ -47,7 +47,7 @@ pub fn rotated_grid(n: u32) -> Vec<[f32; 2]> {
 
 fn stratified(n: u32, seed: u64, x: u32, y: u32) -> Vec<[f32; 2]> {
     let mut rows = (n as f32).sqrt().floor() as u32;
-    while n % rows != 0 {
+    while !n.is_multiple_of(rows) {
         rows -= 1;
     }
     let cols = n / rows;

@@ -1,0 +1,301 @@
+//! End-to-end tests of the `lambert` binary: exit codes, error messages, output files.
+
+use lambert::film::AovImage;
+use lambert::image::io::{read_exr_layers, read_image, read_image_encoded, write_exr_rgb, write_png_rgb8};
+use lambert::image::Image;
+use lambert::math::Vec3;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A small scene: a sphere on a box under a point light, seen by one camera.
+const SCENE: &str = r#"
+background = [0.1, 0.1, 0.2]
+[render]
+width = 48
+height = 32
+[[camera]]
+eye = [0, 1, 4]
+look_at = [0, 0.5, 0]
+[[material]]
+name = "red"
+diffuse = [0.8, 0.1, 0.1]
+[[light]]
+type = "point"
+position = [2, 4, 3]
+[[object]]
+shape = "sphere"
+center = [0, 0.5, 0]
+radius = 0.5
+material = "red"
+"#;
+
+/// One quad as an OBJ model (the loader frames it with an automatic camera and lights).
+const OBJ: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+
+fn lambert(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lambert")).current_dir(dir).args(args).output().expect("run lambert")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A fresh folder holding `scene.toml` and `quad.obj`.
+fn workdir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.toml"), SCENE).unwrap();
+    std::fs::write(dir.path().join("quad.obj"), OBJ).unwrap();
+    dir
+}
+
+/// The files in `dir` besides the two inputs.
+fn outputs(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| !["scene.toml", "quad.obj"].contains(&p.file_name().unwrap().to_str().unwrap()))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Asserts a failed run: exit code `code`, one `error: ` line naming every `needle`.
+fn assert_error(o: &Output, code: i32, needles: &[&str]) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "stderr: {err}");
+    assert!(err.starts_with("error: ") || err.starts_with("error:"), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "'{n}' not in: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+// ----------------------------------------------------------------------------------------
+// Errors
+
+#[test]
+fn a_missing_scene_is_named_and_nothing_is_written() {
+    let dir = workdir();
+    let o = lambert(dir.path(), &["render", "nope.toml", "-o", "out.png"]);
+    assert_error(&o, 2, &["nope.toml"]);
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(outputs(dir.path()).is_empty(), "{:?}", outputs(dir.path()));
+    let o = lambert(dir.path(), &["info", "missing.obj"]);
+    assert_error(&o, 2, &["missing.obj"]);
+}
+
+#[test]
+fn unknown_options_are_usage_errors() {
+    let dir = workdir();
+    let o = lambert(dir.path(), &["render", "scene.toml", "--frobnicate"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--frobnicate"), "{}", stderr(&o));
+    let o = lambert(dir.path(), &["render", "scene.toml", "--shading", "toon"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("toon"), "{}", stderr(&o));
+    let o = lambert(dir.path(), &["frobnicate"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(outputs(dir.path()).is_empty());
+}
+
+#[test]
+fn bad_sizes_name_the_setting() {
+    let dir = workdir();
+    for (flag, value) in [("--width", "0"), ("--width", "100000"), ("--height", "0")] {
+        let o = lambert(dir.path(), &["render", "scene.toml", flag, value, "-o", "out.png"]);
+        assert_error(&o, 2, &[flag.trim_start_matches('-')]);
+        assert!(outputs(dir.path()).is_empty());
+    }
+    let o = lambert(dir.path(), &["render", "scene.toml", "--spp", "1000", "-o", "out.png"]);
+    assert_error(&o, 2, &["spp"]);
+}
+
+#[test]
+fn unknown_set_keys_are_named() {
+    let dir = workdir();
+    let o = lambert(dir.path(), &["render", "scene.toml", "--set", "widht=64", "-o", "out.png"]);
+    assert_error(&o, 2, &["widht"]);
+    let o = lambert(dir.path(), &["render", "scene.toml", "--set", "novalue", "-o", "out.png"]);
+    assert_error(&o, 2, &["novalue"]);
+    let o = lambert(dir.path(), &["render", "scene.toml", "--set", "tonemap=sepia", "-o", "out.png"]);
+    assert_error(&o, 2, &["sepia"]);
+    assert!(outputs(dir.path()).is_empty());
+}
+
+#[test]
+fn bad_output_paths_fail_before_loading_or_rendering() {
+    let dir = workdir();
+    // The scene does not even exist: the output path is checked first.
+    let o = lambert(dir.path(), &["render", "nope.toml", "-o", "out.bmp"]);
+    assert_error(&o, 2, &["out.bmp"]);
+    assert!(!stderr(&o).contains("nope.toml"), "{}", stderr(&o));
+    let o = lambert(dir.path(), &["render", "scene.toml", "-o", "no/such/folder/out.png"]);
+    assert_error(&o, 2, &["no/such/folder"]);
+    assert!(outputs(dir.path()).is_empty());
+}
+
+// ----------------------------------------------------------------------------------------
+// info
+
+#[test]
+fn info_lists_the_scene() {
+    let dir = workdir();
+    let o = lambert(dir.path(), &["info", "scene.toml"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        "objects: 1",
+        "materials: 1",
+        "lights: 1 (1 point)",
+        "cameras: 1",
+        "'red'",
+        "sphere",
+        "bounds:",
+        "width = 48",
+        "scene.toml",
+    ] {
+        assert!(out.contains(needle), "'{needle}' not in:\n{out}");
+    }
+    // A bare model gets an automatic camera.
+    let o = lambert(dir.path(), &["info", "quad.obj"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("triangles: 2"), "{out}");
+    assert!(out.contains("(4 vertices)"), "{out}");
+    assert!(out.contains("eye ("), "{out}");
+}
+
+// ----------------------------------------------------------------------------------------
+// diff
+
+fn gradient(w: u32, h: u32, offset: f32) -> Image<Vec3> {
+    Image::from_vec(w, h, (0..w * h).map(|i| Vec3::new(i as f32 / (w * h) as f32, 0.5, 0.25 + offset)).collect())
+        .unwrap()
+}
+
+#[test]
+fn diff_of_identical_images_passes_with_infinite_psnr() {
+    let dir = workdir();
+    write_exr_rgb(&dir.path().join("a.exr"), &gradient(8, 4, 0.0)).unwrap();
+    let o = lambert(dir.path(), &["diff", "a.exr", "a.exr", "--tolerance", "0"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("PSNR: inf"), "{out}");
+    assert!(out.contains("differing pixels: 0 of 32"), "{out}");
+}
+
+#[test]
+fn diff_reports_and_fails_above_the_tolerance() {
+    let dir = workdir();
+    write_exr_rgb(&dir.path().join("a.exr"), &gradient(8, 4, 0.0)).unwrap();
+    write_exr_rgb(&dir.path().join("b.exr"), &gradient(8, 4, 0.3)).unwrap();
+    // One channel in three off by 0.3: RMSE = 0.3 / √3 = 0.1732, PSNR = 15.23 dB.
+    let o = lambert(dir.path(), &["diff", "a.exr", "b.exr"]);
+    assert_eq!(o.status.code(), Some(0), "no tolerance: report only");
+    assert!(stdout(&o).contains("RMSE: 1.7320"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("PSNR: 15.22"), "{}", stdout(&o));
+    let o = lambert(dir.path(), &["diff", "a.exr", "b.exr", "--tolerance", "0.1"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("exceeds"), "{}", stderr(&o));
+    let o = lambert(dir.path(), &["diff", "a.exr", "b.exr", "--tolerance", "0.2"]);
+    assert_eq!(o.status.code(), Some(0));
+
+    // The difference image holds |a − b| × scale.
+    let o = lambert(dir.path(), &["diff", "a.exr", "b.exr", "-o", "d.exr", "--scale", "2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let d = read_image(&dir.path().join("d.exr")).unwrap();
+    assert!(d.pixels().iter().all(|c| c.x == 0.0 && c.y == 0.0 && (c.z - 0.6).abs() < 1e-5));
+    let o = lambert(dir.path(), &["diff", "a.exr", "b.exr", "-o", "d.png"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (d, _) = read_image_encoded(&dir.path().join("d.png")).unwrap();
+    assert!(d.pixels().iter().all(|c| (c.z * 255.0).round() == 77.0), "{:?}", d.get(0, 0));
+}
+
+#[test]
+fn diff_of_8_bit_images_compares_display_values() {
+    let dir = workdir();
+    let a = Image::new(4, 4, [100u8, 100, 100]);
+    let mut b = a.clone();
+    *b.get_mut(0, 0) = [103, 100, 100];
+    write_png_rgb8(&dir.path().join("a.png"), &a).unwrap();
+    write_png_rgb8(&dir.path().join("b.png"), &b).unwrap();
+    let o = lambert(dir.path(), &["diff", "a.png", "b.png"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // 3/255 = 1.176e-2 in display values.
+    assert!(stdout(&o).contains("max abs difference: 1.1764"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("display"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("differing pixels: 1 of 16"), "{}", stdout(&o));
+}
+
+#[test]
+fn diff_errors() {
+    let dir = workdir();
+    write_exr_rgb(&dir.path().join("a.exr"), &gradient(8, 4, 0.0)).unwrap();
+    write_exr_rgb(&dir.path().join("small.exr"), &gradient(4, 4, 0.0)).unwrap();
+    let o = lambert(dir.path(), &["diff", "a.exr", "small.exr", "-o", "d.png"]);
+    assert_error(&o, 2, &["8×4", "4×4"]);
+    assert!(!dir.path().join("d.png").exists());
+    let o = lambert(dir.path(), &["diff", "a.exr", "missing.png"]);
+    assert_error(&o, 2, &["missing.png"]);
+    std::fs::write(dir.path().join("junk.png"), "not a png").unwrap();
+    let o = lambert(dir.path(), &["diff", "junk.png", "a.exr"]);
+    assert_error(&o, 2, &["junk.png"]);
+    let o = lambert(dir.path(), &["diff", "a.exr", "a.exr", "-o", "d.gif"]);
+    assert_error(&o, 2, &["d.gif"]);
+    let o = lambert(dir.path(), &["diff", "a.exr", "a.exr", "--tolerance", "-1"]);
+    assert_error(&o, 2, &["tolerance"]);
+}
+
+// ----------------------------------------------------------------------------------------
+// render (needs the rasterizer)
+
+#[test]
+fn render_writes_a_png_of_the_requested_size() {
+    let dir = workdir();
+    let o = lambert(dir.path(), &["render", "scene.toml", "-o", "t.png", "--width", "40", "--set", "height=24"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("40×24"), "summary: {}", stderr(&o));
+    let im = read_image(&dir.path().join("t.png")).unwrap();
+    assert_eq!((im.width(), im.height()), (40, 24));
+    // The red sphere is in the middle, the blue-grey background in the corner.
+    let centre = *im.get(20, 12);
+    assert!(centre.x > centre.y && centre.x > centre.z, "centre {centre}");
+    assert!((*im.get(0, 0) - Vec3::new(0.1, 0.1, 0.2)).abs().max_element() < 0.01, "corner {}", im.get(0, 0));
+    assert_eq!(outputs(dir.path()), vec![dir.path().join("t.png")]);
+
+    // --quiet prints nothing; the default output is <stem>.png in the current folder.
+    let o = lambert(dir.path(), &["render", "quad.obj", "--quiet", "--width", "16", "--height", "16"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+    assert_eq!(read_image(&dir.path().join("quad.png")).unwrap().width(), 16);
+}
+
+#[test]
+fn render_writes_aov_layers_with_integer_ids() {
+    let dir = workdir();
+    let o = lambert(
+        dir.path(),
+        &["render", "scene.toml", "-o", "t.exr", "--aov", "depth", "--aov", "object_id", "--aov", "normal_world", "-q"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let layers = read_exr_layers(&dir.path().join("t.exr")).unwrap();
+    let names: Vec<&str> = layers.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names.len(), 4, "{names:?}");
+    for n in ["", "depth", "object_id", "normal_world"] {
+        assert!(names.contains(&n), "{n} missing from {names:?}");
+    }
+    let ids = layers.iter().find(|(n, _)| n == "object_id").unwrap();
+    let AovImage::Id(ids) = &ids.1 else { panic!("object_id is not a u32 layer: {:?}", ids.1) };
+    assert_eq!(*ids.get(24, 16), 0, "the sphere is object 0");
+    assert_eq!(*ids.get(0, 0), lambert::film::NO_ID, "background");
+
+    // With a PNG, the AOVs go to sibling EXR files.
+    let o = lambert(dir.path(), &["render", "scene.toml", "-o", "p.png", "--aov", "material_id", "-q"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let layers = read_exr_layers(&dir.path().join("p.material_id.exr")).unwrap();
+    assert!(matches!(layers.as_slice(), [(name, AovImage::Id(_))] if name == "material_id"), "{layers:?}");
+}

@@ -1,1 +1,0 @@
-//! Scene files (filled in by the scene-file work).

@@ -1,0 +1,161 @@
+//! `[[camera]]` tables. A camera is *placed* either by `eye`, `look_at`, `up` (the notes'
+//! viewing transformation, [`crate::camera::viewing`]) or by a world-from-camera `pose`
+//! matrix in OpenCV or OpenGL axes, and *projects* either with a `projection`
+//! (perspective, frustum, orthographic) or with pinhole `intrinsics` (a K matrix, see
+//! [`crate::camera::intrinsics`]).
+
+use super::schema::{CameraDef, PoseConventionDef, ProjectionKind};
+use super::{finite3, Builder};
+use crate::camera::{Camera, Intrinsics, PoseConvention, Projection};
+use crate::math::{Mat3, Mat4, Vec4};
+use crate::Result;
+use toml::Spanned;
+
+/// Default vertical field of view, degrees.
+pub(super) const DEFAULT_FOV_DEG: f32 = 45.0;
+/// Default near plane distance.
+pub(super) const DEFAULT_NEAR: f32 = 0.1;
+/// Default far plane distance.
+pub(super) const DEFAULT_FAR: f32 = 1000.0;
+/// Default orthographic half height.
+pub(super) const DEFAULT_HALF_HEIGHT: f32 = 1.0;
+/// How far a pose's 3×3 part may be from a rotation (|RᵀR − I| per entry): loose enough for
+/// poses printed with 4–5 digits, tight enough to catch a scale.
+const POSE_ROTATION_TOLERANCE: f32 = 1e-3;
+
+impl Builder<'_> {
+    /// Adds every `[[camera]]`, in file order (the render setting `camera` indexes them).
+    pub(super) fn cameras(&mut self, defs: &[Spanned<CameraDef>]) -> Result<()> {
+        for (i, def) in defs.iter().enumerate() {
+            let span = def.span();
+            let c = def.get_ref();
+            let ctx = self.ctx;
+            let label = match &c.name {
+                Some(n) => format!("camera '{n}'"),
+                None => format!("camera[{i}]"),
+            };
+            let err = |key: Option<&str>, msg: String| ctx.error(&span, key, &label, msg);
+            let forbid = |keys: &[(&str, bool)], why: &str| -> Result<()> {
+                match keys.iter().find(|(_, present)| *present) {
+                    Some((k, _)) => Err(err(Some(k), format!("`{k}` cannot be used {why}"))),
+                    None => Ok(()),
+                }
+            };
+            let near = c.near.unwrap_or(DEFAULT_NEAR);
+            let far = c.far.unwrap_or(DEFAULT_FAR);
+
+            // Projection: `intrinsics` or `projection` + its parameters.
+            let frustum_keys = [
+                ("left", c.left.is_some()),
+                ("right", c.right.is_some()),
+                ("bottom", c.bottom.is_some()),
+                ("top", c.top.is_some()),
+            ];
+            let projection = if let Some(k) = c.intrinsics {
+                forbid(&[("projection", c.projection.is_some())], "with `intrinsics`")?;
+                forbid(
+                    &[("fov_deg", c.fov_deg.is_some()), ("half_height", c.half_height.is_some())],
+                    "with `intrinsics`",
+                )?;
+                forbid(&frustum_keys, "with `intrinsics`")?;
+                let intr =
+                    Intrinsics::from_k([[k.fx, 0.0, k.cx], [0.0, k.fy, k.cy], [0.0, 0.0, 1.0]], k.width, k.height)
+                        .map_err(|e| err(Some("intrinsics"), e.to_string()))?;
+                intr.camera(Mat4::IDENTITY, PoseConvention::OpenGl, near, far)
+                    .map_err(|e| err(Some("intrinsics"), e.to_string()))?
+                    .projection
+            } else {
+                match c.projection.unwrap_or(ProjectionKind::Perspective) {
+                    ProjectionKind::Perspective => {
+                        forbid(&frustum_keys, "with projection \"perspective\"")?;
+                        forbid(&[("half_height", c.half_height.is_some())], "with projection \"perspective\"")?;
+                        Projection::Perspective { vfov_deg: c.fov_deg.unwrap_or(DEFAULT_FOV_DEG), near, far }
+                    }
+                    ProjectionKind::Frustum => {
+                        forbid(
+                            &[("fov_deg", c.fov_deg.is_some()), ("half_height", c.half_height.is_some())],
+                            "with projection \"frustum\"",
+                        )?;
+                        let need = |k: &str, v: Option<f32>| {
+                            v.ok_or_else(|| err(Some("projection"), format!("projection \"frustum\" needs `{k}`")))
+                        };
+                        Projection::Frustum {
+                            left: need("left", c.left)?,
+                            right: need("right", c.right)?,
+                            bottom: need("bottom", c.bottom)?,
+                            top: need("top", c.top)?,
+                            near,
+                            far,
+                        }
+                    }
+                    ProjectionKind::Orthographic => {
+                        forbid(&frustum_keys, "with projection \"orthographic\"")?;
+                        forbid(&[("fov_deg", c.fov_deg.is_some())], "with projection \"orthographic\"")?;
+                        Projection::Orthographic {
+                            half_height: c.half_height.unwrap_or(DEFAULT_HALF_HEIGHT),
+                            near,
+                            far,
+                        }
+                    }
+                }
+            };
+            projection.validate().map_err(|e| {
+                // The projection names its parameter as `camera.<key>`.
+                let msg = e.to_string();
+                let key = ["fov_deg", "near", "far", "half_height", "left", "right", "bottom", "top"]
+                    .into_iter()
+                    .find(|k| msg.contains(&format!("camera.{k}")));
+                err(key.or(Some("projection")), msg)
+            })?;
+
+            // Placement: `pose` (+ `pose_convention`) or `eye` / `look_at` / `up`.
+            let mut camera = if let Some(rows) = c.pose {
+                forbid(
+                    &[("eye", c.eye.is_some()), ("look_at", c.look_at.is_some()), ("up", c.up.is_some())],
+                    "with `pose`",
+                )?;
+                let convention = c.pose_convention.ok_or_else(|| {
+                    err(Some("pose"), "`pose` needs `pose_convention = \"opencv\"` or `\"opengl\"`".into())
+                })?;
+                let pose = Mat4::from_cols_array_2d(&rows).transpose();
+                check_rigid(pose).map_err(|m| err(Some("pose"), m))?;
+                let pose_gl = match convention {
+                    PoseConventionDef::OpenGl => pose,
+                    PoseConventionDef::OpenCv => pose * Mat4::from_diagonal(Vec4::new(1.0, -1.0, -1.0, 1.0)),
+                };
+                Camera::from_pose(pose_gl, projection).map_err(|e| err(Some("pose"), e.to_string()))?
+            } else {
+                forbid(&[("pose_convention", c.pose_convention.is_some())], "without `pose`")?;
+                let eye = c.eye.ok_or_else(|| err(None, "needs `eye` and `look_at` (or `pose`)".into()))?;
+                let target = c.look_at.ok_or_else(|| err(None, "needs `look_at` (or `pose`)".into()))?;
+                let eye = finite3(ctx, &span, "eye", &label, eye)?;
+                let target = finite3(ctx, &span, "look_at", &label, target)?;
+                let up = finite3(ctx, &span, "up", &label, c.up.unwrap_or([0.0, 1.0, 0.0]))?;
+                Camera::look_at(eye, target, up, projection).map_err(|e| {
+                    let key = if eye == target { "look_at" } else { "up" };
+                    err(Some(key), e.to_string())
+                })?
+            };
+            camera.name = c.name.clone().unwrap_or_else(|| format!("camera{i}"));
+            self.scene.cameras.push(camera);
+        }
+        Ok(())
+    }
+}
+
+/// Checks that a pose is a rotation plus a translation (no scale, shear, mirror or
+/// projective row), as a camera pose must be.
+fn check_rigid(pose: Mat4) -> std::result::Result<(), String> {
+    if !pose.is_finite() {
+        return Err("pose is not finite".into());
+    }
+    if !pose.row(3).abs_diff_eq(Vec4::W, 1e-6) {
+        return Err(format!("pose's last row must be [0, 0, 0, 1], not {}", pose.row(3)));
+    }
+    let r = Mat3::from_mat4(pose);
+    let rtr = r.transpose() * r;
+    if !rtr.abs_diff_eq(Mat3::IDENTITY, POSE_ROTATION_TOLERANCE) || r.determinant() < 0.0 {
+        return Err("pose's upper 3×3 must be a rotation (orthonormal, determinant +1)".into());
+    }
+    Ok(())
+}

@@ -1,0 +1,133 @@
+//! `[[material]]` tables: the notes' empirical material (ambient, diffuse, specular,
+//! shininess) plus the ray tracer's fields and texture files.
+//!
+//! Colour textures (`diffuse_texture`, `specular_texture`, `emission_texture`) are decoded
+//! from sRGB to linear; data textures (`normal_texture`, `bump_texture`) stay as stored.
+
+use super::schema::{MaterialDef, Triple, WrapDef};
+use super::Builder;
+use crate::math::Vec3;
+use crate::scene::{Material, MaterialId, TextureId, TextureSlot, WrapMode};
+use crate::Result;
+use std::ops::Range;
+use toml::Spanned;
+
+/// The name that objects without a `material` use, if the file defines it.
+pub(super) const DEFAULT_MATERIAL: &str = "default";
+
+impl Builder<'_> {
+    /// Adds every `[[material]]`, in file order.
+    pub(super) fn materials(&mut self, defs: &[Spanned<MaterialDef>]) -> Result<()> {
+        for (i, def) in defs.iter().enumerate() {
+            let span = def.span();
+            let m = def.get_ref();
+            let ctx = self.ctx;
+            let label = format!("material[{i}]");
+            let name = m.name.clone().ok_or_else(|| ctx.error(&span, None, &label, "`name` is required"))?;
+            if name.is_empty() {
+                return Err(ctx.error(&span, Some("name"), &label, "`name` must not be empty"));
+            }
+            if let Some((_, line)) = self.materials.get(&name) {
+                let msg = format!("duplicate material name '{name}' (first defined at line {line})");
+                return Err(ctx.error(&span, Some("name"), &label, msg));
+            }
+            let label = format!("material '{name}'");
+            let color = |key: &str, v: Option<Triple>, default: Vec3| -> Result<Vec3> {
+                let Some(v) = v else { return Ok(default) };
+                let c = Vec3::from(v.0);
+                if c.is_finite() && c.min_element() >= 0.0 {
+                    Ok(c)
+                } else {
+                    Err(ctx.error(&span, Some(key), &label, format!("colour {c} must be finite and ≥ 0")))
+                }
+            };
+            let scalar = |key: &str, v: Option<f32>, default: f32, lo: f32, hi: f32| -> Result<f32> {
+                let Some(v) = v else { return Ok(default) };
+                if v.is_finite() && v >= lo && v <= hi {
+                    Ok(v)
+                } else {
+                    let range = if hi.is_finite() { format!("[{lo}, {hi}]") } else { format!("≥ {lo}") };
+                    Err(ctx.error(&span, Some(key), &label, format!("{v} is not in {range}")))
+                }
+            };
+            let base = Material::default();
+            let diffuse = color("diffuse", m.diffuse, base.diffuse)?;
+            let mut mat = Material {
+                name: name.clone(),
+                ambient: color("ambient", m.ambient, diffuse)?,
+                diffuse,
+                specular: color("specular", m.specular, base.specular)?,
+                shininess: scalar("shininess", m.shininess, base.shininess, 0.0, f32::INFINITY)?,
+                emission: color("emission", m.emission, base.emission)?,
+                reflectivity: scalar("reflectivity", m.reflectivity, base.reflectivity, 0.0, 1.0)?,
+                transparency: scalar("transparency", m.transparency, base.transparency, 0.0, 1.0)?,
+                ior: scalar("ior", m.ior, base.ior, 0.0, f32::INFINITY)?,
+                glossiness: scalar("glossiness", m.glossiness, base.glossiness, 0.0, 1.0)?,
+                textures: Default::default(),
+                shading: m.shading,
+                double_sided: m.double_sided.unwrap_or(base.double_sided),
+            };
+            if mat.ior == 0.0 {
+                return Err(ctx.error(&span, Some("ior"), &label, "ior must be > 0"));
+            }
+            let wrap = match m.texture_wrap.unwrap_or(WrapDef::Repeat) {
+                WrapDef::Repeat => WrapMode::Repeat,
+                WrapDef::Clamp => WrapMode::Clamp,
+                WrapDef::Mirror => WrapMode::Mirror,
+            };
+            let slot = |b: &mut Self, key: &str, file: &Option<String>, srgb: bool| -> Result<Option<TextureSlot>> {
+                let Some(file) = file else { return Ok(None) };
+                let texture = b.texture(&span, key, &label, file, srgb, wrap)?;
+                Ok(Some(TextureSlot { texture }))
+            };
+            mat.textures.diffuse = slot(self, "diffuse_texture", &m.diffuse_texture, true)?;
+            mat.textures.specular = slot(self, "specular_texture", &m.specular_texture, true)?;
+            mat.textures.emission = slot(self, "emission_texture", &m.emission_texture, true)?;
+            mat.textures.normal = slot(self, "normal_texture", &m.normal_texture, false)?;
+            mat.textures.bump = slot(self, "bump_texture", &m.bump_texture, false)?;
+            let id = self.scene.add_material(mat);
+            self.materials.insert(name, (id, ctx.line_at(span.start)));
+        }
+        Ok(())
+    }
+
+    /// The material objects use when neither they nor an ancestor name one: the file's
+    /// material called `default` if there is one, else a built-in grey matte.
+    pub(super) fn default_material(&mut self) -> MaterialId {
+        if let Some((id, _)) = self.materials.get(DEFAULT_MATERIAL) {
+            return *id;
+        }
+        *self.default_material.get_or_insert_with(|| self.scene.add_material(Material::default()))
+    }
+
+    /// Decodes (once) the texture file `reference`.
+    fn texture(
+        &mut self,
+        span: &Range<usize>,
+        key: &str,
+        label: &str,
+        reference: &str,
+        srgb: bool,
+        wrap: WrapMode,
+    ) -> Result<TextureId> {
+        let path = self.existing_file(span, key, label, reference)?;
+        if let Some(id) = self.textures.get(&(path.clone(), srgb)) {
+            return Ok(*id);
+        }
+        let mut texture = decode_texture(&path, srgb)
+            .map_err(|e| self.ctx.error(span, Some(key), label, format!("cannot load texture: {e}")))?;
+        texture.wrap_u = wrap;
+        texture.wrap_v = wrap;
+        self.scene.textures.push(texture);
+        let id = (self.scene.textures.len() - 1) as TextureId;
+        self.textures.insert((path.clone(), srgb), id);
+        self.add_source(&path);
+        Ok(id)
+    }
+}
+
+/// Decodes an image file to a linear RGBA texture.
+fn decode_texture(path: &std::path::Path, srgb: bool) -> Result<crate::scene::Texture> {
+    use crate::scene::load::texture::{load_texture_file, ColorSpace};
+    load_texture_file(path, if srgb { ColorSpace::Srgb } else { ColorSpace::Linear })
+}

@@ -1,0 +1,260 @@
+//! Lambert's TOML scene files: cameras, materials, lights and a node hierarchy of shapes and
+//! model files, plus the `[render]` settings table.
+//!
+//! The format is documented field by field in `docs/scene-format.md`. In short:
+//!
+//! ```toml
+//! background = [0.02, 0.02, 0.03]          # linear RGB
+//! [render]                                  # keys of RenderSettings, passed through
+//! width = 320
+//! [[camera]]
+//! eye = [0, 1, 4]
+//! look_at = [0, 0.5, 0]
+//! [[material]]
+//! name = "red"
+//! diffuse = [0.8, 0.1, 0.1]
+//! [[light]]
+//! type = "point"
+//! position = [2, 4, 3]
+//! [[object]]
+//! shape = "sphere"
+//! center = [0, 0.5, 0]
+//! radius = 0.5
+//! material = "red"
+//! ```
+//!
+//! Loading happens in two passes over the text: serde/toml deserializes the file into the
+//! `schema` structs (unknown fields and wrong types fail there, and `Ctx::toml_error`
+//! turns toml's byte span into a 1-based line), then the builders (`camera`, `material`,
+//! `light`, `object`) check the semantics and fill a [`Scene`]. Each builder error names
+//! the file, the line of the offending key (or of the table that lacks it) and the field.
+//!
+//! Transforms compose as T · R · S per node and parent × child down the hierarchy, so a
+//! child's world transform is `world_from_parent * parent_from_child`.
+
+mod camera;
+mod light;
+mod material;
+mod object;
+mod schema;
+
+use crate::scene::load::Loaded;
+use crate::scene::{MaterialId, Scene, TextureId};
+use crate::{Error, FileLoc, Result};
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// Reads and loads a scene file.
+///
+/// # Errors
+/// When the file cannot be read, or as [`parse`].
+pub fn load(path: &Path) -> Result<Loaded> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse(&text, path)
+}
+
+/// Loads a scene from the text of a scene file. `path` names the file in error messages,
+/// and relative file references (meshes, textures) are resolved against its folder.
+///
+/// The `[render]` table is returned untouched in [`Loaded::settings`]; its keys and value
+/// types are checked here (so a typo names its line), its ranges later by
+/// [`crate::RenderSettings::from_table`].
+///
+/// # Errors
+/// [`Error::Parse`] naming the file, the line and the field for malformed TOML, unknown
+/// fields, wrong types, and semantic errors (unknown material, missing file, bad shape
+/// parameters, degenerate cameras or transforms); finally [`Scene::validate`]'s errors,
+/// wrapped with the file.
+pub fn parse(text: &str, path: &Path) -> Result<Loaded> {
+    let ctx = Ctx::new(text, path);
+    let doc: schema::SceneDoc = toml::from_str(text).map_err(|e| ctx.toml_error(&e))?;
+    toml::from_str::<schema::RenderCheck>(text).map_err(|e| ctx.toml_error(&e))?;
+
+    let mut b = Builder::new(&ctx);
+    if let Some(bg) = doc.background {
+        let bg = crate::math::Vec3::from(bg.0);
+        if !bg.is_finite() || bg.min_element() < 0.0 {
+            let span = 0..text.len();
+            return Err(ctx.error(&span, Some("background"), "", format!("{bg} must be finite and ≥ 0")));
+        }
+        b.scene.background = bg;
+    }
+    b.materials(&doc.material)?;
+    b.cameras(&doc.camera)?;
+    b.lights(&doc.light)?;
+    b.objects(&doc.object)?;
+
+    let Builder { scene, sources, .. } = b;
+    scene.validate().map_err(|e| Error::parse(FileLoc::file(path), e.to_string()))?;
+    Ok(Loaded { scene, settings: doc.render, sources })
+}
+
+/// The text being parsed, for turning byte offsets into lines and relative paths into
+/// paths.
+pub(crate) struct Ctx<'a> {
+    path: &'a Path,
+    text: &'a str,
+    base: PathBuf,
+}
+
+impl<'a> Ctx<'a> {
+    fn new(text: &'a str, path: &'a Path) -> Self {
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self { path, text, base }
+    }
+
+    /// The 1-based line of a byte offset.
+    fn line_at(&self, offset: usize) -> usize {
+        let offset = offset.min(self.text.len());
+        self.text.as_bytes()[..offset].iter().filter(|&&b| b == b'\n').count() + 1
+    }
+
+    /// The byte offset of `key = ...` (or `key.sub = ...`) inside `span`, if written there.
+    fn key_offset(&self, span: &Range<usize>, key: &str) -> Option<usize> {
+        let s = self.text.get(span.clone())?;
+        let mut from = 0;
+        while let Some(i) = s[from..].find(key) {
+            let at = from + i;
+            let before = s[..at].trim_end_matches([' ', '\t']).chars().next_back();
+            let starts_key = before.is_none_or(|c| matches!(c, '\n' | '{' | ','));
+            let rest = s[at + key.len()..].trim_start_matches([' ', '\t']);
+            if starts_key && (rest.starts_with('=') || rest.starts_with('.')) {
+                return Some(span.start + at);
+            }
+            from = at + key.len();
+        }
+        None
+    }
+
+    /// The line of `key` inside the table at `span`, or the table's first line.
+    fn key_line(&self, span: &Range<usize>, key: Option<&str>) -> usize {
+        let at = key.and_then(|k| self.key_offset(span, k)).unwrap_or(span.start);
+        self.line_at(at)
+    }
+
+    /// An error about `key` (or the whole table when `None`) of the table at `span`, which
+    /// messages call `label` (e.g. `object 'ball'`).
+    fn error(&self, span: &Range<usize>, key: Option<&str>, label: &str, message: impl Into<String>) -> Error {
+        let field = match (label.is_empty(), key) {
+            (true, Some(k)) => Some(k.to_string()),
+            (false, Some(k)) => Some(format!("{label}.{k}")),
+            (false, None) => Some(label.to_string()),
+            (true, None) => None,
+        };
+        let loc = FileLoc { path: self.path.to_path_buf(), line: Some(self.key_line(span, key)), field };
+        Error::parse(loc, message)
+    }
+
+    /// A toml/serde error with the line of its span and, when it can be told, the field.
+    fn toml_error(&self, e: &toml::de::Error) -> Error {
+        let message = e.message().trim().replace('\n', "; ");
+        let line = e.span().map(|s| self.line_at(s.start));
+        let field = unknown_field(&message).or_else(|| e.span().and_then(|s| self.key_before(s.start)));
+        Error::parse(FileLoc { path: self.path.to_path_buf(), line, field }, message)
+    }
+
+    /// The key of the `key = value` whose value starts on the same line before `offset`.
+    fn key_before(&self, offset: usize) -> Option<String> {
+        let offset = offset.min(self.text.len());
+        let line_start = self.text[..offset].rfind('\n').map_or(0, |i| i + 1);
+        let head = &self.text[line_start..offset];
+        let eq = head.rfind('=')?;
+        let key = head[..eq].rsplit(['{', ',']).next()?.trim().trim_matches('"');
+        (!key.is_empty() && !key.contains(char::is_whitespace)).then(|| key.to_string())
+    }
+
+    /// A file reference resolved against the scene file's folder.
+    fn resolve(&self, reference: &str) -> PathBuf {
+        self.base.join(reference)
+    }
+}
+
+/// The field named by serde's "unknown field `x`" message.
+fn unknown_field(message: &str) -> Option<String> {
+    let rest = message.strip_prefix("unknown field `")?;
+    Some(rest[..rest.find('`')?].to_string())
+}
+
+/// Scene building state shared by the builders.
+pub(crate) struct Builder<'a> {
+    ctx: &'a Ctx<'a>,
+    scene: Scene,
+    sources: Vec<PathBuf>,
+    /// Material ids by name, with the line that defined them.
+    materials: HashMap<String, (MaterialId, usize)>,
+    /// The built-in material for objects that name none, once it is needed.
+    default_material: Option<MaterialId>,
+    /// Decoded textures by file and colour space.
+    textures: HashMap<(PathBuf, bool), TextureId>,
+    /// Model files already loaded, by resolved path.
+    models: HashMap<PathBuf, Scene>,
+}
+
+impl<'a> Builder<'a> {
+    fn new(ctx: &'a Ctx<'a>) -> Self {
+        Self {
+            ctx,
+            scene: Scene::default(),
+            sources: vec![ctx.path.to_path_buf()],
+            materials: HashMap::new(),
+            default_material: None,
+            textures: HashMap::new(),
+            models: HashMap::new(),
+        }
+    }
+
+    /// Records a file that was read.
+    fn add_source(&mut self, path: &Path) {
+        if !self.sources.iter().any(|p| p == path) {
+            self.sources.push(path.to_path_buf());
+        }
+    }
+
+    /// Resolves a file reference and checks that the file exists.
+    fn existing_file(&self, span: &Range<usize>, key: &str, label: &str, reference: &str) -> Result<PathBuf> {
+        let path = self.ctx.resolve(reference);
+        if path.is_file() {
+            Ok(path)
+        } else {
+            Err(self.ctx.error(
+                span,
+                Some(key),
+                label,
+                format!("file '{reference}' not found (looked for {})", path.display()),
+            ))
+        }
+    }
+}
+
+/// Checks that the values are finite and returns them as a vector.
+fn finite3(ctx: &Ctx<'_>, span: &Range<usize>, key: &str, label: &str, v: [f32; 3]) -> Result<crate::math::Vec3> {
+    let v = crate::math::Vec3::from(v);
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ctx.error(span, Some(key), label, format!("{v} is not finite")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_and_keys_are_found_in_the_text() {
+        let text = "a = 1\n[[object]]\nname = \"x\"\n  radius = 2\nchildren = [{ name = \"y\", size = 3 }]\n";
+        let path = Path::new("s.toml");
+        let ctx = Ctx::new(text, path);
+        assert_eq!(ctx.line_at(0), 1);
+        assert_eq!(ctx.line_at(text.find("radius").unwrap()), 4);
+        let span = text.find("[[object]]").unwrap()..text.len();
+        assert_eq!(ctx.key_line(&span, Some("radius")), 4);
+        assert_eq!(ctx.key_line(&span, Some("size")), 5);
+        // `name` inside a string is not a key; a missing key falls back to the table.
+        assert_eq!(ctx.key_line(&span, Some("absent")), 2);
+        assert_eq!(ctx.key_before(text.find('2').unwrap()).as_deref(), Some("radius"));
+        assert_eq!(ctx.key_before(text.find('3').unwrap()).as_deref(), Some("size"));
+        assert_eq!(unknown_field("unknown field `radus`, expected one of").as_deref(), Some("radus"));
+    }
+}

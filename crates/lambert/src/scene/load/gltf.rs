@@ -1,0 +1,496 @@
+//! glTF 2.0 (`.gltf` with external or data-URI buffers, and binary `.glb`), via the `gltf` crate.
+//!
+//! - **Nodes**: the default scene's node hierarchy (or, without scenes, every root node) is
+//!   flattened: world_from_node = world_from_parent × local, where local is the node's
+//!   `matrix` or T × R × S. A node whose world matrix is singular (e.g. scale 0, used to hide
+//!   things) is skipped with its subtree.
+//! - **Meshes**: every primitive of mode TRIANGLES, TRIANGLE_STRIP (triangle i is
+//!   (i, i+1, i+2) for even i and (i, i+2, i+1) for odd i, the spec's order keeping the winding) or
+//!   TRIANGLE_FAN ((0, i+1, i+2)) becomes one [`Mesh`]; POINTS and LINES primitives are
+//!   skipped. Attributes: POSITION, NORMAL (computed when absent), TEXCOORD_0 with v flipped
+//!   (glTF's uv (0,0) is the top-left of the image, Lambert's the bottom-left: v' = 1 − v), and
+//!   COLOR_0 (vec3 or vec4; float or normalized integers; alpha dropped).
+//! - **Materials**: `baseColorFactor` → diffuse and ambient, `baseColorTexture` → the diffuse
+//!   slot, `emissiveFactor` / `emissiveTexture` → emission, `normalTexture` → the normal slot,
+//!   `doubleSided`, `alphaMode: BLEND` → transparency = 1 − alpha. Metallic/roughness map to the
+//!   empirical model as follows (metallic m and roughness r are the factors, times the mean
+//!   of the metallicRoughness texture's B and G channels when there is one):
+//!   - diffuse = base × (1 − m) (metals have no diffuse term),
+//!   - F₀ = lerp(0.04, base, m) (dielectrics reflect 4 % at normal incidence, metals their colour),
+//!   - shininess n = 2/α² − 2 with α = r² (the usual Blinn-Phong ↔ GGX correspondence),
+//!     clamped to [1, 10⁴],
+//!   - specular = min(1, F₀ · (n + 8)/8) (the normalization of Blinn-Phong, so rough
+//!     surfaces get dim wide highlights and smooth ones bright narrow ones).
+//!
+//!   Primitives without a material get [`Material::default`].
+//! - **Textures**: every glTF texture is decoded to linear RGBA: textures used as base colour
+//!   or emission are sRGB-decoded, all others (normal, metallicRoughness, occlusion) stay
+//!   linear. Sampler wrap modes map to [`WrapMode`] (REPEAT → Repeat, CLAMP_TO_EDGE → Clamp,
+//!   MIRRORED_REPEAT → Mirror).
+//! - **Cameras**, placed by their node's world transform (glTF cameras also look down −z, +y
+//!   up): perspective `yfov` (radians → degrees), `znear`, `zfar` (absent = infinite → znear ×
+//!   [`INFINITE_FAR_RATIO`]); orthographic `ymag` → `half_height`. The file's aspect ratio and
+//!   `xmag` are ignored: the render's image size sets the aspect.
+//! - **Lights** (KHR_lights_punctual): directional, point and spot, pointing down their node's
+//!   −z; colour, intensity and `range` as given, inverse-square attenuation (the extension's
+//!   physical falloff), spot `innerConeAngle`/`outerConeAngle`.
+//!
+//! Errors name the file and the line (invalid JSON) or the JSON path (validation, missing
+//! buffer or image files, primitives without positions).
+
+use super::texture::{texels_from_u16, texels_from_u8, ColorSpace};
+use crate::camera::{Camera, Projection};
+use crate::geometry::Mesh;
+use crate::image::Image;
+use crate::math::{Mat4, Transform, Vec2, Vec3, Vec4};
+use crate::scene::{Attenuation, Geometry, Light, Material, MaterialId, MeshId, Scene, Texture, TextureId, WrapMode};
+use crate::{Error, FileLoc, Result};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// The far plane of a camera with an infinite `zfar`, as a multiple of its near plane: 10⁵
+/// keeps about 7 bits of a 24-bit depth buffer's precision at the far end.
+pub const INFINITE_FAR_RATIO: f32 = 1e5;
+
+/// Deepest node nesting accepted (guards against cyclic hierarchies in invalid files).
+const MAX_NODE_DEPTH: usize = 1024;
+
+/// Decodes percent-escapes of a relative URI; `None` if the result is not UTF-8.
+fn percent_decode(uri: &str) -> Option<String> {
+    let b = uri.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' && i + 2 < b.len() + 1 {
+            if let Some(v) = std::str::from_utf8(&b[i + 1..(i + 3).min(b.len())])
+                .ok()
+                .filter(|h| h.len() == 2)
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+            {
+                out.push(v);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(b[i]);
+        i += 1;
+    }
+    String::from_utf8(out).ok()
+}
+
+fn map_gltf_error(path: &Path, e: gltf::Error) -> Error {
+    match e {
+        gltf::Error::Deserialize(e) => {
+            Error::parse(FileLoc::line(path, e.line().max(1)), format!("invalid glTF JSON: {e}"))
+        }
+        gltf::Error::Validation(errors) => {
+            let Some((p, first)) = errors.first() else {
+                return Error::parse(FileLoc::file(path), "invalid glTF");
+            };
+            let more =
+                if errors.len() > 1 { format!(" (and {} more problems)", errors.len() - 1) } else { String::new() };
+            Error::parse(FileLoc::field(path, p.to_string()), format!("invalid glTF: {first}{more}"))
+        }
+        gltf::Error::Io(e) => Error::io(path, e),
+        gltf::Error::Binary(e) => Error::parse(FileLoc::file(path), format!("invalid GLB container: {e}")),
+        other => Error::parse(FileLoc::file(path), format!("cannot import glTF: {other}")),
+    }
+}
+
+/// Checks that every external buffer and image file exists, so the error names it.
+fn check_uris(path: &Path, doc: &gltf::Document, base: &Path, sources: &mut Vec<PathBuf>) -> Result<()> {
+    let mut check = |field: String, uri: &str| -> Result<()> {
+        if uri.starts_with("data:") {
+            return Ok(());
+        }
+        let rel = if let Some(p) = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:")) {
+            p.to_string()
+        } else if uri.contains(':') {
+            return Err(Error::parse(FileLoc::field(path, field), format!("unsupported URI scheme in '{uri}'")));
+        } else {
+            percent_decode(uri).ok_or_else(|| {
+                Error::parse(FileLoc::field(path, field.clone()), format!("URI '{uri}' is not valid UTF-8"))
+            })?
+        };
+        let file = base.join(rel);
+        if !file.is_file() {
+            return Err(Error::parse(FileLoc::field(path, field), format!("file '{}' not found", file.display())));
+        }
+        sources.push(file);
+        Ok(())
+    };
+    for b in doc.buffers() {
+        if let gltf::buffer::Source::Uri(uri) = b.source() {
+            check(format!("buffers[{}].uri", b.index()), uri)?;
+        }
+    }
+    for im in doc.images() {
+        if let gltf::image::Source::Uri { uri, .. } = im.source() {
+            check(format!("images[{}].uri", im.index()), uri)?;
+        }
+    }
+    Ok(())
+}
+
+fn wrap(mode: gltf::texture::WrappingMode) -> WrapMode {
+    match mode {
+        gltf::texture::WrappingMode::Repeat => WrapMode::Repeat,
+        gltf::texture::WrappingMode::ClampToEdge => WrapMode::Clamp,
+        gltf::texture::WrappingMode::MirroredRepeat => WrapMode::Mirror,
+    }
+}
+
+/// Texels of a decoded glTF image.
+fn image_texels(data: &gltf::image::Data, space: ColorSpace) -> Vec<Vec4> {
+    use gltf::image::Format as F;
+    let u16s = || data.pixels.chunks_exact(2).map(|c| u16::from_ne_bytes([c[0], c[1]])).collect::<Vec<_>>();
+    let f32s = || data.pixels.chunks_exact(4).map(|c| f32::from_ne_bytes([c[0], c[1], c[2], c[3]]));
+    match data.format {
+        F::R8 => texels_from_u8(&data.pixels, 1, space),
+        F::R8G8 => texels_from_u8(&data.pixels, 2, space),
+        F::R8G8B8 => texels_from_u8(&data.pixels, 3, space),
+        F::R8G8B8A8 => texels_from_u8(&data.pixels, 4, space),
+        F::R16 => texels_from_u16(&u16s(), 1, space),
+        F::R16G16 => texels_from_u16(&u16s(), 2, space),
+        F::R16G16B16 => texels_from_u16(&u16s(), 3, space),
+        F::R16G16B16A16 => texels_from_u16(&u16s(), 4, space),
+        F::R32G32B32FLOAT => {
+            f32s().collect::<Vec<_>>().chunks_exact(3).map(|p| Vec4::new(p[0], p[1], p[2], 1.0)).collect()
+        }
+        F::R32G32B32A32FLOAT => f32s().collect::<Vec<_>>().chunks_exact(4).map(Vec4::from_slice).collect(),
+    }
+}
+
+struct Ctx<'a> {
+    path: &'a Path,
+    buffers: Vec<gltf::buffer::Data>,
+    images: Vec<gltf::image::Data>,
+    textures: HashMap<(usize, ColorSpace), TextureId>,
+}
+
+impl<'a> Ctx<'a> {
+    fn texture(&mut self, scene: &mut Scene, t: &gltf::Texture, space: ColorSpace) -> Result<TextureId> {
+        if let Some(&id) = self.textures.get(&(t.index(), space)) {
+            return Ok(id);
+        }
+        let data = &self.images[t.source().index()];
+        let field = format!("textures[{}]", t.index());
+        crate::image::check_size(data.width, data.height)
+            .map_err(|e| Error::parse(FileLoc::field(self.path, field.clone()), e.to_string()))?;
+        let image = Image::from_vec(data.width, data.height, image_texels(data, space))
+            .map_err(|e| Error::parse(FileLoc::field(self.path, field), e.to_string()))?;
+        let name = t
+            .name()
+            .or_else(|| t.source().name())
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("{} texture {}", self.path.display(), t.index()));
+        let sampler = t.sampler();
+        scene.textures.push(Texture { name, image, wrap_u: wrap(sampler.wrap_s()), wrap_v: wrap(sampler.wrap_t()) });
+        let id = (scene.textures.len() - 1) as TextureId;
+        self.textures.insert((t.index(), space), id);
+        Ok(id)
+    }
+
+    /// Mean of channel `c` of a texture's image (for metallic/roughness estimates).
+    fn mean_channel(&self, t: &gltf::Texture, c: usize) -> f32 {
+        let data = &self.images[t.source().index()];
+        let texels = image_texels(data, ColorSpace::Linear);
+        if texels.is_empty() {
+            return 1.0;
+        }
+        let sum: f64 = texels.iter().map(|p| p[c] as f64).sum();
+        (sum / texels.len() as f64) as f32
+    }
+
+    fn material(&mut self, scene: &mut Scene, m: &gltf::Material) -> Result<Material> {
+        use crate::scene::TextureSlot;
+        let pbr = m.pbr_metallic_roughness();
+        let [r, g, b, a] = pbr.base_color_factor();
+        let base = Vec3::new(r, g, b);
+        let (mut metallic, mut roughness) = (pbr.metallic_factor(), pbr.roughness_factor());
+        if let Some(info) = pbr.metallic_roughness_texture() {
+            // glTF: roughness in G, metalness in B.
+            roughness *= self.mean_channel(&info.texture(), 1);
+            metallic *= self.mean_channel(&info.texture(), 2);
+        }
+        let (metallic, roughness) = (metallic.clamp(0.0, 1.0), roughness.clamp(0.0, 1.0));
+        let alpha = (roughness * roughness).max(1e-4);
+        let shininess = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 1e4);
+        let f0 = Vec3::splat(0.04).lerp(base, metallic);
+        let diffuse = base * (1.0 - metallic);
+        let mut out = Material {
+            name: m.name().map(str::to_string).unwrap_or_else(|| match m.index() {
+                Some(i) => format!("material {i}"),
+                None => "default".into(),
+            }),
+            ambient: diffuse,
+            diffuse,
+            specular: (f0 * (shininess + 8.0) / 8.0).min(Vec3::ONE),
+            shininess,
+            emission: Vec3::from(m.emissive_factor()),
+            double_sided: m.double_sided(),
+            transparency: if m.alpha_mode() == gltf::material::AlphaMode::Blend { 1.0 - a } else { 0.0 },
+            ..Material::default()
+        };
+        if let Some(info) = pbr.base_color_texture() {
+            out.textures.diffuse =
+                Some(TextureSlot { texture: self.texture(scene, &info.texture(), ColorSpace::Srgb)? });
+        }
+        if let Some(info) = m.emissive_texture() {
+            out.textures.emission =
+                Some(TextureSlot { texture: self.texture(scene, &info.texture(), ColorSpace::Srgb)? });
+        }
+        if let Some(info) = m.normal_texture() {
+            out.textures.normal =
+                Some(TextureSlot { texture: self.texture(scene, &info.texture(), ColorSpace::Linear)? });
+        }
+        Ok(out)
+    }
+
+    /// The triangle meshes of one primitive (`None` for points and lines).
+    fn primitive(&self, mesh: &gltf::Mesh, p: &gltf::Primitive) -> Result<Option<Mesh>> {
+        use gltf::mesh::Mode;
+        let field = format!("meshes[{}].primitives[{}]", mesh.index(), p.index());
+        let err = |msg: String| Error::parse(FileLoc::field(self.path, field.clone()), msg);
+        let mode = p.mode();
+        if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+            return Ok(None);
+        }
+        let reader = p.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
+        let positions: Vec<Vec3> = reader
+            .read_positions()
+            .ok_or_else(|| err("has no readable POSITION attribute".into()))?
+            .map(Vec3::from)
+            .collect();
+        let n = positions.len();
+        let expect = |what: &str, got: usize| {
+            if got == n {
+                Ok(())
+            } else {
+                Err(err(format!("{got} {what} values for {n} positions (accessor data too short?)")))
+            }
+        };
+        let flat: Vec<u32> = match reader.read_indices() {
+            Some(i) => i.into_u32().collect(),
+            None => (0..n as u32).collect(),
+        };
+        let mut indices = Vec::with_capacity(flat.len() / 3);
+        match mode {
+            Mode::Triangles => indices.extend(flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]])),
+            Mode::TriangleStrip => {
+                for i in 0..flat.len().saturating_sub(2) {
+                    let t = if i % 2 == 0 {
+                        [flat[i], flat[i + 1], flat[i + 2]]
+                    } else {
+                        [flat[i], flat[i + 2], flat[i + 1]]
+                    };
+                    indices.push(t);
+                }
+            }
+            Mode::TriangleFan => {
+                for i in 1..flat.len().saturating_sub(1) {
+                    indices.push([flat[0], flat[i], flat[i + 1]]);
+                }
+            }
+            _ => unreachable!("filtered above"),
+        }
+        let normals: Option<Vec<Vec3>> = reader.read_normals().map(|it| it.map(Vec3::from).collect());
+        if let Some(v) = &normals {
+            expect("NORMAL", v.len())?;
+        }
+        let uvs: Option<Vec<Vec2>> =
+            reader.read_tex_coords(0).map(|it| it.into_f32().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect());
+        if let Some(v) = &uvs {
+            expect("TEXCOORD_0", v.len())?;
+        }
+        let colors: Option<Vec<Vec3>> = reader.read_colors(0).map(|it| it.into_rgb_f32().map(Vec3::from).collect());
+        if let Some(v) = &colors {
+            expect("COLOR_0", v.len())?;
+        }
+        let name = match (mesh.name(), mesh.primitives().len()) {
+            (Some(name), 1) => name.to_string(),
+            (Some(name), _) => format!("{name}.{}", p.index()),
+            (None, _) => field.clone(),
+        };
+        let mut out = Mesh { name, positions, normals, uvs, colors, indices };
+        match out.normals {
+            Some(_) => out.normalize_normals(),
+            None => out.compute_normals(),
+        }
+        out.validate().map_err(|e| err(e.to_string()))?;
+        Ok(Some(out))
+    }
+}
+
+/// Parses a glTF or GLB file's bytes. External files are resolved next to `path` and
+/// appended to `sources`.
+///
+/// # Errors
+/// See the module docs.
+pub(crate) fn parse(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Result<Scene> {
+    let gltf::Gltf { document: doc, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| map_gltf_error(path, e))?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    check_uris(path, &doc, base, sources)?;
+    let buffers = gltf::import_buffers(&doc, Some(base), blob).map_err(|e| map_gltf_error(path, e))?;
+    let images = gltf::import_images(&doc, Some(base), &buffers).map_err(|e| map_gltf_error(path, e))?;
+    let mut ctx = Ctx { path, buffers, images, textures: HashMap::new() };
+    let mut scene = Scene::default();
+
+    // Materials, in file order, then any textures no material slot uses.
+    for m in doc.materials() {
+        let mat = ctx.material(&mut scene, &m)?;
+        scene.add_material(mat);
+    }
+    for t in doc.textures() {
+        if !ctx.textures.keys().any(|(i, _)| *i == t.index()) {
+            ctx.texture(&mut scene, &t, ColorSpace::Linear)?;
+        }
+    }
+    let mut default_material = None;
+
+    // Meshes: (mesh id, material id) per triangle primitive.
+    let mut mesh_parts: Vec<Vec<(MeshId, MaterialId)>> = Vec::new();
+    for mesh in doc.meshes() {
+        let mut parts = Vec::new();
+        for p in mesh.primitives() {
+            if let Some(m) = ctx.primitive(&mesh, &p)? {
+                let material = match p.material().index() {
+                    Some(i) => i as MaterialId,
+                    None => *default_material.get_or_insert_with(|| scene.add_material(Material::default())),
+                };
+                parts.push((scene.add_mesh(m), material));
+            }
+        }
+        mesh_parts.push(parts);
+    }
+
+    // The node hierarchy, flattened.
+    let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+        Some(s) => s.nodes().collect(),
+        None => {
+            let children: std::collections::HashSet<usize> =
+                doc.nodes().flat_map(|n| n.children().map(|c| c.index()).collect::<Vec<_>>()).collect();
+            doc.nodes().filter(|n| !children.contains(&n.index())).collect()
+        }
+    };
+    let mut stack: Vec<(gltf::Node, Mat4, usize)> = roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > MAX_NODE_DEPTH {
+            return Err(Error::parse(
+                FileLoc::field(path, format!("nodes[{}]", node.index())),
+                "node hierarchy is too deep (a cycle?)",
+            ));
+        }
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        let Some(world_from_node) = Transform::from_matrix(world) else { continue };
+        let node_name = node.name().map(str::to_string).unwrap_or_else(|| format!("node {}", node.index()));
+        if let Some(mesh) = node.mesh() {
+            let parts = &mesh_parts[mesh.index()];
+            for (k, &(id, material)) in parts.iter().enumerate() {
+                let name = if parts.len() == 1 { node_name.clone() } else { format!("{node_name}.{k}") };
+                scene.add_object(name, Geometry::Mesh(id), world_from_node, material);
+            }
+        }
+        if let Some(cam) = node.camera() {
+            let projection = match cam.projection() {
+                gltf::camera::Projection::Perspective(p) => Projection::Perspective {
+                    vfov_deg: p.yfov().to_degrees(),
+                    near: p.znear(),
+                    far: p.zfar().unwrap_or(p.znear() * INFINITE_FAR_RATIO),
+                },
+                gltf::camera::Projection::Orthographic(o) => {
+                    Projection::Orthographic { half_height: o.ymag(), near: o.znear(), far: o.zfar() }
+                }
+            };
+            projection
+                .validate()
+                .map_err(|e| Error::parse(FileLoc::field(path, format!("cameras[{}]", cam.index())), e.to_string()))?;
+            let name = cam.name().map(str::to_string).unwrap_or_else(|| node_name.clone());
+            scene.cameras.push(Camera { name, world_from_camera: world_from_node, projection });
+        }
+        if let Some(light) = node.light() {
+            use gltf::khr_lights_punctual::Kind;
+            let color = Vec3::from(light.color());
+            let intensity = light.intensity();
+            let range = light.range().unwrap_or(f32::INFINITY);
+            let position = world_from_node.point(Vec3::ZERO);
+            let direction = world_from_node.vector(-Vec3::Z).normalize_or(-Vec3::Z);
+            scene.lights.push(match light.kind() {
+                Kind::Directional => Light::Directional { direction, color, intensity },
+                Kind::Point => {
+                    Light::Point { position, color, intensity, attenuation: Attenuation::INVERSE_SQUARE, range }
+                }
+                Kind::Spot { inner_cone_angle, outer_cone_angle } => Light::Spot {
+                    position,
+                    direction,
+                    inner_angle: inner_cone_angle,
+                    outer_angle: outer_cone_angle,
+                    color,
+                    intensity,
+                    attenuation: Attenuation::INVERSE_SQUARE,
+                    range,
+                },
+            });
+        }
+        for c in node.children().collect::<Vec<_>>().into_iter().rev() {
+            stack.push((c, world, depth + 1));
+        }
+    }
+    Ok(scene)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percent_decoding() {
+        assert_eq!(percent_decode("a%20b.bin").as_deref(), Some("a b.bin"));
+        assert_eq!(percent_decode("100%").as_deref(), Some("100%"));
+        assert_eq!(percent_decode("%FF"), None);
+    }
+
+    #[test]
+    fn invalid_json_names_the_line() {
+        let e = parse(Path::new("bad.gltf"), b"{\n \"asset\": {\"version\": \"2.0\"},\n  oops\n}", &mut Vec::new())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bad.gltf:3"), "{e}");
+    }
+
+    #[test]
+    fn a_strip_keeps_its_winding() {
+        // A strip of a unit quad as a data URI: positions (0,0,0) (1,0,0) (0,1,0) (1,1,0).
+        let floats: [f32; 12] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0];
+        let bytes: Vec<u8> = floats.iter().flat_map(|f| f.to_le_bytes()).collect();
+        let b64 = base64_encode(&bytes);
+        let json = format!(
+            r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+            "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"mode":5}}]}}],
+            "accessors":[{{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
+            "bufferViews":[{{"buffer":0,"byteLength":48}}],
+            "buffers":[{{"byteLength":48,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#
+        );
+        let s = parse(Path::new("strip.gltf"), json.as_bytes(), &mut Vec::new()).unwrap();
+        assert_eq!(s.meshes[0].indices, vec![[0, 1, 2], [1, 3, 2]]);
+        // Both triangles face +z.
+        assert!(s.meshes[0].normals.as_ref().unwrap().iter().all(|n| n.z > 0.99));
+        assert_eq!(s.materials, vec![Material::default()]);
+    }
+
+    fn base64_encode(data: &[u8]) -> String {
+        const T: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut s = String::new();
+        for c in data.chunks(3) {
+            let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+            for k in 0..4 {
+                if k <= c.len() {
+                    s.push(T[(n >> (18 - 6 * k) & 63) as usize] as char);
+                } else {
+                    s.push('=');
+                }
+            }
+        }
+        s
+    }
+}

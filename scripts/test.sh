@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# THE test command: formatting, lints, every test, the release build, and the OpenGL cross-check.
+#   bash scripts/test.sh
+# Needs Rust (cargo fmt, clippy) and Python 3 with venv; scripts/gl_check.sh installs Mesa's EGL
+# packages (as root) and its Python packages itself.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+START=$SECONDS
+step() { printf '\n==> %s  [%ds]\n' "$*" "$((SECONDS - START))"; }
+trap 'rc=$?; if [ $rc -ne 0 ]; then printf "\ntest.sh: FAILED (exit %d) after %ds\n" "$rc" "$((SECONDS - START))"; fi' EXIT
+
+step "cargo fmt --all --check"
+cargo fmt --all --check
+
+step "cargo clippy --workspace --all-targets -- -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+
+step "cargo test --workspace"
+cargo test --workspace
+
+step "cargo build --release -p lambert-cli"
+cargo build --release -p lambert-cli
+
+step "bash scripts/gl_check.sh"
+bash scripts/gl_check.sh
+
+printf '\ntest.sh: ALL PASSED in %ds (fmt, clippy, tests, release build, OpenGL cross-check)\n' "$((SECONDS - START))"
