@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# THE test command: formatting, lints, every test, the release build, and the OpenGL cross-check.
+# THE test command: formatting, lints, every test, and the OpenGL cross-check.
 #   bash scripts/test.sh
 # Needs Rust (cargo fmt, clippy) and Python 3 with venv; scripts/gl_check.sh installs Mesa's EGL
 # packages (as root) and its Python packages itself.
@@ -18,10 +18,9 @@ cargo clippy --workspace --all-targets -- -D warnings
 step "cargo test --workspace"
 cargo test --workspace
 
-step "cargo build --release -p lambert-cli"
-cargo build --release -p lambert-cli
+# `cargo test` built the CLI with the test profile (opt-level 2): the cross-check uses that
+# binary, so CI compiles the workspace twice (clippy, tests) and not a third time.
+step "bash scripts/gl_check.sh (target/debug/lambert)"
+LAMBERT_BIN=target/debug/lambert bash scripts/gl_check.sh
 
-step "bash scripts/gl_check.sh"
-bash scripts/gl_check.sh
-
-printf '\ntest.sh: ALL PASSED in %ds (fmt, clippy, tests, release build, OpenGL cross-check)\n' "$((SECONDS - START))"
+printf '\ntest.sh: ALL PASSED in %ds (fmt, clippy, tests, OpenGL cross-check)\n' "$((SECONDS - START))"

@@ -294,7 +294,7 @@ fn gltf_cameras_and_lights() {
     assert_eq!(s.lights.len(), 3);
     for l in &s.lights {
         let Light::Spot { inner_angle, outer_angle, intensity, .. } = l else { panic!("{l:?}") };
-        assert!((inner_angle - 0.314_159_27).abs() < 1e-6 && (outer_angle - 0.523_598_8).abs() < 1e-6);
+        assert!((inner_angle - 0.314_159_27).abs() < 1e-6 && (outer_angle - std::f32::consts::FRAC_PI_6).abs() < 1e-6);
         assert_eq!(*intensity, 450.0);
     }
     let Light::Spot { position, direction, color, range, .. } = &s.lights[0] else { unreachable!() };

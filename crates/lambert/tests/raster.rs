@@ -74,12 +74,18 @@ fn one_object_scene(mesh: Mesh, material: Material, camera: Camera, lights: Vec<
 fn eye_space_depth_is_perspective_correct_and_clipping_is_exact() {
     // A large tilted triangle that crosses the near plane and extends behind the eye.
     let p = [Vec3::new(-3.0, -1.0, 1.0), Vec3::new(4.0, -1.5, -8.0), Vec3::new(-1.0, 3.0, -6.0)];
-    let cam = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Perspective { vfov_deg: 60.0, near: 0.5, far: 50.0 })
-        .unwrap();
+    let cam = Camera::look_at(
+        Vec3::ZERO,
+        -Vec3::Z,
+        Vec3::Y,
+        Projection::Perspective { vfov_deg: 60.0, near: 0.5, far: 50.0 },
+    )
+    .unwrap();
     let scene = one_object_scene(triangle_mesh(p), Material::default(), cam.clone(), vec![]);
     let (w, h) = (96, 64);
-    let film = lambert::render(&scene, &RenderSettings { aovs: vec![Aov::ZEye, Aov::Distance, Aov::Depth], ..settings(w, h) })
-        .unwrap();
+    let film =
+        lambert::render(&scene, &RenderSettings { aovs: vec![Aov::ZEye, Aov::Distance, Aov::Depth], ..settings(w, h) })
+            .unwrap();
     let (z_eye, dist, depth) = (scalar(&film, Aov::ZEye), scalar(&film, Aov::Distance), scalar(&film, Aov::Depth));
     let (mut covered, mut mismatched) = (0, 0);
     for y in 0..h {
@@ -93,7 +99,12 @@ fn eye_space_depth_is_perspective_correct_and_clipping_is_exact() {
             match (expected, got) {
                 (Some(q), true) => {
                     covered += 1;
-                    assert!((z_eye.get(x, y) - q.z).abs() < 1e-3 * q.z.abs(), "z_eye at {x},{y}: {} vs {}", z_eye.get(x, y), q.z);
+                    assert!(
+                        (z_eye.get(x, y) - q.z).abs() < 1e-3 * q.z.abs(),
+                        "z_eye at {x},{y}: {} vs {}",
+                        z_eye.get(x, y),
+                        q.z
+                    );
                     assert!((dist.get(x, y) - q.length()).abs() < 1e-3 * q.length());
                     let zw = (lambert::camera::projection::ndc_depth(-q.z, 0.5, 50.0) + 1.0) * 0.5;
                     assert!((depth.get(x, y) - zw).abs() < 2e-5, "depth {} vs {zw}", depth.get(x, y));
@@ -114,37 +125,52 @@ fn eye_space_depth_is_perspective_correct_and_clipping_is_exact() {
 
 #[test]
 fn camera_inside_a_closed_mesh_sees_it_everywhere() {
-    let cam = Camera::look_at(Vec3::ZERO, Vec3::new(0.3, 0.1, -1.0), Vec3::Y, Projection::Perspective {
-        vfov_deg: 90.0,
-        near: 0.01,
-        far: 100.0,
-    })
+    let cam = Camera::look_at(
+        Vec3::ZERO,
+        Vec3::new(0.3, 0.1, -1.0),
+        Vec3::Y,
+        Projection::Perspective { vfov_deg: 90.0, near: 0.01, far: 100.0 },
+    )
     .unwrap();
     let mut s = Scene::default();
     let m = s.add_material(Material::default());
     s.add_object("ball", Geometry::Shape(Shape::Sphere { center: Vec3::ZERO, radius: 5.0 }), Transform::IDENTITY, m);
     s.cameras.push(cam);
-    let film = lambert::render(&s, &RenderSettings { aovs: vec![Aov::ObjectId, Aov::Distance], ..settings(40, 30) }).unwrap();
+    let film =
+        lambert::render(&s, &RenderSettings { aovs: vec![Aov::ObjectId, Aov::Distance], ..settings(40, 30) }).unwrap();
     assert!(ids(&film, Aov::ObjectId).pixels().iter().all(|&i| i == 0));
     // The tessellated sphere lies between the inscribed and the circumscribed radius.
     assert!(scalar(&film, Aov::Distance).pixels().iter().all(|&d| (4.9..=5.001).contains(&d)));
 }
 
 fn plane_scene(mode: ShadingMode, lights: Vec<Light>, specular: f32) -> (Scene, Camera) {
-    let cam = Camera::look_at(Vec3::new(0.0, 3.0, 3.0), Vec3::ZERO, Vec3::Y, Projection::Perspective {
-        vfov_deg: 50.0,
-        near: 0.1,
-        far: 20.0,
-    })
+    let cam = Camera::look_at(
+        Vec3::new(0.0, 3.0, 3.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        Projection::Perspective { vfov_deg: 50.0, near: 0.1, far: 20.0 },
+    )
     .unwrap();
     let mut mat = Material::plastic("m", Vec3::new(0.7, 0.5, 0.3), specular, 20.0);
     mat.shading = Some(mode);
-    let mesh = Shape::Quad { corner: Vec3::new(-4.0, 0.0, 4.0), edge_u: Vec3::new(8.0, 0.0, 0.0), edge_v: Vec3::new(0.0, 0.0, -8.0) }
-        .tessellate();
+    let mesh = Shape::Quad {
+        corner: Vec3::new(-4.0, 0.0, 4.0),
+        edge_u: Vec3::new(8.0, 0.0, 0.0),
+        edge_v: Vec3::new(0.0, 0.0, -8.0),
+    }
+    .tessellate();
     (one_object_scene(mesh, mat, cam.clone(), lights), cam)
 }
 
-fn expected_on_plane(scene: &Scene, cam: &Camera, w: u32, h: u32, x: u32, y: u32, model: SpecularModel) -> Option<Vec3> {
+fn expected_on_plane(
+    scene: &Scene,
+    cam: &Camera,
+    w: u32,
+    h: u32,
+    x: u32,
+    y: u32,
+    model: SpecularModel,
+) -> Option<Vec3> {
     let (o, d) = pixel_ray(cam, w, h, x, y);
     let t = -o.y / d.y;
     let p = o + d * t;
@@ -166,7 +192,11 @@ fn expected_on_plane(scene: &Scene, cam: &Camera, w: u32, h: u32, x: u32, y: u32
 fn all_lights() -> Vec<Vec<Light>> {
     vec![
         vec![Light::Ambient { color: Vec3::new(0.2, 0.3, 0.4), intensity: 1.0 }],
-        vec![Light::Directional { direction: Vec3::new(-1.0, -2.0, -0.5).normalize(), color: Vec3::ONE, intensity: 1.2 }],
+        vec![Light::Directional {
+            direction: Vec3::new(-1.0, -2.0, -0.5).normalize(),
+            color: Vec3::ONE,
+            intensity: 1.2,
+        }],
         vec![Light::Point {
             position: Vec3::new(0.5, 1.0, 0.2),
             color: Vec3::new(1.0, 0.9, 0.8),
@@ -199,7 +229,11 @@ fn phong_shading_matches_per_pixel_illumination_for_every_light_and_specular_mod
                 for x in 0..w {
                     if let Some(e) = expected_on_plane(&scene, &cam, w, h, x, y, model) {
                         let got = *film.color.get(x, y);
-                        assert!((got - e).abs().max_element() < 2e-3, "{} {model}: {got} vs {e} at {x},{y}", lights[0].kind());
+                        assert!(
+                            (got - e).abs().max_element() < 2e-3,
+                            "{} {model}: {got} vs {e} at {x},{y}",
+                            lights[0].kind()
+                        );
                         checked += 1;
                     }
                 }
@@ -218,12 +252,20 @@ fn gouraud_interpolates_vertex_colours_and_flat_is_constant_per_face() {
     // The quad's four corners lit per vertex; the interior is their (perspective-correct)
     // barycentric blend, so it differs from per-pixel lighting under a close point light.
     let phong = lambert::render(&plane_scene(ShadingMode::Phong, lights.clone(), 0.6).0, &settings(w, h)).unwrap();
-    let diff: f32 = film.color.pixels().iter().zip(phong.color.pixels()).map(|(a, b)| (*a - *b).abs().max_element()).sum();
+    let diff: f32 =
+        film.color.pixels().iter().zip(phong.color.pixels()).map(|(a, b)| (*a - *b).abs().max_element()).sum();
     assert!(diff > 1.0, "Gouraud should miss the point light's highlight: {diff}");
     // Gouraud colours stay within the range of the vertex colours.
-    let corners = [Vec3::new(-4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, -4.0), Vec3::new(-4.0, 0.0, -4.0)];
+    let corners =
+        [Vec3::new(-4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, -4.0), Vec3::new(-4.0, 0.0, -4.0)];
     let m = &scene.materials[0];
-    let sm = SurfaceMaterial { ambient: m.ambient, diffuse: m.diffuse, specular: m.specular, shininess: m.shininess, emission: m.emission };
+    let sm = SurfaceMaterial {
+        ambient: m.ambient,
+        diffuse: m.diffuse,
+        specular: m.specular,
+        shininess: m.shininess,
+        emission: m.emission,
+    };
     let vc: Vec<Vec3> = corners
         .iter()
         .map(|&p| {
@@ -250,8 +292,13 @@ fn gouraud_interpolates_vertex_colours_and_flat_is_constant_per_face() {
     let mid = s.add_material(mat);
     s.add_object("ball", Geometry::Shape(Shape::Sphere { center: Vec3::ZERO, radius: 1.0 }), Transform::IDENTITY, mid);
     s.cameras.push(
-        Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov_deg: 45.0, near: 0.1, far: 10.0 })
-            .unwrap(),
+        Camera::look_at(
+            Vec3::new(0.0, 0.0, 3.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Perspective { vfov_deg: 45.0, near: 0.1, far: 10.0 },
+        )
+        .unwrap(),
     );
     s.lights = all_lights()[1].clone();
     let film = lambert::render(&s, &RenderSettings { aovs: vec![Aov::PrimitiveId], ..settings(64, 64) }).unwrap();
@@ -269,11 +316,12 @@ fn gouraud_interpolates_vertex_colours_and_flat_is_constant_per_face() {
 #[test]
 fn lambert_sphere_matches_the_closed_form() {
     // Orthographic view of a unit sphere lit by a directional light: I = k_d · max(n·l, 0).
-    let cam = Camera::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y, Projection::Orthographic {
-        half_height: 1.2,
-        near: 0.1,
-        far: 10.0,
-    })
+    let cam = Camera::look_at(
+        Vec3::new(0.0, 0.0, 5.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        Projection::Orthographic { half_height: 1.2, near: 0.1, far: 10.0 },
+    )
     .unwrap();
     let mut s = Scene::default();
     let mid = s.add_material(Material::diffuse("white", Vec3::splat(0.9)));
@@ -307,14 +355,27 @@ fn lambert_sphere_matches_the_closed_form() {
 fn image_is_bit_identical_for_any_thread_count() {
     let mut s = Scene::default();
     let a = s.add_material(Material::plastic("a", Vec3::new(0.8, 0.2, 0.2), 0.5, 30.0));
-    let b = s.add_material(Material { shading: Some(ShadingMode::Gouraud), ..Material::diffuse("b", Vec3::new(0.2, 0.8, 0.2)) });
+    let b = s.add_material(Material {
+        shading: Some(ShadingMode::Gouraud),
+        ..Material::diffuse("b", Vec3::new(0.2, 0.8, 0.2))
+    });
     for i in 0..6 {
         let c = Vec3::new(i as f32 * 0.4 - 1.0, 0.1 * i as f32, -(i as f32) * 0.3);
-        s.add_object(format!("s{i}"), Geometry::Shape(Shape::Sphere { center: c, radius: 0.6 }), Transform::IDENTITY, if i % 2 == 0 { a } else { b });
+        s.add_object(
+            format!("s{i}"),
+            Geometry::Shape(Shape::Sphere { center: c, radius: 0.6 }),
+            Transform::IDENTITY,
+            if i % 2 == 0 { a } else { b },
+        );
     }
     s.cameras.push(
-        Camera::look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO, Vec3::Y, Projection::Perspective { vfov_deg: 50.0, near: 0.1, far: 20.0 })
-            .unwrap(),
+        Camera::look_at(
+            Vec3::new(0.0, 1.0, 4.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Perspective { vfov_deg: 50.0, near: 0.1, far: 20.0 },
+        )
+        .unwrap(),
     );
     s.lights = all_lights().into_iter().flatten().collect();
     let base = RenderSettings {
@@ -327,7 +388,12 @@ fn image_is_bit_identical_for_any_thread_count() {
     let one = lambert::render(&s, &RenderSettings { threads: 1, ..base.clone() }).unwrap();
     let two = lambert::render(&s, &RenderSettings { threads: 2, ..base.clone() }).unwrap();
     let four = lambert::render(&s, &RenderSettings { threads: 4, ..base }).unwrap();
-    assert!(one.color.pixels().iter().zip(two.color.pixels()).all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)));
+    assert!(one
+        .color
+        .pixels()
+        .iter()
+        .zip(two.color.pixels())
+        .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)));
     assert_eq!(one.color, four.color);
     assert_eq!(one.aovs, two.aovs);
 }
@@ -338,11 +404,23 @@ fn antialiasing_averages_edges_but_never_ids() {
     let white = s.add_material(Material { ambient: Vec3::ONE, ..Material::diffuse("w", Vec3::ONE) });
     s.add_object(
         "q",
-        Geometry::Shape(Shape::Quad { corner: Vec3::new(-0.37, -2.0, 0.0), edge_u: Vec3::new(5.0, 0.0, 0.0), edge_v: Vec3::new(0.0, 4.0, 0.0) }),
+        Geometry::Shape(Shape::Quad {
+            corner: Vec3::new(-0.37, -2.0, 0.0),
+            edge_u: Vec3::new(5.0, 0.0, 0.0),
+            edge_v: Vec3::new(0.0, 4.0, 0.0),
+        }),
         Transform::rotate_axis(Vec3::Z, 0.3).unwrap(),
         white,
     );
-    s.cameras.push(Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y, Projection::Orthographic { half_height: 1.0, near: 0.1, far: 10.0 }).unwrap());
+    s.cameras.push(
+        Camera::look_at(
+            Vec3::new(0.0, 0.0, 3.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            Projection::Orthographic { half_height: 1.0, near: 0.1, far: 10.0 },
+        )
+        .unwrap(),
+    );
     s.lights = vec![Light::Ambient { color: Vec3::ONE, intensity: 1.0 }];
     let film = lambert::render(&s, &RenderSettings { spp: 16, aovs: vec![Aov::ObjectId], ..settings(32, 32) }).unwrap();
     let partial = film.color.pixels().iter().filter(|c| c.x > 0.01 && c.x < 0.99).count();

@@ -6,7 +6,7 @@
 //! triangles in exactly the order they were submitted, whatever the thread count.
 
 use super::clip::{clip_triangle, Outcode};
-use super::edge::SUBPIXEL_BITS;
+use super::edge::{FIXED_ONE, SUBPIXEL_BITS};
 use super::vertex::{surface_material, Draw, ScreenVertex, Viewer, WindowMap};
 use crate::math::Vec3;
 use crate::scene::Light;
@@ -87,20 +87,36 @@ pub fn is_front(area2: i64, front_ccw: bool) -> bool {
     (area2 < 0) == front_ccw
 }
 
+/// The range of sample offsets (fixed point, within a pixel) that the render uses: the
+/// exact offset when every pixel has one sample at the same place, else the whole pixel.
+#[derive(Clone, Copy, Debug)]
+pub struct SampleSpan {
+    /// Smallest x and y offset.
+    pub lo: [i32; 2],
+    /// Largest x and y offset.
+    pub hi: [i32; 2],
+}
+
+impl SampleSpan {
+    /// Any offset in the pixel.
+    pub const WHOLE_PIXEL: Self = Self { lo: [0, 0], hi: [FIXED_ONE - 1, FIXED_ONE - 1] };
+}
+
 /// The pixel rectangle [x0, x1] × [y0, y1] (inclusive) whose samples may fall inside the
-/// triangle, clamped to the image; `None` if empty.
+/// triangle's bounding box, clamped to `[0, width) × [0, height)`; `None` if it holds no
+/// sample — which, with one sample per pixel, rejects most sub-pixel triangles here, before
+/// they are ever binned.
 #[inline]
-pub fn pixel_bounds(v: &[ScreenVertex; 3], width: u32, height: u32) -> Option<[i32; 4]> {
+pub fn pixel_bounds(v: &[ScreenVertex; 3], span: SampleSpan, width: u32, height: u32) -> Option<[i32; 4]> {
     let min_x = v[0].x.min(v[1].x).min(v[2].x);
     let max_x = v[0].x.max(v[1].x).max(v[2].x);
     let min_y = v[0].y.min(v[1].y).min(v[2].y);
     let max_y = v[0].y.max(v[1].y).max(v[2].y);
-    // Sample offsets lie in [0, 1) pixel: pixel px can only hold samples in
-    // [px·256, px·256 + 255].
-    let x0 = (min_x >> SUBPIXEL_BITS).max(0);
-    let y0 = (min_y >> SUBPIXEL_BITS).max(0);
-    let x1 = (max_x >> SUBPIXEL_BITS).min(width as i32 - 1);
-    let y1 = (max_y >> SUBPIXEL_BITS).min(height as i32 - 1);
+    // Sample (px·256 + o) ≥ min  ⇔  px ≥ ⌈(min − o)/256⌉, and (px·256 + o) ≤ max ⇔ px ≤ ⌊(max − o)/256⌋.
+    let x0 = ((min_x - span.hi[0] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(0);
+    let y0 = ((min_y - span.hi[1] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(0);
+    let x1 = ((max_x - span.lo[0]) >> SUBPIXEL_BITS).min(width as i32 - 1);
+    let y1 = ((max_y - span.lo[1]) >> SUBPIXEL_BITS).min(height as i32 - 1);
     (x0 <= x1 && y0 <= y1).then_some([x0, y0, x1, y1])
 }
 
@@ -116,6 +132,8 @@ pub struct TriangleContext<'a> {
     pub viewer: Viewer,
     /// Specular model.
     pub specular: SpecularModel,
+    /// Where samples lie within a pixel.
+    pub span: SampleSpan,
 }
 
 /// Runs the triangle stage over all draws.
@@ -154,24 +172,24 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
     for local in 0..count {
         let tri = draw.mesh.indices[(first + local) as usize];
         let [i0, i1, i2] = tri.map(|i| i as usize);
-        let vs = [&draw.verts[i0], &draw.verts[i1], &draw.verts[i2]];
-        let codes: [Outcode; 3] = vs.map(|v| v.outcode);
+        let codes: [Outcode; 3] = [draw.outcode[i0], draw.outcode[i1], draw.outcode[i2]];
         if codes[0] & codes[1] & codes[2] != 0 {
             continue; // trivially outside one plane
         }
         let mut any = false;
         if codes[0] | codes[1] | codes[2] == 0 {
-            let v = vs.map(|v| v.screen);
+            let v = [draw.screen[i0], draw.screen[i1], draw.screen[i2]];
             let area = signed_area2(&v);
             if area == 0 || (draw.cull_back && !is_front(area, draw.front_ccw)) {
                 continue;
             }
-            if let Some(b) = pixel_bounds(&v, grid.width, grid.height) {
+            if let Some(b) = pixel_bounds(&v, ctx.span, grid.width, grid.height) {
                 push(b, local, &mut entries);
                 any = true;
             }
         } else {
-            let poly = clip_triangle(vs.map(|v| v.clip), codes);
+            let clip = [i0, i1, i2].map(|i| draw.clip_from_object * draw.mesh.positions[i].extend(1.0));
+            let poly = clip_triangle(clip, codes);
             let pv = poly.vertices();
             if pv.len() >= 3 {
                 let sv: Vec<ScreenVertex> = pv.iter().map(|c| ctx.window.to_screen(c.pos)).collect();
@@ -181,7 +199,7 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
                     if area == 0 || (draw.cull_back && !is_front(area, draw.front_ccw)) {
                         continue;
                     }
-                    if let Some(b) = pixel_bounds(&v, grid.width, grid.height) {
+                    if let Some(b) = pixel_bounds(&v, ctx.span, grid.width, grid.height) {
                         let idx = clipped.len() as u32;
                         clipped.push(ClippedTri { parent: local, v, bary: [pv[0].bary, pv[k].bary, pv[k + 1].bary] });
                         push(b, CLIPPED_FLAG | idx, &mut entries);
@@ -224,7 +242,7 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
 /// (1/3 Σ pᵢ, notes: "Use centroid for illumination") with the face normal, for the front
 /// and the back side.
 fn flat_color(ctx: &TriangleContext, draw: &Draw, idx: [usize; 3]) -> [Vec3; 2] {
-    let [p0, p1, p2] = idx.map(|i| draw.verts[i].world);
+    let [p0, p1, p2] = idx.map(|i| draw.attr[i].world);
     let centroid = (p0 + p1 + p2) / 3.0;
     let mut n = crate::math::vector::triangle_unit_normal(p0, p1, p2).unwrap_or(Vec3::Z);
     if !draw.front_ccw {

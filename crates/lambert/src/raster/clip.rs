@@ -196,7 +196,9 @@ mod tests {
         let d = Vec4::new(0.0, -0.9, 0.0, 1.0);
         let p1 = clip_triangle([a, b, c], [a, b, c].map(outcode));
         let p2 = clip_triangle([b, a, d], [b, a, d].map(outcode));
-        let on_ab = |p: &Polygon| p.vertices().iter().map(|v| v.pos).find(|q| (q.x + 1.0).abs() < 1e-6 && q.y > 0.0 && q.y < 0.5).unwrap();
+        let on_ab = |p: &Polygon| {
+            p.vertices().iter().map(|v| v.pos).find(|q| (q.x + 1.0).abs() < 1e-6 && q.y > 0.0 && q.y < 0.5).unwrap()
+        };
         assert_eq!(on_ab(&p1), on_ab(&p2));
     }
 }

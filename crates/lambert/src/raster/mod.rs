@@ -40,7 +40,7 @@ use crate::scene::{Geometry, Scene};
 use crate::settings::{Aov, RenderSettings, SamplePattern};
 use crate::shading::ShadingMode;
 use crate::{Error, Result};
-use bin::{TileGrid, CLIPPED_FLAG, TILE};
+use bin::{SampleSpan, TileGrid, CLIPPED_FLAG, TILE};
 use edge::FIXED_ONE;
 use rayon::prelude::*;
 use shade::{Sample, ShadeContext};
@@ -54,7 +54,10 @@ use vertex::{Draw, VertexContext, Viewer, WindowMap};
 /// When the settings' camera index does not exist.
 pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress) -> Result<Film> {
     let camera = scene.cameras.get(settings.camera).ok_or_else(|| {
-        Error::invalid("camera", format!("camera {} does not exist (the scene has {})", settings.camera, scene.cameras.len()))
+        Error::invalid(
+            "camera",
+            format!("camera {} does not exist (the scene has {})", settings.camera, scene.cameras.len()),
+        )
     })?;
     let mut stats = Vec::new();
     let mut clock = std::time::Instant::now();
@@ -65,7 +68,8 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     let vp = Viewport::new(settings.width, settings.height);
     let window = WindowMap::new(vp);
     let clip_from_world = camera.clip_from_world(vp.aspect());
-    let viewer = Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
+    let viewer =
+        Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
     let vctx = VertexContext { clip_from_world, window, viewer, lights: &scene.lights, specular: settings.specular };
 
     // Meshes the rasterizer makes itself: tessellated shapes, and meshes lacking normals.
@@ -97,8 +101,9 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
             };
             let material = &scene.materials[o.material as usize];
             let mode = material.shading.unwrap_or(settings.shading);
-            let verts = vertex::process(&vctx, mesh, &o.world_from_object);
-            let gouraud = (mode == ShadingMode::Gouraud).then(|| vertex::gouraud_colors(&vctx, mesh, material, &verts));
+            let out = vertex::process(&vctx, mesh, &o.world_from_object);
+            let gouraud =
+                (mode == ShadingMode::Gouraud).then(|| vertex::gouraud_colors(&vctx, mesh, material, &out.attr));
             Draw {
                 object: i as u32,
                 mesh,
@@ -107,15 +112,30 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                 mode,
                 front_ccw: !o.world_from_object.swaps_handedness(),
                 cull_back: settings.cull_backfaces || !material.double_sided,
-                verts,
+                clip_from_object: out.clip_from_object,
+                screen: out.screen,
+                outcode: out.outcode,
+                attr: out.attr,
                 gouraud,
             }
         })
         .collect();
 
     lap("vertex", &mut stats);
+    let spp = settings.spp;
+    let shared = settings.sample_pattern == SamplePattern::RotatedGrid || spp == 1;
+    let to_fixed = |o: [f32; 2]| [(o[0] * FIXED_ONE as f32) as i32, (o[1] * FIXED_ONE as f32) as i32];
+    let shared_offsets: Vec<[i32; 2]> =
+        sample_offsets(settings.sample_pattern, spp, settings.seed, 0, 0).into_iter().map(to_fixed).collect();
+    let span = if shared {
+        let lo = shared_offsets.iter().fold([i32::MAX; 2], |a, o| [a[0].min(o[0]), a[1].min(o[1])]);
+        let hi = shared_offsets.iter().fold([i32::MIN; 2], |a, o| [a[0].max(o[0]), a[1].max(o[1])]);
+        SampleSpan { lo, hi }
+    } else {
+        SampleSpan::WHOLE_PIXEL
+    };
     let grid = TileGrid::new(settings.width, settings.height);
-    let tctx = bin::TriangleContext { window, grid, lights: &scene.lights, viewer, specular: settings.specular };
+    let tctx = bin::TriangleContext { window, grid, lights: &scene.lights, viewer, specular: settings.specular, span };
     let items = bin::bin_all(&tctx, &draws);
     lap("triangle setup and binning", &mut stats);
     stats.push(("triangles submitted".into(), draws.iter().map(|d| d.mesh.indices.len()).sum::<usize>() as f64));
@@ -134,11 +154,6 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
         want_aovs: !settings.aovs.is_empty(),
     };
 
-    let spp = settings.spp;
-    let shared = settings.sample_pattern == SamplePattern::RotatedGrid || spp == 1;
-    let to_fixed = |o: [f32; 2]| [(o[0] * FIXED_ONE as f32) as i32, (o[1] * FIXED_ONE as f32) as i32];
-    let shared_offsets: Vec<[i32; 2]> =
-        sample_offsets(settings.sample_pattern, spp, settings.seed, 0, 0).into_iter().map(to_fixed).collect();
     let done = AtomicU64::new(0);
     let total = grid.count() as u64;
 
@@ -175,6 +190,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                     y0: y0 as i32,
                     offsets: &offsets,
                     shared_pattern: shared,
+                    span,
                     format: settings.depth_format,
                     bias_factor: settings.depth_bias_factor,
                     bias_units: settings.depth_bias_units,
@@ -187,12 +203,13 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                         let v = if r & CLIPPED_FLAG != 0 {
                             item.clipped[(r & !CLIPPED_FLAG) as usize].v
                         } else {
-                            draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.verts[k as usize].screen)
+                            draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.screen[k as usize])
                         };
                         raster.triangle(buf, v, draw.front_ccw, ii as u32, r);
                     }
                 }
-                let out = Resolved { color: color_band, samples: sample_band.as_deref_mut(), stride: width, x0: x0 as usize };
+                let out =
+                    Resolved { color: color_band, samples: sample_band.as_deref_mut(), stride: width, x0: x0 as usize };
                 resolve(&sctx, buf, &offsets, shared, out);
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress.advance(d, total);

@@ -118,9 +118,9 @@ impl<'a> ShadeContext<'a> {
             let prim = item.first_tri + r;
             let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
             let q = Vec3::new(
-                l0 * draw.verts[idx[0]].screen.inv_w,
-                l1 * draw.verts[idx[1]].screen.inv_w,
-                l2 * draw.verts[idx[2]].screen.inv_w,
+                l0 * draw.screen[idx[0]].inv_w,
+                l1 * draw.screen[idx[1]].inv_w,
+                l2 * draw.screen[idx[2]].inv_w,
             );
             Fragment { draw, item, local: r, prim, idx, b: q / (q.x + q.y + q.z), back }
         }
@@ -130,7 +130,7 @@ impl<'a> ShadeContext<'a> {
     #[inline]
     fn color(&self, f: &Fragment) -> (Vec3, Vec3, Vec3) {
         let (draw, b, idx) = (f.draw, f.b, f.idx);
-        let vs = idx.map(|k| &draw.verts[k]);
+        let vs = idx.map(|k| &draw.attr[k]);
         let side = f.back as usize;
         let flip = f.back && draw.material.double_sided;
         let p = vs[0].world * b.x + vs[1].world * b.y + vs[2].world * b.z;

@@ -8,7 +8,7 @@
 //! λ₁, λ₂ (the notes' interpolation planes of the constant attributes 0/1 at the vertices);
 //! shading happens once per visible sample afterwards ([`super::shade`]).
 
-use super::bin::{is_front, signed_area2, CLIPPED_FLAG};
+use super::bin::{is_front, pixel_bounds, signed_area2, SampleSpan, CLIPPED_FLAG};
 use super::edge::{EdgeFunction, FIXED_ONE, SUBPIXEL_BITS};
 use super::vertex::ScreenVertex;
 use super::zbuffer::{clear_key, depth_key, polygon_offset, DepthFormat};
@@ -75,6 +75,8 @@ pub struct TileRaster<'a> {
     pub offsets: &'a [[i32; 2]],
     /// Whether `offsets` holds one pattern for all pixels.
     pub shared_pattern: bool,
+    /// The range of the offsets.
+    pub span: SampleSpan,
     /// Depth storage.
     pub format: DepthFormat,
     /// Polygon offset factor.
@@ -89,21 +91,10 @@ impl TileRaster<'_> {
     #[inline]
     pub fn triangle(&self, buf: &mut SampleBuffer, v: [ScreenVertex; 3], front_ccw: bool, item: u32, reference: u32) {
         debug_assert!(reference & BACK_FLAG == 0 && (reference & !CLIPPED_FLAG) < CLIPPED_FLAG);
-        // The pixels whose samples may lie in the bounding box, clipped to the tile. With one
-        // shared sample position the range is exact, which rejects most sub-pixel triangles
-        // before any edge set-up.
-        let (min_x, max_x) = (v[0].x.min(v[1].x).min(v[2].x), v[0].x.max(v[1].x).max(v[2].x));
-        let (min_y, max_y) = (v[0].y.min(v[1].y).min(v[2].y), v[0].y.max(v[1].y).max(v[2].y));
-        let (lo, hi) = if self.shared_pattern && buf.spp == 1 {
-            let o = self.offsets[0];
-            ([o[0], o[1]], [o[0], o[1]])
-        } else {
-            ([FIXED_ONE - 1, FIXED_ONE - 1], [0, 0])
-        };
-        let px0 = ((min_x - lo[0] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(self.x0);
-        let py0 = ((min_y - lo[1] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(self.y0);
-        let px1 = ((max_x - hi[0]) >> SUBPIXEL_BITS).min(self.x0 + buf.width as i32 - 1);
-        let py1 = ((max_y - hi[1]) >> SUBPIXEL_BITS).min(self.y0 + buf.height as i32 - 1);
+        // The pixels whose samples may lie in the bounding box, clipped to the tile.
+        let Some(b) = pixel_bounds(&v, self.span, u32::MAX >> 1, u32::MAX >> 1) else { return };
+        let (px0, py0) = (b[0].max(self.x0), b[1].max(self.y0));
+        let (px1, py1) = (b[2].min(self.x0 + buf.width as i32 - 1), b[3].min(self.y0 + buf.height as i32 - 1));
         if px0 > px1 || py0 > py1 {
             return;
         }
@@ -127,24 +118,39 @@ impl TileRaster<'_> {
         let e2 = EdgeFunction::new(p[0], p[1]);
         let (b0, b1, b2) = (e0.bias(), e1.bias(), e2.bias());
 
-        // Depth plane z = A_z x + B_z y + C_z from the edge coefficients (notes: the plane of
-        // an attribute is (1/ΣC) [A B C] of the opposite edges times the vertex values),
-        // written relative to v0 for precision: z = z0 + A_z (x − x0) + B_z (y − y0).
+        // Depth plane z = A_z x + B_z y + C_z (per pixel), the notes' plane equation through
+        // the three vertices, written relative to v0 for precision:
+        // z = z0 + A_z (x − x0) + B_z (y − y0). The plane goes through the unsnapped window
+        // positions (as OpenGL implementations do), while coverage uses the snapped edges;
+        // for zero-area float triangles the snapped positions are used.
         let inv_area32 = 1.0 / area as f32;
         let (dz1, dz2) = (v[1].z - v[0].z, v[2].z - v[0].z);
-        let a_z = (e1.a as f32 * dz1 + e2.a as f32 * dz2) * inv_area32;
-        let b_z = (e1.b as f32 * dz1 + e2.b as f32 * dz2) * inv_area32;
+        let (dx1, dy1) = (v[1].fx - v[0].fx, v[1].fy - v[0].fy);
+        let (dx2, dy2) = (v[2].fx - v[0].fx, v[2].fy - v[0].fy);
+        let det = dx1 * dy2 - dx2 * dy1;
+        let (a_z, b_z, zx0, zy0) = if det != 0.0 {
+            let inv = 1.0 / det;
+            ((dz1 * dy2 - dz2 * dy1) * inv, (dx1 * dz2 - dx2 * dz1) * inv, v[0].fx, v[0].fy)
+        } else {
+            let s = FIXED_ONE as f32 * inv_area32;
+            (
+                (e1.a as f32 * dz1 + e2.a as f32 * dz2) * s,
+                (e1.b as f32 * dz1 + e2.b as f32 * dz2) * s,
+                p[0][0] as f32 / FIXED_ONE as f32,
+                p[0][1] as f32 / FIXED_ONE as f32,
+            )
+        };
         let offset = if self.bias_factor == 0.0 && self.bias_units == 0.0 {
             0.0
         } else {
             let max_z = v[0].z.max(v[1].z).max(v[2].z);
-            polygon_offset(self.format, self.bias_factor, self.bias_units, a_z * FIXED_ONE as f32, b_z * FIXED_ONE as f32, max_z)
+            polygon_offset(self.format, self.bias_factor, self.bias_units, a_z, b_z, max_z)
         };
         let z0 = v[0].z + offset;
         let tri_ref = reference | if back { BACK_FLAG } else { 0 };
         let spp = buf.spp as usize;
         let tw = buf.width as usize;
-        let (x0f, y0f) = (p[0][0] as i64, p[0][1] as i64);
+        let to_px = 1.0 / FIXED_ONE as f32;
 
         let mut write = |i: usize, key: u32, l1: f32, l2: f32| {
             if key < buf.depth[i] {
@@ -163,18 +169,17 @@ impl TileRaster<'_> {
             let off = self.offsets[0];
             let step = FIXED_ONE as i64;
             let (sa0, sa1, sa2) = (e0.a * step, e1.a * step, e2.a * step);
-            let a_z_step = a_z * FIXED_ONE as f32;
             for py in py0..=py1 {
                 let sy = ((py as i64) << SUBPIXEL_BITS) + off[1] as i64;
                 let sx = ((px0 as i64) << SUBPIXEL_BITS) + off[0] as i64;
                 let mut w0 = e0.eval(sx, sy) + b0;
                 let mut w1 = e1.eval(sx, sy) + b1;
                 let mut w2 = e2.eval(sx, sy) + b2;
-                let z_row = z0 + a_z * (sx - x0f) as f32 + b_z * (sy - y0f) as f32;
+                let z_row = z0 + a_z * (sx as f32 * to_px - zx0) + b_z * (sy as f32 * to_px - zy0);
                 let row = (py - self.y0) as usize * tw + (px0 - self.x0) as usize;
                 for k in 0..=(px1 - px0) as usize {
                     if (w0 | w1 | w2) >= 0 {
-                        let z = z_row + a_z_step * k as f32;
+                        let z = z_row + a_z * k as f32;
                         let key = depth_key(self.format, z);
                         write(row + k, key, (w1 - b1) as f32 * inv_area32, (w2 - b2) as f32 * inv_area32);
                     }
@@ -189,7 +194,8 @@ impl TileRaster<'_> {
         for py in py0..=py1 {
             for px in px0..=px1 {
                 let pix = (py - self.y0) as usize * tw + (px - self.x0) as usize;
-                let offs = if self.shared_pattern { &self.offsets[..spp] } else { &self.offsets[pix * spp..pix * spp + spp] };
+                let offs =
+                    if self.shared_pattern { &self.offsets[..spp] } else { &self.offsets[pix * spp..pix * spp + spp] };
                 for (s, off) in offs.iter().enumerate() {
                     let sx = ((px as i64) << SUBPIXEL_BITS) + off[0] as i64;
                     let sy = ((py as i64) << SUBPIXEL_BITS) + off[1] as i64;
@@ -199,7 +205,7 @@ impl TileRaster<'_> {
                     if ((w0 + b0) | (w1 + b1) | (w2 + b2)) < 0 {
                         continue;
                     }
-                    let z = z0 + a_z * (sx - x0f) as f32 + b_z * (sy - y0f) as f32;
+                    let z = z0 + a_z * (sx as f32 * to_px - zx0) + b_z * (sy as f32 * to_px - zy0);
                     let key = depth_key(self.format, z);
                     write(pix * spp + s, key, w1 as f32 * inv_area32, w2 as f32 * inv_area32);
                 }
@@ -214,7 +220,20 @@ mod tests {
     use crate::sampling::Rng;
 
     fn raster(format: DepthFormat, offsets: &[[i32; 2]]) -> TileRaster<'_> {
-        TileRaster { x0: 0, y0: 0, offsets, shared_pattern: true, format, bias_factor: 0.0, bias_units: 0.0 }
+        TileRaster {
+            x0: 0,
+            y0: 0,
+            offsets,
+            shared_pattern: true,
+            span: if offsets.len() == 1 {
+                SampleSpan { lo: offsets[0], hi: offsets[0] }
+            } else {
+                SampleSpan::WHOLE_PIXEL
+            },
+            format,
+            bias_factor: 0.0,
+            bias_units: 0.0,
+        }
     }
 
     /// A grid of jittered vertices (sub-pixel positions, some exactly on sample points)
@@ -235,7 +254,7 @@ mod tests {
                 };
                 let x = (i as i32 - 1) * step + FIXED_ONE / 2 + jit(&mut rng);
                 let y = (j as i32 - 1) * step + FIXED_ONE / 2 + jit(&mut rng);
-                verts.push(ScreenVertex { x, y, z: 0.5, inv_w: 1.0 });
+                verts.push(ScreenVertex { x, y, fx: x as f32 / 256.0, fy: y as f32 / 256.0, z: 0.5, inv_w: 1.0 });
             }
         }
         let mut tris = Vec::new();
@@ -292,9 +311,30 @@ mod tests {
         let offsets = [[FIXED_ONE / 2, FIXED_ONE / 2]];
         let r = raster(DepthFormat::Float32, &offsets);
         let v = [
-            ScreenVertex { x: 2 * FIXED_ONE, y: FIXED_ONE, z: 0.2, inv_w: 1.0 },
-            ScreenVertex { x: 30 * FIXED_ONE, y: 3 * FIXED_ONE, z: 0.9, inv_w: 1.0 },
-            ScreenVertex { x: 5 * FIXED_ONE, y: 29 * FIXED_ONE, z: 0.5, inv_w: 1.0 },
+            ScreenVertex {
+                x: 2 * FIXED_ONE,
+                y: FIXED_ONE,
+                fx: (2 * FIXED_ONE) as f32 / 256.0,
+                fy: (FIXED_ONE) as f32 / 256.0,
+                z: 0.2,
+                inv_w: 1.0,
+            },
+            ScreenVertex {
+                x: 30 * FIXED_ONE,
+                y: 3 * FIXED_ONE,
+                fx: (30 * FIXED_ONE) as f32 / 256.0,
+                fy: (3 * FIXED_ONE) as f32 / 256.0,
+                z: 0.9,
+                inv_w: 1.0,
+            },
+            ScreenVertex {
+                x: 5 * FIXED_ONE,
+                y: 29 * FIXED_ONE,
+                fx: (5 * FIXED_ONE) as f32 / 256.0,
+                fy: (29 * FIXED_ONE) as f32 / 256.0,
+                z: 0.5,
+                inv_w: 1.0,
+            },
         ];
         let mut buf = SampleBuffer::new(32, 32, 1, DepthFormat::Float32);
         r.triangle(&mut buf, v, true, 0, 0);
@@ -327,9 +367,9 @@ mod tests {
         let r = raster(DepthFormat::Fixed24, &offsets);
         let tri = |z: f32| {
             [
-                ScreenVertex { x: 0, y: 0, z, inv_w: 1.0 },
-                ScreenVertex { x: 16 * FIXED_ONE, y: 0, z, inv_w: 1.0 },
-                ScreenVertex { x: 0, y: 16 * FIXED_ONE, z, inv_w: 1.0 },
+                ScreenVertex { x: 0, y: 0, fx: 0.0, fy: 0.0, z, inv_w: 1.0 },
+                ScreenVertex { x: 16 * FIXED_ONE, y: 0, fx: 16.0, fy: 0.0, z, inv_w: 1.0 },
+                ScreenVertex { x: 0, y: 16 * FIXED_ONE, fx: 0.0, fy: 16.0, z, inv_w: 1.0 },
             ]
         };
         for order in [[0.3f32, 0.6], [0.6, 0.3]] {

@@ -10,13 +10,18 @@ use crate::scene::{Light, Material};
 use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
 use rayon::prelude::*;
 
-/// A vertex after the viewport transform: fixed-point window x, y, window depth, 1/w.
+/// A vertex after the viewport transform: fixed-point window x, y (and their unsnapped
+/// values), window depth, 1/w.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ScreenVertex {
     /// x, fixed point (see [`super::edge::SUBPIXEL_BITS`]).
     pub x: i32,
     /// y, fixed point, pointing down.
     pub y: i32,
+    /// x in pixels before snapping (for the depth plane).
+    pub fx: f32,
+    /// y in pixels before snapping.
+    pub fy: f32,
     /// Window depth z_w = (z_ndc + 1)/2.
     pub z: f32,
     /// 1/w, for perspective-correct interpolation.
@@ -41,29 +46,18 @@ impl WindowMap {
     pub fn to_screen(&self, c: Vec4) -> ScreenVertex {
         let inv_w = 1.0 / c.w;
         let (x, y, z) = (c.x * inv_w, c.y * inv_w, c.z * inv_w);
-        ScreenVertex {
-            x: snap((x + 1.0) * self.half_w),
-            y: snap((1.0 - y) * self.half_h),
-            z: (z + 1.0) * 0.5,
-            inv_w,
-        }
+        let (fx, fy) = ((x + 1.0) * self.half_w, (1.0 - y) * self.half_h);
+        ScreenVertex { x: snap(fx), y: snap(fy), fx, fy, z: (z + 1.0) * 0.5, inv_w }
     }
 }
 
-/// A vertex after the vertex stage. Everything later stages read of one vertex sits in one
-/// cache line.
+/// The attributes of a vertex that shading reads.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct PostVertex {
-    /// Clip-space position.
-    pub clip: Vec4,
-    /// Window position (meaningful when `outcode` is 0).
-    pub screen: ScreenVertex,
+pub struct VertexAttr {
     /// World position.
     pub world: Vec3,
     /// Unit world normal.
     pub normal: Vec3,
-    /// Outcode of `clip` (see [`super::clip::outcode`]).
-    pub outcode: u8,
 }
 
 /// How the viewer sees the scene, for lighting.
@@ -106,8 +100,15 @@ pub struct Draw<'a> {
     pub front_ccw: bool,
     /// Whether back faces are dropped.
     pub cull_back: bool,
-    /// The transformed vertices.
-    pub verts: Vec<PostVertex>,
+    /// Clip from object space (clip coordinates are recomputed for the few triangles that
+    /// need clipping).
+    pub clip_from_object: Mat4,
+    /// Window positions (meaningful where `outcode` is 0): all the scan converter reads.
+    pub screen: Vec<ScreenVertex>,
+    /// Outcodes (see [`super::clip::outcode`]).
+    pub outcode: Vec<u8>,
+    /// World positions and normals, for shading.
+    pub attr: Vec<VertexAttr>,
     /// Gouraud colours per vertex, for the front and the back side.
     pub gouraud: Option<Vec<[Vec3; 2]>>,
 }
@@ -139,31 +140,53 @@ pub struct VertexContext<'a> {
     pub specular: SpecularModel,
 }
 
+/// The output of the vertex stage for one object.
+pub struct VertexOutput {
+    /// Clip from object space.
+    pub clip_from_object: Mat4,
+    /// Window positions.
+    pub screen: Vec<ScreenVertex>,
+    /// Outcodes.
+    pub outcode: Vec<u8>,
+    /// World positions and normals.
+    pub attr: Vec<VertexAttr>,
+}
+
 /// Runs the vertex stage for one object.
-pub fn process(ctx: &VertexContext, mesh: &Mesh, world_from_object: &crate::math::Transform) -> Vec<PostVertex> {
+pub fn process(ctx: &VertexContext, mesh: &Mesh, world_from_object: &crate::math::Transform) -> VertexOutput {
     let m = world_from_object.matrix();
     let nm = world_from_object.normal_matrix();
     let clip_from_object = ctx.clip_from_world * m;
     let normals = mesh.normals.as_deref();
-    let mut out = Vec::with_capacity(mesh.positions.len());
-    mesh.positions
-        .par_iter()
+    let n = mesh.positions.len();
+    let mut screen = vec![ScreenVertex::default(); n];
+    let mut outcode = vec![0u8; n];
+    let mut attr = vec![VertexAttr::default(); n];
+    const CHUNK: usize = 4096;
+    screen
+        .par_chunks_mut(CHUNK)
+        .zip(outcode.par_chunks_mut(CHUNK))
+        .zip(attr.par_chunks_mut(CHUNK))
         .enumerate()
-        .with_min_len(1024)
-        .map(|(i, &p)| {
-            let clip = clip_from_object * p.extend(1.0);
-            let outcode = super::clip::outcode(clip);
-            let screen = if outcode == 0 { ctx.window.to_screen(clip) } else { ScreenVertex::default() };
-            let on = normals.map_or(Vec3::Z, |ns| ns[i]);
-            PostVertex { clip, screen, world: m.transform_point3(p), normal: (nm * on).normalize_or(Vec3::Z), outcode }
-        })
-        .collect_into_vec(&mut out);
-    out
+        .for_each(|(ci, ((s, o), a))| {
+            let base = ci * CHUNK;
+            for k in 0..s.len() {
+                let p = mesh.positions[base + k];
+                let clip = clip_from_object * p.extend(1.0);
+                o[k] = super::clip::outcode(clip);
+                if o[k] == 0 {
+                    s[k] = ctx.window.to_screen(clip);
+                }
+                let on = normals.map_or(Vec3::Z, |ns| ns[base + k]);
+                a[k] = VertexAttr { world: m.transform_point3(p), normal: (nm * on).normalize_or(Vec3::Z) };
+            }
+        });
+    VertexOutput { clip_from_object, screen, outcode, attr }
 }
 
 /// Gouraud: illumination once per vertex, for the front side (normal n) and the back side
 /// (normal −n, used by double-sided materials).
-pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, verts: &[PostVertex]) -> Vec<[Vec3; 2]> {
+pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, verts: &[VertexAttr]) -> Vec<[Vec3; 2]> {
     let mut out = vec![[Vec3::ZERO; 2]; verts.len()];
     out.par_chunks_mut(4096).enumerate().for_each(|(ci, chunk)| {
         for (k, o) in chunk.iter_mut().enumerate() {
@@ -175,7 +198,11 @@ pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, ver
             let front = SurfacePoint { position: p, normal: verts[i].normal, to_eye };
             let back = SurfacePoint { normal: -verts[i].normal, ..front };
             o[0] = illuminate(&front, &sm, ctx.lights, ctx.specular, &NoOcclusion);
-            o[1] = if material.double_sided { illuminate(&back, &sm, ctx.lights, ctx.specular, &NoOcclusion) } else { o[0] };
+            o[1] = if material.double_sided {
+                illuminate(&back, &sm, ctx.lights, ctx.specular, &NoOcclusion)
+            } else {
+                o[0]
+            };
         }
     });
     out

@@ -185,7 +185,8 @@ fn log2_approx(x: f32) -> f32 {
 fn exp2_approx(y: f32) -> f32 {
     let fi = y.round();
     let f = y - fi;
-    let p = 1.0 + f * (std::f32::consts::LN_2 + f * (0.240_226_5 + f * (0.055_504_1 + f * (0.009_618_1 + f * 0.001_333_6))));
+    let p = 1.0
+        + f * (std::f32::consts::LN_2 + f * (0.240_226_5 + f * (0.055_504_1 + f * (0.009_618_1 + f * 0.001_333_6))));
     f32::from_bits((((fi as i32) + 127).max(1) as u32) << 23) * p
 }
 
@@ -300,7 +301,10 @@ mod tests {
             let x = i as f32 / 1000.0;
             for n in [0.0f32, 1.0, 2.5, 8.0, 32.0, 128.0, 1000.0] {
                 let (a, b) = (pow_unit(x, n), x.powf(n));
-                assert!((a - b).abs() <= 2e-5 * b.max(1e-30) * (1.0 + n * x.log2().abs()) + 1e-30, "{x}^{n}: {a} vs {b}");
+                assert!(
+                    (a - b).abs() <= 2e-5 * b.max(1e-30) * (1.0 + n * x.log2().abs()) + 1e-30,
+                    "{x}^{n}: {a} vs {b}"
+                );
             }
         }
         assert_eq!(pow_unit(1.0, 50.0), 1.0);
