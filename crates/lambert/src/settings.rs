@@ -110,7 +110,7 @@ impl std::str::FromStr for Aov {
 /// | key | type | default | meaning |
 /// | --- | --- | --- | --- |
 /// | `renderer` | `"raster"` | raster | which pipeline |
-/// | `width`, `height` | int | 640, 480 | image size in pixels (1 ..= 32768) |
+/// | `width`, `height` | int | 640, 480 | image size in pixels (1 ..= 32768 each, ≤ 2^26 pixels in all) |
 /// | `spp` | int | 1 | antialiasing samples per pixel (1 ..= 64) |
 /// | `sample_pattern` | `"rotated-grid"` \| `"stratified"` | rotated-grid | sample positions |
 /// | `seed` | int | 0 | seed of every random choice |

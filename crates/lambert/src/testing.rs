@@ -388,13 +388,7 @@ mod tests {
         settings.validate().unwrap();
         assert_eq!((settings.width, settings.height), (1920, 1080));
         let m = &scene.materials[0];
-        let sm = SurfaceMaterial {
-            ambient: m.ambient,
-            diffuse: m.diffuse,
-            specular: m.specular,
-            shininess: m.shininess,
-            emission: m.emission,
-        };
+        let sm = SurfaceMaterial::new(m, Vec3::ONE);
         let l = -bench_light_direction();
         // The GL fragment shader's formula, written out.
         let gl = |n: Vec3, v: Vec3| {

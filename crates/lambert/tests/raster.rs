@@ -178,13 +178,7 @@ fn expected_on_plane(
         return None;
     }
     let m = &scene.materials[0];
-    let sm = SurfaceMaterial {
-        ambient: m.ambient,
-        diffuse: m.diffuse,
-        specular: m.specular,
-        shininess: m.shininess,
-        emission: m.emission,
-    };
+    let sm = SurfaceMaterial::new(m, Vec3::ONE);
     let sp = SurfacePoint { position: p, normal: Vec3::Y, to_eye: (cam.eye() - p).normalize() };
     Some(illuminate(&sp, &sm, &scene.lights, model, &NoOcclusion))
 }
@@ -259,13 +253,7 @@ fn gouraud_interpolates_vertex_colours_and_flat_is_constant_per_face() {
     let corners =
         [Vec3::new(-4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, -4.0), Vec3::new(-4.0, 0.0, -4.0)];
     let m = &scene.materials[0];
-    let sm = SurfaceMaterial {
-        ambient: m.ambient,
-        diffuse: m.diffuse,
-        specular: m.specular,
-        shininess: m.shininess,
-        emission: m.emission,
-    };
+    let sm = SurfaceMaterial::new(m, Vec3::ONE);
     let vc: Vec<Vec3> = corners
         .iter()
         .map(|&p| {

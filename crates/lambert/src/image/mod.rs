@@ -25,7 +25,12 @@ pub struct Image<T> {
     data: Vec<T>,
 }
 
-/// Checks an image size: non-zero and at most [`MAX_DIMENSION`] on each side.
+/// The most pixels an image may have (2^26, e.g. 8192 × 8192): the film of such an image
+/// takes 0.8 GB of float RGB, and up to about 5 GB more with every AOV.
+pub const MAX_PIXELS: u64 = 1 << 26;
+
+/// Checks an image size: non-zero, at most [`MAX_DIMENSION`] on each side and at most
+/// [`MAX_PIXELS`] in all.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming `width` or `height`.
@@ -37,6 +42,13 @@ pub fn check_size(width: u32, height: u32) -> Result<()> {
         if v > MAX_DIMENSION {
             return Err(Error::invalid(name, format!("{v} exceeds the limit of {MAX_DIMENSION} pixels")));
         }
+    }
+    let pixels = width as u64 * height as u64;
+    if pixels > MAX_PIXELS {
+        return Err(Error::invalid(
+            "width × height",
+            format!("{width}×{height} = {pixels} pixels exceeds the limit of {MAX_PIXELS}"),
+        ));
     }
     Ok(())
 }
@@ -118,6 +130,8 @@ mod tests {
         assert!(check_size(0, 10).unwrap_err().to_string().contains("width"));
         assert!(check_size(10, MAX_DIMENSION + 1).unwrap_err().to_string().contains("height"));
         assert!(check_size(1, 1).is_ok());
+        assert!(check_size(MAX_DIMENSION, MAX_DIMENSION).unwrap_err().to_string().contains("width × height"));
+        assert!(check_size(8192, 8192).is_ok());
         assert!(Image::from_vec(2, 2, vec![0u8; 3]).is_err());
     }
 

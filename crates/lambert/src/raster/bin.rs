@@ -7,10 +7,10 @@
 
 use super::clip::{clip_triangle, Outcode};
 use super::edge::{FIXED_ONE, SUBPIXEL_BITS};
-use super::vertex::{surface_material, Draw, ScreenVertex, Viewer, WindowMap};
+use super::vertex::{Draw, ScreenVertex, Viewer, WindowMap};
 use crate::math::Vec3;
 use crate::scene::Light;
-use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfacePoint};
+use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
 use rayon::prelude::*;
 
 /// Triangles per item.
@@ -252,7 +252,7 @@ fn flat_color(ctx: &TriangleContext, draw: &Draw, idx: [usize; 3]) -> [Vec3; 2] 
         Some(c) => (c[idx[0]] + c[idx[1]] + c[idx[2]]) / 3.0,
         None => Vec3::ONE,
     };
-    let sm = surface_material(draw.material, vc);
+    let sm = SurfaceMaterial::new(draw.material, vc);
     let to_eye = ctx.viewer.to_eye(centroid);
     let front = SurfacePoint { position: centroid, normal: n, to_eye };
     let back = SurfacePoint { normal: -n, ..front };

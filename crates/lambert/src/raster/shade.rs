@@ -11,12 +11,12 @@
 
 use super::bin::{Item, CLIPPED_FLAG};
 use super::tile::{SampleBuffer, BACK_FLAG, EMPTY};
-use super::vertex::{surface_material, Draw, Viewer};
+use super::vertex::{Draw, Viewer};
 use super::zbuffer::{key_depth, DepthFormat};
 use crate::film::NO_ID;
 use crate::math::{Mat4, Vec3};
 use crate::scene::Light;
-use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfacePoint};
+use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
 
 /// Everything shading needs.
 pub struct ShadeContext<'a> {
@@ -161,7 +161,7 @@ impl<'a> ShadeContext<'a> {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
                     None => Vec3::ONE,
                 };
-                let sm = surface_material(draw.material, vc);
+                let sm = SurfaceMaterial::new(draw.material, vc);
                 let sp = SurfacePoint { position: p, normal: n, to_eye: self.viewer.to_eye(p) };
                 (illuminate(&sp, &sm, self.lights, self.specular, &NoOcclusion), n)
             }

@@ -113,19 +113,6 @@ pub struct Draw<'a> {
     pub gouraud: Option<Vec<[Vec3; 2]>>,
 }
 
-/// The reflectances of `material` at a vertex of colour `vertex_color` (multiplies ambient
-/// and diffuse).
-#[inline]
-pub fn surface_material(material: &Material, vertex_color: Vec3) -> SurfaceMaterial {
-    SurfaceMaterial {
-        ambient: material.ambient * vertex_color,
-        diffuse: material.diffuse * vertex_color,
-        specular: material.specular,
-        shininess: material.shininess,
-        emission: material.emission,
-    }
-}
-
 /// Everything the vertex stage needs besides the object.
 pub struct VertexContext<'a> {
     /// Clip from world.
@@ -192,7 +179,7 @@ pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, ver
         for (k, o) in chunk.iter_mut().enumerate() {
             let i = ci * 4096 + k;
             let vc = mesh.colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
-            let sm = surface_material(material, vc);
+            let sm = SurfaceMaterial::new(material, vc);
             let p = verts[i].world;
             let to_eye = ctx.viewer.to_eye(p);
             let front = SurfacePoint { position: p, normal: verts[i].normal, to_eye };

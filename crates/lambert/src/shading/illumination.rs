@@ -47,6 +47,21 @@ pub struct SurfaceMaterial {
     pub emission: Vec3,
 }
 
+impl SurfaceMaterial {
+    /// The reflectances of `material` at a point of vertex colour `vertex_color` (which
+    /// multiplies the ambient and diffuse colours; `Vec3::ONE` for none).
+    #[inline]
+    pub fn new(material: &crate::scene::Material, vertex_color: Vec3) -> Self {
+        Self {
+            ambient: material.ambient * vertex_color,
+            diffuse: material.diffuse * vertex_color,
+            specular: material.specular,
+            shininess: material.shininess,
+            emission: material.emission,
+        }
+    }
+}
+
 /// Answers whether a light reaches a point: shadow maps in the rasterizer, shadow rays in
 /// the ray tracer.
 pub trait Occluder {
