@@ -13,8 +13,9 @@
 //! Tiles are rendered in parallel (rayon); every tile sees its triangles in submission
 //! order, so the image is bit-identical for any thread count.
 //!
-//! Culling: back faces are dropped when the `cull_backfaces` setting is on, and always for
-//! single-sided materials (`double_sided = false`, as glTF means it).
+//! Culling: back faces are dropped when the `cull_backfaces` setting is on (as OpenGL's
+//! `GL_CULL_FACE`). A material's `double_sided` decides only how back faces are lit: with the
+//! flipped normal (double-sided) or with the normal as interpolated (single-sided).
 //!
 //! Antialiasing outputs: colour, normals and albedo are averages over the pixel's samples
 //! (background samples count as the background colour, or zero for normals and albedo);
@@ -111,7 +112,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                 material_id: o.material,
                 mode,
                 front_ccw: !o.world_from_object.swaps_handedness(),
-                cull_back: settings.cull_backfaces || !material.double_sided,
+                cull_back: settings.cull_backfaces,
                 clip_from_object: out.clip_from_object,
                 screen: out.screen,
                 outcode: out.outcode,

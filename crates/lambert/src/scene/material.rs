@@ -71,8 +71,9 @@ pub struct Material {
     pub textures: TextureSlots,
     /// A per-material shading mode that overrides the render setting.
     pub shading: Option<ShadingMode>,
-    /// Whether back faces are shaded with the flipped normal (else they are culled by the
-    /// rasterizer when culling is on, and shaded as seen).
+    /// Whether back faces are shaded with the flipped normal (else with the normal as it is,
+    /// which faces away: they are lit as seen). Culling is the render setting
+    /// `cull_backfaces`.
     pub double_sided: bool,
 }
 
