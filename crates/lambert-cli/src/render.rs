@@ -60,6 +60,10 @@ pub struct RenderArgs {
     /// Print nothing but errors (no progress bar, no summary).
     #[arg(short, long)]
     pub quiet: bool,
+
+    /// Print what the renderer measured: the time of each pipeline stage, triangle counts.
+    #[arg(long)]
+    pub stats: bool,
 }
 
 /// Runs `lambert render`.
@@ -85,6 +89,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
     progress.finish();
 
     let written = write_film(&output, &film, &settings)?;
+    if args.stats {
+        for (name, value) in &film.stats {
+            eprintln!("  {name}: {value:.1}");
+        }
+    }
     if !args.quiet {
         let extra = match written.len() {
             1 => String::new(),
