@@ -27,6 +27,7 @@ pub mod scene;
 pub mod settings;
 pub mod shading;
 pub mod testing;
+pub mod trace;
 
 pub use camera::Camera;
 pub use error::{Error, FileLoc, Result};

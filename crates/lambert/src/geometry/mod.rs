@@ -2,8 +2,10 @@
 
 pub mod aabb;
 pub mod mesh;
+pub mod ray;
 pub mod shape;
 
 pub use aabb::Aabb;
 pub use mesh::Mesh;
+pub use ray::Ray;
 pub use shape::Shape;

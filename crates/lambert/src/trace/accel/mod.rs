@@ -1,0 +1,1 @@
+//! Acceleration structures (being written).

@@ -1,0 +1,1 @@
+//! Ray–primitive intersection (being written).
