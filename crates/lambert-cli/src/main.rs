@@ -10,6 +10,7 @@
 //! one line on stderr starting with `error: `.
 
 mod bench;
+mod bench_trace;
 mod diff;
 mod info;
 mod progress;
@@ -36,6 +37,8 @@ enum Command {
     Diff(diff::DiffArgs),
     /// Time the rasterizer on the peers' benchmark scenes or on a model.
     Bench(bench::BenchArgs),
+    /// Time ray casting (BVH build, closest and any hit) on the peers' benchmark meshes or a model.
+    BenchTrace(bench_trace::BenchTraceArgs),
 }
 
 /// The exit code of errors (usage and input errors alike, as clap uses for usage errors).
@@ -49,6 +52,7 @@ fn main() -> ExitCode {
         Command::Info(args) => info::run(args).map(|()| ExitCode::SUCCESS),
         Command::Diff(args) => diff::run(args),
         Command::Bench(args) => bench::run(args).map(|()| ExitCode::SUCCESS),
+        Command::BenchTrace(args) => bench_trace::run(args).map(|()| ExitCode::SUCCESS),
     };
     match result {
         Ok(code) => code,

@@ -42,6 +42,9 @@ pub struct RenderArgs {
     /// Worker threads, 0 = one per core (setting `threads`).
     #[arg(short = 't', long)]
     pub threads: Option<usize>,
+    /// Which pipeline renders (setting `renderer`).
+    #[arg(long, value_parser = PossibleValuesParser::new(["raster", "raytrace"]))]
+    pub renderer: Option<String>,
     /// Default shading mode (setting `shading`).
     #[arg(long, value_parser = PossibleValuesParser::new(["flat", "gouraud", "phong"]))]
     pub shading: Option<String>,
@@ -140,6 +143,7 @@ fn settings_from(table: &mut toml::Table, args: &RenderArgs) -> Result<RenderSet
     flag("seed", args.seed.map(|v| v.to_string()));
     flag("threads", args.threads.map(|v| v.to_string()));
     flag("camera", args.camera.map(|v| v.to_string()));
+    flag("renderer", args.renderer.as_ref().map(|v| format!("\"{v}\"")));
     flag("shading", args.shading.as_ref().map(|v| format!("\"{v}\"")));
     flag("specular", args.specular.as_ref().map(|v| format!("\"{v}\"")));
     if !args.aovs.is_empty() {
@@ -183,6 +187,9 @@ mod tests {
         assert_eq!(s.shading, lambert::shading::ShadingMode::Flat);
         assert_eq!(s.specular, lambert::shading::SpecularModel::Phong);
         assert_eq!(s.aovs, vec![Aov::ObjectId, Aov::Albedo]);
+        let args = parse(&["s.toml", "--set", "renderer=raster", "--renderer", "raytrace"]);
+        let s = settings_from(&mut toml::Table::new(), &args).unwrap();
+        assert_eq!(s.renderer, lambert::settings::Renderer::Raytrace);
     }
 
     #[test]

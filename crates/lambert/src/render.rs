@@ -39,5 +39,6 @@ pub fn render_with_progress(scene: &Scene, settings: &RenderSettings, progress: 
         .map_err(|e| crate::Error::invalid("threads", e.to_string()))?;
     pool.install(|| match settings.renderer {
         Renderer::Raster => crate::raster::render(scene, settings, progress),
+        Renderer::Raytrace => crate::trace::render(scene, settings, progress),
     })
 }

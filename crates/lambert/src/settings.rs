@@ -16,6 +16,8 @@ pub enum Renderer {
     /// The z-buffer rasterizer.
     #[default]
     Raster,
+    /// The Whitted ray tracer ([`crate::trace`]).
+    Raytrace,
 }
 
 /// How the z-buffer stores depth (notes: "Typically 24 bits").
@@ -27,6 +29,19 @@ pub enum DepthFormat {
     Float32,
     /// 24-bit unsigned fixed point, z_w · (2²⁴ − 1) rounded to nearest.
     Fixed24,
+}
+
+/// How hidden surfaces are removed (notes: "Visibility").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Visibility {
+    /// Per-sample depth test against the z-buffer.
+    #[default]
+    ZBuffer,
+    /// Painter's algorithm: primitives sorted by depth, drawn farthest first, no depth test.
+    Painter,
+    /// A BSP tree traversed back to front for the viewpoint, no depth test.
+    Bsp,
 }
 
 /// Where each pixel's antialiasing samples lie.
@@ -63,11 +78,21 @@ pub enum Aov {
     MaterialId,
     /// Index of the triangle within its object; background u32::MAX.
     PrimitiveId,
+    /// How many times the pixel was painted (fragment writes averaged over its samples): the
+    /// wasted work of the painter's algorithm; background 0.
+    Overdraw,
+    /// The eye-space size of one depth-buffer step at the pixel's depth (for the depth format
+    /// in use): small near the near plane, large far away; background +∞.
+    DepthPrecision,
+    /// Ray tracer: accelerator node (or grid cell) visits plus primitive tests of the
+    /// pixel's primary rays, summed over its samples (a heat map of traversal cost); 0 for
+    /// the rasterizer.
+    TraversalCost,
 }
 
 impl Aov {
     /// Every AOV, in output order.
-    pub const ALL: [Aov; 9] = [
+    pub const ALL: [Aov; 12] = [
         Aov::Depth,
         Aov::ZEye,
         Aov::Distance,
@@ -77,6 +102,9 @@ impl Aov {
         Aov::ObjectId,
         Aov::MaterialId,
         Aov::PrimitiveId,
+        Aov::Overdraw,
+        Aov::DepthPrecision,
+        Aov::TraversalCost,
     ];
 
     /// The name used in settings, file names and EXR layers.
@@ -91,6 +119,9 @@ impl Aov {
             Aov::ObjectId => "object_id",
             Aov::MaterialId => "material_id",
             Aov::PrimitiveId => "primitive_id",
+            Aov::Overdraw => "overdraw",
+            Aov::DepthPrecision => "depth_precision",
+            Aov::TraversalCost => "traversal_cost",
         }
     }
 }
@@ -109,7 +140,7 @@ impl std::str::FromStr for Aov {
 ///
 /// | key | type | default | meaning |
 /// | --- | --- | --- | --- |
-/// | `renderer` | `"raster"` | raster | which pipeline |
+/// | `renderer` | `"raster"` \| `"raytrace"` | raster | which pipeline |
 /// | `width`, `height` | int | 640, 480 | image size in pixels (1 ..= 32768 each, ≤ 2^26 pixels in all) |
 /// | `spp` | int | 1 | antialiasing samples per pixel (1 ..= 64) |
 /// | `sample_pattern` | `"rotated-grid"` \| `"stratified"` | rotated-grid | sample positions |
@@ -122,9 +153,15 @@ impl std::str::FromStr for Aov {
 /// | `depth_format` | `"float32"` \| `"fixed24"` | float32 | z-buffer storage |
 /// | `depth_bias_factor` | float | 0 | polygon offset: × max depth slope |
 /// | `depth_bias_units` | float | 0 | polygon offset: × smallest depth step |
+/// | `reversed_z` | bool | false | store 1 − z_w, computed directly from 1/w (float32 only) |
+/// | `visibility` | `"zbuffer"` \| `"painter"` \| `"bsp"` | zbuffer | hidden-surface method |
 /// | `exposure` | float | 0 | stops: colour × 2^exposure before tone mapping |
 /// | `tonemap` | `"clamp"` \| `"reinhard"` \| `"aces"` | clamp | display transform for PNG |
 /// | `aovs` | list of names | [] | extra outputs (see [`Aov`]) |
+/// | `accel` | `"bvh"` \| `"grid"` \| `"list"` | bvh | ray tracer: acceleration structure |
+/// | `max_depth` | int | 5 | ray tracer: most reflection/refraction bounces (0 ..= 64) |
+/// | `fresnel` | bool | true | ray tracer: Fresnel-weight reflection and refraction of transparent materials |
+/// | `bounding_volume` | `"none"` \| `"sphere"` \| `"aabb"` \| `"obb"` \| `"kdop"` | none | ray tracer: per-object volume tested first |
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RenderSettings {
@@ -156,16 +193,32 @@ pub struct RenderSettings {
     pub depth_bias_factor: f32,
     /// Polygon offset: multiple of the smallest resolvable depth difference.
     pub depth_bias_units: f32,
+    /// Reversed-z: the buffer stores 1 − z_w (computed from 1/w, so far depths keep float
+    /// precision) and nearer means larger. Only with `depth_format = "float32"`.
+    pub reversed_z: bool,
+    /// Hidden-surface method.
+    pub visibility: Visibility,
     /// Exposure in stops.
     pub exposure: f32,
     /// Tone map for 8-bit output.
     pub tonemap: ToneMap,
     /// Extra outputs.
     pub aovs: Vec<Aov>,
+    /// Ray tracer: the acceleration structure.
+    pub accel: crate::trace::accel::AccelKind,
+    /// Ray tracer: the most reflection/refraction bounces.
+    pub max_depth: u32,
+    /// Ray tracer: Fresnel weighting of transparent materials.
+    pub fresnel: bool,
+    /// Ray tracer: the per-object bounding volume.
+    pub bounding_volume: crate::trace::bounds::BoundingVolumeKind,
 }
 
 /// The most samples per pixel the rasterizer takes.
 pub const MAX_SPP: u32 = 64;
+
+/// The largest `max_depth` (bounce count) of the ray tracer.
+pub const MAX_DEPTH: u32 = 64;
 
 impl Default for RenderSettings {
     fn default() -> Self {
@@ -184,9 +237,15 @@ impl Default for RenderSettings {
             depth_format: DepthFormat::Float32,
             depth_bias_factor: 0.0,
             depth_bias_units: 0.0,
+            reversed_z: false,
+            visibility: Visibility::ZBuffer,
             exposure: 0.0,
             tonemap: ToneMap::Clamp,
             aovs: Vec::new(),
+            accel: crate::trace::accel::AccelKind::Bvh,
+            max_depth: 5,
+            fresnel: true,
+            bounding_volume: crate::trace::bounds::BoundingVolumeKind::None,
         }
     }
 }
@@ -210,6 +269,12 @@ impl RenderSettings {
     /// Names the setting.
     pub fn validate(&self) -> Result<()> {
         crate::image::check_size(self.width, self.height)?;
+        if self.reversed_z && self.depth_format != DepthFormat::Float32 {
+            return Err(Error::invalid("reversed_z", "needs depth_format = \"float32\" (fixed point gains nothing)"));
+        }
+        if self.max_depth > MAX_DEPTH {
+            return Err(Error::invalid("max_depth", format!("{} is not in 0..={MAX_DEPTH}", self.max_depth)));
+        }
         if self.spp == 0 || self.spp > MAX_SPP {
             return Err(Error::invalid("spp", format!("{} is not in 1..={MAX_SPP}", self.spp)));
         }

@@ -32,12 +32,28 @@ pub struct ClippedTri {
     pub bary: [Vec3; 3],
 }
 
-/// One chunk of one object's triangles, binned.
-pub struct Item {
+/// A triangle, or a part of one, in an explicit drawing order (the painter's algorithm and
+/// BSP traversal produce these).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeqPrim {
     /// Index into the draws.
     pub draw: u32,
-    /// First triangle of the chunk within the object's mesh.
+    /// Triangle within the draw's mesh.
+    pub tri: u32,
+    /// The corners as barycentric coordinates in that triangle, or `None` for the whole
+    /// triangle.
+    pub bary: Option<[Vec3; 3]>,
+}
+
+/// One chunk of triangles, binned: either a run of one object's triangles (z-buffer order) or
+/// a run of an explicit sequence.
+pub struct Item {
+    /// Index into the draws (for a run of one object's triangles).
+    pub draw: u32,
+    /// First triangle of the run within the object's mesh.
     pub first_tri: u32,
+    /// For a run of a sequence: (draw, triangle) of each local triangle.
+    pub prims: Vec<(u32, u32)>,
     /// `refs[tile_start[t]..tile_start[t + 1]]` are the triangles that may cover tile t.
     pub tile_start: Vec<u32>,
     /// Triangle references: a local index (< [`CHUNK`]) or [`CLIPPED_FLAG`] | clipped index.
@@ -46,6 +62,18 @@ pub struct Item {
     pub clipped: Vec<ClippedTri>,
     /// Flat shading: one colour per local triangle (front, back), when the draw is flat.
     pub flat: Vec<[Vec3; 2]>,
+}
+
+impl Item {
+    /// The (draw, triangle) of local triangle `local`.
+    #[inline]
+    pub fn source(&self, local: u32) -> (u32, u32) {
+        if self.prims.is_empty() {
+            (self.draw, self.first_tri + local)
+        } else {
+            self.prims[local as usize]
+        }
+    }
 }
 
 /// The tile grid of an image.
@@ -136,8 +164,13 @@ pub struct TriangleContext<'a> {
     pub span: SampleSpan,
 }
 
-/// Runs the triangle stage over all draws.
-pub fn bin_all(ctx: &TriangleContext, draws: &[Draw]) -> Vec<Item> {
+/// Runs the triangle stage over all draws, in submission order (objects in scene order,
+/// triangles in mesh order), or over an explicit sequence.
+pub fn bin_all(ctx: &TriangleContext, draws: &[Draw], sequence: Option<&[SeqPrim]>) -> Vec<Item> {
+    if let Some(seq) = sequence {
+        let chunks: Vec<&[SeqPrim]> = seq.chunks(CHUNK).collect();
+        return chunks.par_iter().map(|c| bin_chunk(ctx, draws, Run::Sequence(c))).collect();
+    }
     let mut work = Vec::new();
     for (d, draw) in draws.iter().enumerate() {
         let n = draw.mesh.indices.len();
@@ -145,16 +178,29 @@ pub fn bin_all(ctx: &TriangleContext, draws: &[Draw]) -> Vec<Item> {
             work.push((d as u32, start as u32, (n - start).min(CHUNK) as u32));
         }
     }
-    work.par_iter().map(|&(d, first, count)| bin_chunk(ctx, &draws[d as usize], d, first, count)).collect()
+    work.par_iter().map(|&(d, first, count)| bin_chunk(ctx, draws, Run::Mesh { draw: d, first, count })).collect()
 }
 
-fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32) -> Item {
+/// What one item holds.
+#[derive(Clone, Copy)]
+enum Run<'a> {
+    Mesh { draw: u32, first: u32, count: u32 },
+    Sequence(&'a [SeqPrim]),
+}
+
+fn bin_chunk(ctx: &TriangleContext, draws: &[Draw], run: Run) -> Item {
     let grid = ctx.grid;
     let mut clipped = Vec::new();
-    let mut flat = Vec::new();
-    if draw.mode == ShadingMode::Flat {
-        flat = vec![[Vec3::ZERO; 2]; count as usize];
-    }
+    let count = match run {
+        Run::Mesh { count, .. } => count,
+        Run::Sequence(s) => s.len() as u32,
+    };
+    let any_flat = match run {
+        Run::Mesh { draw, .. } => draws[draw as usize].mode == ShadingMode::Flat,
+        Run::Sequence(s) => s.iter().any(|p| draws[p.draw as usize].mode == ShadingMode::Flat),
+    };
+    let flat = if any_flat { vec![[Vec3::ZERO; 2]; count as usize] } else { Vec::new() };
+    let mut flat = flat;
     // (tile range, reference) per surviving triangle, then a counting sort by tile.
     let mut entries: Vec<([u16; 4], u32)> = Vec::with_capacity(count as usize);
     let tile_shift = TILE.trailing_zeros();
@@ -170,13 +216,52 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
         ));
     };
     for local in 0..count {
-        let tri = draw.mesh.indices[(first + local) as usize];
+        let (d, t, part) = match run {
+            Run::Mesh { draw, first, .. } => (draw, first + local, None),
+            Run::Sequence(s) => (s[local as usize].draw, s[local as usize].tri, s[local as usize].bary),
+        };
+        let draw = &draws[d as usize];
+        let tri = draw.mesh.indices[t as usize];
         let [i0, i1, i2] = tri.map(|i| i as usize);
+        let mut any = false;
+        if let Some(bary) = part {
+            // A fragment of the triangle: its corners in clip space are the barycentric blends
+            // of the triangle's (projection is linear in homogeneous coordinates); it always
+            // goes through the clipper, which keeps barycentrics in the original triangle.
+            let clip = [i0, i1, i2].map(|i| draw.clip_from_object * draw.mesh.positions[i].extend(1.0));
+            let corners = bary.map(|b| clip[0] * b.x + clip[1] * b.y + clip[2] * b.z);
+            let codes = corners.map(super::clip::outcode);
+            if codes[0] & codes[1] & codes[2] == 0 {
+                let poly = clip_triangle(corners, codes);
+                let pv = poly.vertices();
+                if pv.len() >= 3 {
+                    let sv: Vec<ScreenVertex> = pv.iter().map(|c| ctx.window.to_screen(c.pos)).collect();
+                    let compose = |b: Vec3| bary[0] * b.x + bary[1] * b.y + bary[2] * b.z;
+                    for k in 1..pv.len() - 1 {
+                        let v = [sv[0], sv[k], sv[k + 1]];
+                        let area = signed_area2(&v);
+                        if area == 0 || (draw.cull_back && !is_front(area, draw.front_ccw)) {
+                            continue;
+                        }
+                        if let Some(b) = pixel_bounds(&v, ctx.span, grid.width, grid.height) {
+                            let idx = clipped.len() as u32;
+                            let bary = [compose(pv[0].bary), compose(pv[k].bary), compose(pv[k + 1].bary)];
+                            clipped.push(ClippedTri { parent: local, v, bary });
+                            push(b, CLIPPED_FLAG | idx, &mut entries);
+                            any = true;
+                        }
+                    }
+                }
+            }
+            if any && draw.mode == ShadingMode::Flat {
+                flat[local as usize] = flat_color(ctx, draw, [i0, i1, i2]);
+            }
+            continue;
+        }
         let codes: [Outcode; 3] = [draw.outcode[i0], draw.outcode[i1], draw.outcode[i2]];
         if codes[0] & codes[1] & codes[2] != 0 {
             continue; // trivially outside one plane
         }
-        let mut any = false;
         if codes[0] | codes[1] | codes[2] == 0 {
             let v = [draw.screen[i0], draw.screen[i1], draw.screen[i2]];
             let area = signed_area2(&v);
@@ -235,7 +320,11 @@ fn bin_chunk(ctx: &TriangleContext, draw: &Draw, d: u32, first: u32, count: u32)
             }
         }
     }
-    Item { draw: d, first_tri: first, tile_start, refs, clipped, flat }
+    let (draw, first_tri, prims) = match run {
+        Run::Mesh { draw, first, .. } => (draw, first, Vec::new()),
+        Run::Sequence(s) => (0, 0, s.iter().map(|p| (p.draw, p.tri)).collect()),
+    };
+    Item { draw, first_tri, prims, tile_start, refs, clipped, flat }
 }
 
 /// Flat shading: one illumination evaluation per polygon, at its centroid

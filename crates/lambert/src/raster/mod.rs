@@ -28,6 +28,7 @@ pub mod edge;
 pub mod shade;
 pub mod tile;
 pub mod vertex;
+pub mod visibility;
 pub mod zbuffer;
 
 use crate::camera::Viewport;
@@ -38,7 +39,7 @@ use crate::math::Vec3;
 use crate::render::Progress;
 use crate::sampling::sample_offsets;
 use crate::scene::{Geometry, Scene};
-use crate::settings::{Aov, RenderSettings, SamplePattern};
+use crate::settings::{Aov, RenderSettings, SamplePattern, Visibility};
 use crate::shading::ShadingMode;
 use crate::{Error, Result};
 use bin::{SampleSpan, TileGrid, CLIPPED_FLAG, TILE};
@@ -67,7 +68,12 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
         clock = std::time::Instant::now();
     };
     let vp = Viewport::new(settings.width, settings.height);
-    let window = WindowMap::new(vp);
+    let (near, far) = camera.projection.near_far();
+    let window = if settings.reversed_z {
+        WindowMap::new(vp).with_reversed_z(near, far, camera.projection.is_perspective())
+    } else {
+        WindowMap::new(vp)
+    };
     let clip_from_world = camera.clip_from_world(vp.aspect());
     let viewer =
         Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
@@ -113,6 +119,13 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                 mode,
                 front_ccw: !o.world_from_object.swaps_handedness(),
                 cull_back: settings.cull_backfaces,
+                raster: tile::DrawRaster {
+                    front_ccw: !o.world_from_object.swaps_handedness(),
+                    depth_bias: [
+                        settings.depth_bias_factor + material.depth_bias_factor,
+                        settings.depth_bias_units + material.depth_bias_units,
+                    ],
+                },
                 clip_from_object: out.clip_from_object,
                 screen: out.screen,
                 outcode: out.outcode,
@@ -137,7 +150,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     };
     let grid = TileGrid::new(settings.width, settings.height);
     let tctx = bin::TriangleContext { window, grid, lights: &scene.lights, viewer, specular: settings.specular, span };
-    let items = bin::bin_all(&tctx, &draws);
+    let items = bin::bin_all(&tctx, &draws, None);
     lap("triangle setup and binning", &mut stats);
     stats.push(("triangles submitted".into(), draws.iter().map(|d| d.mesh.indices.len()).sum::<usize>() as f64));
     stats.push(("triangle-tile pairs binned".into(), items.iter().map(|i| i.refs.len()).sum::<usize>() as f64));
@@ -153,8 +166,11 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
         background: scene.background,
         format: settings.depth_format,
         want_aovs: !settings.aovs.is_empty(),
+        reversed: settings.reversed_z,
+        near_far_perspective: (near, far, camera.projection.is_perspective()),
     };
 
+    let count_writes = settings.aovs.contains(&Aov::Overdraw);
     let done = AtomicU64::new(0);
     let total = grid.count() as u64;
 
@@ -193,20 +209,41 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                     shared_pattern: shared,
                     span,
                     format: settings.depth_format,
-                    bias_factor: settings.depth_bias_factor,
-                    bias_units: settings.depth_bias_units,
+                    reversed: settings.reversed_z,
+                    depth_test: settings.visibility == Visibility::ZBuffer,
+                    count_writes,
                 };
-                buf.reset(w, h, spp, settings.depth_format);
+                buf.reset(w, h, spp, settings.depth_format, settings.reversed_z, count_writes);
                 for (ii, item) in items.iter().enumerate() {
-                    let draw = &draws[item.draw as usize];
                     let refs = &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize];
-                    for &r in refs {
-                        let v = if r & CLIPPED_FLAG != 0 {
-                            item.clipped[(r & !CLIPPED_FLAG) as usize].v
-                        } else {
-                            draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.screen[k as usize])
-                        };
-                        raster.triangle(buf, v, draw.front_ccw, ii as u32, r);
+                    if item.prims.is_empty() {
+                        // A run of one object's triangles: the common, fast case.
+                        let draw = &draws[item.draw as usize];
+                        for &r in refs {
+                            let v = if r & CLIPPED_FLAG != 0 {
+                                item.clipped[(r & !CLIPPED_FLAG) as usize].v
+                            } else {
+                                draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.screen[k as usize])
+                            };
+                            raster.triangle(buf, v, draw.raster, ii as u32, r);
+                        }
+                    } else {
+                        for &r in refs {
+                            let (v, local) = if r & CLIPPED_FLAG != 0 {
+                                let c = &item.clipped[(r & !CLIPPED_FLAG) as usize];
+                                (c.v, c.parent)
+                            } else {
+                                (Default::default(), r)
+                            };
+                            let (d, tri) = item.source(local);
+                            let draw = &draws[d as usize];
+                            let v = if r & CLIPPED_FLAG != 0 {
+                                v
+                            } else {
+                                draw.mesh.indices[tri as usize].map(|k| draw.screen[k as usize])
+                            };
+                            raster.triangle(buf, v, draw.raster, ii as u32, r);
+                        }
                     }
                 }
                 let out =
@@ -267,8 +304,10 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
             let rep = if shared { shared_rep } else { nearest_centre(&offsets[pix * spp..pix * spp + spp]) };
             let mut acc = Sample::background(Vec3::ZERO);
             let (mut c, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+            let mut overdraw = 0.0;
             for s in 0..spp {
                 let smp = ctx.shade(buf, pix * spp + s);
+                overdraw += smp.overdraw;
                 c += smp.color;
                 nw += smp.n_world;
                 nc += smp.n_camera;
@@ -281,6 +320,7 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
             acc.n_world = nw * inv;
             acc.n_camera = nc * inv;
             acc.albedo = albedo * inv;
+            acc.overdraw = overdraw * inv;
             let o = y * out.stride + out.x0 + x;
             out.color[o] = acc.color;
             samples[o] = acc;
@@ -309,6 +349,9 @@ fn assemble(settings: &RenderSettings, color: Vec<Vec3>, samples: Vec<Sample>) -
                     Aov::ObjectId => AovImage::Id(im.map(|s| s.object)),
                     Aov::MaterialId => AovImage::Id(im.map(|s| s.material)),
                     Aov::PrimitiveId => AovImage::Id(im.map(|s| s.primitive)),
+                    Aov::Overdraw => AovImage::Scalar(im.map(|s| s.overdraw)),
+                    Aov::DepthPrecision => AovImage::Scalar(im.map(|s| s.depth_precision)),
+                    Aov::TraversalCost => AovImage::Scalar(im.map(|_| 0.0)),
                 };
                 (a, img)
             })

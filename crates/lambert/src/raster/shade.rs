@@ -38,6 +38,11 @@ pub struct ShadeContext<'a> {
     pub format: DepthFormat,
     /// Whether any AOV beyond colour is wanted.
     pub want_aovs: bool,
+    /// Reversed-z keys.
+    pub reversed: bool,
+    /// The camera's near and far planes and whether it is a perspective one, for the depth
+    /// precision AOV.
+    pub near_far_perspective: (f32, f32, bool),
 }
 
 /// The shaded result of one sample.
@@ -63,6 +68,10 @@ pub struct Sample {
     pub material: u32,
     /// Primitive id.
     pub primitive: u32,
+    /// Fragment writes (averaged over the pixel's samples when resolved).
+    pub overdraw: f32,
+    /// Eye-space size of one depth step here.
+    pub depth_precision: f32,
 }
 
 impl Sample {
@@ -79,6 +88,8 @@ impl Sample {
             object: NO_ID,
             material: NO_ID,
             primitive: NO_ID,
+            overdraw: 0.0,
+            depth_precision: f32::INFINITY,
         }
     }
 }
@@ -100,7 +111,6 @@ impl<'a> ShadeContext<'a> {
     #[inline]
     fn locate(&self, buf: &SampleBuffer, i: usize) -> Fragment<'a> {
         let item = &self.items[buf.item[i] as usize];
-        let draw = &self.draws[item.draw as usize];
         let r = buf.tri[i];
         let back = r & BACK_FLAG != 0;
         let r = r & !BACK_FLAG;
@@ -111,11 +121,13 @@ impl<'a> ShadeContext<'a> {
             let q = Vec3::new(l0 * c.v[0].inv_w, l1 * c.v[1].inv_w, l2 * c.v[2].inv_w);
             let q = q / (q.x + q.y + q.z);
             let b = c.bary[0] * q.x + c.bary[1] * q.y + c.bary[2] * q.z;
-            let prim = item.first_tri + c.parent;
+            let (d, prim) = item.source(c.parent);
+            let draw = &self.draws[d as usize];
             let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
             Fragment { draw, item, local: c.parent, prim, idx, b, back }
         } else {
-            let prim = item.first_tri + r;
+            let (d, prim) = item.source(r);
+            let draw = &self.draws[d as usize];
             let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
             let q = Vec3::new(
                 l0 * draw.screen[idx[0]].inv_w,
@@ -179,11 +191,29 @@ impl<'a> ShadeContext<'a> {
         self.color(&f).0
     }
 
+    /// The eye-space size of one depth step at distance `d` in front of the camera, for
+    /// stored depth value `z`: the step (2⁻²⁴ for fixed24, one ulp of z for float32) divided
+    /// by |∂z/∂d|, which is fn/((f − n)d²) for a perspective camera (both for z_w and for
+    /// reversed z_r) and 1/(f − n) for an orthographic one.
+    pub fn depth_precision(&self, z: f32, d: f32) -> f32 {
+        let (n, f, perspective) = self.near_far_perspective;
+        let step = match self.format {
+            DepthFormat::Fixed24 => 1.0 / super::zbuffer::FIXED24_MAX as f32,
+            DepthFormat::Float32 => super::zbuffer::resolvable_step(DepthFormat::Float32, z),
+        };
+        if perspective {
+            step * (f - n) * d * d / (f * n)
+        } else {
+            step * (f - n)
+        }
+    }
+
     /// Shades sample `i` of `buf`, with every AOV value.
     #[inline]
     pub fn shade(&self, buf: &SampleBuffer, i: usize) -> Sample {
+        let overdraw = buf.writes.get(i).map_or(0.0, |&w| w as f32);
         if buf.item[i] == EMPTY {
-            return Sample::background(self.background);
+            return Sample { overdraw, ..Sample::background(self.background) };
         }
         let f = self.locate(buf, i);
         let (color, normal, p) = self.color(&f);
@@ -193,9 +223,16 @@ impl<'a> ShadeContext<'a> {
             None => Vec3::ONE,
         };
         let p_eye = self.camera_from_world.transform_point3(p);
+        let depth = if self.reversed {
+            super::zbuffer::key_depth_reversed(buf.depth[i])
+        } else {
+            key_depth(self.format, buf.depth[i])
+        };
         Sample {
             color,
-            depth: key_depth(self.format, buf.depth[i]),
+            depth,
+            overdraw,
+            depth_precision: self.depth_precision(depth, -p_eye.z),
             z_eye: p_eye.z,
             distance: p_eye.length(),
             n_world: normal,

@@ -11,7 +11,7 @@
 use super::bin::{is_front, pixel_bounds, signed_area2, SampleSpan, CLIPPED_FLAG};
 use super::edge::{EdgeFunction, FIXED_ONE, SUBPIXEL_BITS};
 use super::vertex::ScreenVertex;
-use super::zbuffer::{clear_key, depth_key, polygon_offset, DepthFormat};
+use super::zbuffer::{clear_key, depth_key, depth_key_reversed, polygon_offset, DepthFormat};
 
 /// Flag in a sample's triangle reference: the triangle is back-facing.
 pub const BACK_FLAG: u32 = 1 << 31;
@@ -36,25 +36,48 @@ pub struct SampleBuffer {
     pub l1: Vec<f32>,
     /// Screen-space barycentric of the triangle's third original vertex.
     pub l2: Vec<f32>,
+    /// Fragment writes per sample (only counted when asked for: the overdraw AOV).
+    pub writes: Vec<u16>,
 }
 
 impl SampleBuffer {
     /// A cleared buffer.
     pub fn new(width: u32, height: u32, spp: u32, format: DepthFormat) -> Self {
-        let mut b =
-            Self { width: 0, height: 0, spp: 0, depth: vec![], item: vec![], tri: vec![], l1: vec![], l2: vec![] };
-        b.reset(width, height, spp, format);
+        let mut b = Self {
+            width: 0,
+            height: 0,
+            spp: 0,
+            depth: vec![],
+            item: vec![],
+            tri: vec![],
+            l1: vec![],
+            l2: vec![],
+            writes: vec![],
+        };
+        b.reset(width, height, spp, format, false, false);
         b
     }
 
     /// Clears the buffer for a tile of `width × height` pixels, reusing its memory. Only
     /// the depth and the coverage are cleared: the other fields are read only where a
     /// triangle was written.
-    pub fn reset(&mut self, width: u32, height: u32, spp: u32, format: DepthFormat) {
+    pub fn reset(
+        &mut self,
+        width: u32,
+        height: u32,
+        spp: u32,
+        format: DepthFormat,
+        reversed: bool,
+        count_writes: bool,
+    ) {
         let n = (width * height * spp) as usize;
         (self.width, self.height, self.spp) = (width, height, spp);
         self.depth.clear();
-        self.depth.resize(n, clear_key(format));
+        self.depth.resize(n, if reversed { u32::MAX } else { clear_key(format) });
+        self.writes.clear();
+        if count_writes {
+            self.writes.resize(n, 0);
+        }
         self.item.clear();
         self.item.resize(n, EMPTY);
         for v in [&mut self.l1, &mut self.l2] {
@@ -62,6 +85,20 @@ impl SampleBuffer {
         }
         self.tri.resize(n, 0);
     }
+}
+
+/// What the scan converter needs of a triangle's object.
+#[derive(Clone, Copy, Debug)]
+pub struct DrawRaster {
+    /// Whether counter-clockwise (in NDC) triangles are front faces.
+    pub front_ccw: bool,
+    /// Polygon offset (factor, units): the render setting plus the material's.
+    pub depth_bias: [f32; 2],
+}
+
+impl DrawRaster {
+    /// An unbiased object with the usual winding.
+    pub const PLAIN: Self = Self { front_ccw: true, depth_bias: [0.0, 0.0] };
 }
 
 /// Where the tile is and how its samples are placed.
@@ -79,17 +116,21 @@ pub struct TileRaster<'a> {
     pub span: SampleSpan,
     /// Depth storage.
     pub format: DepthFormat,
-    /// Polygon offset factor.
-    pub bias_factor: f32,
-    /// Polygon offset units.
-    pub bias_units: f32,
+    /// Reversed-z keys (see [`super::zbuffer::depth_key_reversed`]).
+    pub reversed: bool,
+    /// The z-buffer test; off for the painter's algorithm and BSP order (every fragment is
+    /// painted over what is there).
+    pub depth_test: bool,
+    /// Count fragment writes per sample.
+    pub count_writes: bool,
 }
 
 impl TileRaster<'_> {
     /// Rasterizes one triangle into `buf`. `reference` identifies it (item-local index,
     /// possibly with [`CLIPPED_FLAG`]).
     #[inline]
-    pub fn triangle(&self, buf: &mut SampleBuffer, v: [ScreenVertex; 3], front_ccw: bool, item: u32, reference: u32) {
+    pub fn triangle(&self, buf: &mut SampleBuffer, v: [ScreenVertex; 3], draw: DrawRaster, item: u32, reference: u32) {
+        let front_ccw = draw.front_ccw;
         debug_assert!(reference & BACK_FLAG == 0 && (reference & !CLIPPED_FLAG) < CLIPPED_FLAG);
         // The pixels whose samples may lie in the bounding box, clipped to the tile.
         let Some(b) = pixel_bounds(&v, self.span, u32::MAX >> 1, u32::MAX >> 1) else { return };
@@ -140,11 +181,18 @@ impl TileRaster<'_> {
                 p[0][1] as f32 / FIXED_ONE as f32,
             )
         };
-        let offset = if self.bias_factor == 0.0 && self.bias_units == 0.0 {
+        let [bias_factor, bias_units] = draw.depth_bias;
+        let offset = if bias_factor == 0.0 && bias_units == 0.0 {
             0.0
         } else {
             let max_z = v[0].z.max(v[1].z).max(v[2].z);
-            polygon_offset(self.format, self.bias_factor, self.bias_units, a_z, b_z, max_z)
+            let o = polygon_offset(self.format, bias_factor, bias_units, a_z, b_z, max_z);
+            // The offset pushes away from the viewer: towards smaller z_r with reversed-z.
+            if self.reversed {
+                -o
+            } else {
+                o
+            }
         };
         let z0 = v[0].z + offset;
         let tri_ref = reference | if back { BACK_FLAG } else { 0 };
@@ -152,8 +200,12 @@ impl TileRaster<'_> {
         let tw = buf.width as usize;
         let to_px = 1.0 / FIXED_ONE as f32;
 
+        let (depth_test, count) = (self.depth_test, self.count_writes);
         let mut write = |i: usize, key: u32, l1: f32, l2: f32| {
-            if key < buf.depth[i] {
+            if !depth_test || key < buf.depth[i] {
+                if count {
+                    buf.writes[i] = buf.writes[i].saturating_add(1);
+                }
                 buf.depth[i] = key;
                 buf.item[i] = item;
                 buf.tri[i] = tri_ref;
@@ -180,7 +232,7 @@ impl TileRaster<'_> {
                 for k in 0..=(px1 - px0) as usize {
                     if (w0 | w1 | w2) >= 0 {
                         let z = z_row + a_z * k as f32;
-                        let key = depth_key(self.format, z);
+                        let key = if self.reversed { depth_key_reversed(z) } else { depth_key(self.format, z) };
                         write(row + k, key, (w1 - b1) as f32 * inv_area32, (w2 - b2) as f32 * inv_area32);
                     }
                     w0 += sa0;
@@ -206,7 +258,7 @@ impl TileRaster<'_> {
                         continue;
                     }
                     let z = z0 + a_z * (sx as f32 * to_px - zx0) + b_z * (sy as f32 * to_px - zy0);
-                    let key = depth_key(self.format, z);
+                    let key = if self.reversed { depth_key_reversed(z) } else { depth_key(self.format, z) };
                     write(pix * spp + s, key, w1 as f32 * inv_area32, w2 as f32 * inv_area32);
                 }
             }
@@ -231,8 +283,9 @@ mod tests {
                 SampleSpan::WHOLE_PIXEL
             },
             format,
-            bias_factor: 0.0,
-            bias_units: 0.0,
+            reversed: false,
+            depth_test: true,
+            count_writes: false,
         }
     }
 
@@ -281,7 +334,7 @@ mod tests {
         for (k, t) in tris.iter().enumerate() {
             let v = t.map(|i| verts[i]);
             let mut buf = SampleBuffer::new(size, size, spp, DepthFormat::Float32);
-            r.triangle(&mut buf, v, true, 0, k as u32);
+            r.triangle(&mut buf, v, DrawRaster::PLAIN, 0, k as u32);
             for (c, it) in counts.iter_mut().zip(&buf.item) {
                 *c += (*it != EMPTY) as u32;
             }
@@ -337,7 +390,7 @@ mod tests {
             },
         ];
         let mut buf = SampleBuffer::new(32, 32, 1, DepthFormat::Float32);
-        r.triangle(&mut buf, v, true, 0, 0);
+        r.triangle(&mut buf, v, DrawRaster::PLAIN, 0, 0);
         // The plane through the three (x, y, z) points.
         let p = v.map(|s| crate::math::Vec3::new(s.x as f32 / 256.0, s.y as f32 / 256.0, s.z));
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
@@ -375,7 +428,7 @@ mod tests {
         for order in [[0.3f32, 0.6], [0.6, 0.3]] {
             let mut buf = SampleBuffer::new(16, 16, 1, DepthFormat::Fixed24);
             for (k, z) in order.iter().enumerate() {
-                r.triangle(&mut buf, tri(*z), true, k as u32, 0);
+                r.triangle(&mut buf, tri(*z), DrawRaster::PLAIN, k as u32, 0);
             }
             let near_item = order.iter().position(|&z| z == 0.3).unwrap() as u32;
             assert_eq!(buf.item[0], near_item);

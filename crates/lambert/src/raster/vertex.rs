@@ -22,7 +22,8 @@ pub struct ScreenVertex {
     pub fx: f32,
     /// y in pixels before snapping.
     pub fy: f32,
-    /// Window depth z_w = (z_ndc + 1)/2.
+    /// Window depth z_w = (z_ndc + 1)/2 (with reversed-z: z_r = 1 − z_w, see
+    /// [`super::zbuffer`]).
     pub z: f32,
     /// 1/w, for perspective-correct interpolation.
     pub inv_w: f32,
@@ -33,12 +34,23 @@ pub struct ScreenVertex {
 pub struct WindowMap {
     half_w: f32,
     half_h: f32,
+    /// Reversed-z: z_r = a·(1/w) − b for a perspective camera, 1 − z_w for an orthographic one.
+    reversed: Option<(f32, f32, bool)>,
 }
 
 impl WindowMap {
     /// For a viewport.
     pub fn new(vp: Viewport) -> Self {
-        Self { half_w: vp.width as f32 * 0.5, half_h: vp.height as f32 * 0.5 }
+        Self { half_w: vp.width as f32 * 0.5, half_h: vp.height as f32 * 0.5, reversed: None }
+    }
+
+    /// With reversed-z for a camera of planes `near`, `far`: the depth is
+    /// z_r = n(f − d)/(d(f − n)) = (nf/(f − n))·(1/w) − n/(f − n) (perspective, w = d).
+    pub fn with_reversed_z(mut self, near: f32, far: f32, perspective: bool) -> Self {
+        let a = near * far / (far - near);
+        let b = near / (far - near);
+        self.reversed = Some((a, b, perspective));
+        self
     }
 
     /// Perspective divide and viewport: clip → window (x, y snapped to fixed point).
@@ -47,7 +59,12 @@ impl WindowMap {
         let inv_w = 1.0 / c.w;
         let (x, y, z) = (c.x * inv_w, c.y * inv_w, c.z * inv_w);
         let (fx, fy) = ((x + 1.0) * self.half_w, (1.0 - y) * self.half_h);
-        ScreenVertex { x: snap(fx), y: snap(fy), fx, fy, z: (z + 1.0) * 0.5, inv_w }
+        let z = match self.reversed {
+            None => (z + 1.0) * 0.5,
+            Some((a, b, true)) => a * inv_w - b,
+            Some((_, _, false)) => 1.0 - (z + 1.0) * 0.5,
+        };
+        ScreenVertex { x: snap(fx), y: snap(fy), fx, fy, z, inv_w }
     }
 }
 
@@ -100,6 +117,8 @@ pub struct Draw<'a> {
     pub front_ccw: bool,
     /// Whether back faces are dropped.
     pub cull_back: bool,
+    /// What the scan converter needs (winding, polygon offset).
+    pub raster: super::tile::DrawRaster,
     /// Clip from object space (clip coordinates are recomputed for the few triangles that
     /// need clipping).
     pub clip_from_object: Mat4,

@@ -26,6 +26,12 @@ pub use crate::settings::DepthFormat;
 /// The largest 24-bit depth.
 pub const FIXED24_MAX: u32 = (1 << 24) - 1;
 
+/// Reversed-z (a beyond-the-notes option, float32 only): the buffer holds
+/// z_r = 1 − z_w = n(f − d)/(d(f − n)), computed directly from 1/w rather than as 1 − z_w, so the
+/// float's dense exponents near 0 serve the far range instead of being wasted near 1; nearer is
+/// larger, so the stored key is the bitwise complement of z_r's bits (the less-than test then
+/// still means "nearer"). See [`depth_key_reversed`].
+///
 /// The cleared value of the buffer: the far plane, in `format`.
 #[inline]
 pub fn clear_key(format: DepthFormat) -> u32 {
@@ -44,6 +50,20 @@ pub fn depth_key(format: DepthFormat, z: f32) -> u32 {
         DepthFormat::Float32 => (z + 0.0).to_bits(),
         DepthFormat::Fixed24 => (z * FIXED24_MAX as f32).round() as u32,
     }
+}
+
+/// The key of a reversed depth z_r ∈ [0, 1] (1 = near plane): `!bits(z_r)`, so that a
+/// larger z_r (nearer) gives a smaller key. The cleared value, z_r = 0 at the far plane, is
+/// `u32::MAX`.
+#[inline]
+pub fn depth_key_reversed(z_r: f32) -> u32 {
+    !((z_r.clamp(0.0, 1.0) + 0.0).to_bits())
+}
+
+/// The reversed depth a key stands for.
+#[inline]
+pub fn key_depth_reversed(key: u32) -> f32 {
+    f32::from_bits(!key)
 }
 
 /// The window depth a key stands for.
@@ -103,6 +123,16 @@ mod tests {
         let (a, b) = (0.25f32, 0.25f32 + 2e-8);
         assert_eq!(depth_key(DepthFormat::Fixed24, a), depth_key(DepthFormat::Fixed24, b));
         assert!(depth_key(DepthFormat::Float32, a) < depth_key(DepthFormat::Float32, b));
+    }
+
+    #[test]
+    fn reversed_keys_order_nearer_first() {
+        assert_eq!(depth_key_reversed(0.0), u32::MAX);
+        assert!(depth_key_reversed(0.9) < depth_key_reversed(0.1));
+        assert_eq!(key_depth_reversed(depth_key_reversed(0.375)), 0.375);
+        // Far away (z_r near 0) reversed floats still tell 1e-9 apart; z_w near 1 cannot.
+        assert_ne!(depth_key_reversed(2e-9), depth_key_reversed(3e-9));
+        assert_eq!(depth_key(DepthFormat::Float32, 1.0 - 2e-9), depth_key(DepthFormat::Float32, 1.0 - 3e-9));
     }
 
     #[test]

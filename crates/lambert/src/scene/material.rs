@@ -45,6 +45,7 @@ pub struct TextureSlots {
 /// | `glossiness` | 0 | blur of reflections (distributed ray tracing) |
 /// | `shading` | the render setting | flat, gouraud or phong for this material |
 /// | `double_sided` | true | shade back faces with the flipped normal |
+/// | `depth_bias_factor`, `depth_bias_units` | 0 | polygon offset of this material, added to the render setting's (negative pulls towards the viewer: decals) |
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// A name, for messages and `info`.
@@ -75,6 +76,10 @@ pub struct Material {
     /// which faces away: they are lit as seen). Culling is the render setting
     /// `cull_backfaces`.
     pub double_sided: bool,
+    /// Polygon offset factor of this material (× max depth slope), added to the render's.
+    pub depth_bias_factor: f32,
+    /// Polygon offset units of this material (× smallest depth step), added to the render's.
+    pub depth_bias_units: f32,
 }
 
 impl Default for Material {
@@ -100,6 +105,8 @@ impl Material {
             textures: TextureSlots::default(),
             shading: None,
             double_sided: true,
+            depth_bias_factor: 0.0,
+            depth_bias_units: 0.0,
         }
     }
 

@@ -6,6 +6,7 @@
 //! - [`ShadingMode`]: where the rasterizer evaluates it (flat, Gouraud, Phong).
 
 pub mod illumination;
+pub mod optics;
 
 pub use illumination::{illuminate, NoOcclusion, Occluder, SurfaceMaterial, SurfacePoint};
 

@@ -66,6 +66,8 @@ impl Builder<'_> {
                 textures: Default::default(),
                 shading: m.shading,
                 double_sided: m.double_sided.unwrap_or(base.double_sided),
+                depth_bias_factor: m.depth_bias_factor.unwrap_or(base.depth_bias_factor),
+                depth_bias_units: m.depth_bias_units.unwrap_or(base.depth_bias_units),
             };
             if mat.ior == 0.0 {
                 return Err(ctx.error(&span, Some("ior"), &label, "ior must be > 0"));

@@ -166,6 +166,8 @@ pub(super) struct MaterialDef {
     pub glossiness: Option<f32>,
     pub shading: Option<crate::shading::ShadingMode>,
     pub double_sided: Option<bool>,
+    pub depth_bias_factor: Option<f32>,
+    pub depth_bias_units: Option<f32>,
     pub diffuse_texture: Option<String>,
     pub specular_texture: Option<String>,
     pub normal_texture: Option<String>,

@@ -1,1 +1,392 @@
-//! Acceleration structures (being written).
+//! Acceleration structures for ray casting: which primitives a ray may hit, nearest first.
+//!
+//! Three structures, chosen by the render setting `accel` ([`AccelKind`]):
+//! - [`list`]: brute force, every primitive tested (the reference);
+//! - [`grid`]: a uniform grid with 3D-DDA traversal and mailboxing;
+//! - [`bvh`]: a binned-SAH bounding volume hierarchy ([`build`]), multi-threaded build,
+//!   collapsed into a flat 4-wide tree traversed nearest child first.
+//!
+//! Two front ends share them:
+//! - [`Accel`]: any set of primitives known by their boxes; the caller supplies the
+//!   primitive test as a closure (analytic shapes, instances: the top level);
+//! - [`TriangleAccel`]: triangle meshes with the watertight ray–triangle test of
+//!   [`triangle`] built in, the triangles copied into the structure's leaf order (the fast
+//!   path, and the bottom level of instancing).
+//!
+//! Every query takes a [`TraversalStats`] that it increments (nodes or cells visited,
+//! primitives tested) for the traversal-cost visualisation and the statistics.
+
+pub mod bench;
+pub mod build;
+pub mod bvh;
+pub mod grid;
+pub mod list;
+pub mod triangle;
+
+use crate::geometry::{Aabb, Ray};
+use crate::math::Vec3;
+use bvh::Bvh;
+use grid::Grid;
+use list::List;
+use triangle::{PackedTri, RayTri};
+
+/// Which structure (the render setting `accel`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AccelKind {
+    /// Brute force: every primitive tested.
+    List,
+    /// Uniform grid with 3D-DDA traversal.
+    Grid,
+    /// Bounding volume hierarchy (binned SAH, 4-wide).
+    #[default]
+    Bvh,
+}
+
+impl AccelKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [AccelKind; 3] = [AccelKind::List, AccelKind::Grid, AccelKind::Bvh];
+
+    /// The setting's name: `list`, `grid` or `bvh`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AccelKind::List => "list",
+            AccelKind::Grid => "grid",
+            AccelKind::Bvh => "bvh",
+        }
+    }
+}
+
+impl std::fmt::Display for AccelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for AccelKind {
+    type Err = crate::Error;
+
+    fn from_str(s: &str) -> crate::Result<Self> {
+        AccelKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| crate::Error::invalid("accel", format!("`{s}` is not one of list, grid, bvh")))
+    }
+}
+
+/// Counters for the traversal-cost visualisation and the statistics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TraversalStats {
+    /// BVH nodes (or grid cells) visited.
+    pub nodes_visited: u64,
+    /// Primitive intersection tests run.
+    pub prims_tested: u64,
+}
+
+impl std::ops::AddAssign for TraversalStats {
+    fn add_assign(&mut self, o: Self) {
+        self.nodes_visited += o.nodes_visited;
+        self.prims_tested += o.prims_tested;
+    }
+}
+
+/// A closest hit on a triangle mesh: t, triangle index, barycentrics of vertices 1 and 2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleHit {
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// Index of the triangle in the mesh.
+    pub prim: u32,
+    /// Barycentric weight of vertex 1.
+    pub b1: f32,
+    /// Barycentric weight of vertex 2.
+    pub b2: f32,
+}
+
+#[derive(Clone, Debug)]
+enum Imp {
+    List(List),
+    Grid(Grid),
+    Bvh(Bvh),
+}
+
+impl Imp {
+    fn build(kind: AccelKind, bounds: &[Aabb]) -> Self {
+        match kind {
+            AccelKind::List => Imp::List(List::new(bounds.len())),
+            AccelKind::Grid => Imp::Grid(Grid::build(bounds)),
+            AccelKind::Bvh => Imp::Bvh(Bvh::build(bounds)),
+        }
+    }
+
+    fn memory_bytes(&self) -> usize {
+        match self {
+            Imp::List(_) => 0,
+            Imp::Grid(g) => g.memory_bytes(),
+            Imp::Bvh(b) => b.memory_bytes(),
+        }
+    }
+}
+
+/// Any set of primitives known by their bounds; the caller supplies the primitive test.
+#[derive(Clone, Debug)]
+pub struct Accel {
+    imp: Imp,
+}
+
+impl Accel {
+    /// Builds the structure over primitives `0 .. bounds.len()` with the given boxes
+    /// (primitives with empty or non-finite boxes are never reported by grid and BVH).
+    pub fn build(kind: AccelKind, bounds: &[Aabb]) -> Accel {
+        Accel { imp: Imp::build(kind, bounds) }
+    }
+
+    /// The structure's kind.
+    pub fn kind(&self) -> AccelKind {
+        match self.imp {
+            Imp::List(_) => AccelKind::List,
+            Imp::Grid(_) => AccelKind::Grid,
+            Imp::Bvh(_) => AccelKind::Bvh,
+        }
+    }
+
+    /// Closest hit in (tmin, tmax): calls `hit(prim, t_max_so_far) -> Option<f32>` for
+    /// candidates (it returns the primitive's hit distance if < t_max_so_far); returns (prim, t).
+    /// Distances outside (tmin, t_max_so_far) that `hit` returns are ignored.
+    pub fn intersect(
+        &self,
+        ray: &Ray,
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
+        mut hit: impl FnMut(u32, f32) -> Option<f32>,
+    ) -> Option<(u32, f32)> {
+        match &self.imp {
+            Imp::List(l) => l.intersect(tmin, tmax, stats, hit),
+            Imp::Grid(g) => g.intersect(ray, tmin, tmax, stats, hit),
+            Imp::Bvh(b) => {
+                let mut best = None;
+                let order = b.order();
+                let mut tested = 0u64;
+                b.closest(ray, tmin, tmax, stats, |first, count, t_far| {
+                    tested += count as u64;
+                    for &prim in &order[first as usize..(first + count) as usize] {
+                        if let Some(t) = hit(prim, *t_far) {
+                            if t > tmin && t < *t_far {
+                                *t_far = t;
+                                best = Some((prim, t));
+                            }
+                        }
+                    }
+                });
+                stats.prims_tested += tested;
+                best
+            }
+        }
+    }
+
+    /// Any hit in (tmin, tmax), with early exit: `hit(prim, tmax)` tells whether primitive
+    /// `prim` is hit in (tmin, tmax).
+    pub fn occluded(
+        &self,
+        ray: &Ray,
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
+        mut hit: impl FnMut(u32, f32) -> bool,
+    ) -> bool {
+        match &self.imp {
+            Imp::List(l) => l.occluded(stats, |p| hit(p, tmax)),
+            Imp::Grid(g) => g.occluded(ray, tmin, tmax, stats, |p| hit(p, tmax)),
+            Imp::Bvh(b) => {
+                let order = b.order();
+                let mut tested = 0u64;
+                let found = b.any(ray, tmin, tmax, stats, |first, count| {
+                    for &prim in &order[first as usize..(first + count) as usize] {
+                        tested += 1;
+                        if hit(prim, tmax) {
+                            return true;
+                        }
+                    }
+                    false
+                });
+                stats.prims_tested += tested;
+                found
+            }
+        }
+    }
+
+    /// Heap bytes of the structure.
+    pub fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>() + self.imp.memory_bytes()
+    }
+}
+
+/// The fast path for triangle meshes (the bottom level of instancing).
+#[derive(Clone, Debug)]
+pub struct TriangleAccel {
+    /// The triangles: in mesh order for list and grid, in leaf order for the BVH.
+    tris: Vec<PackedTri>,
+    imp: Imp,
+}
+
+impl TriangleAccel {
+    /// Builds the structure over the triangles `indices` of `positions`. Triangles with an
+    /// index out of range become degenerate (never hit).
+    pub fn build(kind: AccelKind, positions: &[Vec3], indices: &[[u32; 3]]) -> TriangleAccel {
+        let tris: Vec<PackedTri> =
+            indices.iter().enumerate().map(|(i, t)| PackedTri::new(positions, *t, i as u32)).collect();
+        let bounds: Vec<Aabb> =
+            tris.iter().map(|t| Aabb::from_points(&[Vec3::from(t.p0), Vec3::from(t.p1), Vec3::from(t.p2)])).collect();
+        let mut imp = Imp::build(kind, &bounds);
+        let tris = match &mut imp {
+            Imp::Bvh(b) => {
+                let ordered = b.order().iter().map(|&i| tris[i as usize]).collect();
+                b.forget_order();
+                ordered
+            }
+            Imp::List(_) | Imp::Grid(_) => tris,
+        };
+        TriangleAccel { tris, imp }
+    }
+
+    /// The structure's kind.
+    pub fn kind(&self) -> AccelKind {
+        match self.imp {
+            Imp::List(_) => AccelKind::List,
+            Imp::Grid(_) => AccelKind::Grid,
+            Imp::Bvh(_) => AccelKind::Bvh,
+        }
+    }
+
+    /// The number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.tris.len()
+    }
+
+    /// The closest hit in (tmin, tmax).
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraversalStats) -> Option<TriangleHit> {
+        let rt = RayTri::new(ray);
+        let tris = &self.tris;
+        match &self.imp {
+            Imp::List(l) => {
+                let mut best = None;
+                let mut t_far = tmax;
+                stats.prims_tested += l.len() as u64;
+                for t in tris {
+                    if let Some(h) = rt.intersect(t, tmin, t_far) {
+                        t_far = h.t;
+                        best = Some(TriangleHit { t: h.t, prim: t.prim, b1: h.b1, b2: h.b2 });
+                    }
+                }
+                best
+            }
+            Imp::Grid(g) => {
+                let mut best = None;
+                g.intersect(ray, tmin, tmax, stats, |p, t_far| {
+                    let tri = &tris[p as usize];
+                    let h = rt.intersect(tri, tmin, t_far)?;
+                    best = Some(TriangleHit { t: h.t, prim: tri.prim, b1: h.b1, b2: h.b2 });
+                    Some(h.t)
+                })?;
+                best
+            }
+            Imp::Bvh(b) => {
+                let mut best = None;
+                let mut tested = 0u64;
+                b.closest(ray, tmin, tmax, stats, |first, count, t_far| {
+                    tested += count as u64;
+                    for tri in &tris[first as usize..(first + count) as usize] {
+                        if let Some(h) = rt.intersect(tri, tmin, *t_far) {
+                            *t_far = h.t;
+                            best = Some((tri, h));
+                        }
+                    }
+                });
+                stats.prims_tested += tested;
+                best.map(|(tri, h)| TriangleHit { t: h.t, prim: tri.prim, b1: h.b1, b2: h.b2 })
+            }
+        }
+    }
+
+    /// True when any triangle is hit in (tmin, tmax).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraversalStats) -> bool {
+        let rt = RayTri::new(ray);
+        let tris = &self.tris;
+        match &self.imp {
+            Imp::List(l) => l.occluded(stats, |p| rt.intersect(&tris[p as usize], tmin, tmax).is_some()),
+            Imp::Grid(g) => {
+                g.occluded(ray, tmin, tmax, stats, |p| rt.intersect(&tris[p as usize], tmin, tmax).is_some())
+            }
+            Imp::Bvh(b) => {
+                let mut tested = 0u64;
+                let found = b.any(ray, tmin, tmax, stats, |first, count| {
+                    for tri in &tris[first as usize..(first + count) as usize] {
+                        tested += 1;
+                        if rt.intersect(tri, tmin, tmax).is_some() {
+                            return true;
+                        }
+                    }
+                    false
+                });
+                stats.prims_tested += tested;
+                found
+            }
+        }
+    }
+
+    /// Closest hits of many rays (one thread; split the slice across threads for more).
+    pub fn intersect_many(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
+    ) -> Vec<Option<TriangleHit>> {
+        rays.iter().map(|r| self.intersect(r, tmin, tmax, stats)).collect()
+    }
+
+    /// Heap bytes of the structure, the triangle copies included.
+    pub fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>() + self.tris.capacity() * std::mem::size_of::<PackedTri>() + self.imp.memory_bytes()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kind_names_round_trip() {
+        for k in AccelKind::ALL {
+            assert_eq!(k.name().parse::<AccelKind>().unwrap(), k);
+        }
+        assert!("octree".parse::<AccelKind>().unwrap_err().to_string().contains("accel"));
+        assert_eq!(AccelKind::default(), AccelKind::Bvh);
+    }
+
+    #[test]
+    fn a_quad_is_hit_by_every_kind() {
+        let pos = [
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ];
+        let idx = [[0, 1, 2], [0, 2, 3]];
+        for k in AccelKind::ALL {
+            let a = TriangleAccel::build(k, &pos, &idx);
+            let mut s = TraversalStats::default();
+            let h = a.intersect(&Ray::new(Vec3::new(0.5, -0.5, 2.0), Vec3::NEG_Z), 0.0, f32::INFINITY, &mut s).unwrap();
+            assert_eq!((h.prim, h.t), (0, 2.0), "{k}");
+            let h = a.intersect(&Ray::new(Vec3::new(-0.5, 0.5, 2.0), Vec3::NEG_Z), 0.0, f32::INFINITY, &mut s).unwrap();
+            assert_eq!(h.prim, 1, "{k}");
+            assert!(a.occluded(&Ray::new(Vec3::new(0.0, 0.1, -3.0), Vec3::Z), 0.0, 10.0, &mut s), "{k}");
+            assert!(!a.occluded(&Ray::new(Vec3::new(0.0, 0.1, -3.0), Vec3::Z), 0.0, 2.9, &mut s), "{k}");
+            assert!(a.intersect(&Ray::new(Vec3::new(1.5, 0.0, 2.0), Vec3::NEG_Z), 0.0, 10.0, &mut s).is_none(), "{k}");
+            assert!(s.prims_tested > 0, "{k}");
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! Binned SAH construction of a binary BVH (Wald, "On fast Construction of SAH-based Bounding
+//! Volume Hierarchies", 2007), multi-threaded over subtrees with rayon.
+//!
+//! At each node the primitive centroids are binned into [`BINS`] equal bins along each of the
+//! three axes; every bin boundary is a candidate plane, scored by the surface area heuristic
+//!
+//! ```text
+//! cost(split) = C_trav + (A_left · N_left + A_right · N_right) / A_node     (C_trav = 1)
+//! cost(leaf)  = N
+//! ```
+//!
+//! (costs in units of one primitive test). A node becomes a leaf when the leaf is no dearer
+//! than the best split and it holds at most [`MAX_LEAF`] primitives; below depth
+//! [`SAH_DEPTH`] the split is SAH, deeper (pathological inputs) it is the median by count, so
+//! the tree depth stays bounded. Nodes of more than [`PARALLEL_MIN`] primitives build their two
+//! subtrees with `rayon::join`. The binary tree is then collapsed into the 4-wide tree of
+//! [`super::bvh`].
+
+use crate::geometry::Aabb;
+use crate::math::Vec3A;
+
+/// Bins per axis.
+pub const BINS: usize = 32;
+/// The most primitives in a leaf.
+pub const MAX_LEAF: usize = 8;
+/// Depth below which splits are SAH; deeper nodes split at the median by count.
+pub const SAH_DEPTH: u32 = 40;
+/// Subtrees at least this big are built in parallel.
+pub const PARALLEL_MIN: usize = 4096;
+
+/// A box in SIMD-friendly form.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Bx {
+    pub lo: Vec3A,
+    pub hi: Vec3A,
+}
+
+impl Bx {
+    pub const EMPTY: Self = Self { lo: Vec3A::splat(f32::INFINITY), hi: Vec3A::splat(f32::NEG_INFINITY) };
+
+    #[inline]
+    pub fn union(self, o: Self) -> Self {
+        Self { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
+    }
+
+    #[inline]
+    pub fn grow(&mut self, p: Vec3A) {
+        self.lo = self.lo.min(p);
+        self.hi = self.hi.max(p);
+    }
+
+    /// Half the surface area (0 for an empty box).
+    #[inline]
+    pub fn half_area(&self) -> f32 {
+        let e = (self.hi - self.lo).max(Vec3A::ZERO);
+        e.x * e.y + e.y * e.z + e.z * e.x
+    }
+}
+
+/// A node of the binary tree under construction.
+pub(crate) enum BNode {
+    /// Primitives `order[first .. first + count]`.
+    Leaf { bounds: Bx, first: u32, count: u32 },
+    /// Two subtrees.
+    Inner { bounds: Bx, kids: Box<(BNode, BNode)> },
+}
+
+impl BNode {
+    pub fn bounds(&self) -> Bx {
+        match self {
+            BNode::Leaf { bounds, .. } | BNode::Inner { bounds, .. } => *bounds,
+        }
+    }
+}
+
+/// The binary tree and the primitive order its leaves index (`order[i]` = primitive id).
+/// Primitives with empty or non-finite boxes are left out (no ray can hit them).
+/// `None` when no primitive is left.
+pub(crate) fn build_binary(bounds: &[Aabb]) -> Option<(BNode, Vec<u32>)> {
+    let boxes: Vec<Bx> = bounds.iter().map(|b| Bx { lo: Vec3A::from(b.min), hi: Vec3A::from(b.max) }).collect();
+    let centroids: Vec<Vec3A> = boxes.iter().map(|b| (b.lo + b.hi) * 0.5).collect();
+    let mut order: Vec<u32> = (0..bounds.len() as u32)
+        .filter(|&i| {
+            let b = &bounds[i as usize];
+            !b.is_empty() && b.min.is_finite() && b.max.is_finite()
+        })
+        .collect();
+    if order.is_empty() {
+        return None;
+    }
+    let ctx = Ctx { boxes: &boxes, centroids: &centroids };
+    let root = ctx.build(&mut order, 0, 0);
+    Some((root, order))
+}
+
+struct Ctx<'a> {
+    boxes: &'a [Bx],
+    centroids: &'a [Vec3A],
+}
+
+#[derive(Clone, Copy)]
+struct Bin {
+    bounds: Bx,
+    count: u32,
+}
+
+impl Ctx<'_> {
+    fn build(&self, idx: &mut [u32], first: u32, depth: u32) -> BNode {
+        let n = idx.len();
+        let mut bounds = Bx::EMPTY;
+        let mut cb = Bx::EMPTY;
+        for &i in idx.iter() {
+            bounds = bounds.union(self.boxes[i as usize]);
+            cb.grow(self.centroids[i as usize]);
+        }
+        let leaf = BNode::Leaf { bounds, first, count: n as u32 };
+        if n <= 1 {
+            return leaf;
+        }
+        let ext = cb.hi - cb.lo;
+        let mid = if ext.max_element() <= 0.0 {
+            // All centroids coincide: no plane separates them.
+            if n <= MAX_LEAF {
+                return leaf;
+            }
+            n / 2
+        } else if depth >= SAH_DEPTH {
+            let axis = if ext.x >= ext.y && ext.x >= ext.z {
+                0
+            } else if ext.y >= ext.z {
+                1
+            } else {
+                2
+            };
+            let c = self.centroids;
+            idx.select_nth_unstable_by(n / 2, |&a, &b| c[a as usize][axis].total_cmp(&c[b as usize][axis]));
+            n / 2
+        } else {
+            match self.sah_split(idx, &bounds, &cb) {
+                Some(m) => m,
+                None if n <= MAX_LEAF => return leaf,
+                None => n / 2,
+            }
+        };
+        let (l, r) = idx.split_at_mut(mid);
+        let (a, b) = if n >= PARALLEL_MIN {
+            rayon::join(|| self.build(l, first, depth + 1), || self.build(r, first + mid as u32, depth + 1))
+        } else {
+            (self.build(l, first, depth + 1), self.build(r, first + mid as u32, depth + 1))
+        };
+        BNode::Inner { bounds, kids: Box::new((a, b)) }
+    }
+
+    /// Bins, scores every plane, partitions `idx` at the best; returns the split position, or
+    /// `None` when a leaf is cheaper (the caller decides if the size allows one).
+    fn sah_split(&self, idx: &mut [u32], bounds: &Bx, cb: &Bx) -> Option<usize> {
+        let n = idx.len();
+        let ext = cb.hi - cb.lo;
+        let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(BINS as f32 * (1.0 - 1e-6)) / ext, Vec3A::ZERO);
+        let mut bins = [[Bin { bounds: Bx::EMPTY, count: 0 }; BINS]; 3];
+        let bin_of = |c: Vec3A| {
+            let k = ((c - cb.lo) * scale).as_uvec3().min(glam::UVec3::splat(BINS as u32 - 1));
+            [k.x as usize, k.y as usize, k.z as usize]
+        };
+        for &i in idx.iter() {
+            let k = bin_of(self.centroids[i as usize]);
+            let b = self.boxes[i as usize];
+            for axis in 0..3 {
+                let bin = &mut bins[axis][k[axis]];
+                bin.bounds = bin.bounds.union(b);
+                bin.count += 1;
+            }
+        }
+        // Sweep: right-to-left suffix areas, then left-to-right.
+        let mut best = (f32::INFINITY, 0usize, 0usize);
+        for (axis, bins) in bins.iter().enumerate() {
+            if ext[axis] <= 0.0 {
+                continue;
+            }
+            let mut right_cost = [0.0f32; BINS];
+            let (mut rb, mut rn) = (Bx::EMPTY, 0u32);
+            for k in (1..BINS).rev() {
+                rb = rb.union(bins[k].bounds);
+                rn += bins[k].count;
+                right_cost[k] = rb.half_area() * rn as f32;
+            }
+            let (mut lb, mut ln) = (Bx::EMPTY, 0u32);
+            for k in 0..BINS - 1 {
+                lb = lb.union(bins[k].bounds);
+                ln += bins[k].count;
+                if ln == 0 || ln as usize == n {
+                    continue;
+                }
+                let c = lb.half_area() * ln as f32 + right_cost[k + 1];
+                if c < best.0 {
+                    best = (c, axis, k);
+                }
+            }
+        }
+        let area = bounds.half_area();
+        let split_cost = if area > 0.0 { 1.0 + best.0 / area } else { f32::INFINITY };
+        if !split_cost.is_finite() || (n <= MAX_LEAF && split_cost >= n as f32) {
+            return None;
+        }
+        let (_, axis, k) = best;
+        // Partition in place: bin <= k to the left.
+        let (mut i, mut j) = (0usize, n);
+        while i < j {
+            if bin_of(self.centroids[idx[i] as usize])[axis] <= k {
+                i += 1;
+            } else {
+                j -= 1;
+                idx.swap(i, j);
+            }
+        }
+        (i > 0 && i < n).then_some(i)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    fn count_leaves(n: &BNode, seen: &mut Vec<u32>, order: &[u32]) {
+        match n {
+            BNode::Leaf { first, count, bounds } => {
+                assert!(*count as usize <= MAX_LEAF || *count <= 15);
+                for &p in &order[*first as usize..(*first + *count) as usize] {
+                    seen.push(p);
+                    let c = Vec3A::splat(p as f32);
+                    assert!(bounds.lo.cmple(c).all() && bounds.hi.cmpge(c).all());
+                }
+            }
+            BNode::Inner { kids, bounds } => {
+                let u = kids.0.bounds().union(kids.1.bounds());
+                assert_eq!((u.lo, u.hi), (bounds.lo, bounds.hi));
+                count_leaves(&kids.0, seen, order);
+                count_leaves(&kids.1, seen, order);
+            }
+        }
+    }
+
+    #[test]
+    fn every_primitive_lands_in_one_leaf_inside_its_box() {
+        let boxes: Vec<Aabb> = (0..10_000)
+            .map(|i| {
+                let c = Vec3::splat(i as f32);
+                Aabb { min: c - 0.25, max: c + 0.25 }
+            })
+            .chain([Aabb::EMPTY])
+            .collect();
+        let (root, order) = build_binary(&boxes).unwrap();
+        assert_eq!(order.len(), 10_000, "the empty box is left out");
+        let mut seen = Vec::new();
+        count_leaves(&root, &mut seen, &order);
+        seen.sort_unstable();
+        assert_eq!(seen, (0..10_000).collect::<Vec<u32>>());
+        assert!(build_binary(&[Aabb::EMPTY]).is_none());
+    }
+}

@@ -1,0 +1,376 @@
+//! The bounding volume hierarchy: a binned-SAH binary tree ([`super::build`]) collapsed into a
+//! 4-wide tree, stored as one flat array of [`Node4`] (112 bytes: the four child boxes in
+//! structure-of-arrays form and four u32 child references).
+//!
+//! Collapsing: starting from a binary node's two children, the inner child of largest surface
+//! area is repeatedly replaced by its own two children until there are four (or only leaves).
+//!
+//! A child reference is either a node index or, with the top bit set, a leaf:
+//! `LEAF | first << 4 | count` (count ≤ 15, first < 2²⁷), the range `first .. first + count`
+//! of the primitive order. Unused slots are empty leaves with an empty box.
+//!
+//! Traversal: the four slab tests of a node run together (the loops over the lanes vectorize),
+//! with the ray's reciprocal direction and per-axis near/far planes chosen by its signs; the
+//! far distance is scaled by 1 + 2γ₃ (Ize, "Robust BVH Ray Traversal", JCGT 2013) so rounding
+//! never culls a box the ray touches. Children hit are visited nearest first; the others go on
+//! a stack with their entry distance, and are skipped on popping once a closer hit is known.
+//! Shadow rays (`any`) stop at the first hit.
+
+use super::build::{build_binary, BNode};
+use super::TraversalStats;
+use crate::geometry::{Aabb, Ray};
+
+/// Top bit of a child reference: a leaf.
+pub const LEAF: u32 = 1 << 31;
+/// An unused child slot: an empty leaf.
+const EMPTY_CHILD: u32 = LEAF;
+/// The far-distance scale 1 + 2γ₃ of robust traversal.
+const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+/// Traversal stack depth (the build bounds the tree depth well below it).
+const STACK: usize = 256;
+
+/// A 4-wide node: child boxes as [min x, max x, min y, max y, min z, max z] × 4 lanes.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+pub struct Node4 {
+    b: [[f32; 4]; 6],
+    child: [u32; 4],
+}
+
+const EMPTY_NODE: Node4 = Node4 {
+    b: [
+        [f32::INFINITY; 4],
+        [f32::NEG_INFINITY; 4],
+        [f32::INFINITY; 4],
+        [f32::NEG_INFINITY; 4],
+        [f32::INFINITY; 4],
+        [f32::NEG_INFINITY; 4],
+    ],
+    child: [EMPTY_CHILD; 4],
+};
+
+/// The 4-wide BVH over primitives known by their boxes.
+#[derive(Clone, Debug, Default)]
+pub struct Bvh {
+    nodes: Vec<Node4>,
+    /// Leaf order → primitive id.
+    order: Vec<u32>,
+}
+
+/// The per-ray constants of the box test.
+#[derive(Clone, Copy, Debug)]
+pub struct RayBox {
+    org: [f32; 3],
+    inv: [f32; 3],
+    /// Index into `Node4::b` of the near plane per axis (0/2/4 for +d, 1/3/5 for −d).
+    near: [usize; 3],
+}
+
+impl RayBox {
+    /// The constants for `ray`; zero direction components become ±1e-30 so the reciprocals
+    /// stay finite.
+    #[inline]
+    pub fn new(ray: &Ray) -> Self {
+        let d = ray.dir.to_array();
+        let inv = d.map(|c| 1.0 / if c.abs() < 1e-30 { 1e-30f32.copysign(c) } else { c });
+        let near = [0, 1, 2].map(|a| 2 * a + (inv[a] < 0.0) as usize);
+        Self { org: ray.origin.to_array(), inv, near }
+    }
+
+    /// The slab tests of a node's four boxes for t in [tmin, tmax]: a bit mask of the boxes hit
+    /// and their entry distances.
+    #[inline(always)]
+    fn test(&self, n: &Node4, tmin: f32, tmax: f32) -> (u32, [f32; 4]) {
+        let [nx, ny, nz] = self.near;
+        let (bnx, bfx) = (&n.b[nx], &n.b[nx ^ 1]);
+        let (bny, bfy) = (&n.b[ny], &n.b[ny ^ 1]);
+        let (bnz, bfz) = (&n.b[nz], &n.b[nz ^ 1]);
+        let mut tnear = [0.0f32; 4];
+        let mut hit = [false; 4];
+        for i in 0..4 {
+            let x0 = (bnx[i] - self.org[0]) * self.inv[0];
+            let x1 = (bfx[i] - self.org[0]) * self.inv[0];
+            let y0 = (bny[i] - self.org[1]) * self.inv[1];
+            let y1 = (bfy[i] - self.org[1]) * self.inv[1];
+            let z0 = (bnz[i] - self.org[2]) * self.inv[2];
+            let z1 = (bfz[i] - self.org[2]) * self.inv[2];
+            let tn = max(max(x0, y0), max(z0, tmin));
+            let tf = min(min(x1, y1), min(z1, tmax)) * ROBUST;
+            tnear[i] = tn;
+            hit[i] = tn <= tf;
+        }
+        let mask = hit[0] as u32 | (hit[1] as u32) << 1 | (hit[2] as u32) << 2 | (hit[3] as u32) << 3;
+        (mask, tnear)
+    }
+}
+
+#[inline(always)]
+fn max(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+#[inline(always)]
+fn min(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+impl Bvh {
+    /// Builds the tree over `bounds` (primitive i has box `bounds[i]`; empty boxes are left
+    /// out).
+    pub fn build(bounds: &[Aabb]) -> Self {
+        let Some((root, order)) = build_binary(bounds) else {
+            return Self::default();
+        };
+        let mut nodes = Vec::with_capacity(order.len() / 2 + 1);
+        match &root {
+            BNode::Leaf { .. } => {
+                nodes.push(EMPTY_NODE);
+                set_child(&mut nodes[0], 0, &root, 0);
+            }
+            BNode::Inner { .. } => {
+                collapse(&root, &mut nodes);
+            }
+        }
+        nodes.shrink_to_fit();
+        Self { nodes, order }
+    }
+
+    /// Leaf order → primitive id.
+    pub fn order(&self) -> &[u32] {
+        &self.order
+    }
+
+    /// Drops the leaf order (when the caller has reordered its primitives to match it).
+    pub fn forget_order(&mut self) {
+        self.order = Vec::new();
+    }
+
+    /// Heap bytes of the nodes and the order.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<Node4>() + self.order.capacity() * 4
+    }
+
+    /// The number of 4-wide nodes.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Closest-hit traversal: `leaf(first, count, &mut t_far)` tests leaf order
+    /// `first .. first + count`, lowering `t_far` to any closer hit it finds.
+    #[inline(always)]
+    pub fn closest(
+        &self,
+        ray: &Ray,
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
+        mut leaf: impl FnMut(u32, u32, &mut f32),
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let rb = RayBox::new(ray);
+        let mut t_far = tmax;
+        let mut stack = [(0u32, 0.0f32); STACK];
+        let mut sp = 0usize;
+        let mut node = 0u32;
+        let mut visited = 0u64;
+        loop {
+            if node & LEAF == 0 {
+                let n = &self.nodes[node as usize];
+                visited += 1;
+                let (mask, tn) = rb.test(n, tmin, t_far);
+                if mask != 0 {
+                    // Hit children, sorted nearest first.
+                    let mut kids = [(0u32, 0.0f32); 4];
+                    let mut k = 0;
+                    for i in 0..4 {
+                        if mask & (1 << i) != 0 {
+                            let mut j = k;
+                            while j > 0 && kids[j - 1].1 > tn[i] {
+                                kids[j] = kids[j - 1];
+                                j -= 1;
+                            }
+                            kids[j] = (n.child[i], tn[i]);
+                            k += 1;
+                        }
+                    }
+                    for &kid in kids[1..k].iter().rev() {
+                        if sp < STACK {
+                            stack[sp] = kid;
+                            sp += 1;
+                        }
+                    }
+                    node = kids[0].0;
+                    continue;
+                }
+            } else {
+                let count = node & 15;
+                if count > 0 {
+                    leaf((node & !LEAF) >> 4, count, &mut t_far);
+                }
+            }
+            // Pop the next entry still closer than the best hit.
+            loop {
+                if sp == 0 {
+                    stats.nodes_visited += visited;
+                    return;
+                }
+                sp -= 1;
+                let (r, t) = stack[sp];
+                if t <= t_far {
+                    node = r;
+                    break;
+                }
+            }
+        }
+    }
+
+    /// Any-hit traversal: `leaf(first, count)` returns true on a hit, which ends it.
+    #[inline(always)]
+    pub fn any(
+        &self,
+        ray: &Ray,
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
+        mut leaf: impl FnMut(u32, u32) -> bool,
+    ) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let rb = RayBox::new(ray);
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut node = 0u32;
+        let mut visited = 0u64;
+        let found = loop {
+            if node & LEAF == 0 {
+                let n = &self.nodes[node as usize];
+                visited += 1;
+                let (mask, _) = rb.test(n, tmin, tmax);
+                let mut m = mask;
+                if m != 0 {
+                    node = n.child[m.trailing_zeros() as usize];
+                    m &= m - 1;
+                    while m != 0 {
+                        if sp < STACK {
+                            stack[sp] = n.child[m.trailing_zeros() as usize];
+                            sp += 1;
+                        }
+                        m &= m - 1;
+                    }
+                    continue;
+                }
+            } else {
+                let count = node & 15;
+                if count > 0 && leaf((node & !LEAF) >> 4, count) {
+                    break true;
+                }
+            }
+            if sp == 0 {
+                break false;
+            }
+            sp -= 1;
+            node = stack[sp];
+        };
+        stats.nodes_visited += visited;
+        found
+    }
+}
+
+/// Writes child slot `slot` of `node` for binary node `b` (a leaf; inner children are set by
+/// [`collapse`]).
+fn set_child(node: &mut Node4, slot: usize, b: &BNode, child: u32) {
+    let bx = b.bounds();
+    let lanes = [bx.lo.x, bx.hi.x, bx.lo.y, bx.hi.y, bx.lo.z, bx.hi.z];
+    for (row, v) in node.b.iter_mut().zip(lanes) {
+        row[slot] = v;
+    }
+    node.child[slot] = match b {
+        BNode::Leaf { first, count, .. } => LEAF | (first << 4) | count,
+        BNode::Inner { .. } => child,
+    };
+}
+
+/// Emits the 4-wide node for binary inner node `b` (and its subtree) depth first; returns its
+/// index.
+fn collapse(b: &BNode, nodes: &mut Vec<Node4>) -> u32 {
+    let BNode::Inner { kids, .. } = b else {
+        unreachable!("collapse is called on inner nodes only");
+    };
+    let mut group: Vec<&BNode> = vec![&kids.0, &kids.1];
+    while group.len() < 4 {
+        let widest = group
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| matches!(n, BNode::Inner { .. }))
+            .max_by(|a, b| a.1.bounds().half_area().total_cmp(&b.1.bounds().half_area()))
+            .map(|(i, _)| i);
+        let Some(i) = widest else { break };
+        let BNode::Inner { kids, .. } = group.swap_remove(i) else { break };
+        group.push(&kids.0);
+        group.push(&kids.1);
+    }
+    let me = nodes.len() as u32;
+    nodes.push(EMPTY_NODE);
+    for (slot, g) in group.iter().enumerate() {
+        let child = if matches!(g, BNode::Inner { .. }) { collapse(g, nodes) } else { 0 };
+        let mut n = nodes[me as usize];
+        set_child(&mut n, slot, g, child);
+        nodes[me as usize] = n;
+    }
+    me
+}
+
+/// A BVH-wide check for tests: every primitive is reachable exactly once.
+#[cfg(test)]
+pub(crate) fn leaf_ranges(bvh: &Bvh) -> Vec<(u32, u32)> {
+    let mut out = Vec::new();
+    let mut todo = vec![0u32];
+    while let Some(n) = todo.pop() {
+        for &c in &bvh.nodes[n as usize].child {
+            if c & LEAF == 0 {
+                todo.push(c);
+            } else if c & 15 > 0 {
+                out.push(((c & !LEAF) >> 4, c & 15));
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    #[test]
+    fn leaves_cover_every_primitive_once() {
+        let boxes: Vec<Aabb> = (0..5000)
+            .map(|i| {
+                let c = Vec3::new((i % 17) as f32, (i / 17 % 13) as f32, (i / 221) as f32);
+                Aabb { min: c, max: c + 0.5 }
+            })
+            .collect();
+        let bvh = Bvh::build(&boxes);
+        let mut seen: Vec<u32> =
+            leaf_ranges(&bvh).iter().flat_map(|&(f, c)| bvh.order()[f as usize..(f + c) as usize].to_vec()).collect();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..5000).collect::<Vec<u32>>());
+        assert!(bvh.node_count() < 5000);
+    }
+
+    #[test]
+    fn robust_scale_is_two_gamma_three() {
+        assert!(ROBUST > 1.0 && ROBUST <= 1.0 + 3.0 * f32::EPSILON);
+    }
+}

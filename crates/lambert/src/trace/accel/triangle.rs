@@ -1,0 +1,184 @@
+//! The watertight ray–triangle test of Woop, Benthin and Wald, "Watertight Ray/Triangle
+//! Intersection", JCGT 2(1), 2013.
+//!
+//! Per ray (once, [`RayTri::new`]): the axis `kz` where |d| is largest, `kx`, `ky` the next two
+//! (swapped when d[kz] < 0 so the winding is kept), and the shear
+//!
+//! ```text
+//! Sx = d[kx] / d[kz],   Sy = d[ky] / d[kz],   Sz = 1 / d[kz]
+//! ```
+//!
+//! that maps the ray to the +z axis through the origin. Per triangle, each vertex relative to
+//! the origin, A = p0 − o (and B, C), is sheared, Ax = A[kx] − Sx·A[kz], Ay = A[ky] − Sy·A[kz],
+//! and the 2D edge functions at the origin are
+//!
+//! ```text
+//! U = Cx·By − Cy·Bx,   V = Ax·Cy − Ay·Cx,   W = Bx·Ay − By·Ax
+//! ```
+//!
+//! The ray hits when U, V, W do not have mixed signs and det = U + V + W ≠ 0; then
+//! t = (U·Az + V·Bz + W·Cz) / det with Az = Sz·A[kz], and the barycentrics of vertices 1 and 2
+//! are b1 = V / det, b2 = W / det. An edge shared by two triangles gives exactly opposite edge
+//! functions in both (the same sheared vertices, the same products, no fused multiply-add),
+//! so a ray through the edge is never lost between them; when an edge function is exactly 0
+//! it is recomputed in f64, as the paper does, so the sign test is exact on edges and
+//! vertices. Both faces hit (no culling).
+
+use crate::geometry::Ray;
+use crate::math::Vec3;
+
+/// A triangle in the layout the test reads: its three vertices and its primitive id.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PackedTri {
+    /// Vertex 0.
+    pub p0: [f32; 3],
+    /// Vertex 1.
+    pub p1: [f32; 3],
+    /// Vertex 2.
+    pub p2: [f32; 3],
+    /// The triangle's index in the mesh.
+    pub prim: u32,
+}
+
+impl PackedTri {
+    /// The triangle `prim` of a mesh. Out-of-range indices give a degenerate triangle at the
+    /// origin (never hit) rather than a panic.
+    pub fn new(positions: &[Vec3], tri: [u32; 3], prim: u32) -> Self {
+        let p = |i: u32| positions.get(i as usize).copied().unwrap_or(Vec3::ZERO).to_array();
+        Self { p0: p(tri[0]), p1: p(tri[1]), p2: p(tri[2]), prim }
+    }
+}
+
+/// The per-ray constants of the test.
+#[derive(Clone, Copy, Debug)]
+pub struct RayTri {
+    org: [f32; 3],
+    kx: usize,
+    ky: usize,
+    kz: usize,
+    sx: f32,
+    sy: f32,
+    sz: f32,
+}
+
+/// A hit of [`RayTri::intersect`]: t and the barycentrics of vertices 1 and 2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriHit {
+    /// Ray parameter.
+    pub t: f32,
+    /// Barycentric weight of vertex 1.
+    pub b1: f32,
+    /// Barycentric weight of vertex 2.
+    pub b2: f32,
+}
+
+impl RayTri {
+    /// The constants for `ray` (its direction must be non-zero and finite).
+    #[inline]
+    pub fn new(ray: &Ray) -> Self {
+        let d = ray.dir;
+        let a = d.abs();
+        let kz = if a.x >= a.y && a.x >= a.z {
+            0
+        } else if a.y >= a.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if d[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        let sz = 1.0 / d[kz];
+        Self { org: ray.origin.to_array(), kx, ky, kz, sx: d[kx] * sz, sy: d[ky] * sz, sz }
+    }
+
+    /// The hit with `tri` for t in (tmin, tmax), if any.
+    #[inline(always)]
+    pub fn intersect(&self, tri: &PackedTri, tmin: f32, tmax: f32) -> Option<TriHit> {
+        let o = &self.org;
+        let rel = |p: &[f32; 3]| [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
+        let (a, b, c) = (rel(&tri.p0), rel(&tri.p1), rel(&tri.p2));
+        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        let ax = a[kx] - self.sx * a[kz];
+        let ay = a[ky] - self.sy * a[kz];
+        let bx = b[kx] - self.sx * b[kz];
+        let by = b[ky] - self.sy * b[kz];
+        let cx = c[kx] - self.sx * c[kz];
+        let cy = c[ky] - self.sy * c[kz];
+        let mut u = cx * by - cy * bx;
+        let mut v = ax * cy - ay * cx;
+        let mut w = bx * ay - by * ax;
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            let e = |px: f32, py: f32, qx: f32, qy: f32| (px as f64 * qy as f64 - py as f64 * qx as f64) as f32;
+            u = e(cx, cy, bx, by);
+            v = e(ax, ay, cx, cy);
+            w = e(bx, by, ax, ay);
+        }
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return None;
+        }
+        let det = u + v + w;
+        if det == 0.0 {
+            return None;
+        }
+        let az = self.sz * a[kz];
+        let bz = self.sz * b[kz];
+        let cz = self.sz * c[kz];
+        let t_scaled = u * az + v * bz + w * cz;
+        let inv = 1.0 / det;
+        let t = t_scaled * inv;
+        // NaN (a degenerate or non-finite triangle) fails both comparisons.
+        if t > tmin && t < tmax {
+            Some(TriHit { t, b1: v * inv, b2: w * inv })
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri() -> PackedTri {
+        PackedTri::new(&[Vec3::ZERO, Vec3::X, Vec3::Y], [0, 1, 2], 7)
+    }
+
+    #[test]
+    fn hits_inside_with_barycentrics() {
+        let ray = Ray::new(Vec3::new(0.25, 0.5, 2.0), Vec3::NEG_Z);
+        let h = RayTri::new(&ray).intersect(&tri(), 0.0, f32::INFINITY).unwrap();
+        assert!((h.t - 2.0).abs() < 1e-6);
+        assert!((h.b1 - 0.25).abs() < 1e-6 && (h.b2 - 0.5).abs() < 1e-6, "{h:?}");
+        // From behind as well (no culling), and respecting the interval.
+        let back = Ray::new(Vec3::new(0.25, 0.5, -1.0), Vec3::Z);
+        assert!((RayTri::new(&back).intersect(&tri(), 0.0, 10.0).unwrap().t - 1.0).abs() < 1e-6);
+        assert!(RayTri::new(&back).intersect(&tri(), 0.0, 0.9).is_none());
+        assert!(RayTri::new(&back).intersect(&tri(), 1.1, 10.0).is_none());
+    }
+
+    #[test]
+    fn misses_outside() {
+        for o in [Vec3::new(0.6, 0.6, 1.0), Vec3::new(-0.01, 0.5, 1.0), Vec3::new(0.5, -0.01, 1.0)] {
+            assert!(RayTri::new(&Ray::new(o, Vec3::NEG_Z)).intersect(&tri(), 0.0, 10.0).is_none(), "{o}");
+        }
+    }
+
+    #[test]
+    fn shared_edge_is_hit_by_exactly_one_side_or_both() {
+        // Two triangles sharing the diagonal of the unit square; rays exactly on the diagonal.
+        let pos = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        let t0 = PackedTri::new(&pos, [0, 1, 2], 0);
+        let t1 = PackedTri::new(&pos, [0, 2, 3], 1);
+        for i in 1..100 {
+            let s = i as f32 / 100.0;
+            let dir = Vec3::new(0.013, -0.021, -1.0).normalize();
+            let ray = Ray::new(Vec3::new(s, s, 0.0) - dir * 3.0, dir);
+            let rt = RayTri::new(&ray);
+            let h = rt.intersect(&t0, 0.0, 10.0).is_some() || rt.intersect(&t1, 0.0, 10.0).is_some();
+            assert!(h, "ray through the shared edge at s = {s} missed both triangles");
+        }
+    }
+}

@@ -1,0 +1,406 @@
+//! The trace-side scene: what the ray tracer intersects.
+//!
+//! - Every mesh used by an object gets ONE [`TriangleAccel`] in object space, shared by all
+//!   objects (instances) that use it; an instance is intersected by mapping the ray into its
+//!   object space (the direction is not renormalized, so t stays the world ray's parameter).
+//! - Every analytic shape uses its routine from [`crate::trace::intersect`].
+//! - A top-level [`Accel`] (of the kind of the `accel` setting) over the objects' world
+//!   bounds finds candidate objects: a BVH of BVHs for instanced meshes. Infinite planes
+//!   have no bounds and are tested for every ray.
+//! - Optionally (setting `bounding_volume`), each object gets a bounding volume
+//!   ([`crate::trace::bounds`]) tested before the object's own intersection; the statistics
+//!   count how many object tests it saved.
+
+use super::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
+use super::bounds::{BoundingVolume, BoundingVolumeKind};
+use super::hit::Hit;
+use super::intersect::{intersect_shape, is_bounded, SurfaceHit};
+use crate::geometry::{Aabb, Mesh, Ray, Shape};
+use crate::math::{Mat3, Mat4, Vec2, Vec3};
+use crate::scene::{Geometry, Scene};
+use std::borrow::Cow;
+use std::f32::consts::PI;
+
+/// Counters of one render (or one ray), summed over threads.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TraceStats {
+    /// Accelerator work: nodes (cells) visited and primitives tested, both levels.
+    pub traversal: TraversalStats,
+    /// Bounding-volume tests run.
+    pub volume_tests: u64,
+    /// Object tests the bounding volumes saved (the volume was missed).
+    pub volume_rejects: u64,
+    /// Object intersection tests run.
+    pub object_tests: u64,
+}
+
+impl std::ops::AddAssign for TraceStats {
+    fn add_assign(&mut self, o: Self) {
+        self.traversal += o.traversal;
+        self.volume_tests += o.volume_tests;
+        self.volume_rejects += o.volume_rejects;
+        self.object_tests += o.object_tests;
+    }
+}
+
+impl TraceStats {
+    /// Node visits plus primitive tests: the traversal cost.
+    pub fn cost(&self) -> u64 {
+        self.traversal.nodes_visited + self.traversal.prims_tested
+    }
+}
+
+/// A mesh as the ray tracer needs it.
+struct TraceMesh<'a> {
+    accel: TriangleAccel,
+    mesh: &'a Mesh,
+    /// The mesh's normals, or computed ones when it has none.
+    normals: Cow<'a, [Vec3]>,
+}
+
+enum ObjectGeometry {
+    Mesh(u32),
+    Shape(Shape),
+}
+
+struct TraceObject {
+    geometry: ObjectGeometry,
+    world_from_object: Mat4,
+    object_from_world: Mat4,
+    normal_matrix: Mat3,
+    identity: bool,
+    volume: Option<BoundingVolume>,
+    scale: f32,
+    material: u32,
+}
+
+/// The nearest hit before the details are computed.
+#[derive(Clone, Copy)]
+enum LocalHit {
+    Triangle(TriangleHit),
+    Shape(SurfaceHit),
+}
+
+impl LocalHit {
+    fn t(&self) -> f32 {
+        match self {
+            LocalHit::Triangle(h) => h.t,
+            LocalHit::Shape(h) => h.t,
+        }
+    }
+}
+
+/// The ray tracer's view of a [`Scene`].
+pub struct TraceScene<'a> {
+    meshes: Vec<Option<TraceMesh<'a>>>,
+    objects: Vec<TraceObject>,
+    top: Accel,
+    /// Top-level primitive → object index.
+    top_objects: Vec<u32>,
+    unbounded: Vec<u32>,
+    accel: AccelKind,
+    volume_kind: BoundingVolumeKind,
+}
+
+/// Points whose convex hull contains the shape (object space), or none for the plane.
+fn shape_hull_points(shape: &Shape) -> Vec<Vec3> {
+    match *shape {
+        Shape::Sphere { center, .. } => {
+            // The tessellation's vertices pushed out so its faces clear the sphere: every
+            // face spans less than π/16 of arc, so the faces stay at distance ≥ R cos(π/16).
+            let grow = 1.0 / (PI / 16.0).cos();
+            shape.tessellate().positions.iter().map(|p| center + (*p - center) * grow).collect()
+        }
+        Shape::Disk { center, .. } => {
+            // The inscribed 64-gon's circumscribed twin: vertices at r / cos(π/64).
+            let grow = 1.0 / (PI / crate::geometry::shape::TESSELLATION_SEGMENTS as f32).cos();
+            shape.tessellate().positions.iter().map(|p| center + (*p - center) * grow).collect()
+        }
+        Shape::Quad { corner, edge_u, edge_v } => {
+            vec![corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v]
+        }
+        Shape::Cuboid { min, max } => (0..8)
+            .map(|i| {
+                Vec3::new(
+                    if i & 1 == 0 { min.x } else { max.x },
+                    if i & 2 == 0 { min.y } else { max.y },
+                    if i & 4 == 0 { min.z } else { max.z },
+                )
+            })
+            .collect(),
+        Shape::Plane { .. } => Vec::new(),
+    }
+}
+
+impl<'a> TraceScene<'a> {
+    /// Builds the meshes' accelerators (in parallel), the objects' bounding volumes and the
+    /// top-level accelerator. The scene must be valid ([`Scene::validate`]).
+    pub fn build(scene: &'a Scene, accel: AccelKind, volume_kind: BoundingVolumeKind) -> Self {
+        use rayon::prelude::*;
+        let mut used = vec![false; scene.meshes.len()];
+        for o in &scene.objects {
+            if let Geometry::Mesh(id) = o.geometry {
+                used[id as usize] = true;
+            }
+        }
+        let meshes: Vec<Option<TraceMesh>> = scene
+            .meshes
+            .par_iter()
+            .zip(used.par_iter())
+            .map(|(mesh, &used)| {
+                used.then(|| {
+                    let normals = match &mesh.normals {
+                        Some(n) => Cow::Borrowed(n.as_slice()),
+                        None => {
+                            let mut m = Mesh {
+                                positions: mesh.positions.clone(),
+                                indices: mesh.indices.clone(),
+                                ..Default::default()
+                            };
+                            m.compute_normals();
+                            Cow::Owned(m.normals.unwrap_or_default())
+                        }
+                    };
+                    TraceMesh { accel: TriangleAccel::build(accel, &mesh.positions, &mesh.indices), mesh, normals }
+                })
+            })
+            .collect();
+        let built: Vec<(TraceObject, Option<Aabb>)> = scene
+            .objects
+            .par_iter()
+            .map(|o| {
+                let m = o.world_from_object.matrix();
+                let (geometry, bounded) = match &o.geometry {
+                    Geometry::Mesh(id) => (ObjectGeometry::Mesh(*id), true),
+                    Geometry::Shape(s) => (ObjectGeometry::Shape(*s), is_bounded(s)),
+                };
+                let (bounds, volume) = if !bounded {
+                    (None, None)
+                } else {
+                    let local_points: Cow<[Vec3]> = match &o.geometry {
+                        Geometry::Mesh(id) => Cow::Borrowed(&scene.meshes[*id as usize].positions),
+                        Geometry::Shape(s) => Cow::Owned(shape_hull_points(s)),
+                    };
+                    if volume_kind == BoundingVolumeKind::None {
+                        let b = Aabb::from_points(local_points.iter()).transformed(&o.world_from_object);
+                        (Some(b), None)
+                    } else {
+                        let world: Vec<Vec3> = local_points.iter().map(|p| m.transform_point3(*p)).collect();
+                        (Some(Aabb::from_points(&world)), BoundingVolume::build(volume_kind, &world))
+                    }
+                };
+                let scale = match (&bounds, &o.geometry) {
+                    (Some(b), _) if !b.is_empty() => b.min.abs().max(b.max.abs()).max_element(),
+                    (_, Geometry::Shape(Shape::Plane { point, .. })) => m.transform_point3(*point).abs().max_element(),
+                    _ => 0.0,
+                };
+                let obj = TraceObject {
+                    geometry,
+                    world_from_object: m,
+                    object_from_world: o.world_from_object.inverse_matrix(),
+                    normal_matrix: o.world_from_object.normal_matrix(),
+                    identity: m == Mat4::IDENTITY,
+                    volume,
+                    scale,
+                    material: o.material,
+                };
+                (obj, bounds)
+            })
+            .collect();
+        let mut objects = Vec::with_capacity(built.len());
+        let (mut top_bounds, mut top_objects, mut unbounded) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, (obj, bounds)) in built.into_iter().enumerate() {
+            match bounds {
+                Some(b) => {
+                    top_bounds.push(b);
+                    top_objects.push(i as u32);
+                }
+                None => unbounded.push(i as u32),
+            }
+            objects.push(obj);
+        }
+        let top = Accel::build(accel, &top_bounds);
+        TraceScene { meshes, objects, top, top_objects, unbounded, accel, volume_kind }
+    }
+
+    /// The accelerator kind.
+    pub fn accel_kind(&self) -> AccelKind {
+        self.accel
+    }
+
+    /// The bounding-volume kind.
+    pub fn volume_kind(&self) -> BoundingVolumeKind {
+        self.volume_kind
+    }
+
+    /// Bytes of all acceleration structures (top level and every mesh's).
+    pub fn memory_bytes(&self) -> usize {
+        self.top.memory_bytes() + self.meshes.iter().flatten().map(|m| m.accel.memory_bytes()).sum::<usize>()
+    }
+
+    #[inline]
+    fn object_ray(&self, obj: &TraceObject, ray: &Ray) -> Ray {
+        if obj.identity {
+            *ray
+        } else {
+            Ray::new(
+                obj.object_from_world.transform_point3(ray.origin),
+                obj.object_from_world.transform_vector3(ray.dir),
+            )
+        }
+    }
+
+    /// The bounding-volume test; false when it rejects the object.
+    #[inline]
+    fn volume_passes(obj: &TraceObject, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraceStats) -> bool {
+        if let Some(v) = &obj.volume {
+            stats.volume_tests += 1;
+            if !v.hit(ray, tmin, tmax) {
+                stats.volume_rejects += 1;
+                return false;
+            }
+        }
+        stats.object_tests += 1;
+        true
+    }
+
+    fn intersect_object(&self, o: u32, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraceStats) -> Option<LocalHit> {
+        let obj = &self.objects[o as usize];
+        if !Self::volume_passes(obj, ray, tmin, tmax, stats) {
+            return None;
+        }
+        let r = self.object_ray(obj, ray);
+        match &obj.geometry {
+            ObjectGeometry::Mesh(id) => {
+                let m = self.meshes[*id as usize].as_ref()?;
+                m.accel.intersect(&r, tmin, tmax, &mut stats.traversal).map(LocalHit::Triangle)
+            }
+            ObjectGeometry::Shape(s) => intersect_shape(s, &r, tmin, tmax).map(LocalHit::Shape),
+        }
+    }
+
+    fn occludes_object(&self, o: u32, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraceStats) -> bool {
+        let obj = &self.objects[o as usize];
+        if !Self::volume_passes(obj, ray, tmin, tmax, stats) {
+            return false;
+        }
+        let r = self.object_ray(obj, ray);
+        match &obj.geometry {
+            ObjectGeometry::Mesh(id) => self.meshes[*id as usize]
+                .as_ref()
+                .is_some_and(|m| m.accel.occluded(&r, tmin, tmax, &mut stats.traversal)),
+            ObjectGeometry::Shape(s) => intersect_shape(s, &r, tmin, tmax).is_some(),
+        }
+    }
+
+    /// The nearest hit with `tmin < t < tmax`.
+    pub fn intersect(&self, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraceStats) -> Option<Hit> {
+        let mut best: Option<(u32, LocalHit)> = None;
+        let mut t_far = tmax;
+        for &o in &self.unbounded {
+            if let Some(h) = self.intersect_object(o, ray, tmin, t_far, stats) {
+                t_far = h.t();
+                best = Some((o, h));
+            }
+        }
+        let mut inner = TraceStats::default();
+        let mut top_best = None;
+        self.top.intersect(ray, tmin, t_far, &mut stats.traversal, |prim, tmax| {
+            let o = self.top_objects[prim as usize];
+            let h = self.intersect_object(o, ray, tmin, tmax, &mut inner)?;
+            top_best = Some((o, h));
+            Some(h.t())
+        });
+        *stats += inner;
+        let (o, h) = top_best.or(best)?;
+        Some(self.hit_details(o, ray, h))
+    }
+
+    /// Whether anything is hit with `tmin < t < tmax` (early exit).
+    pub fn occluded(&self, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraceStats) -> bool {
+        for &o in &self.unbounded {
+            if self.occludes_object(o, ray, tmin, tmax, stats) {
+                return true;
+            }
+        }
+        let mut inner = TraceStats::default();
+        let found = self.top.occluded(ray, tmin, tmax, &mut stats.traversal, |prim, tmax| {
+            self.occludes_object(self.top_objects[prim as usize], ray, tmin, tmax, &mut inner)
+        });
+        *stats += inner;
+        found
+    }
+
+    fn hit_details(&self, o: u32, ray: &Ray, h: LocalHit) -> Hit {
+        let obj = &self.objects[o as usize];
+        let m = &obj.world_from_object;
+        let world_normal = |n: Vec3, fallback: Vec3| (obj.normal_matrix * n).normalize_or(fallback);
+        match h {
+            LocalHit::Shape(s) => {
+                let gn = world_normal(s.normal, Vec3::Z);
+                Hit {
+                    t: s.t,
+                    point: m.transform_point3(s.point),
+                    geometric_normal: gn,
+                    shading_normal: gn,
+                    uv: s.uv,
+                    dpdu: m.transform_vector3(s.dpdu),
+                    dpdv: m.transform_vector3(s.dpdv),
+                    vertex_color: Vec3::ONE,
+                    object: o,
+                    primitive: s.face,
+                    material: obj.material,
+                    scale: obj.scale,
+                }
+            }
+            LocalHit::Triangle(th) => {
+                let ObjectGeometry::Mesh(id) = obj.geometry else { unreachable!("triangle hits come from meshes") };
+                let tm = self.meshes[id as usize].as_ref().expect("a hit mesh was built");
+                let mesh = tm.mesh;
+                let idx = mesh.indices[th.prim as usize].map(|k| k as usize);
+                let b = Vec3::new(1.0 - th.b1 - th.b2, th.b1, th.b2);
+                let [p0, p1, p2] = idx.map(|k| mesh.positions[k]);
+                let p_obj = p0 * b.x + p1 * b.y + p2 * b.z;
+                let (e1, e2) = (p1 - p0, p2 - p0);
+                let fallback = -ray.dir.normalize_or(Vec3::Z);
+                let gn = world_normal(e1.cross(e2), fallback);
+                // As the rasterizer: each vertex normal to world space and normalized, then
+                // interpolated and normalized.
+                let vn = idx.map(|k| world_normal(tm.normals[k], Vec3::Z));
+                let sn = (vn[0] * b.x + vn[1] * b.y + vn[2] * b.z).normalize_or(Vec3::Z);
+                let lerp2 = |a: &[Vec2]| a[idx[0]] * b.x + a[idx[1]] * b.y + a[idx[2]] * b.z;
+                let (uv, dpdu, dpdv) = match mesh.uvs.as_deref() {
+                    Some(uvs) => {
+                        let (d1, d2) = (uvs[idx[1]] - uvs[idx[0]], uvs[idx[2]] - uvs[idx[0]]);
+                        let det = d1.x * d2.y - d1.y * d2.x;
+                        let (du, dv) = if det.abs() > 1e-20 {
+                            ((e1 * d2.y - e2 * d1.y) / det, (e2 * d1.x - e1 * d2.x) / det)
+                        } else {
+                            (e1, e2)
+                        };
+                        (lerp2(uvs), du, dv)
+                    }
+                    None => (Vec2::new(th.b1, th.b2), e1, e2),
+                };
+                let vertex_color = match mesh.colors.as_deref() {
+                    Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
+                    None => Vec3::ONE,
+                };
+                Hit {
+                    t: th.t,
+                    point: m.transform_point3(p_obj),
+                    geometric_normal: gn,
+                    shading_normal: sn,
+                    uv,
+                    dpdu: m.transform_vector3(dpdu),
+                    dpdv: m.transform_vector3(dpdv),
+                    vertex_color,
+                    object: o,
+                    primitive: th.prim,
+                    material: obj.material,
+                    scale: obj.scale,
+                }
+            }
+        }
+    }
+}

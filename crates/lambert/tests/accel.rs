@@ -1,0 +1,207 @@
+//! The acceleration structures against each other and against brute force:
+//! - list, grid and BVH return the same nearest hit (t within 1e-4 relative; the same
+//!   triangle except for exact ties) and the same `occluded` answer, for random rays on random
+//!   triangle soups and on a closed mesh (proptest, fixed seed);
+//! - the generic [`Accel`] with a caller-supplied box test against brute force;
+//! - watertightness: 10⁶ random rays from points inside the closed displaced icosphere
+//!   (5 subdivisions, 20,480 triangles) all hit, and rays aimed exactly at its vertices and
+//!   edge midpoints all hit.
+
+use lambert::geometry::{Aabb, Ray};
+use lambert::math::Vec3;
+use lambert::trace::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+
+fn config(cases: u32) -> Config {
+    Config { cases, rng_seed: RngSeed::Fixed(0x1a3b_e57), failure_persistence: None, ..Config::default() }
+}
+
+fn v3(r: f32) -> impl Strategy<Value = Vec3> {
+    (-r..r, -r..r, -r..r).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+/// A soup of `n` triangles: a random centre in [-4, 4]³ and random corners within ±1 of it.
+fn soup(max: usize) -> impl Strategy<Value = (Vec<Vec3>, Vec<[u32; 3]>)> {
+    prop::collection::vec((v3(4.0), v3(1.0), v3(1.0), v3(1.0)), 1..max).prop_map(|tris| {
+        let mut pos = Vec::new();
+        let mut idx = Vec::new();
+        for (c, a, b, d) in tris {
+            let i = pos.len() as u32;
+            pos.extend([c + a, c + b, c + d]);
+            idx.push([i, i + 1, i + 2]);
+        }
+        (pos, idx)
+    })
+}
+
+fn ray() -> impl Strategy<Value = Ray> {
+    (v3(6.0), v3(1.0))
+        .prop_filter_map("zero direction", |(o, d)| (d.length() > 1e-3).then(|| Ray::new(o, d.normalize())))
+}
+
+/// Checks that `b` is the same nearest hit as the reference `a`.
+fn same_hit(a: Option<TriangleHit>, b: Option<TriangleHit>, what: &str) -> Result<(), TestCaseError> {
+    match (a, b) {
+        (None, None) => Ok(()),
+        (Some(a), Some(b)) => {
+            let tol = 1e-4 * a.t.abs().max(1e-3);
+            prop_assert!((a.t - b.t).abs() <= tol, "{what}: t {} vs {}", a.t, b.t);
+            prop_assert!(a.prim == b.prim || (a.t - b.t).abs() <= tol, "{what}: prim {} vs {}", a.prim, b.prim);
+            Ok(())
+        }
+        _ => Err(TestCaseError::fail(format!("{what}: {a:?} vs {b:?}"))),
+    }
+}
+
+fn all_kinds(pos: &[Vec3], idx: &[[u32; 3]]) -> Vec<TriangleAccel> {
+    AccelKind::ALL.iter().map(|&k| TriangleAccel::build(k, pos, idx)).collect()
+}
+
+fn check_rays(accels: &[TriangleAccel], rays: &[Ray], tmax: f32) -> Result<usize, TestCaseError> {
+    let mut hits = 0;
+    let mut s = TraversalStats::default();
+    for r in rays {
+        let reference = accels[0].intersect(r, 0.0, tmax, &mut s);
+        let occ_ref = accels[0].occluded(r, 0.0, tmax, &mut s);
+        prop_assert_eq!(reference.is_some(), occ_ref);
+        hits += reference.is_some() as usize;
+        for a in &accels[1..] {
+            same_hit(reference, a.intersect(r, 0.0, tmax, &mut s), a.kind().name())?;
+            prop_assert_eq!(a.occluded(r, 0.0, tmax, &mut s), occ_ref, "{} occluded", a.kind());
+            // A shorter interval: occluded exactly when the nearest hit is inside it.
+            if let Some(h) = reference {
+                let half = 0.5 * h.t;
+                let expect = accels[0].intersect(r, 0.0, half, &mut s).is_some();
+                prop_assert_eq!(a.occluded(r, 0.0, half, &mut s), expect, "{} occluded to t/2", a.kind());
+            }
+        }
+    }
+    Ok(hits)
+}
+
+proptest! {
+    #![proptest_config(config(48))]
+
+    #[test]
+    fn list_grid_and_bvh_agree_on_random_soups((pos, idx) in soup(300), rays in prop::collection::vec(ray(), 64)) {
+        let accels = all_kinds(&pos, &idx);
+        check_rays(&accels, &rays, f32::INFINITY)?;
+        check_rays(&accels, &rays, 3.0)?;
+    }
+
+    #[test]
+    fn generic_accel_matches_brute_force_on_boxes(
+        boxes in prop::collection::vec((v3(5.0), v3(1.0)), 1..200),
+        rays in prop::collection::vec(ray(), 64),
+    ) {
+        let boxes: Vec<Aabb> = boxes.iter().map(|&(c, e)| Aabb { min: c - e.abs(), max: c + e.abs() }).collect();
+        // The entry distance of a ray into a box (slab test), if it enters in (0, ∞).
+        let enter = |r: &Ray, b: &Aabb| -> Option<f32> {
+            let inv = r.dir.recip();
+            let t0 = (b.min - r.origin) * inv;
+            let t1 = (b.max - r.origin) * inv;
+            let tn = t0.min(t1).max_element();
+            let tf = t0.max(t1).min_element();
+            (tn <= tf && tn > 0.0).then_some(tn)
+        };
+        for kind in AccelKind::ALL {
+            let accel = Accel::build(kind, &boxes);
+            for r in &rays {
+                let mut s = TraversalStats::default();
+                let brute = boxes.iter().enumerate().filter_map(|(i, b)| enter(r, b).map(|t| (i as u32, t)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                let got = accel.intersect(r, 0.0, f32::INFINITY, &mut s, |p, tmax| {
+                    enter(r, &boxes[p as usize]).filter(|&t| t < tmax)
+                });
+                match (brute, got) {
+                    (None, None) => {}
+                    (Some(a), Some(b)) => prop_assert!(a.1 == b.1, "{kind}: {a:?} vs {b:?}"),
+                    _ => prop_assert!(false, "{kind}: {brute:?} vs {got:?}"),
+                }
+                let occ = accel.occluded(r, 0.0, f32::INFINITY, &mut s, |p, _| enter(r, &boxes[p as usize]).is_some());
+                prop_assert_eq!(occ, brute.is_some(), "{} occluded", kind);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(16))]
+
+    #[test]
+    fn list_grid_and_bvh_agree_on_a_mesh(rays in prop::collection::vec((v3(1.5), v3(1.0)), 200)) {
+        // The displaced icosphere at 3 subdivisions (1,280 triangles), rays from around and inside.
+        let m = lambert::testing::displaced_icosphere(3);
+        let accels = all_kinds(&m.positions, &m.indices);
+        let rays: Vec<Ray> = rays.iter().filter(|(_, d)| d.length() > 1e-3).map(|&(o, d)| Ray::new(o, d.normalize())).collect();
+        let hits = check_rays(&accels, &rays, f32::INFINITY)?;
+        prop_assert!(hits > rays.len() / 3, "{hits} of {} rays hit", rays.len());
+    }
+}
+
+/// A small deterministic generator (SplitMix64) for the million-ray test.
+struct Mix(u64);
+
+impl Mix {
+    fn next(&mut self) -> f32 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+    }
+}
+
+#[test]
+fn a_million_rays_from_inside_a_closed_mesh_all_hit() {
+    let m = lambert::testing::displaced_icosphere(lambert::testing::SPHERE_20K_SUBDIVISIONS);
+    let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
+    let mut rng = Mix(12345);
+    let mut s = TraversalStats::default();
+    let mut missed = Vec::new();
+    for _ in 0..1_000_000 {
+        // Origins in the ball of radius 0.85 (the surface lies at radius 0.9 .. 1.1).
+        let o = loop {
+            let p = Vec3::new(rng.next(), rng.next(), rng.next());
+            if p.length() < 1.0 {
+                break p * 0.85;
+            }
+        };
+        let d = loop {
+            let d = Vec3::new(rng.next(), rng.next(), rng.next());
+            if d.length() > 1e-3 && d.length() < 1.0 {
+                break d.normalize();
+            }
+        };
+        let r = Ray::new(o, d);
+        if accel.intersect(&r, 0.0, f32::INFINITY, &mut s).is_none() || !accel.occluded(&r, 0.0, f32::INFINITY, &mut s)
+        {
+            missed.push(r);
+        }
+    }
+    assert!(missed.is_empty(), "{} rays escaped, e.g. {:?}", missed.len(), &missed[..missed.len().min(3)]);
+    assert!(s.prims_tested > 1_000_000 && s.nodes_visited > 1_000_000);
+}
+
+#[test]
+fn rays_through_vertices_and_edges_are_never_missed() {
+    let m = lambert::testing::displaced_icosphere(4);
+    let accels = all_kinds(&m.positions, &m.indices);
+    let mut targets: Vec<Vec3> = m.positions.clone();
+    for t in &m.indices {
+        for k in 0..3 {
+            let (a, b) = (m.positions[t[k] as usize], m.positions[t[(k + 1) % 3] as usize]);
+            targets.push((a + b) * 0.5);
+        }
+    }
+    let mut s = TraversalStats::default();
+    for origin in [Vec3::ZERO, Vec3::new(0.1, -0.2, 0.05)] {
+        for &p in &targets {
+            let r = Ray::new(origin, (p - origin).normalize());
+            for a in &accels {
+                assert!(a.intersect(&r, 0.0, f32::INFINITY, &mut s).is_some(), "{}: ray to {p} missed", a.kind());
+            }
+        }
+    }
+}

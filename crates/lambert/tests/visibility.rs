@@ -1,0 +1,169 @@
+//! Visibility: z-buffer precision, z-fighting and its remedies, overdraw; the painter's
+//! algorithm and BSP order against the z-buffer.
+
+use lambert::camera::{Camera, Projection};
+use lambert::geometry::Shape;
+use lambert::math::{Transform, Vec3};
+use lambert::scene::{Geometry, Light, Material, Scene};
+use lambert::settings::{Aov, DepthFormat, RenderSettings};
+use lambert::AovImage;
+
+fn ids(film: &lambert::Film) -> Vec<u32> {
+    match film.aov(Aov::ObjectId) {
+        Some(AovImage::Id(im)) => im.pixels().to_vec(),
+        other => panic!("{other:?}"),
+    }
+}
+
+fn scalar(film: &lambert::Film, aov: Aov) -> Vec<f32> {
+    match film.aov(aov) {
+        Some(AovImage::Scalar(im)) => im.pixels().to_vec(),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Two parallel quads 0.02 apart, 50 units in front of the camera; the far one is submitted
+/// first, so wherever the two depths round to the same stored value the far one stays
+/// (the less-than test refuses the equal near one): z-fighting.
+fn zfight_scene(near: f32, decal_bias: f32) -> Scene {
+    let mut s = Scene::default();
+    let far_mat = s.add_material(Material::diffuse("far", Vec3::new(0.8, 0.1, 0.1)));
+    let near_mat = s
+        .add_material(Material { depth_bias_units: decal_bias, ..Material::diffuse("near", Vec3::new(0.1, 0.8, 0.1)) });
+    let quad = |z: f32| Shape::Quad {
+        corner: Vec3::new(-60.0, -40.0, z),
+        edge_u: Vec3::new(120.0, 0.0, 0.0),
+        edge_v: Vec3::new(0.0, 80.0, 0.0),
+    };
+    // A slight tilt about the quads' centre so the rounding differs across the image.
+    let c = Vec3::new(0.0, 0.0, -50.0);
+    let tilt = Transform::translate(c)
+        * Transform::rotate_axis(Vec3::new(1.0, 0.3, 0.0), 0.35).unwrap()
+        * Transform::translate(-c);
+    s.add_object("far", Geometry::Shape(quad(-50.0)), tilt, far_mat);
+    s.add_object("near", Geometry::Shape(quad(-49.98)), tilt, near_mat);
+    s.cameras.push(
+        Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Perspective { vfov_deg: 40.0, near, far: 1000.0 })
+            .unwrap(),
+    );
+    s.lights = vec![Light::Ambient { color: Vec3::ONE, intensity: 1.0 }];
+    s
+}
+
+fn wrong_surface_pixels(scene: &Scene, settings: RenderSettings) -> usize {
+    let film = lambert::render(scene, &RenderSettings { aovs: vec![Aov::ObjectId], ..settings }).unwrap();
+    let id = ids(&film);
+    assert!(id.iter().all(|&i| i != u32::MAX), "the quads fill the view");
+    id.iter().filter(|&&i| i == 0).count()
+}
+
+fn base() -> RenderSettings {
+    RenderSettings { width: 96, height: 64, depth_format: DepthFormat::Fixed24, ..Default::default() }
+}
+
+#[test]
+fn z_fighting_appears_at_24_bits_with_a_tiny_near_plane_and_each_remedy_removes_it() {
+    let bad = wrong_surface_pixels(&zfight_scene(0.001, 0.0), base());
+    assert!(bad > 500, "expected z-fighting, got {bad} wrong pixels of {}", 96 * 64);
+    // Remedy 1: push the near plane out.
+    assert_eq!(wrong_surface_pixels(&zfight_scene(1.0, 0.0), base()), 0);
+    // Remedy 2: higher precision. A float32 z_w has the same 24-bit mantissa near 1, where
+    // these depths lie (z_w = 1 − n/d·… ≈ 0.99998), so it does NOT help on its own...
+    let float = RenderSettings { depth_format: DepthFormat::Float32, ..base() };
+    assert!(wrong_surface_pixels(&zfight_scene(0.001, 0.0), float.clone()) > 100);
+    // ...but reversed-z with float32 stores 1 − z_w computed from 1/w, where the float is dense.
+    assert_eq!(wrong_surface_pixels(&zfight_scene(0.001, 0.0), RenderSettings { reversed_z: true, ..float }), 0);
+    // Remedy 3: polygon offset on the nearer surface (a decal pulled towards the viewer).
+    assert_eq!(wrong_surface_pixels(&zfight_scene(0.001, -4.0), base()), 0);
+}
+
+#[test]
+fn depth_precision_is_concentrated_near_the_near_plane() {
+    // A floor receding from the camera: the depth step grows as d².
+    let mut s = Scene::default();
+    let m = s.add_material(Material::default());
+    s.add_object(
+        "floor",
+        Geometry::Shape(Shape::Quad {
+            corner: Vec3::new(-50.0, -1.0, 0.0),
+            edge_u: Vec3::new(100.0, 0.0, 0.0),
+            edge_v: Vec3::new(0.0, 0.0, -200.0),
+        }),
+        Transform::IDENTITY,
+        m,
+    );
+    s.cameras.push(
+        Camera::look_at(
+            Vec3::ZERO,
+            Vec3::new(0.0, -0.2, -1.0),
+            Vec3::Y,
+            Projection::Perspective { vfov_deg: 60.0, near: 0.1, far: 300.0 },
+        )
+        .unwrap(),
+    );
+    for format in [DepthFormat::Fixed24, DepthFormat::Float32] {
+        let st = RenderSettings {
+            width: 32,
+            height: 64,
+            depth_format: format,
+            aovs: vec![Aov::DepthPrecision, Aov::ZEye],
+            ..Default::default()
+        };
+        let film = lambert::render(&s, &st).unwrap();
+        let (prec, z) = (scalar(&film, Aov::DepthPrecision), scalar(&film, Aov::ZEye));
+        // Bottom rows are near, upper rows of the floor far.
+        let (near_px, far_px) = ((63 * 32 + 16) as usize, (24 * 32 + 16) as usize);
+        let (dn, df) = (-z[near_px], -z[far_px]);
+        assert!(df > 4.0 * dn, "{dn} {df}");
+        assert!(prec[far_px] > 10.0 * prec[near_px], "{format:?}: {} vs {}", prec[far_px], prec[near_px]);
+        if format == DepthFormat::Fixed24 {
+            // Exactly step · (f − n) d² / (f n).
+            let expect = |d: f32| (1.0 / 16_777_215.0) * (300.0 - 0.1) * d * d / (300.0 * 0.1);
+            assert!((prec[far_px] / expect(df) - 1.0).abs() < 1e-3);
+        }
+        let bg = (2 * 32) as usize; // the sky: no surface
+        assert_eq!(prec[bg], f32::INFINITY);
+    }
+}
+
+#[test]
+fn overdraw_counts_every_painted_fragment() {
+    // Two overlapping squares facing the camera: drawn far-then-near the overlap is painted
+    // twice; near-then-far only once (the far one fails the depth test).
+    let mk = |far_first: bool| {
+        let mut s = Scene::default();
+        let m = s.add_material(Material::default());
+        let sq = |x: f32, z: f32| {
+            Geometry::Shape(Shape::Quad {
+                corner: Vec3::new(x, -1.0, z),
+                edge_u: Vec3::new(2.0, 0.0, 0.0),
+                edge_v: Vec3::new(0.0, 2.0, 0.0),
+            })
+        };
+        let (a, b) = ((sq(-1.5, -6.0), "far"), (sq(-0.5, -5.0), "near"));
+        let order = if far_first { [a, b] } else { [b, a] };
+        for (g, name) in order {
+            s.add_object(name, g, Transform::IDENTITY, m);
+        }
+        s.cameras.push(
+            Camera::look_at(
+                Vec3::ZERO,
+                -Vec3::Z,
+                Vec3::Y,
+                Projection::Perspective { vfov_deg: 40.0, near: 0.1, far: 20.0 },
+            )
+            .unwrap(),
+        );
+        let film = lambert::render(
+            &s,
+            &RenderSettings { width: 64, height: 48, aovs: vec![Aov::Overdraw], ..Default::default() },
+        )
+        .unwrap();
+        scalar(&film, Aov::Overdraw)
+    };
+    let (twice, once) = (mk(true), mk(false));
+    let count = |v: &[f32], k: f32| v.iter().filter(|&&x| x == k).count();
+    assert!(count(&twice, 2.0) > 100);
+    assert_eq!(count(&once, 2.0), 0);
+    assert_eq!(count(&twice, 1.0) + 2 * count(&twice, 2.0), count(&once, 1.0) + count(&twice, 2.0));
+}
