@@ -51,6 +51,9 @@ pub struct RenderArgs {
     /// Specular model (setting `specular`).
     #[arg(long, value_parser = PossibleValuesParser::new(["phong", "blinn"]))]
     pub specular: Option<String>,
+    /// Hidden-surface method (setting `visibility`).
+    #[arg(long, value_parser = PossibleValuesParser::new(["zbuffer", "painter", "bsp"]))]
+    pub visibility: Option<String>,
     /// An extra output (repeatable); replaces the scene's `aovs` list.
     #[arg(long = "aov", value_name = "NAME", value_parser = PossibleValuesParser::new(Aov::ALL.map(|a| a.name())))]
     pub aovs: Vec<String>,
@@ -92,6 +95,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
     progress.finish();
 
     let written = write_film(&output, &film, &settings)?;
+    if !args.quiet {
+        for line in &film.log {
+            eprintln!("warning: {line}");
+        }
+    }
     if args.stats {
         for (name, value) in &film.stats {
             eprintln!("  {name}: {value:.1}");
@@ -146,6 +154,7 @@ fn settings_from(table: &mut toml::Table, args: &RenderArgs) -> Result<RenderSet
     flag("renderer", args.renderer.as_ref().map(|v| format!("\"{v}\"")));
     flag("shading", args.shading.as_ref().map(|v| format!("\"{v}\"")));
     flag("specular", args.specular.as_ref().map(|v| format!("\"{v}\"")));
+    flag("visibility", args.visibility.as_ref().map(|v| format!("\"{v}\"")));
     if !args.aovs.is_empty() {
         // The names were checked by clap against `Aov::ALL`, so they need no escaping.
         let list: Vec<String> = args.aovs.iter().map(|a| format!("\"{a}\"")).collect();

@@ -28,6 +28,9 @@ pub struct Film {
     /// What the renderer measured and counted (stage times in ms, triangle counts, ...), in
     /// pipeline order, for `--stats` and for learners.
     pub stats: Vec<(String, f64)>,
+    /// Messages for the user about this render (e.g. a painter's-algorithm view that cannot
+    /// be ordered), which the CLI prints.
+    pub log: Vec<String>,
 }
 
 impl Film {

@@ -11,7 +11,8 @@ pub trait Progress: Sync {
     fn advance(&self, done: u64, total: u64);
 }
 
-struct Silent;
+/// Reports nothing.
+pub struct Silent;
 
 impl Progress for Silent {
     fn advance(&self, _: u64, _: u64) {}

@@ -155,6 +155,9 @@ impl std::str::FromStr for Aov {
 /// | `depth_bias_units` | float | 0 | polygon offset: × smallest depth step |
 /// | `reversed_z` | bool | false | store 1 − z_w, computed directly from 1/w (float32 only) |
 /// | `visibility` | `"zbuffer"` \| `"painter"` \| `"bsp"` | zbuffer | hidden-surface method |
+/// | `painter_key` | `"min"` \| `"max"` \| `"centroid"` | min | painter's sort key (eye depth of a triangle) |
+/// | `bsp_partition` | `"least-crossing"` \| `"first-polygon"` | least-crossing | BSP plane choice |
+/// | `bsp_candidates` | int | 8 | random candidate planes per BSP node |
 /// | `exposure` | float | 0 | stops: colour × 2^exposure before tone mapping |
 /// | `tonemap` | `"clamp"` \| `"reinhard"` \| `"aces"` | clamp | display transform for PNG |
 /// | `aovs` | list of names | [] | extra outputs (see [`Aov`]) |
@@ -198,6 +201,12 @@ pub struct RenderSettings {
     pub reversed_z: bool,
     /// Hidden-surface method.
     pub visibility: Visibility,
+    /// The painter's sort key (min, max or centroid depth of a triangle).
+    pub painter_key: crate::raster::visibility::painter::PainterKey,
+    /// How the BSP tree chooses its partition planes.
+    pub bsp_partition: crate::raster::visibility::bsp::PartitionChoice,
+    /// Candidate planes per BSP node (least-crossing).
+    pub bsp_candidates: u32,
     /// Exposure in stops.
     pub exposure: f32,
     /// Tone map for 8-bit output.
@@ -239,6 +248,9 @@ impl Default for RenderSettings {
             depth_bias_units: 0.0,
             reversed_z: false,
             visibility: Visibility::ZBuffer,
+            painter_key: Default::default(),
+            bsp_partition: Default::default(),
+            bsp_candidates: 8,
             exposure: 0.0,
             tonemap: ToneMap::Clamp,
             aovs: Vec::new(),

@@ -103,6 +103,10 @@ golden!(
     showcase,
     specular_blinn,
     specular_phong,
+    trace_shapes,
+    trace_whitted,
+    visibility_painter,
+    visibility_zfighting,
 );
 
 #[test]

@@ -167,3 +167,154 @@ fn overdraw_counts_every_painted_fragment() {
     assert_eq!(count(&once, 2.0), 0);
     assert_eq!(count(&twice, 1.0) + 2 * count(&twice, 2.0), count(&once, 1.0) + count(&twice, 2.0));
 }
+
+use lambert::geometry::Mesh;
+use lambert::settings::Visibility;
+
+fn camera_at(eye: Vec3) -> Camera {
+    Camera::look_at(eye, Vec3::new(0.0, 0.0, -5.0), Vec3::Y, Projection::Perspective { vfov_deg: 40.0, near: 0.1, far: 50.0 })
+        .unwrap()
+}
+
+fn quad_mesh(p: [Vec3; 4]) -> Mesh {
+    let mut m = Mesh { name: "quad".into(), positions: p.to_vec(), indices: vec![[0, 1, 2], [0, 2, 3]], ..Default::default() };
+    m.compute_normals();
+    m
+}
+
+/// Three planks in a pinwheel, each lying over the next at one crossing and under it at the
+/// other: no depth order of the three is right (cyclic overlap).
+fn pinwheel() -> Scene {
+    let mut s = Scene::default();
+    let colors = [Vec3::new(0.9, 0.2, 0.2), Vec3::new(0.2, 0.9, 0.2), Vec3::new(0.2, 0.3, 0.9)];
+    for (i, c) in colors.iter().enumerate() {
+        let m = s.add_material(Material { ambient: *c, ..Material::diffuse("plank", *c) });
+        let th = i as f32 * std::f32::consts::TAU / 3.0;
+        let (sn, cs) = th.sin_cos();
+        let rot = |x: f32, y: f32| (x * cs - y * sn, x * sn + y * cs);
+        let corner = |sx: f32, ty: f32| {
+            let (x, y) = rot(sx * 1.6, -0.55 + ty * 0.22);
+            Vec3::new(x, y, -5.0 + 0.6 * sx)
+        };
+        let id = s.add_mesh(quad_mesh([corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)]));
+        s.add_object(format!("plank {i}"), Geometry::Mesh(id), Transform::IDENTITY, m);
+    }
+    s.cameras.push(camera_at(Vec3::new(0.0, 0.0, 0.0)));
+    s.lights = vec![Light::Ambient { color: Vec3::ONE, intensity: 1.0 }];
+    s
+}
+
+/// Two triangles that pass through each other.
+fn interpenetrating() -> Scene {
+    let mut s = Scene::default();
+    let a = s.add_material(Material { ambient: Vec3::X, ..Material::diffuse("a", Vec3::X) });
+    let b = s.add_material(Material { ambient: Vec3::Y, ..Material::diffuse("b", Vec3::Y) });
+    let tri = |p: [Vec3; 3]| {
+        let mut m = Mesh { name: "t".into(), positions: p.to_vec(), indices: vec![[0, 1, 2]], ..Default::default() };
+        m.compute_normals();
+        m
+    };
+    let ta = s.add_mesh(tri([Vec3::new(-1.5, -1.0, -4.0), Vec3::new(1.5, -1.0, -6.0), Vec3::new(0.0, 1.5, -5.0)]));
+    let tb = s.add_mesh(tri([Vec3::new(-1.5, -0.8, -6.0), Vec3::new(1.5, -0.8, -4.0), Vec3::new(0.2, 1.4, -5.0)]));
+    s.add_object("a", Geometry::Mesh(ta), Transform::IDENTITY, a);
+    s.add_object("b", Geometry::Mesh(tb), Transform::IDENTITY, b);
+    s.cameras.push(camera_at(Vec3::ZERO));
+    s.lights = vec![Light::Ambient { color: Vec3::ONE, intensity: 1.0 }];
+    s
+}
+
+/// Separated boxes at different depths (no cycles, no interpenetration), culled back faces.
+fn separated() -> Scene {
+    let mut s = Scene::default();
+    for i in 0..4 {
+        let c = Vec3::new(0.2 + 0.2 * i as f32, 0.9 - 0.2 * i as f32, 0.3);
+        let m = s.add_material(Material { ambient: c * 0.3, ..Material::diffuse("box", c) });
+        let o = Vec3::new(-1.2 + 0.7 * i as f32, -0.6 + 0.35 * i as f32, -3.5 - 1.3 * i as f32);
+        s.add_object(
+            format!("box {i}"),
+            Geometry::Shape(Shape::Cuboid { min: o, max: o + Vec3::new(0.9, 0.9, 0.9) }),
+            Transform::IDENTITY,
+            m,
+        );
+    }
+    s.cameras.push(camera_at(Vec3::new(0.6, 0.8, 1.0)));
+    s.lights = vec![
+        Light::Ambient { color: Vec3::ONE, intensity: 1.0 },
+        Light::Directional { direction: Vec3::new(-0.3, -1.0, -0.4).normalize(), color: Vec3::ONE, intensity: 0.8 },
+    ];
+    s
+}
+
+fn render_with(scene: &Scene, visibility: Visibility) -> lambert::Film {
+    let st = RenderSettings {
+        width: 96,
+        height: 72,
+        visibility,
+        cull_backfaces: true,
+        aovs: vec![Aov::ObjectId, Aov::Overdraw],
+        ..Default::default()
+    };
+    lambert::render(scene, &st).unwrap()
+}
+
+fn differing_pixels(a: &lambert::Film, b: &lambert::Film) -> usize {
+    a.color.pixels().iter().zip(b.color.pixels()).filter(|(x, y)| (**x - **y).abs().max_element() > 2.0 / 255.0).count()
+}
+
+#[test]
+fn painter_and_bsp_match_the_zbuffer_without_cycles() {
+    let s = separated();
+    let z = render_with(&s, Visibility::ZBuffer);
+    let painter = render_with(&s, Visibility::Painter);
+    let bsp = render_with(&s, Visibility::Bsp);
+    assert_eq!(differing_pixels(&z, &painter), 0);
+    // BSP splits polygons: only pixels on split edges may differ (rounding of the new edges).
+    assert!(differing_pixels(&z, &bsp) <= 96 * 72 / 200, "{}", differing_pixels(&z, &bsp));
+    assert!(ids(&z).iter().filter(|&&i| i != u32::MAX).count() > 1000);
+    // Painting without a depth test repaints pixels: more work than the z-buffer's.
+    let paints = |f: &lambert::Film| scalar(f, Aov::Overdraw).iter().sum::<f32>();
+    assert!(paints(&painter) >= paints(&z));
+    let report = lambert::raster::painter_report(&s, &s.cameras[0], 96.0 / 72.0);
+    assert!(report.is_orderable(), "{report}");
+}
+
+#[test]
+fn painter_fails_on_cyclic_overlap_and_interpenetration_where_bsp_does_not() {
+    for (name, s) in [("pinwheel", pinwheel()), ("interpenetrating", interpenetrating())] {
+        let z = render_with(&s, Visibility::ZBuffer);
+        let painter = render_with(&s, Visibility::Painter);
+        let bsp = render_with(&s, Visibility::Bsp);
+        let wrong = differing_pixels(&z, &painter);
+        assert!(wrong > 40, "{name}: the painter's algorithm should be wrong somewhere ({wrong} px)");
+        let bsp_wrong = differing_pixels(&z, &bsp);
+        assert!(bsp_wrong <= 96 * 72 / 200, "{name}: BSP differs from the z-buffer on {bsp_wrong} px");
+        // The diagnosis says why, and the render log reports it.
+        let report = lambert::raster::painter_report(&s, &s.cameras[0], 96.0 / 72.0);
+        assert!(!report.is_orderable(), "{name}: {report}");
+        assert!(!painter.log.is_empty(), "{name}: the render log should warn");
+        if name == "pinwheel" {
+            assert!(!report.cycles.is_empty(), "{report}");
+        } else {
+            assert!(!report.interpenetrating_pairs.is_empty(), "{report}");
+        }
+    }
+}
+
+#[test]
+fn one_bsp_tree_serves_a_camera_path() {
+    let s = separated();
+    let st = RenderSettings { width: 48, height: 36, visibility: Visibility::Bsp, cull_backfaces: true, ..Default::default() };
+    let path: Vec<Camera> = (0..4).map(|k| camera_at(Vec3::new(-1.5 + k as f32, 0.5, 0.5))).collect();
+    let frames = lambert::raster::render_path(&s, &st, &path, &lambert::render::Silent).unwrap();
+    assert_eq!(frames.len(), 4);
+    for (k, f) in frames.iter().enumerate() {
+        let zst = RenderSettings { visibility: Visibility::ZBuffer, ..st.clone() };
+        let mut one = s.clone();
+        one.cameras = vec![path[k].clone()];
+        let z = lambert::render(&one, &zst).unwrap();
+        assert!(differing_pixels(&z, f) <= 48 * 36 / 100, "frame {k}");
+        // The same tree (same build time recorded) in every frame.
+        let build = |f: &lambert::Film| f.stats.iter().find(|(n, _)| n == "bsp build ms").map(|(_, v)| *v);
+        assert_eq!(build(f), build(&frames[0]));
+    }
+}

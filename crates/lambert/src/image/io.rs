@@ -525,6 +525,7 @@ mod tests {
                 (Aov::ObjectId, AovImage::Id(ids)),
             ],
             stats: Vec::new(),
+            log: Vec::new(),
         }
     }
 
