@@ -5,6 +5,10 @@
 //! - `raster/zbuffer/sphere_20k/1920x1080/{nocull,cull}` (20,480 triangles)
 //! - `raster/zbuffer/sphere_1m/1920x1080/{nocull,cull}` (1,310,720 triangles)
 //!
+//! - `raster/visibility/sphere_20k/1920x1080/{zbuffer,painter,bsp}`: the three hidden-surface
+//!   methods on the same scene (BSP: the tree built once outside the timing, as for a camera
+//!   path; its build is timed in the `visibility` bench).
+//!
 //! Run: `cargo bench -p lambert --bench raster` (`-- sphere_20k` for one group).
 
 use criterion::Criterion;
@@ -24,7 +28,28 @@ fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32, samples: usize) 
     group.finish();
 }
 
+fn bench_visibility(c: &mut Criterion) {
+    use lambert::settings::Visibility;
+    let (scene, settings) = benchmark_scene(displaced_icosphere(SPHERE_20K_SUBDIVISIONS));
+    let mut group = c.benchmark_group(format!("raster/visibility/sphere_20k/{}x{}", settings.width, settings.height));
+    group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
+    for (name, v) in [("zbuffer", Visibility::ZBuffer), ("painter", Visibility::Painter), ("bsp", Visibility::Bsp)] {
+        let settings = lambert::RenderSettings { visibility: v, ..settings.clone() };
+        let cameras = vec![scene.cameras[0].clone()];
+        if v == Visibility::Bsp {
+            let bsp = lambert::raster::SceneBsp::build(&scene, &settings);
+            group.bench_function(name, |b| {
+                b.iter(|| lambert::raster::render_view(&scene, &settings, &cameras[0], Some(&bsp), &lambert::render::Silent))
+            });
+        } else {
+            group.bench_function(name, |b| b.iter(|| lambert::render(&scene, &settings).expect("renders")));
+        }
+    }
+    group.finish();
+}
+
 fn raster(c: &mut Criterion) {
+    bench_visibility(c);
     bench_mesh(c, "sphere_20k", SPHERE_20K_SUBDIVISIONS, 20);
     bench_mesh(c, "sphere_1m", SPHERE_1M_SUBDIVISIONS, 10);
 }

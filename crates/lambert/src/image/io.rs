@@ -131,6 +131,12 @@ pub fn write_film(path: &Path, film: &Film, settings: &RenderSettings) -> Result
                 staged.stage(&aov_path, |tmp| {
                     encode_exr(tmp, &aov_path, film.width(), film.height(), channels, attributes)
                 })?;
+                // Diagnostics also get a false-colour heat map `<stem>.<aov>.png` to look at.
+                if let (AovImage::Scalar(values), true) = (image, HEAT_MAPS.contains(&aov.name())) {
+                    let heat = super::heatmap::heat_map(values, aov.name() == "depth_precision");
+                    let heat_path = aov_path.with_extension("png");
+                    staged.stage(&heat_path, |tmp| encode_png(tmp, &heat_path, &heat))?;
+                }
             }
         }
         OutputFormat::Exr => {
@@ -144,6 +150,9 @@ pub fn write_film(path: &Path, film: &Film, settings: &RenderSettings) -> Result
     }
     staged.commit()
 }
+
+/// The AOVs that get a heat map next to a PNG output (depth precision on a log scale).
+pub const HEAT_MAPS: [&str; 3] = ["overdraw", "depth_precision", "traversal_cost"];
 
 /// The file an AOV goes to next to a PNG output: `<stem>.<aov>.exr` in the same folder.
 pub fn aov_sibling_path(png_path: &Path, aov: Aov) -> PathBuf {

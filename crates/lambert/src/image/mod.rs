@@ -6,7 +6,9 @@
 //!   readers for PNG, JPEG, Radiance HDR and EXR.
 //! - [`tonemap`]: exposure and clamp / Reinhard / ACES-fitted operators, sRGB encoding.
 //! - [`metrics`]: MSE, RMSE, PSNR and difference images.
+//! - [`heatmap`]: false-colour maps of scalar diagnostics.
 
+pub mod heatmap;
 pub mod io;
 pub mod metrics;
 pub mod tonemap;

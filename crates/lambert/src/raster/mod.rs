@@ -152,8 +152,12 @@ pub fn painter_report(scene: &Scene, camera: &Camera, aspect: f32) -> visibility
     r
 }
 
-/// Renders one view; `bsp` is the scene's tree when the visibility method is BSP.
-fn render_view(
+/// Renders one view through `camera`; `bsp` is the scene's tree (required when the
+/// visibility method is BSP: build it once with [`SceneBsp::build`] and reuse it).
+///
+/// # Errors
+/// When BSP visibility is asked for without a tree.
+pub fn render_view(
     scene: &Scene,
     settings: &RenderSettings,
     camera: &Camera,
@@ -275,7 +279,7 @@ fn render_view(
             Some(order.into_iter().map(|i| prims[i as usize]).collect())
         }
         Visibility::Bsp => {
-            let bsp = bsp.expect("render builds the tree for BSP visibility");
+            let bsp = bsp.ok_or_else(|| Error::invalid("visibility", "BSP visibility needs the scene's BspTree"))?;
             let st = bsp.tree.stats();
             for (k, val) in [
                 ("bsp build ms", bsp.build_ms),
