@@ -33,6 +33,10 @@ pub struct BenchArgs {
     /// Cull back faces
     #[arg(long)]
     pub cull: bool,
+    /// Hidden-surface method; for `bsp` the tree is built once (its build time is reported)
+    /// and every frame only traverses it, as for a moving camera
+    #[arg(long, default_value = "zbuffer", value_parser = clap::builder::PossibleValuesParser::new(["zbuffer", "painter", "bsp"]))]
+    pub visibility: String,
     /// Worker threads (0 = one per core)
     #[arg(short = 't', long, default_value_t = 0)]
     pub threads: usize,
@@ -116,6 +120,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         height: args.height.unwrap_or(settings.height),
         threads: args.threads,
         cull_backfaces: args.cull,
+        visibility: match args.visibility.as_str() {
+            "painter" => lambert::settings::Visibility::Painter,
+            "bsp" => lambert::settings::Visibility::Bsp,
+            _ => lambert::settings::Visibility::ZBuffer,
+        },
         ..settings
     };
     settings.validate().context("bench settings")?;
@@ -132,15 +141,34 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         if args.threads == 0 { "all".to_string() } else { args.threads.to_string() },
     );
 
+    // BSP: one tree for every frame.
+    let bsp = (settings.visibility == lambert::settings::Visibility::Bsp).then(|| {
+        let b = lambert::raster::SceneBsp::build(&scene, &settings);
+        let st = b.tree.stats();
+        println!(
+            "RESULT lambert bsp {label} build_ms {:.2} nodes {} depth {} splits {} fragments {}",
+            b.build_ms, st.nodes, st.depth, st.splits, st.fragments
+        );
+        b
+    });
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build().context("thread pool")?;
+    let frame = || -> anyhow::Result<lambert::Film> {
+        Ok(match &bsp {
+            Some(b) => pool.install(|| {
+                lambert::raster::render_view(&scene, &settings, &scene.cameras[0], Some(b), &lambert::render::Silent)
+            })?,
+            None => lambert::render(&scene, &settings)?,
+        })
+    };
     // Warm up, then time each frame.
     for _ in 0..args.warmup {
-        lambert::render(&scene, &settings).context("rendering a warm-up frame")?;
+        frame().context("rendering a warm-up frame")?;
     }
     let mut times = Vec::with_capacity(args.frames as usize);
     let mut last = None;
     for i in 0..args.frames {
         let t = Instant::now();
-        let film = lambert::render(&scene, &settings).context("rendering a timed frame")?;
+        let film = frame().context("rendering a timed frame")?;
         let ms = ms_since(t);
         println!("frame {i} ms {ms:.2}");
         times.push(ms);
@@ -148,7 +176,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "RESULT lambert raster {label} {cull} best_ms {:.2} median_ms {:.2} tris {tris}",
+        "RESULT lambert raster {label} {cull}{} best_ms {:.2} median_ms {:.2} tris {tris}",
+        if args.visibility == "zbuffer" { String::new() } else { format!(" {}", args.visibility) },
         times[0],
         median(&times)
     );
