@@ -11,6 +11,7 @@
 
 mod bench;
 mod bench_trace;
+mod bsp2d;
 mod diff;
 mod info;
 mod progress;
@@ -39,6 +40,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Time ray casting (BVH build, closest and any hit) on the peers' benchmark meshes or a model.
     BenchTrace(bench_trace::BenchTraceArgs),
+    /// Build a 2D BSP tree over line segments (a file or random ones) and draw it as SVG.
+    Bsp2d(bsp2d::Bsp2dArgs),
 }
 
 /// The exit code of errors (usage and input errors alike, as clap uses for usage errors).
@@ -52,6 +55,7 @@ fn main() -> ExitCode {
         Command::Info(args) => info::run(args).map(|()| ExitCode::SUCCESS),
         Command::Diff(args) => diff::run(args),
         Command::Bench(args) => bench::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Bsp2d(args) => bsp2d::run(args).map(|()| ExitCode::SUCCESS),
         Command::BenchTrace(args) => bench_trace::run(args).map(|()| ExitCode::SUCCESS),
     };
     match result {

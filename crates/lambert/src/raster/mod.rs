@@ -139,7 +139,12 @@ pub fn painter_report(scene: &Scene, camera: &Camera, aspect: f32) -> visibility
             index.push(i as u32);
         }
     }
-    let mut r = visibility::painter::detect_overlaps(&eye, &screen);
+    let viewer = if camera.projection.is_perspective() {
+        visibility::painter::Viewer::Perspective
+    } else {
+        visibility::painter::Viewer::Orthographic
+    };
+    let mut r = visibility::painter::detect_overlaps_for(&eye, &screen, viewer);
     // Back to the scene's triangle numbering.
     for (a, b) in r.undecidable_pairs.iter_mut().chain(r.interpenetrating_pairs.iter_mut()) {
         (*a, *b) = (index[*a as usize], index[*b as usize]);

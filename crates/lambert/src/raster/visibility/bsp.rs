@@ -392,14 +392,14 @@ fn choose_plane(frags: &[Fragment], planes: &[(Vec3, f32)], settings: &BspSettin
         (0..k).collect()
     } else {
         let mut rng = Rng::new(&[settings.seed, node as u64, 0xB5B]);
-        (0..wanted).map(|_| (rng.next_u32() as u64 * k as u64 >> 32) as usize).collect()
+        (0..wanted).map(|_| ((rng.next_u32() as u64 * k as u64) >> 32) as usize).collect()
     };
     // Large nodes: count on a seeded sample of the polygons (the same one for every candidate).
     let sample: Vec<&Fragment> = if k <= COUNT_SAMPLE {
         frags.iter().collect()
     } else {
         let mut rng = Rng::new(&[settings.seed, node as u64, 0xC0C]);
-        (0..COUNT_SAMPLE).map(|_| &frags[(rng.next_u32() as u64 * k as u64 >> 32) as usize]).collect()
+        (0..COUNT_SAMPLE).map(|_| &frags[((rng.next_u32() as u64 * k as u64) >> 32) as usize]).collect()
     };
     let mut best = (f32::INFINITY, candidates[0]);
     for &c in &candidates {

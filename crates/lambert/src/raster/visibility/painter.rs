@@ -11,7 +11,7 @@
 //! ## Overlap detection
 //! [`detect_overlaps`] works on triangles in eye space (a perspective camera at the origin
 //! looking down −z) together with their screen-space projections (any viewport mapping of
-//! (x/d, y/d): pixels or NDC). For every pair whose screen triangles overlap in a region of
+//! (x/d, y/d): pixels or NDC); [`detect_overlaps_for`] also takes orthographic views. For every pair whose screen triangles overlap in a region of
 //! positive area (touching along an edge does not count), it decides which must be drawn
 //! first, with Newell's tests in order:
 //!
@@ -30,8 +30,10 @@
 //! whole triangles is right. Coplanar overlapping pairs (z-fighting) get no edge.
 //!
 //! Cost: pairs are found through a uniform screen grid (about one cell per triangle, at most
-//! [`MAX_GRID_CELLS_PER_AXIS`]² cells), so only triangles sharing a cell are compared; at most
-//! [`MAX_PAIR_TESTS`] pairs are tested, after which the search stops and the report says so
+//! [`MAX_GRID_CELLS_PER_AXIS`]² cells, coarser when big triangles would fill it with more than
+//! [`MAX_ENTRIES_PER_TRIANGLE`] entries each), so only triangles sharing a cell are compared;
+//! at most [`MAX_PAIR_TESTS`] pairs are tested exactly and [`MAX_PAIR_VISITS`] candidate
+//! pairs looked at, after which the search stops and the report says so
 //! ([`OverlapReport::truncated`]). Triangles with a vertex at or behind the eye (d ≤ 0: the
 //! caller should have clipped them), non-finite ones, and ones with no screen area are
 //! ignored.
@@ -76,6 +78,15 @@ pub fn painter_order(depths: &[[f32; 3]], key: PainterKey) -> Vec<u32> {
 /// second of work); [`OverlapReport::truncated`] tells when it was reached.
 pub const MAX_PAIR_TESTS: usize = 1 << 22;
 
+/// The most candidate pairs (triangles sharing a grid cell, most rejected by their bounding
+/// boxes in a few instructions) [`detect_overlaps`] looks at before it stops, with
+/// [`OverlapReport::truncated`] set: 2²⁸, well under a second.
+pub const MAX_PAIR_VISITS: usize = 1 << 28;
+
+/// The screen grid is made coarser while its cell entries would exceed this many per
+/// triangle on average (see [`detect_overlaps`]).
+pub const MAX_ENTRIES_PER_TRIANGLE: usize = 16;
+
 /// The screen grid of [`detect_overlaps`] has at most this many cells per axis.
 pub const MAX_GRID_CELLS_PER_AXIS: usize = 1024;
 
@@ -104,7 +115,8 @@ pub struct OverlapReport {
     pub cycles: Vec<Vec<u32>>,
     /// Number of pairs tested exactly (screen overlap and depth order).
     pub pairs_tested: usize,
-    /// True when the search stopped at [`MAX_PAIR_TESTS`]: the lists may be incomplete.
+    /// True when the search stopped at [`MAX_PAIR_TESTS`] or [`MAX_PAIR_VISITS`]: the lists
+    /// may be incomplete.
     pub truncated: bool,
 }
 
@@ -162,6 +174,30 @@ enum PairOrder {
 /// docs). `screen_tris` must have one entry per `eye_tris` entry; extra entries of the longer
 /// slice are ignored.
 pub fn detect_overlaps(eye_tris: &[[Vec3; 3]], screen_tris: &[[Vec2; 3]]) -> OverlapReport {
+    detect_overlaps_for(eye_tris, screen_tris, Viewer::Perspective)
+}
+
+/// How the screen triangles of [`detect_overlaps_for`] were projected.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Viewer {
+    /// A perspective camera at the eye-space origin looking down −z: screen positions are
+    /// an affine map of (x/d, y/d).
+    #[default]
+    Perspective,
+    /// An orthographic camera looking down −z (the viewer at infinity towards +z): screen
+    /// positions are an affine map of (x, y).
+    Orthographic,
+}
+
+/// [`detect_overlaps`] for either kind of camera: the plane tests take the eye side of a
+/// plane from the viewer (the origin, or +z at infinity), and the exact order is decided
+/// along the viewing ray (through the origin, or parallel to z).
+pub fn detect_overlaps_for(eye_tris: &[[Vec3; 3]], screen_tris: &[[Vec2; 3]], viewer: Viewer) -> OverlapReport {
+    detect_capped(eye_tris, screen_tris, viewer, MAX_PAIR_TESTS)
+}
+
+/// [`detect_overlaps_for`] testing at most `cap` pairs.
+fn detect_capped(eye_tris: &[[Vec3; 3]], screen_tris: &[[Vec2; 3]], viewer: Viewer, cap: usize) -> OverlapReport {
     let n = eye_tris.len().min(screen_tris.len());
     let mut report = OverlapReport::default();
 
@@ -190,7 +226,8 @@ pub fn detect_overlaps(eye_tris: &[[Vec3; 3]], screen_tris: &[[Vec2; 3]]) -> Ove
             let d = e.map(|p| -p.z);
             let c = (e[1] - e[0]).cross(e[2] - e[0]);
             let area2 = (s[1] - s[0]).perp_dot(s[2] - s[0]).abs();
-            if !finite || d.iter().any(|&d| d <= 0.0) || c.length() == 0.0 || area2 <= seps * seps {
+            let behind = viewer == Viewer::Perspective && d.iter().any(|&d| d <= 0.0);
+            if !finite || behind || c.length() == 0.0 || area2 <= seps * seps {
                 return None;
             }
             let normal = c.normalize();
@@ -206,9 +243,20 @@ pub fn detect_overlaps(eye_tris: &[[Vec3; 3]], screen_tris: &[[Vec2; 3]]) -> Ove
         .collect();
 
     // Bin into the screen grid.
+    // About one cell per triangle, made coarser while the cell entries (triangles × cells
+    // each covers) would exceed MAX_ENTRIES_PER_TRIANGLE per triangle (big, overlapping
+    // triangles), so the grid's memory stays linear.
     let valid = prepared.iter().filter(|p| p.is_some()).count();
-    let cells = ((valid as f64).sqrt().ceil() as usize).clamp(1, MAX_GRID_CELLS_PER_AXIS);
-    let size = (shi - slo).max(Vec2::splat(f32::MIN_POSITIVE)) / cells as f32;
+    let extent = (shi - slo).max(Vec2::splat(f32::MIN_POSITIVE));
+    let entries = |cells: usize| -> f64 {
+        let cell = extent / cells as f32;
+        prepared.iter().flatten().map(|p| (((p.hi - p.lo) / cell).floor() + Vec2::ONE).element_product() as f64).sum()
+    };
+    let mut cells = ((valid as f64).sqrt().ceil() as usize).clamp(1, MAX_GRID_CELLS_PER_AXIS);
+    while cells > 1 && entries(cells) > (MAX_ENTRIES_PER_TRIANGLE * valid) as f64 {
+        cells /= 2;
+    }
+    let size = extent / cells as f32;
     let cell_of = |p: Vec2| {
         let c = ((p - slo) / size).floor();
         [(c.x.max(0.0) as usize).min(cells - 1), (c.y.max(0.0) as usize).min(cells - 1)]
@@ -229,9 +277,15 @@ pub fn detect_overlaps(eye_tris: &[[Vec3; 3]], screen_tris: &[[Vec2; 3]]) -> Ove
 
     // Test the pairs sharing a cell, each once (in the first cell both cover).
     let mut edges: Vec<(u32, u32)> = Vec::new();
+    let mut visits = 0usize;
     'cells: for (c, list) in grid.iter().enumerate() {
         let (cx, cy) = (c % cells, c / cells);
         for (k, &i) in list.iter().enumerate() {
+            visits += list.len() - k - 1;
+            if visits > MAX_PAIR_VISITS {
+                report.truncated = true;
+                break 'cells;
+            }
             for &j in &list[k + 1..] {
                 let (ri, rj) = (ranges[i as usize], ranges[j as usize]);
                 if ri[0][0].max(rj[0][0]) != cx || ri[0][1].max(rj[0][1]) != cy {
@@ -245,12 +299,12 @@ pub fn detect_overlaps(eye_tris: &[[Vec3; 3]], screen_tris: &[[Vec2; 3]]) -> Ove
                 {
                     continue;
                 }
-                if report.pairs_tested == MAX_PAIR_TESTS {
+                if report.pairs_tested == cap {
                     report.truncated = true;
                     break 'cells;
                 }
                 report.pairs_tested += 1;
-                let pair = Pair { eye: eye_tris, screen: screen_tris, prepared: &prepared, seps, deps };
+                let pair = Pair { eye: eye_tris, screen: screen_tris, prepared: &prepared, seps, deps, viewer };
                 match pair.order(i, j) {
                     PairOrder::None => {}
                     PairOrder::Before(a, b) => edges.push((a, b)),
@@ -276,15 +330,16 @@ struct Pair<'a> {
     prepared: &'a [Option<Prepared>],
     seps: f32,
     deps: f32,
+    viewer: Viewer,
 }
 
 /// Where a triangle lies relative to a plane, seen from the eye.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Side {
     On,
-    EyeSide,
-    Behind,
-    Both,
+    Near,
+    Far,
+    Straddles,
 }
 
 impl Pair<'_> {
@@ -296,10 +351,12 @@ impl Pair<'_> {
     /// passes through the eye (seen edge-on).
     fn side(&self, t: u32, plane: u32) -> Option<Side> {
         let q = self.prep(plane);
-        if q.offset.abs() <= self.deps {
-            return None;
-        }
-        let eye_sign = q.offset.signum();
+        // The viewer's side: the sign of the plane at the origin, or of n·(+z) at infinity.
+        let eye_sign = match self.viewer {
+            Viewer::Perspective if q.offset.abs() > self.deps => q.offset.signum(),
+            Viewer::Orthographic if q.normal.z.abs() > 1e-6 => q.normal.z.signum(),
+            _ => return None,
+        };
         let (mut near, mut far) = (false, false);
         for p in &self.eye[t as usize] {
             let s = (q.normal.dot(*p) + q.offset) * eye_sign;
@@ -308,9 +365,9 @@ impl Pair<'_> {
         }
         Some(match (near, far) {
             (false, false) => Side::On,
-            (true, false) => Side::EyeSide,
-            (false, true) => Side::Behind,
-            (true, true) => Side::Both,
+            (true, false) => Side::Near,
+            (false, true) => Side::Far,
+            (true, true) => Side::Straddles,
         })
     }
 
@@ -333,8 +390,8 @@ impl Pair<'_> {
                 return PairOrder::None;
             }
         }
-        let i_first = i_vs_j == Some(Side::Behind) || j_vs_i == Some(Side::EyeSide);
-        let j_first = j_vs_i == Some(Side::Behind) || i_vs_j == Some(Side::EyeSide);
+        let i_first = i_vs_j == Some(Side::Far) || j_vs_i == Some(Side::Near);
+        let j_first = j_vs_i == Some(Side::Far) || i_vs_j == Some(Side::Near);
         match (i_first, j_first) {
             (true, false) => return PairOrder::Before(i, j),
             (false, true) => return PairOrder::Before(j, i),
@@ -390,17 +447,29 @@ impl Pair<'_> {
     fn nearer_at(&self, i: u32, j: u32, at: Vec2) -> Option<bool> {
         let b = barycentric(&self.screen[i as usize], at)?;
         let e = &self.eye[i as usize];
-        // Perspective-correct: eye-space weights are the screen weights over depth.
-        let w = Vec3::new(b.x / -e[0].z, b.y / -e[1].z, b.z / -e[2].z);
-        let x = (e[0] * w.x + e[1] * w.y + e[2] * w.z) / (w.x + w.y + w.z);
         let q = self.prep(j);
-        let denom = q.normal.dot(x);
-        if denom.abs() < f32::MIN_POSITIVE {
-            return None;
+        match self.viewer {
+            Viewer::Perspective => {
+                // Perspective-correct: eye-space weights are the screen weights over depth.
+                let w = Vec3::new(b.x / -e[0].z, b.y / -e[1].z, b.z / -e[2].z);
+                let x = (e[0] * w.x + e[1] * w.y + e[2] * w.z) / (w.x + w.y + w.z);
+                let denom = q.normal.dot(x);
+                if denom.abs() < f32::MIN_POSITIVE {
+                    return None;
+                }
+                // The ray t·x meets j's plane at t; i is at t = 1.
+                Some(-q.offset / denom > 1.0)
+            }
+            Viewer::Orthographic => {
+                let x = e[0] * b.x + e[1] * b.y + e[2] * b.z;
+                if q.normal.z.abs() < 1e-6 {
+                    return None;
+                }
+                // j's plane on the line through x parallel to z; the viewer is towards +z.
+                let zj = -(q.normal.x * x.x + q.normal.y * x.y + q.offset) / q.normal.z;
+                Some(x.z > zj)
+            }
         }
-        // The ray t·x meets j's plane at t; i is at t = 1.
-        let t = -q.offset / denom;
-        Some(t > 1.0)
     }
 }
 
@@ -607,6 +676,25 @@ mod tests {
         assert_eq!(c, vec![vec![0, 1, 2]]);
         let c = cycles(3, &[(2, 1), (1, 2)]);
         assert_eq!(c, vec![vec![1, 2]]);
+    }
+
+    #[test]
+    fn the_pair_cap_stops_the_search_and_says_so() {
+        // Three stacked, screen-overlapping triangles: three pairs.
+        let eye: Vec<[Vec3; 3]> = (0..3)
+            .map(|k| {
+                let z = -2.0 - k as f32;
+                [Vec3::new(-1.0, -1.0, z), Vec3::new(1.0, -1.0, z), Vec3::new(0.0, 1.0, z)]
+            })
+            .collect();
+        let screen: Vec<[Vec2; 3]> = eye.iter().map(|t| t.map(|p| Vec2::new(p.x / -p.z, p.y / -p.z))).collect();
+        let full = detect_capped(&eye, &screen, Viewer::Perspective, MAX_PAIR_TESTS);
+        assert_eq!((full.pairs_tested, full.truncated), (3, false));
+        assert!(full.is_orderable());
+        let capped = detect_capped(&eye, &screen, Viewer::Perspective, 1);
+        assert_eq!((capped.pairs_tested, capped.truncated), (1, true));
+        assert!(!capped.is_orderable());
+        assert!(capped.to_string().contains("incomplete"));
     }
 
     #[test]
