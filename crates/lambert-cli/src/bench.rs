@@ -125,6 +125,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             "bsp" => lambert::settings::Visibility::Bsp,
             _ => lambert::settings::Visibility::ZBuffer,
         },
+        // Time the algorithm, not its diagnosis.
+        painter_check: false,
         ..settings
     };
     settings.validate().context("bench settings")?;

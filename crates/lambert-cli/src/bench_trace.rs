@@ -1,7 +1,8 @@
 //! `lambert bench-trace`: times ray casting on the peers' benchmark meshes (or a model framed
 //! like them) as `../shared/bench/peers/bench_embree.py` does: one primary ray per pixel
 //! centre at 1920×1080 (`common.py`'s camera), closest hit with primitive id and t, then the
-//! same rays as any-hit (shadow) queries; BVH build time, Mrays/s on one thread and on all
+//! same rays as any-hit (shadow) queries, each ray by ray (`*_single_*`) and in packets of
+//! four neighbouring pixels (`TriangleAccel::intersect_into`, the headline figures); BVH build time, Mrays/s on one thread and on all
 //! threads, hit counts, memory per triangle, and the fraction of primitive ids that agree with
 //! Embree's reference `out/embree_<mesh>_primid.npy` when it exists.
 //!
@@ -76,8 +77,8 @@ fn run_queries<T: Send + Copy>(
     }
     let next = AtomicUsize::new(0);
     let chunks: Vec<(&[Ray], &mut [T])> = rays.chunks(CHUNK).zip(out.chunks_mut(CHUNK)).collect();
-    let slots: Vec<std::sync::Mutex<Option<(&[Ray], &mut [T])>>> =
-        chunks.into_iter().map(|c| std::sync::Mutex::new(Some(c))).collect();
+    type Slot<'a, T> = std::sync::Mutex<Option<(&'a [Ray], &'a mut [T])>>;
+    let slots: Vec<Slot<T>> = chunks.into_iter().map(|c| std::sync::Mutex::new(Some(c))).collect();
     let mut total = TraversalStats::default();
     std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
@@ -108,19 +109,35 @@ fn run_queries<T: Send + Copy>(
 struct Timing {
     best: f64,
     median: f64,
+    /// CPU time of the whole process during the best repetition, ms (0 when unknown).
+    cpu: f64,
+}
+
+/// CPU time (user + system) of the whole process so far, ms, from /proc/self/stat (clock ticks
+/// of 10 ms); 0 where /proc is absent. Wall times are noisy while other jobs share the cores;
+/// CPU time is not.
+fn process_cpu_ms() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    // Fields after the parenthesised command name: state is field 3, utime 14, stime 15.
+    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { return 0.0 };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) * 10.0
 }
 
 fn time_reps(reps: u32, mut f: impl FnMut()) -> Timing {
     f(); // warm-up
-    let mut times: Vec<f64> = (0..reps)
+    let mut times: Vec<(f64, f64)> = (0..reps)
         .map(|_| {
+            let c = process_cpu_ms();
             let t = Instant::now();
             f();
-            ms_since(t)
+            (ms_since(t), process_cpu_ms() - c)
         })
         .collect();
-    times.sort_by(f64::total_cmp);
-    Timing { best: times[0], median: median(&times) }
+    times.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let walls: Vec<f64> = times.iter().map(|t| t.0).collect();
+    Timing { best: walls[0], median: median(&walls), cpu: times[0].1 }
 }
 
 fn peers_out() -> PathBuf {
@@ -166,19 +183,25 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
     eprintln!("bench-trace {label}: {tris} triangles, {w}x{h} = {nrays} rays, accel {kind}, {threads} threads");
 
     // Build (rayon's pool: all cores).
-    let mut best_build = f64::INFINITY;
+    let mut best_build = (f64::INFINITY, 0.0);
     let mut accel = None;
     for _ in 0..args.builds {
         drop(accel.take());
+        let c = process_cpu_ms();
         let t = Instant::now();
         let a = TriangleAccel::build(kind, &positions, &indices);
-        best_build = best_build.min(ms_since(t));
+        let ms = ms_since(t);
+        if ms < best_build.0 {
+            best_build = (ms, process_cpu_ms() - c);
+        }
         accel = Some(a);
     }
+    let (best_build, build_cpu) = best_build;
     let accel = accel.context("no build was run")?;
     let bytes = accel.memory_bytes();
     println!(
-        "RESULT lambert trace {label} build_ms {best_build:.1} tris {tris} bytes {bytes} bytes_per_tri {:.1} accel {kind}",
+        "RESULT lambert trace {label} build_ms {best_build:.1} tris {tris} bytes {bytes} bytes_per_tri {:.1} accel {kind} \
+         cpu_ms {build_cpu:.0}",
         bytes as f64 / tris.max(1) as f64
     );
 
@@ -189,12 +212,25 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
             *slot = accel.intersect(ray, 0.0, f32::INFINITY, s);
         }
     };
+    let closest4 = |r: &[Ray], o: &mut [Option<TriangleHit>], s: &mut TraversalStats| {
+        accel.intersect_into(r, 0.0, f32::INFINITY, o, s);
+    };
     let mut stats = TraversalStats::default();
-    for (what, n) in [("closest_hit_1t", 1), ("closest_hit_mt", threads)] {
+    for (what, n) in [("closest_hit_single_1t", 1), ("closest_hit_single_mt", threads)] {
         let tm = time_reps(args.reps, || stats = run_queries(&rays, &mut hits, n, closest));
         let count = hits.iter().filter(|h| h.is_some()).count();
         report(&label, what, n, &tm, nrays, count);
     }
+    let single = hits.clone();
+    for (what, n) in [("closest_hit_1t", 1), ("closest_hit_mt", threads)] {
+        let tm = time_reps(args.reps, || {
+            run_queries(&rays, &mut hits, n, closest4);
+        });
+        let count = hits.iter().filter(|h| h.is_some()).count();
+        report(&label, what, n, &tm, nrays, count);
+    }
+    let same = single.iter().zip(&hits).filter(|(a, b)| a.map(|h| h.prim) == b.map(|h| h.prim)).count();
+    println!("RESULT lambert trace {label} packet_vs_single_primid_agreement {:.6}", same as f64 / nrays as f64);
     println!(
         "RESULT lambert trace {label} closest_hit_cost nodes_per_ray {:.2} prims_per_ray {:.2}",
         stats.nodes_visited as f64 / nrays as f64,
@@ -211,8 +247,19 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
             *slot = accel.occluded(ray, 0.0, f32::INFINITY, s);
         }
     };
-    for (what, n) in [("occluded_1t", 1), ("occluded_mt", threads)] {
-        let tm = time_reps(args.reps, || stats = run_queries(&rays, &mut occ, n, any));
+    let any4 = |r: &[Ray], o: &mut [bool], s: &mut TraversalStats| accel.occluded_into(r, 0.0, f32::INFINITY, o, s);
+    for (what, n, packets) in
+        [("occluded_single_1t", 1, false), ("occluded_1t", 1, true), ("occluded_mt", threads, true)]
+    {
+        let tm = if packets {
+            time_reps(args.reps, || {
+                run_queries(&rays, &mut occ, n, any4);
+            })
+        } else {
+            time_reps(args.reps, || {
+                run_queries(&rays, &mut occ, n, any);
+            })
+        };
         let count = occ.iter().filter(|&&o| o).count();
         report(&label, what, n, &tm, nrays, count);
     }
@@ -242,11 +289,13 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
 fn report(label: &str, what: &str, threads: usize, tm: &Timing, nrays: usize, hits: usize) {
     println!(
         "RESULT lambert trace {label} {what} threads {threads} best_ms {:.1} median_ms {:.1} Mrays_per_s_best {:.2} \
-         Mrays_per_s_median {:.2} hits {hits}",
+         Mrays_per_s_median {:.2} hits {hits} cpu_ms {:.0} Mrays_per_cpu_s {:.2}",
         tm.best,
         tm.median,
         nrays as f64 / tm.best / 1e3,
-        nrays as f64 / tm.median / 1e3
+        nrays as f64 / tm.median / 1e3,
+        tm.cpu,
+        if tm.cpu > 0.0 { nrays as f64 / tm.cpu / 1e3 } else { 0.0 }
     );
 }
 

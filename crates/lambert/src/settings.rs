@@ -156,6 +156,7 @@ impl std::str::FromStr for Aov {
 /// | `reversed_z` | bool | false | store 1 − z_w, computed directly from 1/w (float32 only) |
 /// | `visibility` | `"zbuffer"` \| `"painter"` \| `"bsp"` | zbuffer | hidden-surface method |
 /// | `painter_key` | `"min"` \| `"max"` \| `"centroid"` | min | painter's sort key (eye depth of a triangle) |
+/// | `painter_check` | bool | true | painter: detect cyclic overlap / interpenetration, report in the log |
 /// | `bsp_partition` | `"least-crossing"` \| `"first-polygon"` | least-crossing | BSP plane choice |
 /// | `bsp_candidates` | int | 8 | random candidate planes per BSP node |
 /// | `exposure` | float | 0 | stops: colour × 2^exposure before tone mapping |
@@ -203,6 +204,9 @@ pub struct RenderSettings {
     pub visibility: Visibility,
     /// The painter's sort key (min, max or centroid depth of a triangle).
     pub painter_key: crate::raster::visibility::painter::PainterKey,
+    /// With the painter's algorithm, look for cyclic overlap and interpenetration in the view
+    /// and report them in the render log (costs about as much as the render on large meshes).
+    pub painter_check: bool,
     /// How the BSP tree chooses its partition planes.
     pub bsp_partition: crate::raster::visibility::bsp::PartitionChoice,
     /// Candidate planes per BSP node (least-crossing).
@@ -249,6 +253,7 @@ impl Default for RenderSettings {
             reversed_z: false,
             visibility: Visibility::ZBuffer,
             painter_key: Default::default(),
+            painter_check: true,
             bsp_partition: Default::default(),
             bsp_candidates: 8,
             exposure: 0.0,

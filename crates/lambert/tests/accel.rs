@@ -14,7 +14,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
 fn config(cases: u32) -> Config {
-    Config { cases, rng_seed: RngSeed::Fixed(0x1a3b_e57), failure_persistence: None, ..Config::default() }
+    Config { cases, rng_seed: RngSeed::Fixed(0x01a3_be57), failure_persistence: None, ..Config::default() }
 }
 
 fn v3(r: f32) -> impl Strategy<Value = Vec3> {
@@ -77,6 +77,16 @@ fn check_rays(accels: &[TriangleAccel], rays: &[Ray], tmax: f32) -> Result<usize
             }
         }
     }
+    // Packets of four (the BVH; mixed rays fall back to single rays) agree as well.
+    for a in accels {
+        let many = a.intersect_many(rays, 0.0, tmax, &mut s);
+        let mut occ = vec![false; rays.len()];
+        a.occluded_into(rays, 0.0, tmax, &mut occ, &mut s);
+        for ((r, h), o) in rays.iter().zip(many).zip(occ) {
+            same_hit(accels[0].intersect(r, 0.0, tmax, &mut s), h, "packet")?;
+            prop_assert_eq!(o, h.is_some(), "packet occluded");
+        }
+    }
     Ok(hits)
 }
 
@@ -134,10 +144,53 @@ proptest! {
         // The displaced icosphere at 3 subdivisions (1,280 triangles), rays from around and inside.
         let m = lambert::testing::displaced_icosphere(3);
         let accels = all_kinds(&m.positions, &m.indices);
-        let rays: Vec<Ray> = rays.iter().filter(|(_, d)| d.length() > 1e-3).map(|&(o, d)| Ray::new(o, d.normalize())).collect();
+        // Each ray aims at a point near the centre, so most hit (from outside or inside).
+        let rays: Vec<Ray> = rays
+            .iter()
+            .map(|&(o, c)| (o, c * 0.5 - o))
+            .filter(|(_, d)| d.length() > 1e-3)
+            .map(|(o, d)| Ray::new(o, d.normalize()))
+            .collect();
         let hits = check_rays(&accels, &rays, f32::INFINITY)?;
-        prop_assert!(hits > rays.len() / 3, "{hits} of {} rays hit", rays.len());
+        prop_assert!(hits > rays.len() / 2, "{hits} of {} rays hit", rays.len());
     }
+}
+
+#[test]
+fn packets_of_primary_rays_equal_single_rays() {
+    // The peers' camera at 192×108 on the 5-subdivision sphere: coherent packets, all traced
+    // as packets (one shared axis permutation), against ray-by-ray queries.
+    let m = lambert::testing::displaced_icosphere(lambert::testing::SPHERE_20K_SUBDIVISIONS);
+    let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
+    let rays = lambert::trace::accel::bench::peer_primary_rays(192, 108);
+    let mut s = TraversalStats::default();
+    let packets = accel.intersect_many(&rays, 0.0, f32::INFINITY, &mut s);
+    let mut occ = vec![false; rays.len()];
+    accel.occluded_into(&rays, 0.0, f32::INFINITY, &mut occ, &mut s);
+    let mut hits = 0;
+    for ((r, p), o) in rays.iter().zip(&packets).zip(&occ) {
+        let single = accel.intersect(r, 0.0, f32::INFINITY, &mut s);
+        match (single, p) {
+            (None, None) => {}
+            (Some(a), Some(b)) => {
+                assert_eq!(a.t, b.t, "{r:?}");
+                assert!(a.prim == b.prim || a.t == b.t);
+                assert_eq!((a.b1, a.b2), (b.b1, b.b2), "{r:?}");
+                hits += 1;
+            }
+            _ => panic!("{r:?}: single {single:?} vs packet {p:?}"),
+        }
+        assert_eq!(*o, single.is_some());
+        // A shadow interval that ends before the hit.
+        if let Some(a) = single {
+            let mut o2 = [false; 4];
+            let quad = [*r; 4];
+            accel.occluded_into(&quad, 0.0, a.t * 0.99, &mut o2, &mut s);
+            assert_eq!(o2, [accel.occluded(r, 0.0, a.t * 0.99, &mut s); 4]);
+        }
+    }
+    // About a third of the image is the sphere (684,118 of 2,073,600 at full size).
+    assert!((6000..8000).contains(&hits), "{hits} hits");
 }
 
 /// A small deterministic generator (SplitMix64) for the million-ray test.

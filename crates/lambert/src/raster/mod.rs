@@ -274,12 +274,15 @@ pub fn render_view(
                 }
             }
             let order = visibility::painter::painter_order(&depths, settings.painter_key);
-            let report = painter_report(scene, camera, vp.aspect());
-            stats.push(("painter undecidable pairs".into(), report.undecidable_pairs.len() as f64));
-            stats.push(("painter interpenetrating pairs".into(), report.interpenetrating_pairs.len() as f64));
-            stats.push(("painter cycles".into(), report.cycles.len() as f64));
-            if !report.is_orderable() {
-                log.push(format!("painter's algorithm: this view cannot be drawn correctly in depth order: {report}"));
+            if settings.painter_check {
+                let report = painter_report(scene, camera, vp.aspect());
+                stats.push(("painter undecidable pairs".into(), report.undecidable_pairs.len() as f64));
+                stats.push(("painter interpenetrating pairs".into(), report.interpenetrating_pairs.len() as f64));
+                stats.push(("painter cycles".into(), report.cycles.len() as f64));
+                if !report.is_orderable() {
+                    log.push(format!("painter's algorithm: this view cannot be drawn correctly in depth order: {report}"));
+                }
+                lap("painter check", &mut stats);
             }
             Some(order.into_iter().map(|i| prims[i as usize]).collect())
         }

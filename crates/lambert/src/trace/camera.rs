@@ -8,6 +8,9 @@
 //! −z. Either way the ray through a pixel centre passes exactly through the point the
 //! rasterizer projects to that centre. The ray's t range covers the view volume between the
 //! near and far planes (the rasterizer clips there too).
+//!
+//! Ray differentials: the rays at (x + 1, y) and (x, y + 1) are the neighbours that
+//! [`crate::trace::hit::Hit::differentials`] takes.
 
 use crate::camera::Camera;
 use crate::geometry::Ray;

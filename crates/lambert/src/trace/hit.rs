@@ -1,6 +1,7 @@
 //! The hit record: everything shading and later features (texturing, ray differentials,
 //! AOVs) need about the nearest surface a ray meets.
 
+use crate::geometry::Ray;
 use crate::math::{Vec2, Vec3};
 
 /// Relative size of the offset that moves a secondary ray's origin off the surface it
@@ -9,9 +10,9 @@ use crate::math::{Vec2, Vec3};
 /// of the object's bounds. The computed hit point is within a few tens of ulps (2⁻²⁴
 /// relative) of the true surface for the vertex magnitudes involved (the watertight triangle
 /// test, the object-to-world transform and the barycentric reconstruction each add a few), so
-/// 10⁻⁴ leaves a margin of about 10³ against self-intersection (acne) while only occluders
+/// 2·10⁻⁵ leaves a margin of over 10² against self-intersection (acne) while only occluders
 /// closer than that to the surface can be skipped (leaking), i.e. only at contact.
-pub const ORIGIN_OFFSET_REL: f32 = 1e-4;
+pub const ORIGIN_OFFSET_REL: f32 = 2e-5;
 
 /// A ray's nearest hit, in world space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,5 +65,120 @@ impl Hit {
     pub fn offset_origin(&self, dir: Vec3) -> Vec3 {
         let n = if dir.dot(self.geometric_normal) >= 0.0 { self.geometric_normal } else { -self.geometric_normal };
         self.point + n * self.offset()
+    }
+
+    /// Ray differentials (Igehy 1999, as pbrt): where the neighbouring rays `rx`, `ry` (the
+    /// rays of the next pixel in x and in y) meet the hit's tangent plane n·p = n·p_hit,
+    /// giving ∂p/∂x and ∂p/∂y, and from them (∂u/∂x, ∂v/∂x) and (∂u/∂y, ∂v/∂y) by solving
+    /// ∂p/∂x = ∂p/∂u ∂u/∂x + ∂p/∂v ∂v/∂x in the two coordinates where the normal is smallest.
+    /// Zero where a neighbour ray is parallel to the plane or the parameterisation is
+    /// degenerate.
+    pub fn differentials(&self, rx: &Ray, ry: &Ray) -> Differentials {
+        let n = self.geometric_normal;
+        let d = n.dot(self.point);
+        let on_plane = |r: &Ray| {
+            let den = n.dot(r.dir);
+            if den == 0.0 {
+                return Vec3::ZERO;
+            }
+            let t = (d - n.dot(r.origin)) / den;
+            if t.is_finite() {
+                r.at(t) - self.point
+            } else {
+                Vec3::ZERO
+            }
+        };
+        let (dpdx, dpdy) = (on_plane(rx), on_plane(ry));
+        let a = n.abs();
+        let (i, j) = if a.x > a.y && a.x > a.z {
+            (1, 2)
+        } else if a.y > a.z {
+            (0, 2)
+        } else {
+            (0, 1)
+        };
+        let (m00, m01, m10, m11) = (self.dpdu[i], self.dpdv[i], self.dpdu[j], self.dpdv[j]);
+        let det = m00 * m11 - m01 * m10;
+        let solve = |v: Vec3| {
+            if det.abs() < 1e-20 {
+                return Vec2::ZERO;
+            }
+            let uv = Vec2::new((m11 * v[i] - m01 * v[j]) / det, (m00 * v[j] - m10 * v[i]) / det);
+            if uv.is_finite() {
+                uv
+            } else {
+                Vec2::ZERO
+            }
+        };
+        Differentials { dpdx, dpdy, duvdx: solve(dpdx), duvdy: solve(dpdy) }
+    }
+}
+
+/// Screen-space derivatives at a hit, for texture filtering.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Differentials {
+    /// ∂p/∂x: how far the surface point moves for one pixel step in x.
+    pub dpdx: Vec3,
+    /// ∂p/∂y.
+    pub dpdy: Vec3,
+    /// (∂u/∂x, ∂v/∂x).
+    pub duvdx: Vec2,
+    /// (∂u/∂y, ∂v/∂y).
+    pub duvdy: Vec2,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn differentials_on_a_plane_facing_the_camera() {
+        // A plane z = −2 with u = x/4, v = y/4 (dp/du = 4 x̂, dp/dv = 4 ŷ), rays from the
+        // origin: the neighbour ray 0.01 to the side meets it 0.02 away.
+        let hit = Hit {
+            t: 2.0,
+            point: Vec3::new(0.0, 0.0, -2.0),
+            geometric_normal: Vec3::Z,
+            shading_normal: Vec3::Z,
+            uv: Vec2::new(0.5, 0.5),
+            dpdu: Vec3::X * 4.0,
+            dpdv: Vec3::Y * 4.0,
+            vertex_color: Vec3::ONE,
+            object: 0,
+            primitive: 0,
+            material: 0,
+            scale: 2.0,
+        };
+        let rx = Ray::new(Vec3::ZERO, Vec3::new(0.01, 0.0, -1.0));
+        let ry = Ray::new(Vec3::ZERO, Vec3::new(0.0, 0.01, -1.0));
+        let d = hit.differentials(&rx, &ry);
+        assert!((d.dpdx - Vec3::new(0.02, 0.0, 0.0)).length() < 1e-6);
+        assert!((d.duvdx - Vec2::new(0.005, 0.0)).length() < 1e-6);
+        assert!((d.duvdy - Vec2::new(0.0, 0.005)).length() < 1e-6);
+        // A parallel neighbour gives zero, not NaN.
+        let flat = hit.differentials(&Ray::new(Vec3::ZERO, Vec3::X), &ry);
+        assert_eq!(flat.dpdx, Vec3::ZERO);
+    }
+
+    #[test]
+    fn offset_origin_leaves_on_the_requested_side() {
+        let hit = Hit {
+            t: 1.0,
+            point: Vec3::new(3.0, 0.0, 0.0),
+            geometric_normal: Vec3::Y,
+            shading_normal: Vec3::Y,
+            uv: Vec2::ZERO,
+            dpdu: Vec3::X,
+            dpdv: Vec3::Z,
+            vertex_color: Vec3::ONE,
+            object: 0,
+            primitive: 0,
+            material: 0,
+            scale: 10.0,
+        };
+        assert!(hit.offset_origin(Vec3::new(0.3, 1.0, 0.0)).y > 0.0);
+        assert!(hit.offset_origin(Vec3::new(0.3, -1.0, 0.0)).y < 0.0);
+        assert!((hit.offset() - ORIGIN_OFFSET_REL * 10.0).abs() < 1e-9);
+        assert!(hit.is_back_face(-Vec3::new(0.0, -1.0, 0.0)));
     }
 }

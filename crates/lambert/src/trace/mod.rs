@@ -17,6 +17,6 @@ pub mod integrator;
 pub mod intersect;
 pub mod scene;
 
-pub use hit::Hit;
+pub use hit::{Differentials, Hit};
 pub use integrator::whitted::render;
 pub use scene::{TraceScene, TraceStats};

@@ -135,7 +135,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("lambert-npy-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let mut header = "{'descr': '<i4', 'fortran_order': False, 'shape': (2, 3), }".to_string();
-        while (10 + header.len() + 1) % 64 != 0 {
+        while !(10 + header.len() + 1).is_multiple_of(64) {
             header.push(' ');
         }
         header.push('\n');

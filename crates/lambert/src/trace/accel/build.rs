@@ -1,8 +1,8 @@
 //! Binned SAH construction of a binary BVH (Wald, "On fast Construction of SAH-based Bounding
 //! Volume Hierarchies", 2007), multi-threaded over subtrees with rayon.
 //!
-//! At each node the primitive centroids are binned into [`BINS`] equal bins along each of the
-//! three axes; every bin boundary is a candidate plane, scored by the surface area heuristic
+//! At each node the primitive centroids are binned into [`BINS`] equal bins (16 for nodes of
+//! at most 64 primitives, 8 for at most 16) along each of the three axes; every bin boundary is a candidate plane, scored by the surface area heuristic
 //!
 //! ```text
 //! cost(split) = C_trav + (A_left · N_left + A_right · N_right) / A_node     (C_trav = 1)
@@ -10,7 +10,8 @@
 //! ```
 //!
 //! (costs in units of one primitive test). A node becomes a leaf when the leaf is no dearer
-//! than the best split and it holds at most [`MAX_LEAF`] primitives; below depth
+//! than the best split and it holds at most [`MAX_LEAF`] primitives, and always at
+//! [`LEAF_ALWAYS`] or fewer; below depth
 //! [`SAH_DEPTH`] the split is SAH, deeper (pathological inputs) it is the median by count, so
 //! the tree depth stays bounded. Nodes of more than [`PARALLEL_MIN`] primitives build their two
 //! subtrees with `rayon::join`. The binary tree is then collapsed into the 4-wide tree of
@@ -23,6 +24,9 @@ use crate::math::Vec3A;
 pub const BINS: usize = 32;
 /// The most primitives in a leaf.
 pub const MAX_LEAF: usize = 8;
+/// Nodes of at most this many primitives are always leaves (splitting them gains little in
+/// a 4-wide tree and costs build time and memory).
+pub const LEAF_ALWAYS: usize = 2;
 /// Depth below which splits are SAH; deeper nodes split at the median by count.
 pub const SAH_DEPTH: u32 = 40;
 /// Subtrees at least this big are built in parallel.
@@ -77,26 +81,35 @@ impl BNode {
 /// Primitives with empty or non-finite boxes are left out (no ray can hit them).
 /// `None` when no primitive is left.
 pub(crate) fn build_binary(bounds: &[Aabb]) -> Option<(BNode, Vec<u32>)> {
-    let boxes: Vec<Bx> = bounds.iter().map(|b| Bx { lo: Vec3A::from(b.min), hi: Vec3A::from(b.max) }).collect();
-    let centroids: Vec<Vec3A> = boxes.iter().map(|b| (b.lo + b.hi) * 0.5).collect();
-    let mut order: Vec<u32> = (0..bounds.len() as u32)
-        .filter(|&i| {
-            let b = &bounds[i as usize];
-            !b.is_empty() && b.min.is_finite() && b.max.is_finite()
-        })
+    let mut refs: Vec<PrimRef> = bounds
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| !b.is_empty() && b.min.is_finite() && b.max.is_finite())
+        .map(|(i, b)| PrimRef { b: Bx { lo: Vec3A::from(b.min), hi: Vec3A::from(b.max) }, id: i as u32 })
         .collect();
-    if order.is_empty() {
+    if refs.is_empty() {
         return None;
     }
-    let ctx = Ctx { boxes: &boxes, centroids: &centroids };
-    let root = ctx.build(&mut order, 0, 0);
-    Some((root, order))
+    let root = Ctx.build(&mut refs, 0, 0);
+    Some((root, refs.iter().map(|r| r.id).collect()))
 }
 
-struct Ctx<'a> {
-    boxes: &'a [Bx],
-    centroids: &'a [Vec3A],
+/// A primitive's box and id: the build partitions an array of these in place, so every pass
+/// reads memory in order (the layout of Embree's `PrimRef`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PrimRef {
+    b: Bx,
+    id: u32,
 }
+
+impl PrimRef {
+    #[inline(always)]
+    fn centroid(&self) -> Vec3A {
+        (self.b.lo + self.b.hi) * 0.5
+    }
+}
+
+struct Ctx;
 
 #[derive(Clone, Copy)]
 struct Bin {
@@ -104,17 +117,17 @@ struct Bin {
     count: u32,
 }
 
-impl Ctx<'_> {
-    fn build(&self, idx: &mut [u32], first: u32, depth: u32) -> BNode {
+impl Ctx {
+    fn build(&self, idx: &mut [PrimRef], first: u32, depth: u32) -> BNode {
         let n = idx.len();
         let mut bounds = Bx::EMPTY;
         let mut cb = Bx::EMPTY;
-        for &i in idx.iter() {
-            bounds = bounds.union(self.boxes[i as usize]);
-            cb.grow(self.centroids[i as usize]);
+        for r in idx.iter() {
+            bounds = bounds.union(r.b);
+            cb.grow(r.centroid());
         }
         let leaf = BNode::Leaf { bounds, first, count: n as u32 };
-        if n <= 1 {
+        if n <= LEAF_ALWAYS {
             return leaf;
         }
         let ext = cb.hi - cb.lo;
@@ -132,11 +145,16 @@ impl Ctx<'_> {
             } else {
                 2
             };
-            let c = self.centroids;
-            idx.select_nth_unstable_by(n / 2, |&a, &b| c[a as usize][axis].total_cmp(&c[b as usize][axis]));
+            idx.select_nth_unstable_by(n / 2, |a, b| a.centroid()[axis].total_cmp(&b.centroid()[axis]));
             n / 2
         } else {
-            match self.sah_split(idx, &bounds, &cb) {
+            // Fewer bins for small nodes: the binning cost stays proportional to the node.
+            let split = match n {
+                0..=16 => self.sah_split::<8>(idx, &bounds, &cb),
+                17..=64 => self.sah_split::<16>(idx, &bounds, &cb),
+                _ => self.sah_split::<BINS>(idx, &bounds, &cb),
+            };
+            match split {
                 Some(m) => m,
                 None if n <= MAX_LEAF => return leaf,
                 None => n / 2,
@@ -153,18 +171,18 @@ impl Ctx<'_> {
 
     /// Bins, scores every plane, partitions `idx` at the best; returns the split position, or
     /// `None` when a leaf is cheaper (the caller decides if the size allows one).
-    fn sah_split(&self, idx: &mut [u32], bounds: &Bx, cb: &Bx) -> Option<usize> {
+    fn sah_split<const NB: usize>(&self, idx: &mut [PrimRef], bounds: &Bx, cb: &Bx) -> Option<usize> {
         let n = idx.len();
         let ext = cb.hi - cb.lo;
-        let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(BINS as f32 * (1.0 - 1e-6)) / ext, Vec3A::ZERO);
-        let mut bins = [[Bin { bounds: Bx::EMPTY, count: 0 }; BINS]; 3];
+        let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(NB as f32 * (1.0 - 1e-6)) / ext, Vec3A::ZERO);
+        let mut bins = [[Bin { bounds: Bx::EMPTY, count: 0 }; NB]; 3];
         let bin_of = |c: Vec3A| {
-            let k = ((c - cb.lo) * scale).as_uvec3().min(glam::UVec3::splat(BINS as u32 - 1));
+            let k = ((c - cb.lo) * scale).as_uvec3().min(glam::UVec3::splat(NB as u32 - 1));
             [k.x as usize, k.y as usize, k.z as usize]
         };
-        for &i in idx.iter() {
-            let k = bin_of(self.centroids[i as usize]);
-            let b = self.boxes[i as usize];
+        for r in idx.iter() {
+            let k = bin_of(r.centroid());
+            let b = r.b;
             for axis in 0..3 {
                 let bin = &mut bins[axis][k[axis]];
                 bin.bounds = bin.bounds.union(b);
@@ -177,15 +195,15 @@ impl Ctx<'_> {
             if ext[axis] <= 0.0 {
                 continue;
             }
-            let mut right_cost = [0.0f32; BINS];
+            let mut right_cost = [0.0f32; NB];
             let (mut rb, mut rn) = (Bx::EMPTY, 0u32);
-            for k in (1..BINS).rev() {
+            for k in (1..NB).rev() {
                 rb = rb.union(bins[k].bounds);
                 rn += bins[k].count;
                 right_cost[k] = rb.half_area() * rn as f32;
             }
             let (mut lb, mut ln) = (Bx::EMPTY, 0u32);
-            for k in 0..BINS - 1 {
+            for k in 0..NB - 1 {
                 lb = lb.union(bins[k].bounds);
                 ln += bins[k].count;
                 if ln == 0 || ln as usize == n {
@@ -206,7 +224,7 @@ impl Ctx<'_> {
         // Partition in place: bin <= k to the left.
         let (mut i, mut j) = (0usize, n);
         while i < j {
-            if bin_of(self.centroids[idx[i] as usize])[axis] <= k {
+            if bin_of(idx[i].centroid())[axis] <= k {
                 i += 1;
             } else {
                 j -= 1;

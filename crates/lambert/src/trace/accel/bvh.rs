@@ -19,40 +19,39 @@
 use super::build::{build_binary, BNode};
 use super::TraversalStats;
 use crate::geometry::{Aabb, Ray};
+use crate::math::Vec4;
 
 /// Top bit of a child reference: a leaf.
 pub const LEAF: u32 = 1 << 31;
 /// An unused child slot: an empty leaf.
 const EMPTY_CHILD: u32 = LEAF;
 /// The far-distance scale 1 + 2γ₃ of robust traversal.
-const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+pub(crate) const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 /// Traversal stack depth (the build bounds the tree depth well below it).
 const STACK: usize = 256;
+/// The stack of shallow trees (depth ≤ 21), cheaper to set up per ray.
+const SMALL_STACK: usize = 64;
 
 /// A 4-wide node: child boxes as [min x, max x, min y, max y, min z, max z] × 4 lanes.
+/// The lanes are glam's `Vec4` (an SSE register), so the four tests are SIMD instructions.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(16))]
 pub struct Node4 {
-    b: [[f32; 4]; 6],
-    child: [u32; 4],
+    pub(crate) b: [Vec4; 6],
+    pub(crate) child: [u32; 4],
 }
 
 const EMPTY_NODE: Node4 = Node4 {
-    b: [
-        [f32::INFINITY; 4],
-        [f32::NEG_INFINITY; 4],
-        [f32::INFINITY; 4],
-        [f32::NEG_INFINITY; 4],
-        [f32::INFINITY; 4],
-        [f32::NEG_INFINITY; 4],
-    ],
+    b: [Vec4::INFINITY, Vec4::NEG_INFINITY, Vec4::INFINITY, Vec4::NEG_INFINITY, Vec4::INFINITY, Vec4::NEG_INFINITY],
     child: [EMPTY_CHILD; 4],
 };
 
 /// The 4-wide BVH over primitives known by their boxes.
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
-    nodes: Vec<Node4>,
+    pub(crate) nodes: Vec<Node4>,
+    /// Levels of 4-wide nodes (a traversal stack needs at most 3 per level, plus one).
+    depth: u32,
     /// Leaf order → primitive id.
     order: Vec<u32>,
 }
@@ -60,8 +59,8 @@ pub struct Bvh {
 /// The per-ray constants of the box test.
 #[derive(Clone, Copy, Debug)]
 pub struct RayBox {
-    org: [f32; 3],
-    inv: [f32; 3],
+    org: [Vec4; 3],
+    inv: [Vec4; 3],
     /// Index into `Node4::b` of the near plane per axis (0/2/4 for +d, 1/3/5 for −d).
     near: [usize; 3],
 }
@@ -74,51 +73,24 @@ impl RayBox {
         let d = ray.dir.to_array();
         let inv = d.map(|c| 1.0 / if c.abs() < 1e-30 { 1e-30f32.copysign(c) } else { c });
         let near = [0, 1, 2].map(|a| 2 * a + (inv[a] < 0.0) as usize);
-        Self { org: ray.origin.to_array(), inv, near }
+        let o = ray.origin.to_array();
+        Self { org: o.map(Vec4::splat), inv: inv.map(Vec4::splat), near }
     }
 
     /// The slab tests of a node's four boxes for t in [tmin, tmax]: a bit mask of the boxes hit
     /// and their entry distances.
     #[inline(always)]
-    fn test(&self, n: &Node4, tmin: f32, tmax: f32) -> (u32, [f32; 4]) {
+    fn test(&self, n: &Node4, tmin: f32, tmax: f32) -> (u32, Vec4) {
         let [nx, ny, nz] = self.near;
-        let (bnx, bfx) = (&n.b[nx], &n.b[nx ^ 1]);
-        let (bny, bfy) = (&n.b[ny], &n.b[ny ^ 1]);
-        let (bnz, bfz) = (&n.b[nz], &n.b[nz ^ 1]);
-        let mut tnear = [0.0f32; 4];
-        let mut hit = [false; 4];
-        for i in 0..4 {
-            let x0 = (bnx[i] - self.org[0]) * self.inv[0];
-            let x1 = (bfx[i] - self.org[0]) * self.inv[0];
-            let y0 = (bny[i] - self.org[1]) * self.inv[1];
-            let y1 = (bfy[i] - self.org[1]) * self.inv[1];
-            let z0 = (bnz[i] - self.org[2]) * self.inv[2];
-            let z1 = (bfz[i] - self.org[2]) * self.inv[2];
-            let tn = max(max(x0, y0), max(z0, tmin));
-            let tf = min(min(x1, y1), min(z1, tmax)) * ROBUST;
-            tnear[i] = tn;
-            hit[i] = tn <= tf;
-        }
-        let mask = hit[0] as u32 | (hit[1] as u32) << 1 | (hit[2] as u32) << 2 | (hit[3] as u32) << 3;
-        (mask, tnear)
-    }
-}
-
-#[inline(always)]
-fn max(a: f32, b: f32) -> f32 {
-    if a > b {
-        a
-    } else {
-        b
-    }
-}
-
-#[inline(always)]
-fn min(a: f32, b: f32) -> f32 {
-    if a < b {
-        a
-    } else {
-        b
+        let x0 = (n.b[nx] - self.org[0]) * self.inv[0];
+        let x1 = (n.b[nx ^ 1] - self.org[0]) * self.inv[0];
+        let y0 = (n.b[ny] - self.org[1]) * self.inv[1];
+        let y1 = (n.b[ny ^ 1] - self.org[1]) * self.inv[1];
+        let z0 = (n.b[nz] - self.org[2]) * self.inv[2];
+        let z1 = (n.b[nz ^ 1] - self.org[2]) * self.inv[2];
+        let tn = x0.max(y0).max(z0.max(Vec4::splat(tmin)));
+        let tf = x1.min(y1).min(z1.min(Vec4::splat(tmax))) * ROBUST;
+        (tn.cmple(tf).bitmask(), tn)
     }
 }
 
@@ -140,7 +112,8 @@ impl Bvh {
             }
         }
         nodes.shrink_to_fit();
-        Self { nodes, order }
+        let depth = depth_of(&nodes);
+        Self { nodes, depth, order }
     }
 
     /// Leaf order → primitive id.
@@ -172,6 +145,22 @@ impl Bvh {
         tmin: f32,
         tmax: f32,
         stats: &mut TraversalStats,
+        leaf: impl FnMut(u32, u32, &mut f32),
+    ) {
+        if self.depth as usize * 3 < SMALL_STACK {
+            self.closest_n::<SMALL_STACK>(ray, tmin, tmax, stats, leaf)
+        } else {
+            self.closest_n::<STACK>(ray, tmin, tmax, stats, leaf)
+        }
+    }
+
+    #[inline(always)]
+    fn closest_n<const N: usize>(
+        &self,
+        ray: &Ray,
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
         mut leaf: impl FnMut(u32, u32, &mut f32),
     ) {
         if self.nodes.is_empty() {
@@ -179,7 +168,7 @@ impl Bvh {
         }
         let rb = RayBox::new(ray);
         let mut t_far = tmax;
-        let mut stack = [(0u32, 0.0f32); STACK];
+        let mut stack = [(0u32, 0.0f32); N];
         let mut sp = 0usize;
         let mut node = 0u32;
         let mut visited = 0u64;
@@ -188,23 +177,24 @@ impl Bvh {
                 let n = &self.nodes[node as usize];
                 visited += 1;
                 let (mask, tn) = rb.test(n, tmin, t_far);
+                let tn = tn.to_array();
                 if mask != 0 {
                     // Hit children, sorted nearest first.
                     let mut kids = [(0u32, 0.0f32); 4];
                     let mut k = 0;
-                    for i in 0..4 {
+                    for (i, (&t, &c)) in tn.iter().zip(&n.child).enumerate() {
                         if mask & (1 << i) != 0 {
                             let mut j = k;
-                            while j > 0 && kids[j - 1].1 > tn[i] {
+                            while j > 0 && kids[j - 1].1 > t {
                                 kids[j] = kids[j - 1];
                                 j -= 1;
                             }
-                            kids[j] = (n.child[i], tn[i]);
+                            kids[j] = (c, t);
                             k += 1;
                         }
                     }
                     for &kid in kids[1..k].iter().rev() {
-                        if sp < STACK {
+                        if sp < N {
                             stack[sp] = kid;
                             sp += 1;
                         }
@@ -242,13 +232,29 @@ impl Bvh {
         tmin: f32,
         tmax: f32,
         stats: &mut TraversalStats,
+        leaf: impl FnMut(u32, u32) -> bool,
+    ) -> bool {
+        if self.depth as usize * 3 < SMALL_STACK {
+            self.any_n::<SMALL_STACK>(ray, tmin, tmax, stats, leaf)
+        } else {
+            self.any_n::<STACK>(ray, tmin, tmax, stats, leaf)
+        }
+    }
+
+    #[inline(always)]
+    fn any_n<const N: usize>(
+        &self,
+        ray: &Ray,
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
         mut leaf: impl FnMut(u32, u32) -> bool,
     ) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
         let rb = RayBox::new(ray);
-        let mut stack = [0u32; STACK];
+        let mut stack = [0u32; N];
         let mut sp = 0usize;
         let mut node = 0u32;
         let mut visited = 0u64;
@@ -262,7 +268,7 @@ impl Bvh {
                     node = n.child[m.trailing_zeros() as usize];
                     m &= m - 1;
                     while m != 0 {
-                        if sp < STACK {
+                        if sp < N {
                             stack[sp] = n.child[m.trailing_zeros() as usize];
                             sp += 1;
                         }
@@ -287,6 +293,24 @@ impl Bvh {
     }
 }
 
+/// The number of node levels (0 for an empty tree).
+fn depth_of(nodes: &[Node4]) -> u32 {
+    if nodes.is_empty() {
+        return 0;
+    }
+    let mut deepest = 0;
+    let mut todo = vec![(0u32, 1u32)];
+    while let Some((n, d)) = todo.pop() {
+        deepest = deepest.max(d);
+        for &c in &nodes[n as usize].child {
+            if c & LEAF == 0 {
+                todo.push((c, d + 1));
+            }
+        }
+    }
+    deepest
+}
+
 /// Writes child slot `slot` of `node` for binary node `b` (a leaf; inner children are set by
 /// [`collapse`]).
 fn set_child(node: &mut Node4, slot: usize, b: &BNode, child: u32) {
@@ -307,19 +331,24 @@ fn collapse(b: &BNode, nodes: &mut Vec<Node4>) -> u32 {
     let BNode::Inner { kids, .. } = b else {
         unreachable!("collapse is called on inner nodes only");
     };
-    let mut group: Vec<&BNode> = vec![&kids.0, &kids.1];
-    while group.len() < 4 {
-        let widest = group
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| matches!(n, BNode::Inner { .. }))
-            .max_by(|a, b| a.1.bounds().half_area().total_cmp(&b.1.bounds().half_area()))
-            .map(|(i, _)| i);
+    let mut group: [&BNode; 4] = [&kids.0, &kids.1, &kids.0, &kids.0];
+    let mut len = 2;
+    while len < 4 {
+        let mut widest = None;
+        let mut area = f32::NEG_INFINITY;
+        for (i, g) in group[..len].iter().enumerate() {
+            if matches!(g, BNode::Inner { .. }) && g.bounds().half_area() > area {
+                area = g.bounds().half_area();
+                widest = Some(i);
+            }
+        }
         let Some(i) = widest else { break };
-        let BNode::Inner { kids, .. } = group.swap_remove(i) else { break };
-        group.push(&kids.0);
-        group.push(&kids.1);
+        let BNode::Inner { kids, .. } = group[i] else { break };
+        group[i] = &kids.0;
+        group[len] = &kids.1;
+        len += 1;
     }
+    let group = &group[..len];
     let me = nodes.len() as u32;
     nodes.push(EMPTY_NODE);
     for (slot, g) in group.iter().enumerate() {
@@ -371,6 +400,8 @@ mod tests {
 
     #[test]
     fn robust_scale_is_two_gamma_three() {
-        assert!(ROBUST > 1.0 && ROBUST <= 1.0 + 3.0 * f32::EPSILON);
+        let gamma3 = |u: f64| 3.0 * u / (1.0 - 3.0 * u);
+        let want = 1.0 + 2.0 * gamma3(f32::EPSILON as f64 * 0.5);
+        assert!((ROBUST as f64 - want).abs() < 1e-7, "{ROBUST} vs {want}");
     }
 }

@@ -21,6 +21,7 @@ pub mod build;
 pub mod bvh;
 pub mod grid;
 pub mod list;
+pub mod packet;
 pub mod triangle;
 
 use crate::geometry::{Aabb, Ray};
@@ -338,6 +339,8 @@ impl TriangleAccel {
     }
 
     /// Closest hits of many rays (one thread; split the slice across threads for more).
+    /// With the BVH, consecutive rays go through it four at a time as a packet
+    /// ([`packet`]): give coherent rays (neighbouring pixels) neighbouring slots.
     pub fn intersect_many(
         &self,
         rays: &[Ray],
@@ -345,7 +348,62 @@ impl TriangleAccel {
         tmax: f32,
         stats: &mut TraversalStats,
     ) -> Vec<Option<TriangleHit>> {
-        rays.iter().map(|r| self.intersect(r, tmin, tmax, stats)).collect()
+        let mut out = vec![None; rays.len()];
+        self.intersect_into(rays, tmin, tmax, &mut out, stats);
+        out
+    }
+
+    /// [`TriangleAccel::intersect_many`] into `out` (one result per ray; extra slots are left
+    /// alone).
+    pub fn intersect_into(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        let mut done = 0;
+        if let Imp::Bvh(b) = &self.imp {
+            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
+                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
+                match packet::closest4(b, &self.tris, r, tmin, tmax, stats) {
+                    Some(h) => o.copy_from_slice(&h),
+                    None => {
+                        for (ray, slot) in r.iter().zip(o.iter_mut()) {
+                            *slot = self.intersect(ray, tmin, tmax, stats);
+                        }
+                    }
+                }
+                done += packet::WIDTH;
+            }
+        }
+        for (ray, slot) in rays.iter().zip(out.iter_mut()).skip(done) {
+            *slot = self.intersect(ray, tmin, tmax, stats);
+        }
+    }
+
+    /// Any-hit answers of many rays into `out`, in packets of four with the BVH (see
+    /// [`TriangleAccel::intersect_many`]).
+    pub fn occluded_into(&self, rays: &[Ray], tmin: f32, tmax: f32, out: &mut [bool], stats: &mut TraversalStats) {
+        let mut done = 0;
+        if let Imp::Bvh(b) = &self.imp {
+            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
+                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
+                match packet::occluded4(b, &self.tris, r, tmin, tmax, stats) {
+                    Some(h) => o.copy_from_slice(&h),
+                    None => {
+                        for (ray, slot) in r.iter().zip(o.iter_mut()) {
+                            *slot = self.occluded(ray, tmin, tmax, stats);
+                        }
+                    }
+                }
+                done += packet::WIDTH;
+            }
+        }
+        for (ray, slot) in rays.iter().zip(out.iter_mut()).skip(done) {
+            *slot = self.occluded(ray, tmin, tmax, stats);
+        }
     }
 
     /// Heap bytes of the structure, the triangle copies included.

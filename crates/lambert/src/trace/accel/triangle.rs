@@ -52,13 +52,13 @@ impl PackedTri {
 /// The per-ray constants of the test.
 #[derive(Clone, Copy, Debug)]
 pub struct RayTri {
-    org: [f32; 3],
-    kx: usize,
-    ky: usize,
-    kz: usize,
-    sx: f32,
-    sy: f32,
-    sz: f32,
+    pub(crate) org: [f32; 3],
+    pub(crate) kx: usize,
+    pub(crate) ky: usize,
+    pub(crate) kz: usize,
+    pub(crate) sx: f32,
+    pub(crate) sy: f32,
+    pub(crate) sz: f32,
 }
 
 /// A hit of [`RayTri::intersect`]: t and the barycentrics of vertices 1 and 2.

@@ -18,6 +18,7 @@ pub struct Obb {
 }
 
 /// Eigenvectors (columns) of a symmetric 3×3 matrix by cyclic Jacobi rotations.
+#[allow(clippy::needless_range_loop)] // rows and columns p, q of the same matrix
 pub fn symmetric_eigenvectors(m: Mat3) -> Mat3 {
     let mut a = [[0.0f64; 3]; 3];
     for (i, row) in a.iter_mut().enumerate() {

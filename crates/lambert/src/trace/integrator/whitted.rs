@@ -21,7 +21,9 @@
 //! Shadows (the notes' test): a light is blocked when a hit exists with 0 < t < the
 //! distance from the (offset) origin to the light; shadow rays start at the hit point moved
 //! off the surface by [`crate::trace::hit::ORIGIN_OFFSET_REL`] along the geometric normal,
-//! to the light's side. Transparent objects cast full shadows (as in Whitted's paper).
+//! to the viewer's side, so a light behind the surface (seen through a single-sided back
+//! face, or past a thin wall) is blocked by the surface itself. Transparent objects cast
+//! full shadows (as in Whitted's paper).
 //!
 //! Shading modes: the ray tracer evaluates illumination at every hit. `shading = "phong"`
 //! interpolates the vertex normals (barycentrically, as the rasterizer); `"flat"` uses the
@@ -34,6 +36,8 @@
 //! a pixel's samples; depth (the window depth of the hit through the camera's projection),
 //! z_eye, distance and the ids come from the sample nearest the pixel centre. The extra
 //! `traversal_cost` AOV sums node visits and primitive tests of the pixel's primary rays.
+//! For analytic shapes `primitive_id` is the shape's face (the box's 0..6, else 0), not a
+//! triangle of the tessellation the rasterizer draws.
 //! `overdraw` is 1 where a primary ray hit (a ray tracer paints each sample once) and
 //! `depth_precision` is +∞ (there is no depth buffer).
 //!
@@ -55,6 +59,7 @@ use crate::trace::hit::Hit;
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::{Error, Result};
 use rayon::prelude::*;
+use std::borrow::Cow;
 use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -168,12 +173,16 @@ pub struct Whitted<'a> {
 struct ShadowRays<'a, 'b> {
     scene: &'a TraceScene<'b>,
     hit: &'a Hit,
+    /// Unit vector towards the viewer (the side of the surface the shading is for).
+    to_viewer: Vec3,
     stats: &'a Cell<TraceStats>,
 }
 
 impl Occluder for ShadowRays<'_, '_> {
     fn visibility(&self, _light: usize, position: Vec3, to_light: Vec3, light_distance: f32) -> f32 {
-        let origin = self.hit.offset_origin(to_light);
+        // Off the surface on the viewer's side: a light on the other side is then blocked
+        // by the surface itself (no leaking through thin walls).
+        let origin = self.hit.offset_origin(self.to_viewer);
         let (dir, tmax) = if light_distance.is_finite() {
             let d = position + to_light * light_distance - origin;
             let len = d.length();
@@ -223,8 +232,13 @@ impl Whitted<'_> {
         let sm = SurfaceMaterial::new(material, hit.vertex_color);
         let sp = SurfacePoint { position: hit.point, normal: n, to_eye: -ray.dir };
         let cell = Cell::new(*stats);
-        let mut color =
-            illuminate(&sp, &sm, self.lights, self.specular, &ShadowRays { scene: self.scene, hit, stats: &cell });
+        let mut color = illuminate(
+            &sp,
+            &sm,
+            self.lights,
+            self.specular,
+            &ShadowRays { scene: self.scene, hit, to_viewer: -ray.dir, stats: &cell },
+        );
         *stats = cell.get();
         let (kr, kt) = (material.reflectivity, material.transparency);
         if depth >= self.max_depth || (kr <= 0.0 && kt <= 0.0) {
@@ -302,7 +316,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     let (width, height) = (settings.width as usize, settings.height as usize);
     let spp = settings.spp;
     let shared = settings.sample_pattern == SamplePattern::RotatedGrid || spp == 1;
-    let shared_offsets = sample_offsets(settings.sample_pattern, spp, settings.seed, 0, 0);
+    let shared_offsets = snapped(sample_offsets(settings.sample_pattern, spp, settings.seed, 0, 0));
     let want_aovs = !settings.aovs.is_empty();
     let done = AtomicU64::new(0);
 
@@ -313,10 +327,10 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
             let mut colors = Vec::with_capacity(width);
             let mut samples = Vec::with_capacity(if want_aovs { width } else { 0 });
             for x in 0..width {
-                let offsets = if shared {
-                    shared_offsets.clone()
+                let offsets: Cow<[[f32; 2]]> = if shared {
+                    Cow::Borrowed(&shared_offsets)
                 } else {
-                    sample_offsets(settings.sample_pattern, spp, settings.seed, x as u32, y as u32)
+                    Cow::Owned(snapped(sample_offsets(settings.sample_pattern, spp, settings.seed, x as u32, y as u32)))
                 };
                 let rep = nearest_centre(&offsets);
                 let inv = 1.0 / offsets.len() as f32;
@@ -370,7 +384,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     stats.push(("accelerator nodes visited".to_string(), total.traversal.nodes_visited as f64));
     stats.push(("primitive tests".to_string(), total.traversal.prims_tested as f64));
     stats.push(("object tests".to_string(), total.object_tests as f64));
-    stats.push((format!("{} bounding-volume tests", settings.bounding_volume.name()), total.volume_tests as f64));
+    stats.push((format!("bounding-volume tests ({})", settings.bounding_volume.name()), total.volume_tests as f64));
     stats.push(("object tests saved by bounding volumes".to_string(), total.volume_rejects as f64));
 
     let (w, h) = (settings.width, settings.height);
@@ -401,13 +415,28 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     } else {
         Vec::new()
     };
-    Ok(Film { color, aovs, stats })
+    Ok(Film { color, aovs, stats, log: Vec::new() })
 }
 
-/// The sample nearest the pixel centre (the one whose depth and ids the pixel reports).
+/// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
+/// (`raster::edge::SUBPIXEL_BITS` = 8 fractional bits, truncated), so both pipelines
+/// sample exactly the same points.
+pub const SAMPLE_GRID: f32 = 256.0;
+
+/// Sample offsets snapped to [`SAMPLE_GRID`].
+fn snapped(offsets: Vec<[f32; 2]>) -> Vec<[f32; 2]> {
+    offsets.into_iter().map(|o| o.map(|v| (v * SAMPLE_GRID).trunc() / SAMPLE_GRID)).collect()
+}
+
+/// The sample nearest the pixel centre (the one whose depth and ids the pixel reports),
+/// the first of equally near ones, measured on the sample grid as the rasterizer does.
 fn nearest_centre(offsets: &[[f32; 2]]) -> usize {
-    let d = |o: &[f32; 2]| (o[0] - 0.5).powi(2) + (o[1] - 0.5).powi(2);
-    (0..offsets.len()).min_by(|&a, &b| d(&offsets[a]).total_cmp(&d(&offsets[b]))).unwrap_or(0)
+    let half = (SAMPLE_GRID * 0.5) as i64;
+    let d = |o: &[f32; 2]| {
+        let (dx, dy) = ((o[0] * SAMPLE_GRID) as i64 - half, (o[1] * SAMPLE_GRID) as i64 - half);
+        dx * dx + dy * dy
+    };
+    (0..offsets.len()).min_by_key(|&s| d(&offsets[s])).unwrap_or(0)
 }
 
 /// Traces one primary sample at window position (x, y).

@@ -1,0 +1,56 @@
+//! Criterion benches of the acceleration structures on the peers' ray-casting benchmark
+//! (`lambert::trace::accel::bench::peer_primary_rays`: 1920×1080 primary rays from the peers'
+//! camera), one thread:
+//!
+//! - `trace/build/sphere_20k/{bvh,grid}`: building over 20,480 triangles
+//! - `trace/bvh/sphere_20k/1920x1080/{closest,occluded}`: closest and any-hit queries
+//! - the same for `sphere_1m` (1,310,720 triangles) when `LAMBERT_BENCH_1M=1`
+//!
+//! Run: `cargo bench -p lambert --bench trace` (`-- build` for one group). The figures beside
+//! Embree and Mitsuba come from `lambert bench-trace` / `scripts/bench_trace.sh`.
+
+use criterion::Criterion;
+use lambert::testing::{displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
+use lambert::trace::accel::bench::peer_primary_rays;
+use lambert::trace::accel::{AccelKind, TraversalStats, TriangleAccel};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32) {
+    let mesh = displaced_icosphere(subdivisions);
+    let mut group = c.benchmark_group(format!("trace/build/{name}"));
+    group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+    for kind in [AccelKind::Bvh, AccelKind::Grid] {
+        group.bench_function(kind.name(), |b| {
+            b.iter(|| TriangleAccel::build(kind, black_box(&mesh.positions), &mesh.indices))
+        });
+    }
+    group.finish();
+
+    let rays = peer_primary_rays(1920, 1080);
+    let accel = TriangleAccel::build(AccelKind::Bvh, &mesh.positions, &mesh.indices);
+    let mut group = c.benchmark_group(format!("trace/bvh/{name}/1920x1080"));
+    group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
+    group.bench_function("closest", |b| {
+        b.iter(|| {
+            let mut s = TraversalStats::default();
+            rays.iter().filter(|r| accel.intersect(r, 0.0, f32::INFINITY, &mut s).is_some()).count()
+        })
+    });
+    group.bench_function("occluded", |b| {
+        b.iter(|| {
+            let mut s = TraversalStats::default();
+            rays.iter().filter(|r| accel.occluded(r, 0.0, f32::INFINITY, &mut s)).count()
+        })
+    });
+    group.finish();
+}
+
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    bench_mesh(&mut c, "sphere_20k", SPHERE_20K_SUBDIVISIONS);
+    if std::env::var_os("LAMBERT_BENCH_1M").is_some_and(|v| v == "1") {
+        bench_mesh(&mut c, "sphere_1m", SPHERE_1M_SUBDIVISIONS);
+    }
+    c.final_summary();
+}
