@@ -35,11 +35,18 @@ fn bench_visibility(c: &mut Criterion) {
     group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
     for (name, v) in [("zbuffer", Visibility::ZBuffer), ("painter", Visibility::Painter), ("bsp", Visibility::Bsp)] {
         let settings = lambert::RenderSettings { visibility: v, ..settings.clone() };
-        let cameras = vec![scene.cameras[0].clone()];
         if v == Visibility::Bsp {
             let bsp = lambert::raster::SceneBsp::build(&scene, &settings);
             group.bench_function(name, |b| {
-                b.iter(|| lambert::raster::render_view(&scene, &settings, &cameras[0], Some(&bsp), &lambert::render::Silent))
+                b.iter(|| {
+                    lambert::raster::render_view(
+                        &scene,
+                        &settings,
+                        &scene.cameras[0],
+                        Some(&bsp),
+                        &lambert::render::Silent,
+                    )
+                })
             });
         } else {
             group.bench_function(name, |b| b.iter(|| lambert::render(&scene, &settings).expect("renders")));

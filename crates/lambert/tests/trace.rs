@@ -172,7 +172,7 @@ fn agreement_scene() -> Scene {
     scene
 }
 
-fn vector<'a>(film: &'a Film, aov: Aov) -> &'a lambert::image::Image<Vec3> {
+fn vector(film: &Film, aov: Aov) -> &lambert::image::Image<Vec3> {
     match film.aov(aov) {
         Some(AovImage::Vector(im)) => im,
         other => panic!("no vector {aov:?}: {other:?}"),
