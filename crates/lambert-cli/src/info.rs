@@ -33,7 +33,8 @@ pub fn run(args: InfoArgs) -> Result<()> {
     // ratio: which triangles cannot be ordered by depth (cycles, interpenetration).
     if let Some(camera) = loaded.scene.cameras.first() {
         let settings = lambert::RenderSettings::from_table(&loaded.settings).unwrap_or_default();
-        let report = lambert::raster::painter_report(&loaded.scene, camera, settings.width as f32 / settings.height as f32);
+        let report =
+            lambert::raster::painter_report(&loaded.scene, camera, settings.width as f32 / settings.height as f32);
         let verdict = if report.is_orderable() { "drawable in depth order" } else { "NOT drawable in depth order" };
         let _ = writeln!(text, "painter's algorithm (camera 0): {verdict}: {report}");
     }

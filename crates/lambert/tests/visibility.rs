@@ -172,12 +172,18 @@ use lambert::geometry::Mesh;
 use lambert::settings::Visibility;
 
 fn camera_at(eye: Vec3) -> Camera {
-    Camera::look_at(eye, Vec3::new(0.0, 0.0, -5.0), Vec3::Y, Projection::Perspective { vfov_deg: 40.0, near: 0.1, far: 50.0 })
-        .unwrap()
+    Camera::look_at(
+        eye,
+        Vec3::new(0.0, 0.0, -5.0),
+        Vec3::Y,
+        Projection::Perspective { vfov_deg: 40.0, near: 0.1, far: 50.0 },
+    )
+    .unwrap()
 }
 
 fn quad_mesh(p: [Vec3; 4]) -> Mesh {
-    let mut m = Mesh { name: "quad".into(), positions: p.to_vec(), indices: vec![[0, 1, 2], [0, 2, 3]], ..Default::default() };
+    let mut m =
+        Mesh { name: "quad".into(), positions: p.to_vec(), indices: vec![[0, 1, 2], [0, 2, 3]], ..Default::default() };
     m.compute_normals();
     m
 }
@@ -303,7 +309,13 @@ fn painter_fails_on_cyclic_overlap_and_interpenetration_where_bsp_does_not() {
 #[test]
 fn one_bsp_tree_serves_a_camera_path() {
     let s = separated();
-    let st = RenderSettings { width: 48, height: 36, visibility: Visibility::Bsp, cull_backfaces: true, ..Default::default() };
+    let st = RenderSettings {
+        width: 48,
+        height: 36,
+        visibility: Visibility::Bsp,
+        cull_backfaces: true,
+        ..Default::default()
+    };
     let path: Vec<Camera> = (0..4).map(|k| camera_at(Vec3::new(-1.5 + k as f32, 0.5, 0.5))).collect();
     let frames = lambert::raster::render_path(&s, &st, &path, &lambert::render::Silent).unwrap();
     assert_eq!(frames.len(), 4);

@@ -10,7 +10,8 @@
 use super::Image;
 
 /// Control points of the colour map at t = 0, 0.25, 0.5, 0.75, 1 (sRGB 8-bit).
-const INFERNO: [[f32; 3]; 5] = [[0.0, 0.0, 4.0], [87.0, 16.0, 110.0], [188.0, 55.0, 84.0], [249.0, 142.0, 9.0], [252.0, 255.0, 164.0]];
+const INFERNO: [[f32; 3]; 5] =
+    [[0.0, 0.0, 4.0], [87.0, 16.0, 110.0], [188.0, 55.0, 84.0], [249.0, 142.0, 9.0], [252.0, 255.0, 164.0]];
 
 /// The colour of t ∈ [0, 1].
 pub fn inferno(t: f32) -> [u8; 3] {
@@ -23,7 +24,17 @@ pub fn inferno(t: f32) -> [u8; 3] {
 
 /// The heat map of `values`; `log` maps log₁₀ of the (positive) values.
 pub fn heat_map(values: &Image<f32>, log: bool) -> Image<[u8; 3]> {
-    let key = |v: f32| if log { if v > 0.0 { v.log10() } else { f32::NAN } } else { v };
+    let key = |v: f32| {
+        if log {
+            if v > 0.0 {
+                v.log10()
+            } else {
+                f32::NAN
+            }
+        } else {
+            v
+        }
+    };
     let (lo, hi) = values
         .pixels()
         .iter()
