@@ -93,10 +93,13 @@ def ratio(a, b):
 
 rows = []
 for mesh, mits in (("sphere_1m", "rays_1m"), ("sphere_20k", "rays_20k")):
-    l1 = f(("lambert", mesh, "closest_hit_1t"), "Mrays_per_s_best")
-    lm = f(("lambert", mesh, "closest_hit_mt"), "Mrays_per_s_best")
-    o1 = f(("lambert", mesh, "occluded_1t"), "Mrays_per_s_best")
-    om = f(("lambert", mesh, "occluded_mt"), "Mrays_per_s_best")
+    # The faster of ray-by-ray and packets of four (both are printed by bench-trace).
+    def best(what):
+        v = [f(("lambert", mesh, w), "Mrays_per_s_best") for w in (what, what.replace("_1t", "_packet_1t").replace("_mt", "_packet_mt"))]
+        v = [x for x in v if x is not None]
+        return max(v) if v else None
+    l1, lm = best("closest_hit_1t"), best("closest_hit_mt")
+    o1, om = best("occluded_1t"), best("occluded_mt")
     e1 = f(("embree", mesh, "closest_hit_primid"), "Mrays_per_s_best")
     e2 = f(("embree", mesh, "closest_hit_primid_2proc"), "Mrays_per_s_best")
     eo = f(("embree", mesh, "occluded_any_hit"), "Mrays_per_s_best")

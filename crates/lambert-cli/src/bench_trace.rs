@@ -1,15 +1,17 @@
 //! `lambert bench-trace`: times ray casting on the peers' benchmark meshes (or a model framed
 //! like them) as `../shared/bench/peers/bench_embree.py` does: one primary ray per pixel
 //! centre at 1920×1080 (`common.py`'s camera), closest hit with primitive id and t, then the
-//! same rays as any-hit (shadow) queries, each ray by ray (`*_single_*`) and in packets of
-//! four neighbouring pixels (`TriangleAccel::intersect_into`, the headline figures); BVH build time, Mrays/s on one thread and on all
-//! threads, hit counts, memory per triangle, and the fraction of primitive ids that agree with
+//! same rays as any-hit (shadow) queries, each ray by ray (`closest_hit_*`, `occluded_*`) and
+//! in packets of four neighbouring pixels (`*_packet_*`,
+//! `TriangleAccel::intersect_packets_into`); BVH build time, Mrays/s on one thread and on all
+//! threads (wall and CPU time: CPU time stays meaningful while other jobs share the cores),
+//! hit counts, memory per triangle, and the fraction of primitive ids that agree with
 //! Embree's reference `out/embree_<mesh>_primid.npy` when it exists.
 //!
 //! ```text
 //! lambert bench-trace --mesh sphere_1m
-//! RESULT lambert trace sphere_1m build_ms 180.2 tris 1310720 bytes_per_tri 52.1 accel bvh
-//! RESULT lambert trace sphere_1m closest_hit_1t best_ms 201.3 median_ms 205.0 Mrays_per_s_best 10.30 ...
+//! RESULT lambert trace sphere_1m build_ms 559.8 tris 1310720 bytes 86921600 bytes_per_tri 66.3 accel bvh cpu_ms 870
+//! RESULT lambert trace sphere_1m closest_hit_1t threads 1 best_ms 336.9 median_ms 339.8 Mrays_per_s_best 6.16 ...
 //! ```
 
 use anyhow::{bail, Context};
@@ -213,16 +215,16 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
         }
     };
     let closest4 = |r: &[Ray], o: &mut [Option<TriangleHit>], s: &mut TraversalStats| {
-        accel.intersect_into(r, 0.0, f32::INFINITY, o, s);
+        accel.intersect_packets_into(r, 0.0, f32::INFINITY, o, s);
     };
     let mut stats = TraversalStats::default();
-    for (what, n) in [("closest_hit_single_1t", 1), ("closest_hit_single_mt", threads)] {
+    for (what, n) in [("closest_hit_1t", 1), ("closest_hit_mt", threads)] {
         let tm = time_reps(args.reps, || stats = run_queries(&rays, &mut hits, n, closest));
         let count = hits.iter().filter(|h| h.is_some()).count();
         report(&label, what, n, &tm, nrays, count);
     }
     let single = hits.clone();
-    for (what, n) in [("closest_hit_1t", 1), ("closest_hit_mt", threads)] {
+    for (what, n) in [("closest_hit_packet_1t", 1), ("closest_hit_packet_mt", threads)] {
         let tm = time_reps(args.reps, || {
             run_queries(&rays, &mut hits, n, closest4);
         });
@@ -247,10 +249,14 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
             *slot = accel.occluded(ray, 0.0, f32::INFINITY, s);
         }
     };
-    let any4 = |r: &[Ray], o: &mut [bool], s: &mut TraversalStats| accel.occluded_into(r, 0.0, f32::INFINITY, o, s);
-    for (what, n, packets) in
-        [("occluded_single_1t", 1, false), ("occluded_1t", 1, true), ("occluded_mt", threads, true)]
-    {
+    let any4 =
+        |r: &[Ray], o: &mut [bool], s: &mut TraversalStats| accel.occluded_packets_into(r, 0.0, f32::INFINITY, o, s);
+    for (what, n, packets) in [
+        ("occluded_1t", 1, false),
+        ("occluded_mt", threads, false),
+        ("occluded_packet_1t", 1, true),
+        ("occluded_packet_mt", threads, true),
+    ] {
         let tm = if packets {
             time_reps(args.reps, || {
                 run_queries(&rays, &mut occ, n, any4);

@@ -79,9 +79,10 @@ fn check_rays(accels: &[TriangleAccel], rays: &[Ray], tmax: f32) -> Result<usize
     }
     // Packets of four (the BVH; mixed rays fall back to single rays) agree as well.
     for a in accels {
-        let many = a.intersect_many(rays, 0.0, tmax, &mut s);
+        let mut many = vec![None; rays.len()];
+        a.intersect_packets_into(rays, 0.0, tmax, &mut many, &mut s);
         let mut occ = vec![false; rays.len()];
-        a.occluded_into(rays, 0.0, tmax, &mut occ, &mut s);
+        a.occluded_packets_into(rays, 0.0, tmax, &mut occ, &mut s);
         for ((r, h), o) in rays.iter().zip(many).zip(occ) {
             same_hit(accels[0].intersect(r, 0.0, tmax, &mut s), h, "packet")?;
             prop_assert_eq!(o, h.is_some(), "packet occluded");
@@ -164,9 +165,10 @@ fn packets_of_primary_rays_equal_single_rays() {
     let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
     let rays = lambert::trace::accel::bench::peer_primary_rays(192, 108);
     let mut s = TraversalStats::default();
-    let packets = accel.intersect_many(&rays, 0.0, f32::INFINITY, &mut s);
+    let mut packets = vec![None; rays.len()];
+    accel.intersect_packets_into(&rays, 0.0, f32::INFINITY, &mut packets, &mut s);
     let mut occ = vec![false; rays.len()];
-    accel.occluded_into(&rays, 0.0, f32::INFINITY, &mut occ, &mut s);
+    accel.occluded_packets_into(&rays, 0.0, f32::INFINITY, &mut occ, &mut s);
     let mut hits = 0;
     for ((r, p), o) in rays.iter().zip(&packets).zip(&occ) {
         let single = accel.intersect(r, 0.0, f32::INFINITY, &mut s);
@@ -185,7 +187,7 @@ fn packets_of_primary_rays_equal_single_rays() {
         if let Some(a) = single {
             let mut o2 = [false; 4];
             let quad = [*r; 4];
-            accel.occluded_into(&quad, 0.0, a.t * 0.99, &mut o2, &mut s);
+            accel.occluded_packets_into(&quad, 0.0, a.t * 0.99, &mut o2, &mut s);
             assert_eq!(o2, [accel.occluded(r, 0.0, a.t * 0.99, &mut s); 4]);
         }
     }

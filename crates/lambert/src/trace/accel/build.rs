@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! cost(split) = C_trav + (A_left · N_left + A_right · N_right) / A_node     (C_trav = 1)
-//! cost(leaf)  = N
+//! cost(leaf)  = ⌈N / 4⌉ · TRI4_COST
 //! ```
 //!
 //! (costs in units of one primitive test). A node becomes a leaf when the leaf is no dearer
@@ -26,7 +26,7 @@ pub const BINS: usize = 32;
 pub const MAX_LEAF: usize = 8;
 /// Nodes of at most this many primitives are always leaves (splitting them gains little in
 /// a 4-wide tree and costs build time and memory).
-pub const LEAF_ALWAYS: usize = 2;
+pub const LEAF_ALWAYS: usize = 4;
 /// Depth below which splits are SAH; deeper nodes split at the median by count.
 pub const SAH_DEPTH: u32 = 40;
 /// Subtrees at least this big are built in parallel.
@@ -90,7 +90,8 @@ pub(crate) fn build_binary(bounds: &[Aabb]) -> Option<(BNode, Vec<u32>)> {
     if refs.is_empty() {
         return None;
     }
-    let root = Ctx.build(&mut refs, 0, 0);
+    let (bounds, cb) = bounds_of(&refs);
+    let root = Ctx.build(&mut refs, 0, 0, bounds, cb);
     Some((root, refs.iter().map(|r| r.id).collect()))
 }
 
@@ -111,6 +112,33 @@ impl PrimRef {
 
 struct Ctx;
 
+/// The SAH cost of a leaf of `n` triangles, in single-test units: the leaf's triangles are
+/// tested four at a time, one 4-wide test costing about [`TRI4_COST`] single ones.
+fn leaf_cost(n: usize) -> f32 {
+    n.div_ceil(4) as f32 * TRI4_COST
+}
+
+/// The cost of one 4-wide triangle test in single-test units.
+pub const TRI4_COST: f32 = 2.0;
+
+/// The box around the primitives and the box around their centroids.
+fn bounds_of(refs: &[PrimRef]) -> (Bx, Bx) {
+    let mut bounds = Bx::EMPTY;
+    let mut cb = Bx::EMPTY;
+    for r in refs {
+        bounds = bounds.union(r.b);
+        cb.grow(r.centroid());
+    }
+    (bounds, cb)
+}
+
+/// A split: its position and both sides' primitive and centroid boxes.
+struct Split {
+    mid: usize,
+    left: (Bx, Bx),
+    right: (Bx, Bx),
+}
+
 #[derive(Clone, Copy)]
 struct Bin {
     bounds: Bx,
@@ -118,25 +146,24 @@ struct Bin {
 }
 
 impl Ctx {
-    fn build(&self, idx: &mut [PrimRef], first: u32, depth: u32) -> BNode {
+    /// Builds the subtree over `idx`, whose primitive and centroid boxes are `bounds`, `cb`.
+    fn build(&self, idx: &mut [PrimRef], first: u32, depth: u32, bounds: Bx, cb: Bx) -> BNode {
         let n = idx.len();
-        let mut bounds = Bx::EMPTY;
-        let mut cb = Bx::EMPTY;
-        for r in idx.iter() {
-            bounds = bounds.union(r.b);
-            cb.grow(r.centroid());
-        }
         let leaf = BNode::Leaf { bounds, first, count: n as u32 };
         if n <= LEAF_ALWAYS {
             return leaf;
         }
         let ext = cb.hi - cb.lo;
-        let mid = if ext.max_element() <= 0.0 {
+        let median = |idx: &mut [PrimRef]| {
+            let (l, r) = idx.split_at(n / 2);
+            Split { mid: n / 2, left: bounds_of(l), right: bounds_of(r) }
+        };
+        let split = if ext.max_element() <= 0.0 {
             // All centroids coincide: no plane separates them.
             if n <= MAX_LEAF {
                 return leaf;
             }
-            n / 2
+            median(idx)
         } else if depth >= SAH_DEPTH {
             let axis = if ext.x >= ext.y && ext.x >= ext.z {
                 0
@@ -146,7 +173,7 @@ impl Ctx {
                 2
             };
             idx.select_nth_unstable_by(n / 2, |a, b| a.centroid()[axis].total_cmp(&b.centroid()[axis]));
-            n / 2
+            median(idx)
         } else {
             // Fewer bins for small nodes: the binning cost stays proportional to the node.
             let split = match n {
@@ -155,23 +182,25 @@ impl Ctx {
                 _ => self.sah_split::<BINS>(idx, &bounds, &cb),
             };
             match split {
-                Some(m) => m,
+                Some(s) => s,
                 None if n <= MAX_LEAF => return leaf,
-                None => n / 2,
+                None => median(idx),
             }
         };
+        let Split { mid, left: (lb, lcb), right: (rb, rcb) } = split;
         let (l, r) = idx.split_at_mut(mid);
+        let second = first + mid as u32;
         let (a, b) = if n >= PARALLEL_MIN {
-            rayon::join(|| self.build(l, first, depth + 1), || self.build(r, first + mid as u32, depth + 1))
+            rayon::join(|| self.build(l, first, depth + 1, lb, lcb), || self.build(r, second, depth + 1, rb, rcb))
         } else {
-            (self.build(l, first, depth + 1), self.build(r, first + mid as u32, depth + 1))
+            (self.build(l, first, depth + 1, lb, lcb), self.build(r, second, depth + 1, rb, rcb))
         };
         BNode::Inner { bounds, kids: Box::new((a, b)) }
     }
 
     /// Bins, scores every plane, partitions `idx` at the best; returns the split position, or
     /// `None` when a leaf is cheaper (the caller decides if the size allows one).
-    fn sah_split<const NB: usize>(&self, idx: &mut [PrimRef], bounds: &Bx, cb: &Bx) -> Option<usize> {
+    fn sah_split<const NB: usize>(&self, idx: &mut [PrimRef], bounds: &Bx, cb: &Bx) -> Option<Split> {
         let n = idx.len();
         let ext = cb.hi - cb.lo;
         let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(NB as f32 * (1.0 - 1e-6)) / ext, Vec3A::ZERO);
@@ -217,21 +246,27 @@ impl Ctx {
         }
         let area = bounds.half_area();
         let split_cost = if area > 0.0 { 1.0 + best.0 / area } else { f32::INFINITY };
-        if !split_cost.is_finite() || (n <= MAX_LEAF && split_cost >= n as f32) {
+        if !split_cost.is_finite() || (n <= MAX_LEAF && split_cost >= leaf_cost(n)) {
             return None;
         }
         let (_, axis, k) = best;
-        // Partition in place: bin <= k to the left.
+        let side = |bins: &[Bin]| bins.iter().fold(Bx::EMPTY, |b, bin| b.union(bin.bounds));
+        let (lb, rb) = (side(&bins[axis][..=k]), side(&bins[axis][k + 1..]));
+        // Partition in place, bin <= k to the left, growing both sides' centroid boxes.
+        let (mut lcb, mut rcb) = (Bx::EMPTY, Bx::EMPTY);
         let (mut i, mut j) = (0usize, n);
         while i < j {
-            if bin_of(idx[i].centroid())[axis] <= k {
+            let c = idx[i].centroid();
+            if bin_of(c)[axis] <= k {
+                lcb.grow(c);
                 i += 1;
             } else {
+                rcb.grow(c);
                 j -= 1;
                 idx.swap(i, j);
             }
         }
-        (i > 0 && i < n).then_some(i)
+        (i > 0 && i < n).then_some(Split { mid: i, left: (lb, lcb), right: (rb, rcb) })
     }
 }
 

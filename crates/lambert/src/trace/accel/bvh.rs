@@ -126,6 +126,19 @@ impl Bvh {
         self.order = Vec::new();
     }
 
+    /// Rewrites every non-empty leaf `(first, count)` to `f(first, count)` (which must return a
+    /// count of 1 ..= 15 and a first below 2²⁷), e.g. to index blocks of primitives instead.
+    pub(crate) fn remap_leaves(&mut self, mut f: impl FnMut(u32, u32) -> (u32, u32)) {
+        for n in &mut self.nodes {
+            for c in &mut n.child {
+                if *c & LEAF != 0 && *c & 15 > 0 {
+                    let (first, count) = f((*c & !LEAF) >> 4, *c & 15);
+                    *c = LEAF | (first << 4) | count.min(15);
+                }
+            }
+        }
+    }
+
     /// Heap bytes of the nodes and the order.
     pub fn memory_bytes(&self) -> usize {
         self.nodes.capacity() * std::mem::size_of::<Node4>() + self.order.capacity() * 4

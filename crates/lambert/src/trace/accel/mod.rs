@@ -10,8 +10,11 @@
 //! - [`Accel`]: any set of primitives known by their boxes; the caller supplies the
 //!   primitive test as a closure (analytic shapes, instances: the top level);
 //! - [`TriangleAccel`]: triangle meshes with the watertight ray–triangle test of
-//!   [`triangle`] built in, the triangles copied into the structure's leaf order (the fast
-//!   path, and the bottom level of instancing).
+//!   [`triangle`] built in, the triangles copied into the structure's leaf order, four to a
+//!   block ([`triangle::Tri4`]) that one 4-wide test checks at once (the fast path, and the
+//!   bottom level of instancing). [`TriangleAccel::intersect_packets_into`] traces packets of
+//!   four rays ([`packet`]); on the benchmark they are about 20% slower than ray-by-ray
+//!   queries, which stay the fast path.
 //!
 //! Every query takes a [`TraversalStats`] that it increments (nodes or cells visited,
 //! primitives tested) for the traversal-cost visualisation and the statistics.
@@ -29,7 +32,7 @@ use crate::math::Vec3;
 use bvh::Bvh;
 use grid::Grid;
 use list::List;
-use triangle::{PackedTri, RayTri};
+use triangle::{PackedTri, RayTri, Tri4};
 
 /// Which structure (the render setting `accel`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
@@ -226,8 +229,10 @@ impl Accel {
 /// The fast path for triangle meshes (the bottom level of instancing).
 #[derive(Clone, Debug)]
 pub struct TriangleAccel {
-    /// The triangles: in mesh order for list and grid, in leaf order for the BVH.
+    /// The triangles in mesh order, for list and grid.
     tris: Vec<PackedTri>,
+    /// The BVH's triangles in leaf order, four to a block; BVH leaves index blocks.
+    blocks: Vec<Tri4>,
     imp: Imp,
 }
 
@@ -240,15 +245,25 @@ impl TriangleAccel {
         let bounds: Vec<Aabb> =
             tris.iter().map(|t| Aabb::from_points(&[Vec3::from(t.p0), Vec3::from(t.p1), Vec3::from(t.p2)])).collect();
         let mut imp = Imp::build(kind, &bounds);
+        let mut blocks = Vec::new();
         let tris = match &mut imp {
             Imp::Bvh(b) => {
-                let ordered = b.order().iter().map(|&i| tris[i as usize]).collect();
+                let ordered: Vec<PackedTri> = b.order().iter().map(|&i| tris[i as usize]).collect();
                 b.forget_order();
-                ordered
+                blocks.reserve(ordered.len() / 2);
+                b.remap_leaves(|first, count| {
+                    let start = blocks.len() as u32;
+                    for chunk in ordered[first as usize..(first + count) as usize].chunks(4) {
+                        blocks.push(Tri4::new(chunk));
+                    }
+                    (start, blocks.len() as u32 - start)
+                });
+                blocks.shrink_to_fit();
+                Vec::new()
             }
             Imp::List(_) | Imp::Grid(_) => tris,
         };
-        TriangleAccel { tris, imp }
+        TriangleAccel { tris, blocks, imp }
     }
 
     /// The structure's kind.
@@ -262,7 +277,7 @@ impl TriangleAccel {
 
     /// The number of triangles.
     pub fn triangle_count(&self) -> usize {
-        self.tris.len()
+        self.tris.len() + self.blocks.iter().map(|b| b.valid().count_ones() as usize).sum::<usize>()
     }
 
     /// The closest hit in (tmin, tmax).
@@ -296,17 +311,18 @@ impl TriangleAccel {
             Imp::Bvh(b) => {
                 let mut best = None;
                 let mut tested = 0u64;
+                let blocks = &self.blocks;
                 b.closest(ray, tmin, tmax, stats, |first, count, t_far| {
-                    tested += count as u64;
-                    for tri in &tris[first as usize..(first + count) as usize] {
-                        if let Some(h) = rt.intersect(tri, tmin, *t_far) {
+                    for block in &blocks[first as usize..(first + count) as usize] {
+                        tested += block.valid().count_ones() as u64;
+                        if let Some((l, h)) = rt.intersect4(block, tmin, *t_far) {
                             *t_far = h.t;
-                            best = Some((tri, h));
+                            best = Some((block.prim[l], h));
                         }
                     }
                 });
                 stats.prims_tested += tested;
-                best.map(|(tri, h)| TriangleHit { t: h.t, prim: tri.prim, b1: h.b1, b2: h.b2 })
+                best.map(|(prim, h)| TriangleHit { t: h.t, prim, b1: h.b1, b2: h.b2 })
             }
         }
     }
@@ -323,10 +339,11 @@ impl TriangleAccel {
             }
             Imp::Bvh(b) => {
                 let mut tested = 0u64;
+                let blocks = &self.blocks;
                 let found = b.any(ray, tmin, tmax, stats, |first, count| {
-                    for tri in &tris[first as usize..(first + count) as usize] {
-                        tested += 1;
-                        if rt.intersect(tri, tmin, tmax).is_some() {
+                    for block in &blocks[first as usize..(first + count) as usize] {
+                        tested += block.valid().count_ones() as u64;
+                        if rt.intersect4(block, tmin, tmax).is_some() {
                             return true;
                         }
                     }
@@ -338,9 +355,8 @@ impl TriangleAccel {
         }
     }
 
-    /// Closest hits of many rays (one thread; split the slice across threads for more).
-    /// With the BVH, consecutive rays go through it four at a time as a packet
-    /// ([`packet`]): give coherent rays (neighbouring pixels) neighbouring slots.
+    /// Closest hits of many rays, ray by ray (one thread; split the slice across threads for
+    /// more).
     pub fn intersect_many(
         &self,
         rays: &[Ray],
@@ -363,52 +379,75 @@ impl TriangleAccel {
         out: &mut [Option<TriangleHit>],
         stats: &mut TraversalStats,
     ) {
-        let mut done = 0;
-        if let Imp::Bvh(b) = &self.imp {
-            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
-                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
-                match packet::closest4(b, &self.tris, r, tmin, tmax, stats) {
-                    Some(h) => o.copy_from_slice(&h),
-                    None => {
-                        for (ray, slot) in r.iter().zip(o.iter_mut()) {
-                            *slot = self.intersect(ray, tmin, tmax, stats);
-                        }
-                    }
-                }
-                done += packet::WIDTH;
-            }
-        }
-        for (ray, slot) in rays.iter().zip(out.iter_mut()).skip(done) {
+        for (ray, slot) in rays.iter().zip(out.iter_mut()) {
             *slot = self.intersect(ray, tmin, tmax, stats);
         }
     }
 
-    /// Any-hit answers of many rays into `out`, in packets of four with the BVH (see
-    /// [`TriangleAccel::intersect_many`]).
+    /// Any-hit answers of many rays into `out`, ray by ray.
     pub fn occluded_into(&self, rays: &[Ray], tmin: f32, tmax: f32, out: &mut [bool], stats: &mut TraversalStats) {
-        let mut done = 0;
-        if let Imp::Bvh(b) = &self.imp {
-            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
-                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
-                match packet::occluded4(b, &self.tris, r, tmin, tmax, stats) {
-                    Some(h) => o.copy_from_slice(&h),
-                    None => {
-                        for (ray, slot) in r.iter().zip(o.iter_mut()) {
-                            *slot = self.occluded(ray, tmin, tmax, stats);
-                        }
-                    }
-                }
-                done += packet::WIDTH;
-            }
-        }
-        for (ray, slot) in rays.iter().zip(out.iter_mut()).skip(done) {
+        for (ray, slot) in rays.iter().zip(out.iter_mut()) {
             *slot = self.occluded(ray, tmin, tmax, stats);
         }
     }
 
+    /// As [`TriangleAccel::intersect_into`], but with the BVH consecutive rays go through it
+    /// four at a time as a packet ([`packet`]; rays that cannot form one are traced singly).
+    /// The results are the same up to ties; on the benchmark it is slower than ray by ray.
+    pub fn intersect_packets_into(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        let mut done = 0;
+        if let Imp::Bvh(b) = &self.imp {
+            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
+                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
+                match packet::closest4(b, &self.blocks, r, tmin, tmax, stats) {
+                    Some(h) => o.copy_from_slice(&h),
+                    None => self.intersect_into(r, tmin, tmax, o, stats),
+                }
+                done += packet::WIDTH;
+            }
+        }
+        let (rays, out) = (rays.get(done..).unwrap_or_default(), out.get_mut(done..).unwrap_or_default());
+        self.intersect_into(rays, tmin, tmax, out, stats);
+    }
+
+    /// As [`TriangleAccel::occluded_into`], in packets of four with the BVH (see
+    /// [`TriangleAccel::intersect_packets_into`]).
+    pub fn occluded_packets_into(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        out: &mut [bool],
+        stats: &mut TraversalStats,
+    ) {
+        let mut done = 0;
+        if let Imp::Bvh(b) = &self.imp {
+            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
+                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
+                match packet::occluded4(b, &self.blocks, r, tmin, tmax, stats) {
+                    Some(h) => o.copy_from_slice(&h),
+                    None => self.occluded_into(r, tmin, tmax, o, stats),
+                }
+                done += packet::WIDTH;
+            }
+        }
+        let (rays, out) = (rays.get(done..).unwrap_or_default(), out.get_mut(done..).unwrap_or_default());
+        self.occluded_into(rays, tmin, tmax, out, stats);
+    }
+
     /// Heap bytes of the structure, the triangle copies included.
     pub fn memory_bytes(&self) -> usize {
-        std::mem::size_of::<Self>() + self.tris.capacity() * std::mem::size_of::<PackedTri>() + self.imp.memory_bytes()
+        std::mem::size_of::<Self>()
+            + self.tris.capacity() * std::mem::size_of::<PackedTri>()
+            + self.blocks.capacity() * std::mem::size_of::<Tri4>()
+            + self.imp.memory_bytes()
     }
 }
 

@@ -13,7 +13,7 @@
 //! triangles hit at exactly the same t.
 
 use super::bvh::{Bvh, LEAF, ROBUST};
-use super::triangle::{PackedTri, RayTri};
+use super::triangle::{PackedTri, RayTri, Tri4};
 use super::{TraversalStats, TriangleHit};
 use crate::geometry::Ray;
 use crate::math::Vec4;
@@ -120,10 +120,16 @@ impl Packet {
     }
 }
 
+/// The triangles of a leaf's blocks, one by one.
+#[inline(always)]
+fn lanes_of(blocks: &[Tri4]) -> impl Iterator<Item = PackedTri> + '_ {
+    blocks.iter().flat_map(|b| (0..4).filter(move |l| b.valid() & (1 << l) != 0).map(move |l| b.lane(l)))
+}
+
 /// Closest hits of four rays; `None` when they cannot be traced as a packet.
 pub(crate) fn closest4(
     bvh: &Bvh,
-    tris: &[PackedTri],
+    blocks: &[Tri4],
     rays: &[Ray; WIDTH],
     tmin: f32,
     tmax: f32,
@@ -174,9 +180,9 @@ pub(crate) fn closest4(
         } else {
             let count = node & 15;
             let first = ((node & !LEAF) >> 4) as usize;
-            for tri in &tris[first..first + count as usize] {
+            for tri in lanes_of(&blocks[first..first + count as usize]) {
                 tested += 1;
-                let (m, t, b1, b2) = p.test_tri(tri, tmin4, tfar, 0b1111);
+                let (m, t, b1, b2) = p.test_tri(&tri, tmin4, tfar, 0b1111);
                 if m != 0 {
                     let sel = lanes(m);
                     tfar = Vec4::select(sel, t, tfar);
@@ -215,7 +221,7 @@ pub(crate) fn closest4(
 /// Any-hit answers of four rays; `None` when they cannot be traced as a packet.
 pub(crate) fn occluded4(
     bvh: &Bvh,
-    tris: &[PackedTri],
+    blocks: &[Tri4],
     rays: &[Ray; WIDTH],
     tmin: f32,
     tmax: f32,
@@ -257,9 +263,9 @@ pub(crate) fn occluded4(
         } else {
             let count = node & 15;
             let first = ((node & !LEAF) >> 4) as usize;
-            for tri in &tris[first..first + count as usize] {
+            for tri in lanes_of(&blocks[first..first + count as usize]) {
                 tested += 1;
-                let (m, ..) = p.test_tri(tri, tmin4, tmax4, active);
+                let (m, ..) = p.test_tri(&tri, tmin4, tmax4, active);
                 if m != 0 {
                     active &= !m;
                     tfar = Vec4::select(lanes(active), tmax4, Vec4::NEG_INFINITY);

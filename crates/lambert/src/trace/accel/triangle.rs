@@ -25,7 +25,7 @@
 //! vertices. Both faces hit (no culling).
 
 use crate::geometry::Ray;
-use crate::math::Vec3;
+use crate::math::{Vec3, Vec4};
 
 /// A triangle in the layout the test reads: its three vertices and its primitive id.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,6 +46,43 @@ impl PackedTri {
     pub fn new(positions: &[Vec3], tri: [u32; 3], prim: u32) -> Self {
         let p = |i: u32| positions.get(i as usize).copied().unwrap_or(Vec3::ZERO).to_array();
         Self { p0: p(tri[0]), p1: p(tri[1]), p2: p(tri[2]), prim }
+    }
+}
+
+/// Up to four triangles in structure-of-arrays form (`p[vertex][axis]`, one lane per
+/// triangle) for [`RayTri::intersect4`]; unused lanes are marked invalid.
+#[derive(Clone, Copy, Debug)]
+pub struct Tri4 {
+    p: [[Vec4; 3]; 3],
+    pub(crate) prim: [u32; 4],
+    valid: u32,
+}
+
+impl Tri4 {
+    /// Packs up to four triangles (more are ignored).
+    pub fn new(tris: &[PackedTri]) -> Self {
+        let mut t = Self { p: [[Vec4::ZERO; 3]; 3], prim: [u32::MAX; 4], valid: 0 };
+        for (l, tri) in tris.iter().take(4).enumerate() {
+            for (v, p) in [tri.p0, tri.p1, tri.p2].iter().enumerate() {
+                for (k, c) in p.iter().enumerate() {
+                    t.p[v][k][l] = *c;
+                }
+            }
+            t.prim[l] = tri.prim;
+            t.valid |= 1 << l;
+        }
+        t
+    }
+
+    /// Lane `l` as a single triangle.
+    pub fn lane(&self, l: usize) -> PackedTri {
+        let v = |i: usize| [self.p[i][0][l], self.p[i][1][l], self.p[i][2][l]];
+        PackedTri { p0: v(0), p1: v(1), p2: v(2), prim: self.prim[l] }
+    }
+
+    /// Bit mask of the lanes holding a triangle.
+    pub fn valid(&self) -> u32 {
+        self.valid
     }
 }
 
@@ -138,6 +175,61 @@ impl RayTri {
     }
 }
 
+impl RayTri {
+    /// The nearest hit among the four triangles of `t4` for t in (tmin, tmax): its lane and
+    /// the hit. Each lane computes exactly what [`RayTri::intersect`] computes for its
+    /// triangle (the same operations in the same order; lanes with an edge function exactly 0
+    /// run the single test, with its f64 fallback).
+    #[inline(always)]
+    pub fn intersect4(&self, t4: &Tri4, tmin: f32, tmax: f32) -> Option<(usize, TriHit)> {
+        let (kx, ky, kz) = (self.kx, self.ky, self.kz);
+        let o = |k: usize| Vec4::splat(self.org[k]);
+        let (ox, oy, oz) = (o(kx), o(ky), o(kz));
+        let (sx, sy) = (Vec4::splat(self.sx), Vec4::splat(self.sy));
+        let sheared = |v: &[Vec4; 3]| {
+            let (rx, ry, rz) = (v[kx] - ox, v[ky] - oy, v[kz] - oz);
+            (rx - sx * rz, ry - sy * rz, rz)
+        };
+        let (ax, ay, a_kz) = sheared(&t4.p[0]);
+        let (bx, by, b_kz) = sheared(&t4.p[1]);
+        let (cx, cy, c_kz) = sheared(&t4.p[2]);
+        let u = cx * by - cy * bx;
+        let v = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        let zero = Vec4::ZERO;
+        let exact = (u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero)).bitmask() & t4.valid;
+        let neg = u.cmplt(zero) | v.cmplt(zero) | w.cmplt(zero);
+        let pos = u.cmpgt(zero) | v.cmpgt(zero) | w.cmpgt(zero);
+        let det = u + v + w;
+        let sz = Vec4::splat(self.sz);
+        let t_scaled = u * (sz * a_kz) + v * (sz * b_kz) + w * (sz * c_kz);
+        let inv = Vec4::ONE / det;
+        let t = t_scaled * inv;
+        let ok = !(neg & pos) & det.cmpne(zero) & t.cmpgt(Vec4::splat(tmin)) & t.cmplt(Vec4::splat(tmax));
+        let mut mask = ok.bitmask() & t4.valid & !exact;
+        let mut best: Option<(usize, TriHit)> = None;
+        let mut t_far = tmax;
+        while mask != 0 {
+            let l = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            if t[l] < t_far {
+                t_far = t[l];
+                best = Some((l, TriHit { t: t[l], b1: v[l] * inv[l], b2: w[l] * inv[l] }));
+            }
+        }
+        let mut m = exact;
+        while m != 0 {
+            let l = m.trailing_zeros() as usize;
+            m &= m - 1;
+            if let Some(h) = self.intersect(&t4.lane(l), tmin, t_far) {
+                t_far = h.t;
+                best = Some((l, h));
+            }
+        }
+        best
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -157,6 +249,31 @@ mod tests {
         assert!((RayTri::new(&back).intersect(&tri(), 0.0, 10.0).unwrap().t - 1.0).abs() < 1e-6);
         assert!(RayTri::new(&back).intersect(&tri(), 0.0, 0.9).is_none());
         assert!(RayTri::new(&back).intersect(&tri(), 1.1, 10.0).is_none());
+    }
+
+    #[test]
+    fn four_wide_test_equals_the_single_test() {
+        let mut rng = crate::sampling::rng::Rng::new(&[99]);
+        let mut r = || rng.next_f32() * 2.0 - 1.0;
+        for _ in 0..2000 {
+            let tris: Vec<PackedTri> = (0..3)
+                .map(|i| {
+                    let c = Vec3::new(r(), r(), r() - 3.0);
+                    let p = [c + Vec3::new(r(), r(), r()), c + Vec3::new(r(), r(), r()), c + Vec3::new(r(), r(), r())];
+                    PackedTri::new(&p, [0, 1, 2], i)
+                })
+                .collect();
+            let t4 = Tri4::new(&tris);
+            assert_eq!(t4.valid(), 0b111);
+            let ray = Ray::new(Vec3::new(r(), r(), r()), Vec3::new(r() * 0.5, r() * 0.5, -1.0).normalize());
+            let rt = RayTri::new(&ray);
+            let want = tris
+                .iter()
+                .filter_map(|t| rt.intersect(t, 0.0, 100.0).map(|h| (t.prim, h)))
+                .min_by(|a, b| a.1.t.total_cmp(&b.1.t));
+            let got = rt.intersect4(&t4, 0.0, 100.0).map(|(l, h)| (t4.lane(l).prim, h));
+            assert_eq!(want, got);
+        }
     }
 
     #[test]
