@@ -2,7 +2,7 @@
 
 use crate::image::Image;
 use crate::math::Vec3;
-use crate::settings::Aov;
+use crate::settings::{Aov, RenderSettings};
 
 /// The pixels of one AOV.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,6 +17,60 @@ pub enum AovImage {
 
 /// The id AOVs' value where no object was hit.
 pub const NO_ID: u32 = u32::MAX;
+
+/// Everything a renderer knows about one pixel (or one sample), from which the colour and
+/// every AOV of the film are made. Both renderers produce these, so the AOVs have one
+/// definition (see [`Aov`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelSample {
+    /// Colour.
+    pub color: Vec3,
+    /// Window depth (the z-buffer value).
+    pub depth: f32,
+    /// Eye-space z.
+    pub z_eye: f32,
+    /// Distance from the eye.
+    pub distance: f32,
+    /// World shading normal.
+    pub n_world: Vec3,
+    /// Camera shading normal.
+    pub n_camera: Vec3,
+    /// Albedo.
+    pub albedo: Vec3,
+    /// Object id.
+    pub object: u32,
+    /// Material id.
+    pub material: u32,
+    /// Primitive id.
+    pub primitive: u32,
+    /// Fragments painted (rasterizer), or 1 where a primary ray hit (ray tracer).
+    pub overdraw: f32,
+    /// Eye-space size of one depth step (rasterizer); +∞ for the ray tracer (no depth buffer).
+    pub depth_precision: f32,
+    /// Accelerator node visits plus primitive tests (ray tracer); 0 for the rasterizer.
+    pub traversal_cost: f32,
+}
+
+impl PixelSample {
+    /// What a pixel that sees nothing holds (the documented background of every AOV).
+    pub fn background(color: Vec3) -> Self {
+        Self {
+            color,
+            depth: 1.0,
+            z_eye: f32::NEG_INFINITY,
+            distance: f32::INFINITY,
+            n_world: Vec3::ZERO,
+            n_camera: Vec3::ZERO,
+            albedo: Vec3::ZERO,
+            object: NO_ID,
+            material: NO_ID,
+            primitive: NO_ID,
+            overdraw: 0.0,
+            depth_precision: f32::INFINITY,
+            traversal_cost: 0.0,
+        }
+    }
+}
 
 /// A rendered image with its AOVs.
 #[derive(Clone, Debug)]
@@ -34,6 +88,43 @@ pub struct Film {
 }
 
 impl Film {
+    /// A film of `width × height` from row-major colours and, when the settings ask for AOVs,
+    /// one [`PixelSample`] per pixel (empty otherwise).
+    ///
+    /// # Panics
+    /// When a buffer does not hold `width × height` pixels (a renderer bug).
+    pub fn from_samples(settings: &RenderSettings, color: Vec<Vec3>, samples: Vec<PixelSample>) -> Film {
+        let (w, h) = (settings.width, settings.height);
+        let color = Image::from_vec(w, h, color).expect("one colour per pixel");
+        let aovs = if samples.is_empty() {
+            Vec::new()
+        } else {
+            let im = Image::from_vec(w, h, samples).expect("one sample per pixel");
+            settings
+                .aovs
+                .iter()
+                .map(|&a| {
+                    let img = match a {
+                        Aov::Depth => AovImage::Scalar(im.map(|s| s.depth)),
+                        Aov::ZEye => AovImage::Scalar(im.map(|s| s.z_eye)),
+                        Aov::Distance => AovImage::Scalar(im.map(|s| s.distance)),
+                        Aov::NormalWorld => AovImage::Vector(im.map(|s| s.n_world)),
+                        Aov::NormalCamera => AovImage::Vector(im.map(|s| s.n_camera)),
+                        Aov::Albedo => AovImage::Vector(im.map(|s| s.albedo)),
+                        Aov::ObjectId => AovImage::Id(im.map(|s| s.object)),
+                        Aov::MaterialId => AovImage::Id(im.map(|s| s.material)),
+                        Aov::PrimitiveId => AovImage::Id(im.map(|s| s.primitive)),
+                        Aov::Overdraw => AovImage::Scalar(im.map(|s| s.overdraw)),
+                        Aov::DepthPrecision => AovImage::Scalar(im.map(|s| s.depth_precision)),
+                        Aov::TraversalCost => AovImage::Scalar(im.map(|s| s.traversal_cost)),
+                    };
+                    (a, img)
+                })
+                .collect()
+        };
+        Film { color, aovs, stats: Vec::new(), log: Vec::new() }
+    }
+
     /// The AOV `aov`, if it was rendered.
     pub fn aov(&self, aov: Aov) -> Option<&AovImage> {
         self.aovs.iter().find(|(a, _)| *a == aov).map(|(_, im)| im)

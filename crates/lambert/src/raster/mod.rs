@@ -33,9 +33,8 @@ pub mod visibility;
 pub mod zbuffer;
 
 use crate::camera::{Camera, Viewport};
-use crate::film::{AovImage, Film};
+use crate::film::Film;
 use crate::geometry::Mesh;
-use crate::image::Image;
 use crate::math::Vec3;
 use crate::render::Progress;
 use crate::sampling::sample_offsets;
@@ -293,7 +292,7 @@ pub fn render_view(
     );
 
     lap("raster and shade", &mut stats);
-    let mut film = assemble(settings, color, aov_samples);
+    let mut film = Film::from_samples(settings, color, aov_samples);
     lap("film", &mut stats);
     film.stats = stats;
     film.log = log;
@@ -364,36 +363,4 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
             samples[o] = acc;
         }
     }
-}
-
-/// Wraps the resolved pixels into the film's images.
-fn assemble(settings: &RenderSettings, color: Vec<Vec3>, samples: Vec<Sample>) -> Film {
-    let (w, h) = (settings.width, settings.height);
-    let color = Image::from_vec(w, h, color).expect("the colour buffer has width × height pixels");
-    let samples = (!samples.is_empty()).then(|| Image::from_vec(w, h, samples).expect("one sample per pixel"));
-    let aovs = match &samples {
-        None => Vec::new(),
-        Some(im) => settings
-            .aovs
-            .iter()
-            .map(|&a| {
-                let img = match a {
-                    Aov::Depth => AovImage::Scalar(im.map(|s| s.depth)),
-                    Aov::ZEye => AovImage::Scalar(im.map(|s| s.z_eye)),
-                    Aov::Distance => AovImage::Scalar(im.map(|s| s.distance)),
-                    Aov::NormalWorld => AovImage::Vector(im.map(|s| s.n_world)),
-                    Aov::NormalCamera => AovImage::Vector(im.map(|s| s.n_camera)),
-                    Aov::Albedo => AovImage::Vector(im.map(|s| s.albedo)),
-                    Aov::ObjectId => AovImage::Id(im.map(|s| s.object)),
-                    Aov::MaterialId => AovImage::Id(im.map(|s| s.material)),
-                    Aov::PrimitiveId => AovImage::Id(im.map(|s| s.primitive)),
-                    Aov::Overdraw => AovImage::Scalar(im.map(|s| s.overdraw)),
-                    Aov::DepthPrecision => AovImage::Scalar(im.map(|s| s.depth_precision)),
-                    Aov::TraversalCost => AovImage::Scalar(im.map(|_| 0.0)),
-                };
-                (a, img)
-            })
-            .collect(),
-    };
-    Film { color, aovs, stats: Vec::new(), log: Vec::new() }
 }

@@ -13,7 +13,6 @@ use super::bin::{Item, CLIPPED_FLAG};
 use super::tile::{SampleBuffer, BACK_FLAG, EMPTY};
 use super::vertex::{Draw, Viewer};
 use super::zbuffer::{key_depth, DepthFormat};
-use crate::film::NO_ID;
 use crate::math::{Mat4, Vec3};
 use crate::scene::Light;
 use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
@@ -45,54 +44,7 @@ pub struct ShadeContext<'a> {
     pub near_far_perspective: (f32, f32, bool),
 }
 
-/// The shaded result of one sample.
-#[derive(Clone, Copy, Debug)]
-pub struct Sample {
-    /// Colour.
-    pub color: Vec3,
-    /// Window depth.
-    pub depth: f32,
-    /// Eye-space z.
-    pub z_eye: f32,
-    /// Distance from the eye.
-    pub distance: f32,
-    /// World normal.
-    pub n_world: Vec3,
-    /// Camera normal.
-    pub n_camera: Vec3,
-    /// Albedo.
-    pub albedo: Vec3,
-    /// Object id.
-    pub object: u32,
-    /// Material id.
-    pub material: u32,
-    /// Primitive id.
-    pub primitive: u32,
-    /// Fragment writes (averaged over the pixel's samples when resolved).
-    pub overdraw: f32,
-    /// Eye-space size of one depth step here.
-    pub depth_precision: f32,
-}
-
-impl Sample {
-    /// A background sample.
-    pub fn background(color: Vec3) -> Self {
-        Self {
-            color,
-            depth: 1.0,
-            z_eye: f32::NEG_INFINITY,
-            distance: f32::INFINITY,
-            n_world: Vec3::ZERO,
-            n_camera: Vec3::ZERO,
-            albedo: Vec3::ZERO,
-            object: NO_ID,
-            material: NO_ID,
-            primitive: NO_ID,
-            overdraw: 0.0,
-            depth_precision: f32::INFINITY,
-        }
-    }
-}
+pub use crate::film::PixelSample as Sample;
 
 /// A visible sample, located in its original triangle.
 struct Fragment<'d> {
@@ -241,6 +193,7 @@ impl<'a> ShadeContext<'a> {
             object: draw.object,
             material: draw.material_id,
             primitive: f.prim,
+            traversal_cost: 0.0,
         }
     }
 }

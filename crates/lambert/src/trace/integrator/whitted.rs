@@ -44,14 +44,13 @@
 //! Rows of pixels are rendered in parallel; every pixel is a pure function of the scene and
 //! settings, so the image is bit-identical for any thread count.
 
-use crate::film::{AovImage, Film, NO_ID};
+use crate::film::{Film, PixelSample};
 use crate::geometry::Ray;
-use crate::image::Image;
 use crate::math::{Mat4, Vec3};
 use crate::render::Progress;
 use crate::sampling::sample_offsets;
 use crate::scene::{Light, Material, Scene};
-use crate::settings::{Aov, RenderSettings, SamplePattern};
+use crate::settings::{RenderSettings, SamplePattern};
 use crate::shading::optics::{fresnel_dielectric, reflect, refract};
 use crate::shading::{illuminate, Occluder, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
 use crate::trace::camera::CameraRays;
@@ -109,42 +108,6 @@ impl Media {
                 (Some(ior), self)
             }
             None => (None, self),
-        }
-    }
-}
-
-/// What a primary sample produced, for the colour and the AOVs.
-#[derive(Clone, Copy, Debug)]
-struct PixelSample {
-    color: Vec3,
-    depth: f32,
-    z_eye: f32,
-    distance: f32,
-    n_world: Vec3,
-    n_camera: Vec3,
-    albedo: Vec3,
-    object: u32,
-    material: u32,
-    primitive: u32,
-    cost: f32,
-    hit: bool,
-}
-
-impl PixelSample {
-    fn background(color: Vec3) -> Self {
-        Self {
-            color,
-            depth: 1.0,
-            z_eye: f32::NEG_INFINITY,
-            distance: f32::INFINITY,
-            n_world: Vec3::ZERO,
-            n_camera: Vec3::ZERO,
-            albedo: Vec3::ZERO,
-            object: NO_ID,
-            material: NO_ID,
-            primitive: NO_ID,
-            cost: 0.0,
-            hit: false,
         }
     }
 }
@@ -347,7 +310,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                         y as f32 + o[1],
                         &mut row_stats,
                     );
-                    cost += smp.cost;
+                    cost += smp.traversal_cost;
                     c += smp.color;
                     nw += smp.n_world;
                     nc += smp.n_camera;
@@ -362,7 +325,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                     acc.n_world = nw * inv;
                     acc.n_camera = nc * inv;
                     acc.albedo = albedo * inv;
-                    acc.cost = cost;
+                    acc.traversal_cost = cost;
                     samples.push(acc);
                 }
             }
@@ -387,35 +350,9 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     stats.push((format!("bounding-volume tests ({})", settings.bounding_volume.name()), total.volume_tests as f64));
     stats.push(("object tests saved by bounding volumes".to_string(), total.volume_rejects as f64));
 
-    let (w, h) = (settings.width, settings.height);
-    let color = Image::from_vec(w, h, color).expect("one colour per pixel");
-    let aovs = if want_aovs {
-        let im = Image::from_vec(w, h, samples).expect("one sample per pixel");
-        settings
-            .aovs
-            .iter()
-            .map(|&a| {
-                let img = match a {
-                    Aov::Depth => AovImage::Scalar(im.map(|s| s.depth)),
-                    Aov::ZEye => AovImage::Scalar(im.map(|s| s.z_eye)),
-                    Aov::Distance => AovImage::Scalar(im.map(|s| s.distance)),
-                    Aov::NormalWorld => AovImage::Vector(im.map(|s| s.n_world)),
-                    Aov::NormalCamera => AovImage::Vector(im.map(|s| s.n_camera)),
-                    Aov::Albedo => AovImage::Vector(im.map(|s| s.albedo)),
-                    Aov::ObjectId => AovImage::Id(im.map(|s| s.object)),
-                    Aov::MaterialId => AovImage::Id(im.map(|s| s.material)),
-                    Aov::PrimitiveId => AovImage::Id(im.map(|s| s.primitive)),
-                    Aov::Overdraw => AovImage::Scalar(im.map(|s| if s.hit { 1.0 } else { 0.0 })),
-                    Aov::DepthPrecision => AovImage::Scalar(im.map(|_| f32::INFINITY)),
-                    Aov::TraversalCost => AovImage::Scalar(im.map(|s| s.cost)),
-                };
-                (a, img)
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
-    Ok(Film { color, aovs, stats, log: Vec::new() })
+    let mut film = Film::from_samples(settings, color, samples);
+    film.stats = stats;
+    Ok(film)
 }
 
 /// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
@@ -455,7 +392,7 @@ fn primary_sample(
     *stats += primary;
     let cost = primary.cost() as f32;
     let Some(hit) = hit else {
-        return PixelSample { cost, ..PixelSample::background(w.background) };
+        return PixelSample { traversal_cost: cost, ..PixelSample::background(w.background) };
     };
     let color = w.shade(&hit, &ray, 0, Media::default(), stats);
     let (n, material) = w.normal(&hit, ray.dir);
@@ -472,8 +409,9 @@ fn primary_sample(
         object: hit.object,
         material: hit.material,
         primitive: hit.primitive,
-        cost,
-        hit: true,
+        overdraw: 1.0,
+        depth_precision: f32::INFINITY,
+        traversal_cost: cost,
     }
 }
 
