@@ -57,13 +57,14 @@ pub struct BenchArgs {
     pub load_repeats: u32,
 }
 
-fn ms_since(t: Instant) -> f64 {
+/// Milliseconds since `t`.
+pub(crate) fn ms_since(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
 /// The median of a non-empty list (the mean of the two middle values for an even count, as
 /// Python's `statistics.median` in the peer scripts).
-fn median(sorted: &[f64]) -> f64 {
+pub(crate) fn median(sorted: &[f64]) -> f64 {
     let n = sorted.len();
     if n % 2 == 1 {
         sorted[n / 2]

@@ -48,18 +48,7 @@ pub struct BenchTraceArgs {
     pub reference: Option<PathBuf>,
 }
 
-fn ms_since(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e3
-}
-
-fn median(sorted: &[f64]) -> f64 {
-    let n = sorted.len();
-    if n % 2 == 1 {
-        sorted[n / 2]
-    } else {
-        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
-    }
-}
+use crate::bench::{median, ms_since};
 
 /// Rays per work item of the multi-threaded queries.
 const CHUNK: usize = 4096;

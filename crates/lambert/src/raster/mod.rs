@@ -41,7 +41,7 @@ use crate::sampling::sample_offsets;
 use crate::scene::{Geometry, Scene};
 use crate::settings::{Aov, RenderSettings, SamplePattern, Visibility};
 use crate::shading::ShadingMode;
-use crate::{Error, Result};
+use crate::Result;
 use bin::{SampleSpan, TileGrid, CLIPPED_FLAG, TILE};
 use edge::FIXED_ONE;
 pub use order::{painter_report, SceneBsp};
@@ -56,12 +56,7 @@ use vertex::{Draw, VertexContext, Viewer, WindowMap};
 /// # Errors
 /// When the settings' camera index does not exist.
 pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress) -> Result<Film> {
-    let camera = scene.cameras.get(settings.camera).ok_or_else(|| {
-        Error::invalid(
-            "camera",
-            format!("camera {} does not exist (the scene has {})", settings.camera, scene.cameras.len()),
-        )
-    })?;
+    let camera = scene.camera(settings.camera)?;
     let bsp = (settings.visibility == Visibility::Bsp).then(|| SceneBsp::build(scene, settings));
     render_view(scene, settings, camera, bsp.as_ref(), progress)
 }

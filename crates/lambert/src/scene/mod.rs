@@ -70,6 +70,16 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// Camera `index` (the render setting `camera`).
+    ///
+    /// # Errors
+    /// When the scene has no such camera.
+    pub fn camera(&self, index: usize) -> Result<&Camera> {
+        self.cameras.get(index).ok_or_else(|| {
+            Error::invalid("camera", format!("camera {index} does not exist (the scene has {})", self.cameras.len()))
+        })
+    }
+
     /// Adds a material and returns its id.
     pub fn add_material(&mut self, m: Material) -> MaterialId {
         self.materials.push(m);

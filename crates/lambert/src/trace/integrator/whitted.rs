@@ -56,7 +56,7 @@ use crate::shading::{illuminate, Occluder, ShadingMode, SpecularModel, SurfaceMa
 use crate::trace::camera::CameraRays;
 use crate::trace::hit::Hit;
 use crate::trace::scene::{TraceScene, TraceStats};
-use crate::{Error, Result};
+use crate::Result;
 use rayon::prelude::*;
 use std::borrow::Cow;
 use std::cell::Cell;
@@ -249,12 +249,7 @@ impl Whitted<'_> {
 /// # Errors
 /// When the settings' camera index does not exist.
 pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress) -> Result<Film> {
-    let camera = scene.cameras.get(settings.camera).ok_or_else(|| {
-        Error::invalid(
-            "camera",
-            format!("camera {} does not exist (the scene has {})", settings.camera, scene.cameras.len()),
-        )
-    })?;
+    let camera = scene.camera(settings.camera)?;
     let mut stats = Vec::new();
     let clock = std::time::Instant::now();
     let ts = TraceScene::build(scene, settings.accel, settings.bounding_volume);
