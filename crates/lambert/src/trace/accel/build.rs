@@ -18,7 +18,7 @@
 //! [`super::bvh`].
 
 use crate::geometry::Aabb;
-use crate::math::Vec3A;
+use crate::math::{Vec3A, Vec4};
 
 /// Bins per axis.
 pub const BINS: usize = 32;
@@ -31,6 +31,11 @@ pub const LEAF_ALWAYS: usize = 4;
 pub const SAH_DEPTH: u32 = 40;
 /// Subtrees at least this big are built in parallel.
 pub const PARALLEL_MIN: usize = 4096;
+/// Nodes at least this big are binned (and bounded) in parallel, in chunks of [`BIN_CHUNK`]:
+/// near the root, where `rayon::join` has not yet spread the work over the cores.
+pub const PARALLEL_BIN: usize = 1 << 16;
+/// Chunk of the parallel binning.
+const BIN_CHUNK: usize = 1 << 15;
 
 /// A box in SIMD-friendly form.
 #[derive(Clone, Copy, Debug)]
@@ -85,29 +90,52 @@ pub(crate) fn build_binary(bounds: &[Aabb]) -> Option<(BNode, Vec<u32>)> {
         .iter()
         .enumerate()
         .filter(|(_, b)| !b.is_empty() && b.min.is_finite() && b.max.is_finite())
-        .map(|(i, b)| PrimRef { b: Bx { lo: Vec3A::from(b.min), hi: Vec3A::from(b.max) }, id: i as u32 })
+        .map(|(i, b)| PrimRef::new(b, i as u32))
         .collect();
     if refs.is_empty() {
         return None;
     }
     let (bounds, cb) = bounds_of(&refs);
     let root = Ctx.build(&mut refs, 0, 0, bounds, cb);
-    Some((root, refs.iter().map(|r| r.id).collect()))
+    Some((root, refs.iter().map(PrimRef::id).collect()))
 }
 
-/// A primitive's box and id: the build partitions an array of these in place, so every pass
-/// reads memory in order (the layout of Embree's `PrimRef`).
+/// A primitive's box and id in 32 bytes (the id in the fourth lane of the lower corner): the
+/// build partitions an array of these in place, so every pass reads memory in order (the
+/// layout of Embree's `PrimRef`).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PrimRef {
-    b: Bx,
-    id: u32,
+    lo: Vec4,
+    hi: Vec4,
 }
 
 impl PrimRef {
+    fn new(b: &Aabb, id: u32) -> Self {
+        Self { lo: b.min.extend(f32::from_bits(id)), hi: b.max.extend(0.0) }
+    }
+
+    #[inline(always)]
+    fn id(&self) -> u32 {
+        self.lo.w.to_bits()
+    }
+
+    /// The box; the id's lane is zeroed first (its bits may be a subnormal or NaN, which
+    /// must never reach arithmetic: subnormal operands are very slow).
+    #[inline(always)]
+    fn bx(&self) -> Bx {
+        Bx { lo: xyz(self.lo), hi: Vec3A::from_vec4(self.hi) }
+    }
+
     #[inline(always)]
     fn centroid(&self) -> Vec3A {
-        (self.b.lo + self.b.hi) * 0.5
+        (xyz(self.lo) + Vec3A::from_vec4(self.hi)) * 0.5
     }
+}
+
+/// The first three lanes of `v`, the fourth zeroed.
+#[inline(always)]
+fn xyz(v: Vec4) -> Vec3A {
+    Vec3A::from_vec4(Vec4::select(glam::BVec4A::new(true, true, true, false), v, Vec4::ZERO))
 }
 
 struct Ctx;
@@ -121,12 +149,20 @@ fn leaf_cost(n: usize) -> f32 {
 /// The cost of one 4-wide triangle test in single-test units.
 pub const TRI4_COST: f32 = 2.0;
 
-/// The box around the primitives and the box around their centroids.
+/// The box around the primitives and the box around their centroids (in parallel for big
+/// slices; the result does not depend on how the slice is divided).
 fn bounds_of(refs: &[PrimRef]) -> (Bx, Bx) {
+    if refs.len() >= PARALLEL_BIN {
+        use rayon::prelude::*;
+        return refs
+            .par_chunks(BIN_CHUNK)
+            .map(bounds_of)
+            .reduce(|| (Bx::EMPTY, Bx::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)));
+    }
     let mut bounds = Bx::EMPTY;
     let mut cb = Bx::EMPTY;
     for r in refs {
-        bounds = bounds.union(r.b);
+        bounds = bounds.union(r.bx());
         cb.grow(r.centroid());
     }
     (bounds, cb)
@@ -143,6 +179,50 @@ struct Split {
 struct Bin {
     bounds: Bx,
     count: u32,
+}
+
+/// The bin of centroid `c` along each axis: ⌊(c − lo)·scale⌋ clamped to 0 ..= NB − 1. The
+/// integer is read from the mantissa of k + 2²³ (exact for 0 ≤ k < 2²³), four lanes at once,
+/// instead of three saturating float-to-int conversions.
+#[inline(always)]
+fn bin_index<const NB: usize>(c: Vec3A, lo: Vec3A, scale: Vec3A) -> [usize; 3] {
+    const TWO_23: f32 = 8_388_608.0;
+    let k = ((c - lo) * scale).max(Vec3A::ZERO).floor().min(Vec3A::splat(NB as f32 - 1.0)) + TWO_23;
+    k.to_array().map(|v| (v.to_bits() & 0x7f_ffff) as usize)
+}
+
+/// Bins per axis, over three axes.
+type Bins<const NB: usize> = [[Bin; NB]; 3];
+
+/// Bins the centroids of `refs` (bin k along an axis holds (c − lo)·scale in [k, k + 1)),
+/// in parallel for big slices; the bins do not depend on how the slice is divided.
+fn bin_all<const NB: usize>(refs: &[PrimRef], lo: Vec3A, scale: Vec3A) -> Bins<NB> {
+    if refs.len() >= PARALLEL_BIN {
+        use rayon::prelude::*;
+        return refs.par_chunks(BIN_CHUNK).map(|c| bin_all::<NB>(c, lo, scale)).reduce(
+            || [[Bin { bounds: Bx::EMPTY, count: 0 }; NB]; 3],
+            |mut a, b| {
+                for (ra, rb) in a.iter_mut().zip(&b) {
+                    for (x, y) in ra.iter_mut().zip(rb) {
+                        x.bounds = x.bounds.union(y.bounds);
+                        x.count += y.count;
+                    }
+                }
+                a
+            },
+        );
+    }
+    let mut bins = [[Bin { bounds: Bx::EMPTY, count: 0 }; NB]; 3];
+    for r in refs {
+        let k = bin_index::<NB>(r.centroid(), lo, scale);
+        let b = r.bx();
+        for (axis, k) in k.into_iter().enumerate() {
+            let bin = &mut bins[axis][k];
+            bin.bounds = bin.bounds.union(b);
+            bin.count += 1;
+        }
+    }
+    bins
 }
 
 impl Ctx {
@@ -204,20 +284,8 @@ impl Ctx {
         let n = idx.len();
         let ext = cb.hi - cb.lo;
         let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(NB as f32 * (1.0 - 1e-6)) / ext, Vec3A::ZERO);
-        let mut bins = [[Bin { bounds: Bx::EMPTY, count: 0 }; NB]; 3];
-        let bin_of = |c: Vec3A| {
-            let k = ((c - cb.lo) * scale).as_uvec3().min(glam::UVec3::splat(NB as u32 - 1));
-            [k.x as usize, k.y as usize, k.z as usize]
-        };
-        for r in idx.iter() {
-            let k = bin_of(r.centroid());
-            let b = r.b;
-            for axis in 0..3 {
-                let bin = &mut bins[axis][k[axis]];
-                bin.bounds = bin.bounds.union(b);
-                bin.count += 1;
-            }
-        }
+        let bin_of = |c: Vec3A| bin_index::<NB>(c, cb.lo, scale);
+        let bins = bin_all::<NB>(idx, cb.lo, scale);
         // Sweep: right-to-left suffix areas, then left-to-right.
         let mut best = (f32::INFINITY, 0usize, 0usize);
         for (axis, bins) in bins.iter().enumerate() {
@@ -229,7 +297,7 @@ impl Ctx {
             for k in (1..NB).rev() {
                 rb = rb.union(bins[k].bounds);
                 rn += bins[k].count;
-                right_cost[k] = rb.half_area() * rn as f32;
+                right_cost[k] = rb.half_area() * leaf_cost(rn as usize);
             }
             let (mut lb, mut ln) = (Bx::EMPTY, 0u32);
             for k in 0..NB - 1 {
@@ -238,7 +306,7 @@ impl Ctx {
                 if ln == 0 || ln as usize == n {
                     continue;
                 }
-                let c = lb.half_area() * ln as f32 + right_cost[k + 1];
+                let c = lb.half_area() * leaf_cost(ln as usize) + right_cost[k + 1];
                 if c < best.0 {
                     best = (c, axis, k);
                 }

@@ -35,7 +35,7 @@ const SMALL_STACK: usize = 64;
 /// A 4-wide node: child boxes as [min x, max x, min y, max y, min z, max z] × 4 lanes.
 /// The lanes are glam's `Vec4` (an SSE register), so the four tests are SIMD instructions.
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(16))]
+#[repr(C, align(64))]
 pub struct Node4 {
     pub(crate) b: [Vec4; 6],
     pub(crate) child: [u32; 4],

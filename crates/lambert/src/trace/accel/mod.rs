@@ -392,8 +392,10 @@ impl TriangleAccel {
     }
 
     /// As [`TriangleAccel::intersect_into`], but with the BVH consecutive rays go through it
-    /// four at a time as a packet ([`packet`]; rays that cannot form one are traced singly).
-    /// The results are the same up to ties; on the benchmark it is slower than ray by ray.
+    /// [`packet::SIZE`] at a time as a frustum packet ([`packet`]): for coherent rays with one
+    /// origin, such as the primary rays of neighbouring pixels in a row. Packets whose rays do
+    /// not share an origin and direction signs are traced ray by ray. The results are the
+    /// same as ray by ray, up to the choice between triangles hit at exactly the same t.
     pub fn intersect_packets_into(
         &self,
         rays: &[Ray],
@@ -402,22 +404,17 @@ impl TriangleAccel {
         out: &mut [Option<TriangleHit>],
         stats: &mut TraversalStats,
     ) {
-        let mut done = 0;
-        if let Imp::Bvh(b) = &self.imp {
-            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
-                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
-                match packet::closest4(b, &self.blocks, r, tmin, tmax, stats) {
-                    Some(h) => o.copy_from_slice(&h),
-                    None => self.intersect_into(r, tmin, tmax, o, stats),
-                }
-                done += packet::WIDTH;
+        let Imp::Bvh(b) = &self.imp else {
+            return self.intersect_into(rays, tmin, tmax, out, stats);
+        };
+        for (r, o) in rays.chunks(packet::SIZE).zip(out.chunks_mut(packet::SIZE)) {
+            if !packet::closest(b, &self.blocks, r, tmin, tmax, o, stats) {
+                self.intersect_into(r, tmin, tmax, o, stats);
             }
         }
-        let (rays, out) = (rays.get(done..).unwrap_or_default(), out.get_mut(done..).unwrap_or_default());
-        self.intersect_into(rays, tmin, tmax, out, stats);
     }
 
-    /// As [`TriangleAccel::occluded_into`], in packets of four with the BVH (see
+    /// As [`TriangleAccel::occluded_into`], in frustum packets with the BVH (see
     /// [`TriangleAccel::intersect_packets_into`]).
     pub fn occluded_packets_into(
         &self,
@@ -427,19 +424,14 @@ impl TriangleAccel {
         out: &mut [bool],
         stats: &mut TraversalStats,
     ) {
-        let mut done = 0;
-        if let Imp::Bvh(b) = &self.imp {
-            for (r, o) in rays.chunks_exact(packet::WIDTH).zip(out.chunks_exact_mut(packet::WIDTH)) {
-                let r: &[Ray; packet::WIDTH] = r.try_into().unwrap_or_else(|_| unreachable!("exact chunks"));
-                match packet::occluded4(b, &self.blocks, r, tmin, tmax, stats) {
-                    Some(h) => o.copy_from_slice(&h),
-                    None => self.occluded_into(r, tmin, tmax, o, stats),
-                }
-                done += packet::WIDTH;
+        let Imp::Bvh(b) = &self.imp else {
+            return self.occluded_into(rays, tmin, tmax, out, stats);
+        };
+        for (r, o) in rays.chunks(packet::SIZE).zip(out.chunks_mut(packet::SIZE)) {
+            if !packet::occluded(b, &self.blocks, r, tmin, tmax, o, stats) {
+                self.occluded_into(r, tmin, tmax, o, stats);
             }
         }
-        let (rays, out) = (rays.get(done..).unwrap_or_default(), out.get_mut(done..).unwrap_or_default());
-        self.occluded_into(rays, tmin, tmax, out, stats);
     }
 
     /// Heap bytes of the structure, the triangle copies included.

@@ -1,287 +1,303 @@
-//! Ray packets: four rays traced together through the 4-wide BVH, one SSE lane per ray
-//! (glam's `Vec4`), for coherent rays such as the primary rays of neighbouring pixels.
+//! Coherent ray packets: up to [`SIZE`] rays with one origin (the primary rays of neighbouring
+//! pixels of a pinhole camera, or of one pixel's samples) traced together through the 4-wide
+//! BVH as a frustum, so the inner nodes are fetched and tested once for the whole packet
+//! instead of once per ray.
 //!
-//! A node's four children are tested one after the other, each box against the four rays at
-//! once (the slab test of [`super::bvh`] with per-lane near/far planes, so the rays need not
-//! share an octant); a child is entered when any active ray hits it, nearest first by the
-//! smallest entry distance among the rays. Leaves run the watertight test of
-//! [`super::triangle`] on the four rays at once, with the same operations in the same order as
-//! the single-ray test, so every lane computes exactly what the single ray would (the f64
-//! fallback of edge functions that are exactly 0 runs the single-ray test for that lane).
-//! The four rays must share the test's axis permutation (kx, ky, kz); packets that do not
-//! are traced ray by ray. Results equal the single-ray queries, up to the choice between
-//! triangles hit at exactly the same t.
+//! **Inner nodes: interval arithmetic.** The rays share the origin o and the sign of each
+//! direction component, so per axis they share the near and far planes of every box, and the
+//! reciprocal directions lie in [inv_lo, inv_hi]. For a plane at b the single-ray distance is
+//! fl(fl(b − o) · inv); rounding is monotone, so over the packet it lies between
+//! fl(fl(b − o) · inv_lo) and fl(fl(b − o) · inv_hi). The packet enters a box's child when
+//!
+//! ```text
+//! max over axes (min over rays t_near)  ≤  min over axes (max over rays t_far) · (1 + 2γ₃)
+//! ```
+//!
+//! which holds whenever any one ray's slab test of [`super::bvh`] holds (the same products,
+//! the same robust scale), so no ray loses a box it would have entered alone. Children are
+//! visited nearest first by this packet entry distance; stack entries are skipped once they
+//! lie beyond every ray's current hit.
+//!
+//! **Leaves: ray by ray.** A leaf is reached with its box (the parent's child slot); the
+//! rays are tested against that box four at a time with exactly the single-ray slab test and
+//! each ray's own hit distance, and only the rays that enter it run the watertight triangle
+//! test of [`super::triangle`] on its blocks. So every ray tests every leaf it would have
+//! tested alone, with the same arithmetic: the hits equal the single-ray queries, up to the
+//! choice between triangles hit at exactly the same t.
+//!
+//! Packets whose rays do not share an origin and direction signs are traced ray by ray.
 
-use super::bvh::{Bvh, LEAF, ROBUST};
-use super::triangle::{PackedTri, RayTri, Tri4};
+use super::bvh::{Bvh, Node4, LEAF, ROBUST};
+use super::triangle::{RayTri, Tri4};
 use super::{TraversalStats, TriangleHit};
 use crate::geometry::Ray;
 use crate::math::Vec4;
 
-/// The lanes of a bit mask.
-#[inline(always)]
-fn lanes(m: u32) -> glam::BVec4A {
-    glam::BVec4A::new(m & 1 != 0, m & 2 != 0, m & 4 != 0, m & 8 != 0)
-}
-
 /// Rays per packet.
-pub const WIDTH: usize = 4;
+pub const SIZE: usize = 16;
+/// Groups of four rays per packet (the leaf box tests run four rays at a time).
+const GROUPS: usize = SIZE / 4;
 const STACK: usize = 256;
 
+/// A traversal stack entry: a child reference, its parent node and slot (`parent << 2 | slot`,
+/// to find a leaf's box), and the packet's entry distance.
+#[derive(Clone, Copy)]
+struct Entry {
+    r: u32,
+    parent: u32,
+    t: f32,
+}
+
 /// The per-packet constants.
-struct Packet {
+struct Frustum {
+    n: usize,
     org: [Vec4; 3],
-    inv: [Vec4; 3],
-    tri: [RayTri; WIDTH],
-    /// The shared permutation.
-    k: [usize; 3],
-    sx: Vec4,
-    sy: Vec4,
-    sz: Vec4,
+    inv_lo: [Vec4; 3],
+    inv_hi: [Vec4; 3],
+    /// Index into `Node4::b` of the near plane per axis (0/2/4 for +d, 1/3/5 for −d).
+    near: [usize; 3],
+    /// The rays' reciprocal directions, four rays per group (unused lanes repeat ray 0).
+    inv4: [[Vec4; 3]; GROUPS],
 }
 
-impl Packet {
-    /// The constants, or `None` when the rays do not share the triangle test's permutation.
-    fn new(rays: &[Ray; WIDTH]) -> Option<Self> {
-        let tri = rays.each_ref().map(RayTri::new);
-        let k = [tri[0].kx, tri[0].ky, tri[0].kz];
-        if tri.iter().any(|t| [t.kx, t.ky, t.kz] != k) {
-            return None;
-        }
-        let lanes = |f: &dyn Fn(&Ray) -> f32| Vec4::new(f(&rays[0]), f(&rays[1]), f(&rays[2]), f(&rays[3]));
-        let inv1 = |c: f32| 1.0 / if c.abs() < 1e-30 { 1e-30f32.copysign(c) } else { c };
-        Some(Self {
-            org: [lanes(&|r| r.origin.x), lanes(&|r| r.origin.y), lanes(&|r| r.origin.z)],
-            inv: [lanes(&|r| inv1(r.dir.x)), lanes(&|r| inv1(r.dir.y)), lanes(&|r| inv1(r.dir.z))],
-            sx: Vec4::new(tri[0].sx, tri[1].sx, tri[2].sx, tri[3].sx),
-            sy: Vec4::new(tri[0].sy, tri[1].sy, tri[2].sy, tri[3].sy),
-            sz: Vec4::new(tri[0].sz, tri[1].sz, tri[2].sz, tri[3].sz),
-            tri,
-            k,
-        })
-    }
-
-    /// Child `i` of a node against the rays with t in [tmin, tfar]: the lanes hit and the
-    /// entry distances.
-    #[inline(always)]
-    fn test_box(&self, b: &[Vec4; 6], i: usize, tmin: Vec4, tfar: Vec4) -> (u32, Vec4) {
-        let s = |row: usize| Vec4::splat(b[row][i]);
-        let xa = (s(0) - self.org[0]) * self.inv[0];
-        let xb = (s(1) - self.org[0]) * self.inv[0];
-        let ya = (s(2) - self.org[1]) * self.inv[1];
-        let yb = (s(3) - self.org[1]) * self.inv[1];
-        let za = (s(4) - self.org[2]) * self.inv[2];
-        let zb = (s(5) - self.org[2]) * self.inv[2];
-        let tn = xa.min(xb).max(ya.min(yb)).max(za.min(zb).max(tmin));
-        let tf = xa.max(xb).min(ya.max(yb)).min(za.max(zb).min(tfar)) * ROBUST;
-        (tn.cmple(tf).bitmask(), tn)
-    }
-
-    /// The watertight test of `tri` on the four rays with t in (tmin, tfar): the lanes hit and
-    /// (t, b1, b2) per lane.
-    #[inline(always)]
-    fn test_tri(&self, tri: &PackedTri, tmin: Vec4, tfar: Vec4, active: u32) -> (u32, Vec4, Vec4, Vec4) {
-        let [kx, ky, kz] = self.k;
-        let rel = |p: &[f32; 3], k: usize| Vec4::splat(p[k]) - self.org[k];
-        let (a_kz, b_kz, c_kz) = (rel(&tri.p0, kz), rel(&tri.p1, kz), rel(&tri.p2, kz));
-        let ax = rel(&tri.p0, kx) - self.sx * a_kz;
-        let ay = rel(&tri.p0, ky) - self.sy * a_kz;
-        let bx = rel(&tri.p1, kx) - self.sx * b_kz;
-        let by = rel(&tri.p1, ky) - self.sy * b_kz;
-        let cx = rel(&tri.p2, kx) - self.sx * c_kz;
-        let cy = rel(&tri.p2, ky) - self.sy * c_kz;
-        let u = cx * by - cy * bx;
-        let v = ax * cy - ay * cx;
-        let w = bx * ay - by * ax;
-        let zero = Vec4::ZERO;
-        let exact = (u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero)).bitmask() & active;
-        let neg = u.cmplt(zero) | v.cmplt(zero) | w.cmplt(zero);
-        let pos = u.cmpgt(zero) | v.cmpgt(zero) | w.cmpgt(zero);
-        let det = u + v + w;
-        let t_scaled = u * (self.sz * a_kz) + v * (self.sz * b_kz) + w * (self.sz * c_kz);
-        let inv = Vec4::ONE / det;
-        let t = t_scaled * inv;
-        let ok = !(neg & pos) & det.cmpne(zero) & t.cmpgt(tmin) & t.cmplt(tfar);
-        let mut mask = ok.bitmask() & active & !exact;
-        let (mut t, mut b1, mut b2) = (t, v * inv, w * inv);
-        // Lanes with an edge function exactly 0: the single-ray test (with its f64 fallback).
-        let mut m = exact;
-        while m != 0 {
-            let l = m.trailing_zeros() as usize;
-            m &= m - 1;
-            if let Some(h) = self.tri[l].intersect(tri, tmin[l], tfar[l]) {
-                t[l] = h.t;
-                b1[l] = h.b1;
-                b2[l] = h.b2;
-                mask |= 1 << l;
+impl Frustum {
+    /// The constants, or `None` when the rays do not share an origin and direction signs.
+    /// The reciprocals are those of [`super::bvh::RayBox`] (zero components become ±1e-30),
+    /// four rays at a time.
+    fn new(rays: &[Ray]) -> Option<Self> {
+        let first = rays.first()?;
+        let o = first.origin;
+        let tiny = Vec4::splat(1e-30);
+        let mut inv4 = [[Vec4::ZERO; 3]; GROUPS];
+        for (g, inv) in inv4.iter_mut().enumerate() {
+            let r = |l: usize| rays.get(g * 4 + l).unwrap_or(first);
+            let (r0, r1, r2, r3) = (r(0), r(1), r(2), r(3));
+            if r0.origin != o || r1.origin != o || r2.origin != o || r3.origin != o {
+                return None;
+            }
+            for (a, v) in inv.iter_mut().enumerate() {
+                let d = Vec4::new(r0.dir[a], r1.dir[a], r2.dir[a], r3.dir[a]);
+                let safe = Vec4::select(d.abs().cmplt(tiny), tiny.copysign(d), d);
+                *v = Vec4::ONE / safe;
             }
         }
-        (mask, t, b1, b2)
+        let mut near = [0; 3];
+        let (mut lo, mut hi) = ([Vec4::ZERO; 3], [Vec4::ZERO; 3]);
+        for a in 0..3 {
+            let any = inv4.iter().fold(0, |m, g| m | g[a].is_negative_bitmask());
+            let all = inv4.iter().fold(0b1111, |m, g| m & g[a].is_negative_bitmask());
+            if any != 0 && all != 0b1111 {
+                return None;
+            }
+            near[a] = 2 * a + (any != 0) as usize;
+            let (l, h) = inv4.iter().fold((Vec4::INFINITY, Vec4::NEG_INFINITY), |(l, h), g| (l.min(g[a]), h.max(g[a])));
+            lo[a] = Vec4::splat(l.min_element());
+            hi[a] = Vec4::splat(h.max_element());
+        }
+        let o = o.to_array();
+        Some(Self { n: rays.len().min(SIZE), org: o.map(Vec4::splat), inv_lo: lo, inv_hi: hi, near, inv4 })
+    }
+
+    /// The packet's test of a node's four children for t in [tmin, tmax]: the children some
+    /// ray may enter and the packet's entry distances.
+    #[inline(always)]
+    fn test_node(&self, n: &Node4, tmin: f32, tmax: f32) -> (u32, Vec4) {
+        let (mut tn, mut tf) = (Vec4::splat(tmin), Vec4::splat(tmax));
+        for a in 0..3 {
+            let dn = n.b[self.near[a]] - self.org[a];
+            let df = n.b[self.near[a] ^ 1] - self.org[a];
+            tn = tn.max((dn * self.inv_lo[a]).min(dn * self.inv_hi[a]));
+            tf = tf.min((df * self.inv_lo[a]).max(df * self.inv_hi[a]));
+        }
+        (tn.cmple(tf * ROBUST).bitmask(), tn)
+    }
+
+    /// The rays of group `g` that enter child `slot` of node `n` within (tmin, their own
+    /// hit distance): exactly the single-ray slab test.
+    #[inline(always)]
+    fn test_leaf_box(&self, n: &Node4, slot: usize, g: usize, tmin: f32, tfar: Vec4) -> u32 {
+        let [nx, ny, nz] = self.near;
+        let s = |row: usize, a: usize| Vec4::splat(n.b[row][slot] - self.org[a][0]);
+        let inv = &self.inv4[g];
+        let x0 = s(nx, 0) * inv[0];
+        let x1 = s(nx ^ 1, 0) * inv[0];
+        let y0 = s(ny, 1) * inv[1];
+        let y1 = s(ny ^ 1, 1) * inv[1];
+        let z0 = s(nz, 2) * inv[2];
+        let z1 = s(nz ^ 1, 2) * inv[2];
+        let tn = x0.max(y0).max(z0.max(Vec4::splat(tmin)));
+        let tf = x1.min(y1).min(z1.min(tfar)) * ROBUST;
+        tn.cmple(tf).bitmask()
     }
 }
 
-/// The triangles of a leaf's blocks, one by one.
+/// The traversal shared by closest and any hit: `leaf(first, count, parent, slot, tfar)`
+/// handles a leaf (blocks `first .. first + count`) and returns false to end the traversal;
+/// `tfar` holds each ray's current hit distance (−∞ for a ray that is done).
 #[inline(always)]
-fn lanes_of(blocks: &[Tri4]) -> impl Iterator<Item = PackedTri> + '_ {
-    blocks.iter().flat_map(|b| (0..4).filter(move |l| b.valid() & (1 << l) != 0).map(move |l| b.lane(l)))
-}
-
-/// Closest hits of four rays; `None` when they cannot be traced as a packet.
-pub(crate) fn closest4(
+fn traverse(
     bvh: &Bvh,
-    blocks: &[Tri4],
-    rays: &[Ray; WIDTH],
+    f: &Frustum,
     tmin: f32,
-    tmax: f32,
+    tfar: &mut [Vec4; GROUPS],
     stats: &mut TraversalStats,
-) -> Option<[Option<TriangleHit>; WIDTH]> {
-    let p = Packet::new(rays)?;
-    let mut out = [None; WIDTH];
-    if bvh.nodes.is_empty() {
-        return Some(out);
-    }
-    let tmin4 = Vec4::splat(tmin);
-    let mut tfar = Vec4::splat(tmax);
-    let (mut hb1, mut hb2) = (Vec4::ZERO, Vec4::ZERO);
-    let mut prim = [u32::MAX; WIDTH];
-    let mut stack = [(0u32, 0.0f32); STACK];
-    let mut sp = 0;
-    let mut node = 0u32;
-    let (mut visited, mut tested) = (0u64, 0u64);
+    mut leaf: impl FnMut(&Frustum, &Node4, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
+) {
+    let far_of = |tfar: &[Vec4; GROUPS]| tfar.iter().fold(f32::NEG_INFINITY, |m, v| m.max(v.max_element()));
+    let mut far = far_of(tfar);
+    let mut stack = [Entry { r: 0, parent: 0, t: 0.0 }; STACK];
+    let mut sp = 0usize;
+    let mut cur = Entry { r: 0, parent: 0, t: tmin };
+    let mut visited = 0u64;
     loop {
-        if node & LEAF == 0 {
-            let n = &bvh.nodes[node as usize];
+        if cur.r & LEAF == 0 {
+            let n = &bvh.nodes[cur.r as usize];
             visited += 1;
-            let mut kids = [(0u32, 0.0f32); 4];
-            let mut k = 0;
-            for i in 0..4 {
-                let (m, tn) = p.test_box(&n.b, i, tmin4, tfar);
-                if m != 0 {
-                    let d = Vec4::select(lanes(m), tn, Vec4::INFINITY).min_element();
-                    let mut j = k;
-                    while j > 0 && kids[j - 1].1 > d {
-                        kids[j] = kids[j - 1];
-                        j -= 1;
+            let (mask, tn) = f.test_node(n, tmin, far);
+            if mask != 0 {
+                let tn = tn.to_array();
+                let mut kids = [cur; 4];
+                let mut k = 0;
+                for i in 0..4 {
+                    if mask & (1 << i) != 0 {
+                        let e = Entry { r: n.child[i], parent: cur.r << 2 | i as u32, t: tn[i] };
+                        let mut j = k;
+                        while j > 0 && kids[j - 1].t > e.t {
+                            kids[j] = kids[j - 1];
+                            j -= 1;
+                        }
+                        kids[j] = e;
+                        k += 1;
                     }
-                    kids[j] = (n.child[i], d);
-                    k += 1;
                 }
-            }
-            if k > 0 {
                 for &kid in kids[1..k].iter().rev() {
                     if sp < STACK {
                         stack[sp] = kid;
                         sp += 1;
                     }
                 }
-                node = kids[0].0;
+                cur = kids[0];
                 continue;
             }
-        } else {
-            let count = node & 15;
-            let first = ((node & !LEAF) >> 4) as usize;
-            for tri in lanes_of(&blocks[first..first + count as usize]) {
-                tested += 1;
-                let (m, t, b1, b2) = p.test_tri(&tri, tmin4, tfar, 0b1111);
-                if m != 0 {
-                    let sel = lanes(m);
-                    tfar = Vec4::select(sel, t, tfar);
-                    hb1 = Vec4::select(sel, b1, hb1);
-                    hb2 = Vec4::select(sel, b2, hb2);
-                    for (l, id) in prim.iter_mut().enumerate() {
-                        if m & (1 << l) != 0 {
-                            *id = tri.prim;
-                        }
-                    }
-                }
+        } else if cur.r & 15 > 0 {
+            let n = &bvh.nodes[(cur.parent >> 2) as usize];
+            let (first, count) = ((cur.r & !LEAF) >> 4, cur.r & 15);
+            if !leaf(f, n, (cur.parent & 3) as usize, first, count, tfar) {
+                break;
             }
+            far = far_of(tfar);
         }
-        let far = tfar.max_element();
+        // Pop the next entry some ray may still need.
         loop {
             if sp == 0 {
                 stats.nodes_visited += visited;
-                stats.prims_tested += tested;
-                for (l, o) in out.iter_mut().enumerate() {
-                    if prim[l] != u32::MAX {
-                        *o = Some(TriangleHit { t: tfar[l], prim: prim[l], b1: hb1[l], b2: hb2[l] });
-                    }
-                }
-                return Some(out);
+                return;
             }
             sp -= 1;
-            let (r, d) = stack[sp];
-            if d <= far {
-                node = r;
+            if stack[sp].t <= far {
+                cur = stack[sp];
                 break;
             }
         }
     }
+    stats.nodes_visited += visited;
 }
 
-/// Any-hit answers of four rays; `None` when they cannot be traced as a packet.
-pub(crate) fn occluded4(
+/// Closest hits of up to [`SIZE`] rays into `out` (one per ray); false (and `out` untouched)
+/// when they cannot be traced as a packet.
+pub(crate) fn closest(
     bvh: &Bvh,
     blocks: &[Tri4],
-    rays: &[Ray; WIDTH],
+    rays: &[Ray],
     tmin: f32,
     tmax: f32,
+    out: &mut [Option<TriangleHit>],
     stats: &mut TraversalStats,
-) -> Option<[bool; WIDTH]> {
-    let p = Packet::new(rays)?;
-    if bvh.nodes.is_empty() {
-        return Some([false; WIDTH]);
-    }
-    let tmin4 = Vec4::splat(tmin);
-    let tmax4 = Vec4::splat(tmax);
-    // Lanes still looking for a hit; a lane that found one gets tfar = −∞ (never hits again).
-    let mut active = 0b1111u32;
-    let mut tfar = tmax4;
-    let mut stack = [0u32; STACK];
-    let mut sp = 0;
-    let mut node = 0u32;
-    let (mut visited, mut tested) = (0u64, 0u64);
-    'walk: loop {
-        if node & LEAF == 0 {
-            let n = &bvh.nodes[node as usize];
-            visited += 1;
-            let mut next = None;
-            for i in 0..4 {
-                let (m, _) = p.test_box(&n.b, i, tmin4, tfar);
-                if m != 0 {
-                    if let Some(prev) = next.replace(n.child[i]) {
-                        if sp < STACK {
-                            stack[sp] = prev;
-                            sp += 1;
+) -> bool {
+    let Some(f) = Frustum::new(rays) else { return false };
+    let n = f.n.min(out.len());
+    let mut best: [Option<TriangleHit>; SIZE] = [None; SIZE];
+    if !bvh.nodes.is_empty() {
+        // Lanes past the last ray start done (−∞).
+        let mut tfar = [Vec4::splat(tmax); GROUPS];
+        for i in n..SIZE {
+            tfar[i / 4][i % 4] = f32::NEG_INFINITY;
+        }
+        let mut tested = 0u64;
+        let mut tri: [Option<RayTri>; SIZE] = [None; SIZE];
+        traverse(bvh, &f, tmin, &mut tfar, stats, |f, node, slot, first, count, tfar| {
+            let leaf = &blocks[first as usize..(first + count) as usize];
+            for g in 0..GROUPS {
+                let mut m = f.test_leaf_box(node, slot, g, tmin, tfar[g]);
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let i = g * 4 + l;
+                    let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[i]));
+                    for block in leaf {
+                        tested += block.valid().count_ones() as u64;
+                        if let Some((lane, h)) = rt.intersect4(block, tmin, tfar[g][l]) {
+                            tfar[g][l] = h.t;
+                            best[i] = Some(TriangleHit { t: h.t, prim: block.prim[lane], b1: h.b1, b2: h.b2 });
                         }
                     }
                 }
             }
-            if let Some(c) = next {
-                node = c;
-                continue;
-            }
-        } else {
-            let count = node & 15;
-            let first = ((node & !LEAF) >> 4) as usize;
-            for tri in lanes_of(&blocks[first..first + count as usize]) {
-                tested += 1;
-                let (m, ..) = p.test_tri(&tri, tmin4, tmax4, active);
-                if m != 0 {
-                    active &= !m;
-                    tfar = Vec4::select(lanes(active), tmax4, Vec4::NEG_INFINITY);
-                    if active == 0 {
-                        break 'walk;
+            true
+        });
+        stats.prims_tested += tested;
+    }
+    out[..n].copy_from_slice(&best[..n]);
+    true
+}
+
+/// Any-hit answers of up to [`SIZE`] rays into `out`; false (and `out` untouched) when they
+/// cannot be traced as a packet.
+pub(crate) fn occluded(
+    bvh: &Bvh,
+    blocks: &[Tri4],
+    rays: &[Ray],
+    tmin: f32,
+    tmax: f32,
+    out: &mut [bool],
+    stats: &mut TraversalStats,
+) -> bool {
+    let Some(f) = Frustum::new(rays) else { return false };
+    let n = f.n.min(out.len());
+    let mut hit = [false; SIZE];
+    if !bvh.nodes.is_empty() {
+        let mut tfar = [Vec4::splat(tmax); GROUPS];
+        for i in n..SIZE {
+            tfar[i / 4][i % 4] = f32::NEG_INFINITY;
+        }
+        let mut left = n;
+        let mut tested = 0u64;
+        let mut tri: [Option<RayTri>; SIZE] = [None; SIZE];
+        traverse(bvh, &f, tmin, &mut tfar, stats, |f, node, slot, first, count, tfar| {
+            let leaf = &blocks[first as usize..(first + count) as usize];
+            for g in 0..GROUPS {
+                let mut m = f.test_leaf_box(node, slot, g, tmin, tfar[g]);
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let i = g * 4 + l;
+                    let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[i]));
+                    for block in leaf {
+                        tested += block.valid().count_ones() as u64;
+                        if rt.intersect4(block, tmin, tmax).is_some() {
+                            // Done: −∞ fails every later box test.
+                            hit[i] = true;
+                            tfar[g][l] = f32::NEG_INFINITY;
+                            left -= 1;
+                            break;
+                        }
                     }
                 }
             }
-        }
-        if sp == 0 {
-            break;
-        }
-        sp -= 1;
-        node = stack[sp];
+            left > 0
+        });
+        stats.prims_tested += tested;
     }
-    stats.nodes_visited += visited;
-    stats.prims_tested += tested;
-    Some([0, 1, 2, 3].map(|l| active & (1 << l) == 0))
+    out[..n].copy_from_slice(&hit[..n]);
+    true
 }

@@ -50,18 +50,17 @@ impl PackedTri {
 }
 
 /// Up to four triangles in structure-of-arrays form (`p[vertex][axis]`, one lane per
-/// triangle) for [`RayTri::intersect4`]; unused lanes are marked invalid.
+/// triangle) for [`RayTri::intersect4`], 160 bytes; an unused lane has the id `u32::MAX`.
 #[derive(Clone, Copy, Debug)]
 pub struct Tri4 {
     p: [[Vec4; 3]; 3],
     pub(crate) prim: [u32; 4],
-    valid: u32,
 }
 
 impl Tri4 {
     /// Packs up to four triangles (more are ignored).
     pub fn new(tris: &[PackedTri]) -> Self {
-        let mut t = Self { p: [[Vec4::ZERO; 3]; 3], prim: [u32::MAX; 4], valid: 0 };
+        let mut t = Self { p: [[Vec4::ZERO; 3]; 3], prim: [u32::MAX; 4] };
         for (l, tri) in tris.iter().take(4).enumerate() {
             for (v, p) in [tri.p0, tri.p1, tri.p2].iter().enumerate() {
                 for (k, c) in p.iter().enumerate() {
@@ -69,7 +68,6 @@ impl Tri4 {
                 }
             }
             t.prim[l] = tri.prim;
-            t.valid |= 1 << l;
         }
         t
     }
@@ -82,7 +80,8 @@ impl Tri4 {
 
     /// Bit mask of the lanes holding a triangle.
     pub fn valid(&self) -> u32 {
-        self.valid
+        let p = &self.prim;
+        (0..4).fold(0, |m, l| m | ((p[l] != u32::MAX) as u32) << l)
     }
 }
 
@@ -197,7 +196,8 @@ impl RayTri {
         let v = ax * cy - ay * cx;
         let w = bx * ay - by * ax;
         let zero = Vec4::ZERO;
-        let exact = (u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero)).bitmask() & t4.valid;
+        let valid = t4.valid();
+        let exact = (u.cmpeq(zero) | v.cmpeq(zero) | w.cmpeq(zero)).bitmask() & valid;
         let neg = u.cmplt(zero) | v.cmplt(zero) | w.cmplt(zero);
         let pos = u.cmpgt(zero) | v.cmpgt(zero) | w.cmpgt(zero);
         let det = u + v + w;
@@ -206,7 +206,7 @@ impl RayTri {
         let inv = Vec4::ONE / det;
         let t = t_scaled * inv;
         let ok = !(neg & pos) & det.cmpne(zero) & t.cmpgt(Vec4::splat(tmin)) & t.cmplt(Vec4::splat(tmax));
-        let mut mask = ok.bitmask() & t4.valid & !exact;
+        let mut mask = ok.bitmask() & valid & !exact;
         let mut best: Option<(usize, TriHit)> = None;
         let mut t_far = tmax;
         while mask != 0 {
