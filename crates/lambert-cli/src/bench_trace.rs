@@ -2,8 +2,8 @@
 //! like them) as `../shared/bench/peers/bench_embree.py` does: one primary ray per pixel
 //! centre at 1920×1080 (`common.py`'s camera), closest hit with primitive id and t, then the
 //! same rays as any-hit (shadow) queries, each ray by ray (`closest_hit_*`, `occluded_*`) and
-//! in packets of four neighbouring pixels (`*_packet_*`,
-//! `TriangleAccel::intersect_packets_into`); BVH build time, Mrays/s on one thread and on all
+//! in frustum packets of 4×4-pixel tiles (`*_packet_*`,
+//! `TriangleAccel::intersect_image_into`); BVH build time, Mrays/s on one thread and on all
 //! threads (wall and CPU time: CPU time stays meaningful while other jobs share the cores),
 //! hit counts, memory per triangle, and the fraction of primitive ids that agree with
 //! Embree's reference `out/embree_<mesh>_primid.npy` when it exists.
@@ -50,15 +50,16 @@ pub struct BenchTraceArgs {
 
 use crate::bench::{median, ms_since};
 
-/// Rays per work item of the multi-threaded queries.
+/// Rays per work item of the multi-threaded ray-by-ray queries.
 const CHUNK: usize = 4096;
 
-/// Runs `query` over all rays on `threads` threads (1 = the calling thread), chunk by chunk,
-/// writing one result per ray.
+/// Runs `query` over all rays on `threads` threads (1 = the calling thread), `chunk` rays at
+/// a time, writing one result per ray.
 fn run_queries<T: Send + Copy>(
     rays: &[Ray],
     out: &mut [T],
     threads: usize,
+    chunk: usize,
     query: impl Fn(&[Ray], &mut [T], &mut TraversalStats) + Sync,
 ) -> TraversalStats {
     if threads <= 1 {
@@ -67,7 +68,7 @@ fn run_queries<T: Send + Copy>(
         return s;
     }
     let next = AtomicUsize::new(0);
-    let chunks: Vec<(&[Ray], &mut [T])> = rays.chunks(CHUNK).zip(out.chunks_mut(CHUNK)).collect();
+    let chunks: Vec<(&[Ray], &mut [T])> = rays.chunks(chunk).zip(out.chunks_mut(chunk)).collect();
     type Slot<'a, T> = std::sync::Mutex<Option<(&'a [Ray], &'a mut [T])>>;
     let slots: Vec<Slot<T>> = chunks.into_iter().map(|c| std::sync::Mutex::new(Some(c))).collect();
     let mut total = TraversalStats::default();
@@ -203,19 +204,21 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
             *slot = accel.intersect(ray, 0.0, f32::INFINITY, s);
         }
     };
+    // Packets: square tiles of the image, a band of tile rows per work item.
+    let band = w as usize * lambert::trace::accel::packet::TILE;
     let closest4 = |r: &[Ray], o: &mut [Option<TriangleHit>], s: &mut TraversalStats| {
-        accel.intersect_packets_into(r, 0.0, f32::INFINITY, o, s);
+        accel.intersect_image_into(r, w as usize, 0.0, f32::INFINITY, o, s);
     };
     let mut stats = TraversalStats::default();
     for (what, n) in [("closest_hit_1t", 1), ("closest_hit_mt", threads)] {
-        let tm = time_reps(args.reps, || stats = run_queries(&rays, &mut hits, n, closest));
+        let tm = time_reps(args.reps, || stats = run_queries(&rays, &mut hits, n, CHUNK, closest));
         let count = hits.iter().filter(|h| h.is_some()).count();
         report(&label, what, n, &tm, nrays, count);
     }
     let single = hits.clone();
     for (what, n) in [("closest_hit_packet_1t", 1), ("closest_hit_packet_mt", threads)] {
         let tm = time_reps(args.reps, || {
-            run_queries(&rays, &mut hits, n, closest4);
+            run_queries(&rays, &mut hits, n, band, closest4);
         });
         let count = hits.iter().filter(|h| h.is_some()).count();
         report(&label, what, n, &tm, nrays, count);
@@ -238,8 +241,9 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
             *slot = accel.occluded(ray, 0.0, f32::INFINITY, s);
         }
     };
-    let any4 =
-        |r: &[Ray], o: &mut [bool], s: &mut TraversalStats| accel.occluded_packets_into(r, 0.0, f32::INFINITY, o, s);
+    let any4 = |r: &[Ray], o: &mut [bool], s: &mut TraversalStats| {
+        accel.occluded_image_into(r, w as usize, 0.0, f32::INFINITY, o, s)
+    };
     for (what, n, packets) in [
         ("occluded_1t", 1, false),
         ("occluded_mt", threads, false),
@@ -248,11 +252,11 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
     ] {
         let tm = if packets {
             time_reps(args.reps, || {
-                run_queries(&rays, &mut occ, n, any4);
+                run_queries(&rays, &mut occ, n, band, any4);
             })
         } else {
             time_reps(args.reps, || {
-                run_queries(&rays, &mut occ, n, any);
+                run_queries(&rays, &mut occ, n, CHUNK, any);
             })
         };
         let count = occ.iter().filter(|&&o| o).count();
@@ -302,7 +306,7 @@ mod tests {
     fn parallel_queries_fill_every_slot() {
         let rays = vec![Ray::new(lambert::math::Vec3::ZERO, lambert::math::Vec3::X); 10_000];
         let mut out = vec![0u32; rays.len()];
-        let s = run_queries(&rays, &mut out, 3, |r, o, s| {
+        let s = run_queries(&rays, &mut out, 3, CHUNK, |r, o, s| {
             for slot in o.iter_mut().take(r.len()) {
                 *slot += 1;
                 s.prims_tested += 1;

@@ -77,15 +77,30 @@ fn check_rays(accels: &[TriangleAccel], rays: &[Ray], tmax: f32) -> Result<usize
             }
         }
     }
-    // Packets of four (the BVH; mixed rays fall back to single rays) agree as well.
-    for a in accels {
-        let mut many = vec![None; rays.len()];
-        a.intersect_packets_into(rays, 0.0, tmax, &mut many, &mut s);
-        let mut occ = vec![false; rays.len()];
-        a.occluded_packets_into(rays, 0.0, tmax, &mut occ, &mut s);
-        for ((r, h), o) in rays.iter().zip(many).zip(occ) {
-            same_hit(accels[0].intersect(r, 0.0, tmax, &mut s), h, "packet")?;
-            prop_assert_eq!(o, h.is_some(), "packet occluded");
+    // Packets agree as well: these rays (different origins) fall back to single rays; the
+    // fans below share an origin, so they go through the frustum traversal, with mixed
+    // direction signs (ray by ray again) or, in the second fan, one octant.
+    let o = rays.first().map_or(Vec3::ZERO, |r| r.origin);
+    let fan: Vec<Ray> = rays.iter().map(|r| Ray::new(o, r.dir)).collect();
+    let s0 = rays.first().map_or(Vec3::ONE, |r| r.dir.signum());
+    let octant: Vec<Ray> = rays.iter().map(|r| Ray::new(o, r.dir.abs() * s0)).collect();
+    for set in [rays, &fan, &octant] {
+        for a in accels {
+            let mut many = vec![None; set.len()];
+            a.intersect_packets_into(set, 0.0, tmax, &mut many, &mut s);
+            let mut occ = vec![false; set.len()];
+            a.occluded_packets_into(set, 0.0, tmax, &mut occ, &mut s);
+            let mut tiles = vec![None; set.len()];
+            a.intersect_image_into(set, 7, 0.0, tmax, &mut tiles, &mut s);
+            let mut tile_occ = vec![false; set.len()];
+            a.occluded_image_into(set, 7, 0.0, tmax, &mut tile_occ, &mut s);
+            for (i, r) in set.iter().enumerate() {
+                let want = accels[0].intersect(r, 0.0, tmax, &mut s);
+                same_hit(want, many[i], "packet")?;
+                same_hit(want, tiles[i], "image tile")?;
+                prop_assert_eq!(occ[i], want.is_some(), "packet occluded");
+                prop_assert_eq!(tile_occ[i], want.is_some(), "image tile occluded");
+            }
         }
     }
     Ok(hits)
@@ -159,12 +174,29 @@ proptest! {
 
 #[test]
 fn packets_of_primary_rays_equal_single_rays() {
-    // The peers' camera at 192×108 on the 5-subdivision sphere: coherent packets, all traced
-    // as packets (one shared axis permutation), against ray-by-ray queries.
+    // The peers' camera at 192×108 on the 5-subdivision sphere: one origin, so frustum
+    // packets (4×4 tiles and runs of 16), against ray-by-ray queries.
     let m = lambert::testing::displaced_icosphere(lambert::testing::SPHERE_20K_SUBDIVISIONS);
     let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
     let rays = lambert::trace::accel::bench::peer_primary_rays(192, 108);
     let mut s = TraversalStats::default();
+    let mut tiles = vec![None; rays.len()];
+    accel.intersect_image_into(&rays, 192, 0.0, f32::INFINITY, &mut tiles, &mut s);
+    let mut tile_occ = vec![false; rays.len()];
+    accel.occluded_image_into(&rays, 192, 0.0, f32::INFINITY, &mut tile_occ, &mut s);
+    // The frustum traversal ran: a node test serves a whole packet.
+    let tile_nodes = s.nodes_visited;
+    let mut single = TraversalStats::default();
+    for r in &rays {
+        accel.intersect(r, 0.0, f32::INFINITY, &mut single);
+        accel.occluded(r, 0.0, f32::INFINITY, &mut single);
+    }
+    assert!(tile_nodes * 4 < single.nodes_visited, "{tile_nodes} packet node tests vs {} single", single.nodes_visited);
+    for (i, r) in rays.iter().enumerate() {
+        let want = accel.intersect(r, 0.0, f32::INFINITY, &mut single);
+        assert_eq!(want.map(|h| (h.t, h.b1, h.b2)), tiles[i].map(|h| (h.t, h.b1, h.b2)), "{r:?}");
+        assert_eq!(tile_occ[i], want.is_some());
+    }
     let mut packets = vec![None; rays.len()];
     accel.intersect_packets_into(&rays, 0.0, f32::INFINITY, &mut packets, &mut s);
     let mut occ = vec![false; rays.len()];

@@ -116,6 +116,11 @@ impl Bvh {
         Self { nodes, depth, order }
     }
 
+    /// Levels of 4-wide nodes (0 for an empty tree).
+    pub fn depth(&self) -> u32 {
+        self.depth
+    }
+
     /// Leaf order → primitive id.
     pub fn order(&self) -> &[u32] {
         &self.order

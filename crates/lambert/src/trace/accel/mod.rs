@@ -407,9 +407,18 @@ impl TriangleAccel {
         let Imp::Bvh(b) = &self.imp else {
             return self.intersect_into(rays, tmin, tmax, out, stats);
         };
-        for (r, o) in rays.chunks(packet::SIZE).zip(out.chunks_mut(packet::SIZE)) {
-            if !packet::closest(b, &self.blocks, r, tmin, tmax, o, stats) {
-                self.intersect_into(r, tmin, tmax, o, stats);
+        let n = rays.len().min(out.len());
+        for start in (0..n).step_by(packet::SIZE) {
+            let mut idx = [0usize; packet::SIZE];
+            let len = packet::SIZE.min(n - start);
+            for (k, i) in idx.iter_mut().enumerate() {
+                *i = start + k;
+            }
+            let idx = &idx[..len];
+            if !packet::closest(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
+                for &i in idx {
+                    out[i] = self.intersect(&rays[i], tmin, tmax, stats);
+                }
             }
         }
     }
@@ -427,11 +436,68 @@ impl TriangleAccel {
         let Imp::Bvh(b) = &self.imp else {
             return self.occluded_into(rays, tmin, tmax, out, stats);
         };
-        for (r, o) in rays.chunks(packet::SIZE).zip(out.chunks_mut(packet::SIZE)) {
-            if !packet::occluded(b, &self.blocks, r, tmin, tmax, o, stats) {
-                self.occluded_into(r, tmin, tmax, o, stats);
+        let n = rays.len().min(out.len());
+        for start in (0..n).step_by(packet::SIZE) {
+            let mut idx = [0usize; packet::SIZE];
+            let len = packet::SIZE.min(n - start);
+            for (k, i) in idx.iter_mut().enumerate() {
+                *i = start + k;
+            }
+            let idx = &idx[..len];
+            if !packet::occluded(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
+                for &i in idx {
+                    out[i] = self.occluded(&rays[i], tmin, tmax, stats);
+                }
             }
         }
+    }
+
+    /// Closest hits of an image's rays, row-major in rows of `width` (the last row may be
+    /// short), traced as frustum packets of [`packet::TILE`]×[`packet::TILE`] pixels: a square
+    /// tile is a tighter frustum than a run of one row. Results as
+    /// [`TriangleAccel::intersect_packets_into`].
+    pub fn intersect_image_into(
+        &self,
+        rays: &[Ray],
+        width: usize,
+        tmin: f32,
+        tmax: f32,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        let Imp::Bvh(b) = &self.imp else {
+            return self.intersect_into(rays, tmin, tmax, out, stats);
+        };
+        packet::for_each_tile(rays.len().min(out.len()), width, |idx| {
+            if !packet::closest(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
+                for &i in idx {
+                    out[i] = self.intersect(&rays[i], tmin, tmax, stats);
+                }
+            }
+        });
+    }
+
+    /// Any-hit answers of an image's rays in square tiles, as
+    /// [`TriangleAccel::intersect_image_into`].
+    pub fn occluded_image_into(
+        &self,
+        rays: &[Ray],
+        width: usize,
+        tmin: f32,
+        tmax: f32,
+        out: &mut [bool],
+        stats: &mut TraversalStats,
+    ) {
+        let Imp::Bvh(b) = &self.imp else {
+            return self.occluded_into(rays, tmin, tmax, out, stats);
+        };
+        packet::for_each_tile(rays.len().min(out.len()), width, |idx| {
+            if !packet::occluded(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
+                for &i in idx {
+                    out[i] = self.occluded(&rays[i], tmin, tmax, stats);
+                }
+            }
+        });
     }
 
     /// Heap bytes of the structure, the triangle copies included.

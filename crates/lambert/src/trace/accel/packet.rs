@@ -33,10 +33,15 @@ use super::{TraversalStats, TriangleHit};
 use crate::geometry::Ray;
 use crate::math::Vec4;
 
+/// Side of the square image tiles of [`super::TriangleAccel::intersect_image_into`].
+pub const TILE: usize = 4;
 /// Rays per packet.
-pub const SIZE: usize = 16;
+pub const SIZE: usize = TILE * TILE;
 /// Groups of four rays per packet (the leaf box tests run four rays at a time).
 const GROUPS: usize = SIZE / 4;
+/// Traversal stack sizes: a tree of depth d needs 3d + 1 entries; the smaller stack is
+/// cheaper to set up per packet.
+const SMALL_STACK: usize = 64;
 const STACK: usize = 256;
 
 /// A traversal stack entry: a child reference, its parent node and slot (`parent << 2 | slot`,
@@ -46,6 +51,39 @@ struct Entry {
     r: u32,
     parent: u32,
     t: f32,
+}
+
+/// The triangles packets are traced against: the BVH and its leaves' blocks.
+#[derive(Clone, Copy)]
+pub(crate) struct Target<'a> {
+    pub bvh: &'a Bvh,
+    pub blocks: &'a [Tri4],
+}
+
+/// Calls `f` with the indices of each [`TILE`]×[`TILE`] tile of `len` rays stored row-major
+/// in rows of `width` (the last row may be short): tiles left to right in bands of [`TILE`]
+/// rows, top to bottom; tiles at the right and bottom edges are smaller.
+pub(crate) fn for_each_tile(len: usize, width: usize, mut f: impl FnMut(&[usize])) {
+    let width = width.max(1);
+    let rows = len.div_ceil(width);
+    let mut idx = [0usize; SIZE];
+    for y0 in (0..rows).step_by(TILE) {
+        for x0 in (0..width).step_by(TILE) {
+            let mut n = 0;
+            for y in y0..(y0 + TILE).min(rows) {
+                for x in x0..(x0 + TILE).min(width) {
+                    let i = y * width + x;
+                    if i < len {
+                        idx[n] = i;
+                        n += 1;
+                    }
+                }
+            }
+            if n > 0 {
+                f(&idx[..n]);
+            }
+        }
+    }
 }
 
 /// The per-packet constants.
@@ -64,13 +102,13 @@ impl Frustum {
     /// The constants, or `None` when the rays do not share an origin and direction signs.
     /// The reciprocals are those of [`super::bvh::RayBox`] (zero components become ±1e-30),
     /// four rays at a time.
-    fn new(rays: &[Ray]) -> Option<Self> {
-        let first = rays.first()?;
+    fn new(rays: &[Ray], idx: &[usize]) -> Option<Self> {
+        let first = &rays[*idx.first()?];
         let o = first.origin;
         let tiny = Vec4::splat(1e-30);
         let mut inv4 = [[Vec4::ZERO; 3]; GROUPS];
         for (g, inv) in inv4.iter_mut().enumerate() {
-            let r = |l: usize| rays.get(g * 4 + l).unwrap_or(first);
+            let r = |l: usize| idx.get(g * 4 + l).map_or(first, |&i| &rays[i]);
             let (r0, r1, r2, r3) = (r(0), r(1), r(2), r(3));
             if r0.origin != o || r1.origin != o || r2.origin != o || r3.origin != o {
                 return None;
@@ -95,7 +133,7 @@ impl Frustum {
             hi[a] = Vec4::splat(h.max_element());
         }
         let o = o.to_array();
-        Some(Self { n: rays.len().min(SIZE), org: o.map(Vec4::splat), inv_lo: lo, inv_hi: hi, near, inv4 })
+        Some(Self { n: idx.len().min(SIZE), org: o.map(Vec4::splat), inv_lo: lo, inv_hi: hi, near, inv4 })
     }
 
     /// The packet's test of a node's four children for t in [tmin, tmax]: the children some
@@ -112,21 +150,22 @@ impl Frustum {
         (tn.cmple(tf * ROBUST).bitmask(), tn)
     }
 
-    /// The rays of group `g` that enter child `slot` of node `n` within (tmin, their own
-    /// hit distance): exactly the single-ray slab test.
+    /// Child `slot` of node `n` as distances from the origin to its planes, splatted, in the
+    /// order near x, far x, near y, far y, near z, far z: the per-leaf half of the slab test.
     #[inline(always)]
-    fn test_leaf_box(&self, n: &Node4, slot: usize, g: usize, tmin: f32, tfar: Vec4) -> u32 {
+    fn leaf_planes(&self, n: &Node4, slot: usize) -> [Vec4; 6] {
         let [nx, ny, nz] = self.near;
-        let s = |row: usize, a: usize| Vec4::splat(n.b[row][slot] - self.org[a][0]);
+        let d = |row: usize, a: usize| Vec4::splat(n.b[row][slot] - self.org[a][0]);
+        [d(nx, 0), d(nx ^ 1, 0), d(ny, 1), d(ny ^ 1, 1), d(nz, 2), d(nz ^ 1, 2)]
+    }
+
+    /// The rays of group `g` that enter the box of `planes` within (tmin, their own hit
+    /// distance): exactly the single-ray slab test.
+    #[inline(always)]
+    fn enters(&self, planes: &[Vec4; 6], g: usize, tmin: f32, tfar: Vec4) -> u32 {
         let inv = &self.inv4[g];
-        let x0 = s(nx, 0) * inv[0];
-        let x1 = s(nx ^ 1, 0) * inv[0];
-        let y0 = s(ny, 1) * inv[1];
-        let y1 = s(ny ^ 1, 1) * inv[1];
-        let z0 = s(nz, 2) * inv[2];
-        let z1 = s(nz ^ 1, 2) * inv[2];
-        let tn = x0.max(y0).max(z0.max(Vec4::splat(tmin)));
-        let tf = x1.min(y1).min(z1.min(tfar)) * ROBUST;
+        let tn = (planes[0] * inv[0]).max(planes[2] * inv[1]).max((planes[4] * inv[2]).max(Vec4::splat(tmin)));
+        let tf = (planes[1] * inv[0]).min(planes[3] * inv[1]).min((planes[5] * inv[2]).min(tfar)) * ROBUST;
         tn.cmple(tf).bitmask()
     }
 }
@@ -136,6 +175,22 @@ impl Frustum {
 /// `tfar` holds each ray's current hit distance (−∞ for a ray that is done).
 #[inline(always)]
 fn traverse(
+    bvh: &Bvh,
+    f: &Frustum,
+    tmin: f32,
+    tfar: &mut [Vec4; GROUPS],
+    stats: &mut TraversalStats,
+    leaf: impl FnMut(&Frustum, &Node4, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
+) {
+    if bvh.depth() as usize * 3 < SMALL_STACK {
+        traverse_n::<SMALL_STACK>(bvh, f, tmin, tfar, stats, leaf)
+    } else {
+        traverse_n::<STACK>(bvh, f, tmin, tfar, stats, leaf)
+    }
+}
+
+#[inline(always)]
+fn traverse_n<const STACK: usize>(
     bvh: &Bvh,
     f: &Frustum,
     tmin: f32,
@@ -158,9 +213,9 @@ fn traverse(
                 let tn = tn.to_array();
                 let mut kids = [cur; 4];
                 let mut k = 0;
-                for i in 0..4 {
+                for (i, &t) in tn.iter().enumerate() {
                     if mask & (1 << i) != 0 {
-                        let e = Entry { r: n.child[i], parent: cur.r << 2 | i as u32, t: tn[i] };
+                        let e = Entry { r: n.child[i], parent: cur.r << 2 | i as u32, t };
                         let mut j = k;
                         while j > 0 && kids[j - 1].t > e.t {
                             kids[j] = kids[j - 1];
@@ -203,19 +258,20 @@ fn traverse(
     stats.nodes_visited += visited;
 }
 
-/// Closest hits of up to [`SIZE`] rays into `out` (one per ray); false (and `out` untouched)
-/// when they cannot be traced as a packet.
+/// Closest hits of the rays `rays[idx[k]]` (at most [`SIZE`]) into `out[idx[k]]`; false
+/// (and `out` untouched) when they cannot be traced as a packet.
 pub(crate) fn closest(
-    bvh: &Bvh,
-    blocks: &[Tri4],
+    target: Target,
     rays: &[Ray],
+    idx: &[usize],
     tmin: f32,
     tmax: f32,
     out: &mut [Option<TriangleHit>],
     stats: &mut TraversalStats,
 ) -> bool {
-    let Some(f) = Frustum::new(rays) else { return false };
-    let n = f.n.min(out.len());
+    let Some(f) = Frustum::new(rays, idx) else { return false };
+    let Target { bvh, blocks } = target;
+    let n = f.n;
     let mut best: [Option<TriangleHit>; SIZE] = [None; SIZE];
     if !bvh.nodes.is_empty() {
         // Lanes past the last ray start done (−∞).
@@ -227,17 +283,18 @@ pub(crate) fn closest(
         let mut tri: [Option<RayTri>; SIZE] = [None; SIZE];
         traverse(bvh, &f, tmin, &mut tfar, stats, |f, node, slot, first, count, tfar| {
             let leaf = &blocks[first as usize..(first + count) as usize];
-            for g in 0..GROUPS {
-                let mut m = f.test_leaf_box(node, slot, g, tmin, tfar[g]);
+            let planes = f.leaf_planes(node, slot);
+            for (g, tf) in tfar.iter_mut().enumerate() {
+                let mut m = f.enters(&planes, g, tmin, *tf);
                 while m != 0 {
                     let l = m.trailing_zeros() as usize;
                     m &= m - 1;
                     let i = g * 4 + l;
-                    let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[i]));
+                    let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[idx[i]]));
                     for block in leaf {
                         tested += block.valid().count_ones() as u64;
-                        if let Some((lane, h)) = rt.intersect4(block, tmin, tfar[g][l]) {
-                            tfar[g][l] = h.t;
+                        if let Some((lane, h)) = rt.intersect4(block, tmin, tf[l]) {
+                            tf[l] = h.t;
                             best[i] = Some(TriangleHit { t: h.t, prim: block.prim[lane], b1: h.b1, b2: h.b2 });
                         }
                     }
@@ -247,23 +304,26 @@ pub(crate) fn closest(
         });
         stats.prims_tested += tested;
     }
-    out[..n].copy_from_slice(&best[..n]);
+    for (&i, h) in idx.iter().zip(&best) {
+        out[i] = *h;
+    }
     true
 }
 
-/// Any-hit answers of up to [`SIZE`] rays into `out`; false (and `out` untouched) when they
-/// cannot be traced as a packet.
+/// Any-hit answers of the rays `rays[idx[k]]` (at most [`SIZE`]) into `out[idx[k]]`; false
+/// (and `out` untouched) when they cannot be traced as a packet.
 pub(crate) fn occluded(
-    bvh: &Bvh,
-    blocks: &[Tri4],
+    target: Target,
     rays: &[Ray],
+    idx: &[usize],
     tmin: f32,
     tmax: f32,
     out: &mut [bool],
     stats: &mut TraversalStats,
 ) -> bool {
-    let Some(f) = Frustum::new(rays) else { return false };
-    let n = f.n.min(out.len());
+    let Some(f) = Frustum::new(rays, idx) else { return false };
+    let Target { bvh, blocks } = target;
+    let n = f.n;
     let mut hit = [false; SIZE];
     if !bvh.nodes.is_empty() {
         let mut tfar = [Vec4::splat(tmax); GROUPS];
@@ -275,19 +335,20 @@ pub(crate) fn occluded(
         let mut tri: [Option<RayTri>; SIZE] = [None; SIZE];
         traverse(bvh, &f, tmin, &mut tfar, stats, |f, node, slot, first, count, tfar| {
             let leaf = &blocks[first as usize..(first + count) as usize];
-            for g in 0..GROUPS {
-                let mut m = f.test_leaf_box(node, slot, g, tmin, tfar[g]);
+            let planes = f.leaf_planes(node, slot);
+            for (g, tf) in tfar.iter_mut().enumerate() {
+                let mut m = f.enters(&planes, g, tmin, *tf);
                 while m != 0 {
                     let l = m.trailing_zeros() as usize;
                     m &= m - 1;
                     let i = g * 4 + l;
-                    let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[i]));
+                    let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[idx[i]]));
                     for block in leaf {
                         tested += block.valid().count_ones() as u64;
                         if rt.intersect4(block, tmin, tmax).is_some() {
                             // Done: −∞ fails every later box test.
                             hit[i] = true;
-                            tfar[g][l] = f32::NEG_INFINITY;
+                            tf[l] = f32::NEG_INFINITY;
                             left -= 1;
                             break;
                         }
@@ -298,6 +359,8 @@ pub(crate) fn occluded(
         });
         stats.prims_tested += tested;
     }
-    out[..n].copy_from_slice(&hit[..n]);
+    for (&i, h) in idx.iter().zip(&hit) {
+        out[i] = *h;
+    }
     true
 }
