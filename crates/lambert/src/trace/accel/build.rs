@@ -2,20 +2,29 @@
 //! Volume Hierarchies", 2007), multi-threaded over subtrees with rayon.
 //!
 //! At each node the primitive centroids are binned into [`BINS`] equal bins (16 for nodes of
-//! at most 64 primitives, 8 for at most 16) along each of the three axes; every bin boundary is a candidate plane, scored by the surface area heuristic
+//! at most 64 primitives, 8 for at most 16) along each of the three axes; every bin boundary
+//! is a candidate plane, scored by the surface area heuristic counted in blocks of four
+//! triangles (the leaves are tested four at a time, [`super::triangle::Tri4`]), as Embree
+//! does, which steers splits towards full blocks:
 //!
 //! ```text
-//! cost(split) = C_trav + (A_left · N_left + A_right · N_right) / A_node     (C_trav = 1)
-//! cost(leaf)  = ⌈N / 4⌉ · TRI4_COST
+//! cost(split) = C_trav + (A_left · B(N_left) + A_right · B(N_right)) / A_node     (C_trav = 1)
+//! cost(leaf)  = B(N),   B(N) = ⌈N / 4⌉ · TRI4_COST
 //! ```
 //!
-//! (costs in units of one primitive test). A node becomes a leaf when the leaf is no dearer
-//! than the best split and it holds at most [`MAX_LEAF`] primitives, and always at
-//! [`LEAF_ALWAYS`] or fewer; below depth
-//! [`SAH_DEPTH`] the split is SAH, deeper (pathological inputs) it is the median by count, so
-//! the tree depth stays bounded. Nodes of more than [`PARALLEL_MIN`] primitives build their two
-//! subtrees with `rayon::join`. The binary tree is then collapsed into the 4-wide tree of
-//! [`super::bvh`].
+//! A node becomes a leaf when the leaf is no dearer than the best split and it holds at most
+//! [`MAX_LEAF`] primitives, and always at [`LEAF_ALWAYS`] or fewer; below depth [`SAH_DEPTH`]
+//! the split is SAH, deeper (pathological inputs) it is the median by count, so the tree depth
+//! stays bounded.
+//!
+//! Speed: nodes of at least [`SAMPLE_MIN`] primitives bin an evenly spaced sample of about
+//! [`SAMPLE`] of them (the plane's quality is the same; the partition then visits every
+//! primitive and computes both sides' exact boxes), so each level reads the primitives once;
+//! the partition decides a side with one scalar test equivalent to the bin index; primitive
+//! records are 32 bytes (the id in the box's fourth lane); nodes of more than
+//! [`PARALLEL_MIN`] primitives build their two subtrees with `rayon::join`, and the root's
+//! boxes are gathered and bounded in parallel. The binary tree is then collapsed into the
+//! 4-wide tree of [`super::bvh`].
 
 use crate::geometry::Aabb;
 use crate::math::{Vec3A, Vec4};
@@ -31,11 +40,14 @@ pub const LEAF_ALWAYS: usize = 4;
 pub const SAH_DEPTH: u32 = 40;
 /// Subtrees at least this big are built in parallel.
 pub const PARALLEL_MIN: usize = 4096;
-/// Nodes at least this big are binned (and bounded) in parallel, in chunks of [`BIN_CHUNK`]:
-/// near the root, where `rayon::join` has not yet spread the work over the cores.
-pub const PARALLEL_BIN: usize = 1 << 16;
-/// Chunk of the parallel binning.
-const BIN_CHUNK: usize = 1 << 15;
+/// Nodes at least this big bin an evenly spaced sample of about [`SAMPLE`] primitives
+/// instead of all of them (the partition still visits every one).
+pub const SAMPLE_MIN: usize = 2048;
+/// The sample size of big nodes.
+pub const SAMPLE: usize = 512;
+/// Slices at least this big are bounded in parallel, in chunks of [`BOUND_CHUNK`].
+const PARALLEL_BOUND: usize = 1 << 16;
+const BOUND_CHUNK: usize = 1 << 15;
 
 /// A box in SIMD-friendly form.
 #[derive(Clone, Copy, Debug)]
@@ -82,22 +94,27 @@ impl BNode {
     }
 }
 
-/// The binary tree and the primitive order its leaves index (`order[i]` = primitive id).
-/// Primitives with empty or non-finite boxes are left out (no ray can hit them).
-/// `None` when no primitive is left.
-pub(crate) fn build_binary(bounds: &[Aabb]) -> Option<(BNode, Vec<u32>)> {
-    let mut refs: Vec<PrimRef> = bounds
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| !b.is_empty() && b.min.is_finite() && b.max.is_finite())
-        .map(|(i, b)| PrimRef::new(b, i as u32))
+/// The binary tree over primitives `0 .. n` (primitive i has box `bound(i)`) and the
+/// primitive order its leaves index (`order[i]` = primitive id). Primitives with empty or
+/// non-finite boxes are left out (no ray can hit them). `None` when no primitive is left.
+/// The boxes are gathered in parallel.
+pub(crate) fn build_binary(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Option<(BNode, Vec<u32>)> {
+    use rayon::prelude::*;
+    let usable = |b: &Aabb| !b.is_empty() && b.min.is_finite() && b.max.is_finite();
+    // Unusable boxes become an empty PrimRef, dropped after.
+    let mut refs: Vec<PrimRef> = (0..n)
+        .into_par_iter()
+        .map(|i| Some(bound(i)).filter(usable).map_or(PrimRef::UNUSED, |b| PrimRef::new(&b, i as u32)))
         .collect();
+    if refs.par_iter().any(PrimRef::unused) {
+        refs.retain(|r| !r.unused());
+    }
     if refs.is_empty() {
         return None;
     }
     let (bounds, cb) = bounds_of(&refs);
     let root = Ctx.build(&mut refs, 0, 0, bounds, cb);
-    Some((root, refs.iter().map(PrimRef::id).collect()))
+    Some((root, refs.par_iter().map(PrimRef::id).collect()))
 }
 
 /// A primitive's box and id in 32 bytes (the id in the fourth lane of the lower corner): the
@@ -110,6 +127,13 @@ pub(crate) struct PrimRef {
 }
 
 impl PrimRef {
+    /// The mark of a primitive left out (an empty box).
+    const UNUSED: Self = Self { lo: Vec4::INFINITY, hi: Vec4::NEG_INFINITY };
+
+    fn unused(&self) -> bool {
+        self.hi.x < self.lo.x
+    }
+
     fn new(b: &Aabb, id: u32) -> Self {
         Self { lo: b.min.extend(f32::from_bits(id)), hi: b.max.extend(0.0) }
     }
@@ -152,10 +176,10 @@ pub const TRI4_COST: f32 = 2.0;
 /// The box around the primitives and the box around their centroids (in parallel for big
 /// slices; the result does not depend on how the slice is divided).
 fn bounds_of(refs: &[PrimRef]) -> (Bx, Bx) {
-    if refs.len() >= PARALLEL_BIN {
+    if refs.len() >= PARALLEL_BOUND {
         use rayon::prelude::*;
         return refs
-            .par_chunks(BIN_CHUNK)
+            .par_chunks(BOUND_CHUNK)
             .map(bounds_of)
             .reduce(|| (Bx::EMPTY, Bx::EMPTY), |a, b| (a.0.union(b.0), a.1.union(b.1)));
     }
@@ -194,24 +218,8 @@ fn bin_index<const NB: usize>(c: Vec3A, lo: Vec3A, scale: Vec3A) -> [usize; 3] {
 /// Bins per axis, over three axes.
 type Bins<const NB: usize> = [[Bin; NB]; 3];
 
-/// Bins the centroids of `refs` (bin k along an axis holds (c − lo)·scale in [k, k + 1)),
-/// in parallel for big slices; the bins do not depend on how the slice is divided.
-fn bin_all<const NB: usize>(refs: &[PrimRef], lo: Vec3A, scale: Vec3A) -> Bins<NB> {
-    if refs.len() >= PARALLEL_BIN {
-        use rayon::prelude::*;
-        return refs.par_chunks(BIN_CHUNK).map(|c| bin_all::<NB>(c, lo, scale)).reduce(
-            || [[Bin { bounds: Bx::EMPTY, count: 0 }; NB]; 3],
-            |mut a, b| {
-                for (ra, rb) in a.iter_mut().zip(&b) {
-                    for (x, y) in ra.iter_mut().zip(rb) {
-                        x.bounds = x.bounds.union(y.bounds);
-                        x.count += y.count;
-                    }
-                }
-                a
-            },
-        );
-    }
+/// Bins the centroids of `refs` (bin k along an axis holds (c − lo)·scale in [k, k + 1)).
+fn bin_all<'a, const NB: usize>(refs: impl Iterator<Item = &'a PrimRef>, lo: Vec3A, scale: Vec3A) -> Bins<NB> {
     let mut bins = [[Bin { bounds: Bx::EMPTY, count: 0 }; NB]; 3];
     for r in refs {
         let k = bin_index::<NB>(r.centroid(), lo, scale);
@@ -284,8 +292,11 @@ impl Ctx {
         let n = idx.len();
         let ext = cb.hi - cb.lo;
         let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(NB as f32 * (1.0 - 1e-6)) / ext, Vec3A::ZERO);
-        let bin_of = |c: Vec3A| bin_index::<NB>(c, cb.lo, scale);
-        let bins = bin_all::<NB>(idx, cb.lo, scale);
+        // Big nodes bin an evenly spaced sample: the plane is chosen from it, and the
+        // partition below computes both sides' exact boxes.
+        let stride = if n >= SAMPLE_MIN { n / SAMPLE } else { 1 };
+        let binned = n.div_ceil(stride);
+        let bins = bin_all::<NB>(idx.iter().step_by(stride), cb.lo, scale);
         // Sweep: right-to-left suffix areas, then left-to-right.
         let mut best = (f32::INFINITY, 0usize, 0usize);
         for (axis, bins) in bins.iter().enumerate() {
@@ -303,7 +314,7 @@ impl Ctx {
             for k in 0..NB - 1 {
                 lb = lb.union(bins[k].bounds);
                 ln += bins[k].count;
-                if ln == 0 || ln as usize == n {
+                if ln == 0 || ln as usize == binned {
                     continue;
                 }
                 let c = lb.half_area() * leaf_cost(ln as usize) + right_cost[k + 1];
@@ -318,22 +329,45 @@ impl Ctx {
             return None;
         }
         let (_, axis, k) = best;
-        let side = |bins: &[Bin]| bins.iter().fold(Bx::EMPTY, |b, bin| b.union(bin.bounds));
-        let (lb, rb) = (side(&bins[axis][..=k]), side(&bins[axis][k + 1..]));
-        // Partition in place, bin <= k to the left, growing both sides' centroid boxes.
+        // Partition in place, bin <= k to the left, growing both sides' centroid boxes (and,
+        // when a sample was binned, their primitive boxes).
         let (mut lcb, mut rcb) = (Bx::EMPTY, Bx::EMPTY);
         let (mut i, mut j) = (0usize, n);
-        while i < j {
-            let c = idx[i].centroid();
-            if bin_of(c)[axis] <= k {
-                lcb.grow(c);
-                i += 1;
-            } else {
-                rcb.grow(c);
-                j -= 1;
-                idx.swap(i, j);
+        // Bin ≤ k exactly when (c − lo)·scale < k + 1 on the axis (the floor is monotone):
+        // one scalar test with the binning's own arithmetic.
+        let (lo_a, scale_a, edge) = (cb.lo[axis], scale[axis], (k + 1) as f32);
+        let left = |c: Vec3A| (c[axis] - lo_a) * scale_a < edge;
+        let (lb, rb) = if stride == 1 {
+            while i < j {
+                let c = idx[i].centroid();
+                if left(c) {
+                    lcb.grow(c);
+                    i += 1;
+                } else {
+                    rcb.grow(c);
+                    j -= 1;
+                    idx.swap(i, j);
+                }
             }
-        }
+            let side = |bins: &[Bin]| bins.iter().fold(Bx::EMPTY, |b, bin| b.union(bin.bounds));
+            (side(&bins[axis][..=k]), side(&bins[axis][k + 1..]))
+        } else {
+            let (mut lb, mut rb) = (Bx::EMPTY, Bx::EMPTY);
+            while i < j {
+                let c = idx[i].centroid();
+                if left(c) {
+                    lcb.grow(c);
+                    lb = lb.union(idx[i].bx());
+                    i += 1;
+                } else {
+                    rcb.grow(c);
+                    rb = rb.union(idx[i].bx());
+                    j -= 1;
+                    idx.swap(i, j);
+                }
+            }
+            (lb, rb)
+        };
         (i > 0 && i < n).then_some(Split { mid: i, left: (lb, lcb), right: (rb, rcb) })
     }
 }
@@ -371,12 +405,12 @@ mod tests {
             })
             .chain([Aabb::EMPTY])
             .collect();
-        let (root, order) = build_binary(&boxes).unwrap();
+        let (root, order) = build_binary(boxes.len(), |i| boxes[i]).unwrap();
         assert_eq!(order.len(), 10_000, "the empty box is left out");
         let mut seen = Vec::new();
         count_leaves(&root, &mut seen, &order);
         seen.sort_unstable();
         assert_eq!(seen, (0..10_000).collect::<Vec<u32>>());
-        assert!(build_binary(&[Aabb::EMPTY]).is_none());
+        assert!(build_binary(1, |_| Aabb::EMPTY).is_none());
     }
 }

@@ -98,7 +98,13 @@ impl Bvh {
     /// Builds the tree over `bounds` (primitive i has box `bounds[i]`; empty boxes are left
     /// out).
     pub fn build(bounds: &[Aabb]) -> Self {
-        let Some((root, order)) = build_binary(bounds) else {
+        Self::build_with(bounds.len(), |i| bounds[i])
+    }
+
+    /// Builds the tree over primitives `0 .. n` whose boxes `bound(i)` gives (called once
+    /// per primitive, in parallel).
+    pub fn build_with(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Self {
+        let Some((root, order)) = build_binary(n, bound) else {
             return Self::default();
         };
         let mut nodes = Vec::with_capacity(order.len() / 2 + 1);

@@ -240,30 +240,36 @@ impl TriangleAccel {
     /// Builds the structure over the triangles `indices` of `positions`. Triangles with an
     /// index out of range become degenerate (never hit).
     pub fn build(kind: AccelKind, positions: &[Vec3], indices: &[[u32; 3]]) -> TriangleAccel {
-        let tris: Vec<PackedTri> =
-            indices.iter().enumerate().map(|(i, t)| PackedTri::new(positions, *t, i as u32)).collect();
-        let bounds: Vec<Aabb> =
-            tris.iter().map(|t| Aabb::from_points(&[Vec3::from(t.p0), Vec3::from(t.p1), Vec3::from(t.p2)])).collect();
-        let mut imp = Imp::build(kind, &bounds);
-        let mut blocks = Vec::new();
-        let tris = match &mut imp {
-            Imp::Bvh(b) => {
-                let ordered: Vec<PackedTri> = b.order().iter().map(|&i| tris[i as usize]).collect();
-                b.forget_order();
-                blocks.reserve(ordered.len() / 2);
-                b.remap_leaves(|first, count| {
-                    let start = blocks.len() as u32;
-                    for chunk in ordered[first as usize..(first + count) as usize].chunks(4) {
-                        blocks.push(Tri4::new(chunk));
-                    }
-                    (start, blocks.len() as u32 - start)
-                });
-                blocks.shrink_to_fit();
-                Vec::new()
+        use rayon::prelude::*;
+        let tri = |i: usize| PackedTri::new(positions, indices[i], i as u32);
+        let bound = |t: &PackedTri| Aabb::from_points(&[Vec3::from(t.p0), Vec3::from(t.p1), Vec3::from(t.p2)]);
+        if kind != AccelKind::Bvh {
+            let tris: Vec<PackedTri> = (0..indices.len()).into_par_iter().map(tri).collect();
+            let bounds: Vec<Aabb> = tris.par_iter().map(bound).collect();
+            return TriangleAccel { imp: Imp::build(kind, &bounds), tris, blocks: Vec::new() };
+        }
+        // The BVH reads the triangles straight from the mesh, and copies them into its leaf
+        // order four to a block: each leaf's blocks are listed in node order, then filled in
+        // parallel.
+        let mut b = Bvh::build_with(indices.len(), |i| bound(&tri(i)));
+        let mut src: Vec<(u32, u32)> = Vec::with_capacity(indices.len() / 3);
+        b.remap_leaves(|first, count| {
+            let start = src.len() as u32;
+            for f in (first..first + count).step_by(4) {
+                src.push((f, (first + count - f).min(4)));
             }
-            Imp::List(_) | Imp::Grid(_) => tris,
-        };
-        TriangleAccel { tris, blocks, imp }
+            (start, src.len() as u32 - start)
+        });
+        let order = b.order();
+        let blocks: Vec<Tri4> = src
+            .par_iter()
+            .map(|&(f, n)| {
+                let get = |k: u32| tri(order[(f + k.min(n - 1)) as usize] as usize);
+                Tri4::new(&[get(0), get(1), get(2), get(3)][..n as usize])
+            })
+            .collect();
+        b.forget_order();
+        TriangleAccel { tris: Vec::new(), blocks, imp: Imp::Bvh(b) }
     }
 
     /// The structure's kind.
