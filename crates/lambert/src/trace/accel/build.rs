@@ -1,5 +1,10 @@
-//! Binned SAH construction of a binary BVH (Wald, "On fast Construction of SAH-based Bounding
-//! Volume Hierarchies", 2007), multi-threaded over subtrees with rayon.
+//! Binned SAH construction (Wald, "On fast Construction of SAH-based Bounding Volume
+//! Hierarchies", 2007) of the 4-wide BVH of [`super::bvh`], multi-threaded with rayon.
+//!
+//! The tree is a binary SAH tree collapsed to four children per node, built in place: a node's
+//! children are the two sides of its split, then repeatedly the side of largest surface area
+//! that splits again replaced by its own two sides, up to four; nodes are written root first,
+//! each child's subtree after it in slot order (depth first), straight into the node array.
 //!
 //! At each node the primitive centroids are binned into [`BINS`] equal bins (16 for nodes of
 //! at most 64 primitives, 8 for at most 16) along each of the three axes; every bin boundary
@@ -18,14 +23,16 @@
 //! stays bounded.
 //!
 //! Speed: nodes of at least [`SAMPLE_MIN`] primitives bin an evenly spaced sample of about
-//! [`SAMPLE`] of them (the plane's quality is the same; the partition then visits every
+//! [`SAMPLE`] of them (the rays cast no slower on the benchmark meshes; the partition visits every
 //! primitive and computes both sides' exact boxes), so each level reads the primitives once;
 //! the partition decides a side with one scalar test equivalent to the bin index; primitive
-//! records are 32 bytes (the id in the box's fourth lane); nodes of more than
-//! [`PARALLEL_MIN`] primitives build their two subtrees with `rayon::join`, and the root's
-//! boxes are gathered and bounded in parallel. The binary tree is then collapsed into the
-//! 4-wide tree of [`super::bvh`].
+//! records are 32 bytes (the id in the box's fourth lane); in nodes of more than
+//! [`PARALLEL_MIN`] primitives both sides of a split choose their own splits in parallel
+//! (`rayon::join`) and the children's subtrees are built in parallel into vectors of their
+//! own, appended in slot order with their indices shifted (the same layout); the primitives'
+//! boxes are gathered and bounded in parallel.
 
+use super::bvh::{leaf_ref, set_child, Node4, EMPTY_NODE, LEAF};
 use crate::geometry::Aabb;
 use crate::math::{Vec3A, Vec4};
 
@@ -42,9 +49,9 @@ pub const SAH_DEPTH: u32 = 40;
 pub const PARALLEL_MIN: usize = 4096;
 /// Nodes at least this big bin an evenly spaced sample of about [`SAMPLE`] primitives
 /// instead of all of them (the partition still visits every one).
-pub const SAMPLE_MIN: usize = 2048;
+pub const SAMPLE_MIN: usize = 256;
 /// The sample size of big nodes.
-pub const SAMPLE: usize = 512;
+pub const SAMPLE: usize = 64;
 /// Slices at least this big are bounded in parallel, in chunks of [`BOUND_CHUNK`].
 const PARALLEL_BOUND: usize = 1 << 16;
 const BOUND_CHUNK: usize = 1 << 15;
@@ -78,27 +85,11 @@ impl Bx {
     }
 }
 
-/// A node of the binary tree under construction.
-pub(crate) enum BNode {
-    /// Primitives `order[first .. first + count]`.
-    Leaf { bounds: Bx, first: u32, count: u32 },
-    /// Two subtrees.
-    Inner { bounds: Bx, kids: Box<(BNode, BNode)> },
-}
-
-impl BNode {
-    pub fn bounds(&self) -> Bx {
-        match self {
-            BNode::Leaf { bounds, .. } | BNode::Inner { bounds, .. } => *bounds,
-        }
-    }
-}
-
-/// The binary tree over primitives `0 .. n` (primitive i has box `bound(i)`) and the
-/// primitive order its leaves index (`order[i]` = primitive id). Primitives with empty or
-/// non-finite boxes are left out (no ray can hit them). `None` when no primitive is left.
-/// The boxes are gathered in parallel.
-pub(crate) fn build_binary(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Option<(BNode, Vec<u32>)> {
+/// The 4-wide tree over primitives `0 .. n` (primitive i has box `bound(i)`), its root
+/// first and the rest depth first, and the primitive order its leaves index (`order[i]` =
+/// primitive id). Primitives with empty or non-finite boxes are left out (no ray can hit
+/// them). `None` when no primitive is left. The boxes are gathered in parallel.
+pub(crate) fn build_wide(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Option<(Vec<Node4>, Vec<u32>)> {
     use rayon::prelude::*;
     let usable = |b: &Aabb| !b.is_empty() && b.min.is_finite() && b.max.is_finite();
     // Unusable boxes become an empty PrimRef, dropped after.
@@ -113,8 +104,18 @@ pub(crate) fn build_binary(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Op
         return None;
     }
     let (bounds, cb) = bounds_of(&refs);
-    let root = Ctx.build(&mut refs, 0, 0, bounds, cb);
-    Some((root, refs.par_iter().map(PrimRef::id).collect()))
+    let mut nodes = Vec::with_capacity(refs.len() / 8);
+    match Ctx.decide(&mut refs, 0, bounds, cb) {
+        None => {
+            let mut root = EMPTY_NODE;
+            set_child(&mut root, 0, bounds, leaf_ref(0, refs.len() as u32));
+            nodes.push(root);
+        }
+        Some(split) => {
+            Ctx.wide(&mut refs, 0, 0, split, &mut nodes);
+        }
+    }
+    Some((nodes, refs.par_iter().map(PrimRef::id).collect()))
 }
 
 /// A primitive's box and id in 32 bytes (the id in the fourth lane of the lower corner): the
@@ -164,6 +165,17 @@ fn xyz(v: Vec4) -> Vec3A {
 
 struct Ctx;
 
+/// A child of a 4-wide node under construction: a range of the node's primitives, its box,
+/// its binary depth, and its own split (`None`: a leaf).
+#[derive(Clone, Copy)]
+struct Part {
+    start: usize,
+    len: usize,
+    bounds: Bx,
+    depth: u32,
+    split: Option<Split>,
+}
+
 /// The SAH cost of a leaf of `n` triangles, in single-test units: the leaf's triangles are
 /// tested four at a time, one 4-wide test costing about [`TRI4_COST`] single ones.
 fn leaf_cost(n: usize) -> f32 {
@@ -193,6 +205,7 @@ fn bounds_of(refs: &[PrimRef]) -> (Bx, Bx) {
 }
 
 /// A split: its position and both sides' primitive and centroid boxes.
+#[derive(Clone, Copy)]
 struct Split {
     mid: usize,
     left: (Bx, Bx),
@@ -234,22 +247,22 @@ fn bin_all<'a, const NB: usize>(refs: impl Iterator<Item = &'a PrimRef>, lo: Vec
 }
 
 impl Ctx {
-    /// Builds the subtree over `idx`, whose primitive and centroid boxes are `bounds`, `cb`.
-    fn build(&self, idx: &mut [PrimRef], first: u32, depth: u32, bounds: Bx, cb: Bx) -> BNode {
+    /// The split of the node over `idx` (binary depth `depth`, primitive and centroid boxes
+    /// `bounds`, `cb`), its primitives partitioned to match; `None` for a leaf.
+    fn decide(&self, idx: &mut [PrimRef], depth: u32, bounds: Bx, cb: Bx) -> Option<Split> {
         let n = idx.len();
-        let leaf = BNode::Leaf { bounds, first, count: n as u32 };
         if n <= LEAF_ALWAYS {
-            return leaf;
+            return None;
         }
         let ext = cb.hi - cb.lo;
         let median = |idx: &mut [PrimRef]| {
             let (l, r) = idx.split_at(n / 2);
             Split { mid: n / 2, left: bounds_of(l), right: bounds_of(r) }
         };
-        let split = if ext.max_element() <= 0.0 {
+        Some(if ext.max_element() <= 0.0 {
             // All centroids coincide: no plane separates them.
             if n <= MAX_LEAF {
-                return leaf;
+                return None;
             }
             median(idx)
         } else if depth >= SAH_DEPTH {
@@ -271,19 +284,123 @@ impl Ctx {
             };
             match split {
                 Some(s) => s,
-                None if n <= MAX_LEAF => return leaf,
+                None if n <= MAX_LEAF => return None,
                 None => median(idx),
             }
+        })
+    }
+
+    /// The two sides of `split` of the range `idx[start .. start + len]`, each with its own
+    /// split (computed now, partitioning its range; both in parallel for big ranges).
+    fn sides(&self, idx: &mut [PrimRef], start: usize, len: usize, split: Split, depth: u32) -> (Part, Part) {
+        let (l, r) = idx[start..start + len].split_at_mut(split.mid);
+        let side = |range: &mut [PrimRef], at: usize, (bounds, cb): (Bx, Bx)| Part {
+            start: at,
+            len: range.len(),
+            bounds,
+            depth,
+            split: self.decide(range, depth, bounds, cb),
         };
-        let Split { mid, left: (lb, lcb), right: (rb, rcb) } = split;
-        let (l, r) = idx.split_at_mut(mid);
-        let second = first + mid as u32;
-        let (a, b) = if n >= PARALLEL_MIN {
-            rayon::join(|| self.build(l, first, depth + 1, lb, lcb), || self.build(r, second, depth + 1, rb, rcb))
+        let right_at = start + split.mid;
+        if len >= PARALLEL_MIN {
+            rayon::join(|| side(l, start, split.left), || side(r, right_at, split.right))
         } else {
-            (self.build(l, first, depth + 1, lb, lcb), self.build(r, second, depth + 1, rb, rcb))
-        };
-        BNode::Inner { bounds, kids: Box::new((a, b)) }
+            (side(l, start, split.left), side(r, right_at, split.right))
+        }
+    }
+
+    /// Appends the 4-wide subtree over `idx` (primitives `first ..` of the order, binary depth
+    /// `depth`, split as `split`) to `nodes`, root first, the children's subtrees after it in
+    /// slot order; returns the root's index. The node's children are the two sides of the
+    /// split, then repeatedly the side of largest surface area that splits again replaced by
+    /// its own two sides, up to four (a binary SAH tree collapsed, built in place). Big
+    /// nodes build their children's subtrees in parallel into vectors of their own, appended
+    /// in slot order with their indices shifted: the layout of one depth-first pass.
+    fn wide(&self, idx: &mut [PrimRef], first: u32, depth: u32, split: Split, nodes: &mut Vec<Node4>) -> u32 {
+        let n = idx.len();
+        let mut parts = [None; 4];
+        let (l, r) = self.sides(idx, 0, n, split, depth + 1);
+        (parts[0], parts[1]) = (Some(l), Some(r));
+        for len in 2..4 {
+            let mut widest = None;
+            let mut area = f32::NEG_INFINITY;
+            for (i, p) in parts[..len].iter().enumerate() {
+                if let Some(p @ Part { split: Some(_), .. }) = p {
+                    if p.bounds.half_area() > area {
+                        area = p.bounds.half_area();
+                        widest = Some(i);
+                    }
+                }
+            }
+            let Some(i) = widest else { break };
+            let Some(Part { start, len: plen, depth, split: Some(s), .. }) = parts[i].take() else { break };
+            let (l, r) = self.sides(idx, start, plen, s, depth + 1);
+            (parts[i], parts[len]) = (Some(l), Some(r));
+        }
+        let me = nodes.len() as u32;
+        nodes.push(EMPTY_NODE);
+        let leaf = |p: &Part| leaf_ref(first + p.start as u32, p.len as u32);
+        if n >= PARALLEL_MIN {
+            use rayon::prelude::*;
+            // Disjoint ranges for the inner children, in address order.
+            let mut inner: Vec<(usize, Part)> = parts
+                .iter()
+                .enumerate()
+                .filter_map(|(slot, p)| p.filter(|p| p.split.is_some()).map(|p| (slot, p)))
+                .collect();
+            inner.sort_by_key(|(_, p)| p.start);
+            let mut rest = &mut idx[..];
+            let mut at = 0;
+            let mut jobs = Vec::with_capacity(inner.len());
+            for (slot, p) in inner {
+                let (_, tail) = rest.split_at_mut(p.start - at);
+                let (mine, tail) = tail.split_at_mut(p.len);
+                rest = tail;
+                at = p.start + p.len;
+                jobs.push((slot, p, mine));
+            }
+            let mut subs: Vec<(usize, Vec<Node4>)> = jobs
+                .into_par_iter()
+                .map(|(slot, p, mine)| {
+                    let mut sub = Vec::new();
+                    let s = p.split.unwrap_or_else(|| unreachable!("inner parts split"));
+                    self.wide(mine, first + p.start as u32, p.depth, s, &mut sub);
+                    (slot, sub)
+                })
+                .collect();
+            subs.sort_by_key(|(slot, _)| *slot);
+            let mut subs = subs.into_iter().peekable();
+            for (slot, p) in parts.iter().enumerate() {
+                let Some(p) = p else { break };
+                let child = match subs.next_if(|(s, _)| *s == slot) {
+                    Some((_, sub)) => {
+                        let off = nodes.len() as u32;
+                        nodes.extend(sub.into_iter().map(|mut node| {
+                            for c in node.child.iter_mut().filter(|c| **c & LEAF == 0) {
+                                *c += off;
+                            }
+                            node
+                        }));
+                        off
+                    }
+                    None => leaf(p),
+                };
+                set_child(&mut nodes[me as usize], slot, p.bounds, child);
+            }
+        } else {
+            for (slot, p) in parts.iter().enumerate() {
+                let Some(p) = p else { break };
+                let child = match p.split {
+                    None => leaf(p),
+                    Some(s) => {
+                        let range = &mut idx[p.start..p.start + p.len];
+                        self.wide(range, first + p.start as u32, p.depth, s, nodes)
+                    }
+                };
+                set_child(&mut nodes[me as usize], slot, p.bounds, child);
+            }
+        }
+        me
     }
 
     /// Bins, scores every plane, partitions `idx` at the best; returns the split position, or
@@ -377,21 +494,28 @@ mod tests {
     use super::*;
     use crate::math::Vec3;
 
-    fn count_leaves(n: &BNode, seen: &mut Vec<u32>, order: &[u32]) {
-        match n {
-            BNode::Leaf { first, count, bounds } => {
-                assert!(*count as usize <= MAX_LEAF || *count <= 15);
-                for &p in &order[*first as usize..(*first + *count) as usize] {
+    /// Every leaf's primitives (here, box i has centre (i, i, i)) inside the leaf's box, and
+    /// every child box inside its node's box.
+    fn count_leaves(nodes: &[Node4], n: u32, outer: Bx, seen: &mut Vec<u32>, order: &[u32]) {
+        let node = &nodes[n as usize];
+        for slot in 0..4 {
+            let b = |row: usize| node.b[row][slot];
+            let bx = Bx { lo: Vec3A::new(b(0), b(2), b(4)), hi: Vec3A::new(b(1), b(3), b(5)) };
+            let c = node.child[slot];
+            if c == LEAF {
+                continue;
+            }
+            assert!(bx.lo.cmpge(outer.lo).all() && bx.hi.cmple(outer.hi).all());
+            if c & LEAF == 0 {
+                count_leaves(nodes, c, bx, seen, order);
+            } else {
+                let (first, count) = ((c & !LEAF) >> 4, c & 15);
+                assert!(count as usize <= MAX_LEAF);
+                for &p in &order[first as usize..(first + count) as usize] {
                     seen.push(p);
                     let c = Vec3A::splat(p as f32);
-                    assert!(bounds.lo.cmple(c).all() && bounds.hi.cmpge(c).all());
+                    assert!(bx.lo.cmple(c).all() && bx.hi.cmpge(c).all());
                 }
-            }
-            BNode::Inner { kids, bounds } => {
-                let u = kids.0.bounds().union(kids.1.bounds());
-                assert_eq!((u.lo, u.hi), (bounds.lo, bounds.hi));
-                count_leaves(&kids.0, seen, order);
-                count_leaves(&kids.1, seen, order);
             }
         }
     }
@@ -405,12 +529,13 @@ mod tests {
             })
             .chain([Aabb::EMPTY])
             .collect();
-        let (root, order) = build_binary(boxes.len(), |i| boxes[i]).unwrap();
+        let (nodes, order) = build_wide(boxes.len(), |i| boxes[i]).unwrap();
         assert_eq!(order.len(), 10_000, "the empty box is left out");
         let mut seen = Vec::new();
-        count_leaves(&root, &mut seen, &order);
+        let all = Bx { lo: Vec3A::splat(f32::NEG_INFINITY), hi: Vec3A::splat(f32::INFINITY) };
+        count_leaves(&nodes, 0, all, &mut seen, &order);
         seen.sort_unstable();
         assert_eq!(seen, (0..10_000).collect::<Vec<u32>>());
-        assert!(build_binary(1, |_| Aabb::EMPTY).is_none());
+        assert!(build_wide(1, |_| Aabb::EMPTY).is_none());
     }
 }

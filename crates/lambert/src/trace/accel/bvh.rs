@@ -1,9 +1,12 @@
-//! The bounding volume hierarchy: a binned-SAH binary tree ([`super::build`]) collapsed into a
-//! 4-wide tree, stored as one flat array of [`Node4`] (112 bytes: the four child boxes in
-//! structure-of-arrays form and four u32 child references).
+//! The bounding volume hierarchy: a binned-SAH binary tree collapsed into a 4-wide tree (built
+//! in place by [`super::build`]), stored as one flat array of [`Node4`] (128 bytes, one
+//! aligned pair of cache lines: the four child boxes in structure-of-arrays form and four u32
+//! child references).
 //!
 //! Collapsing: starting from a binary node's two children, the inner child of largest surface
 //! area is repeatedly replaced by its own two children until there are four (or only leaves).
+//! (An 8-wide tree with AVX tests visits a third fewer nodes but was slower on the Zen 1
+//! machines we measure on, which split 256-bit operations in two.)
 //!
 //! A child reference is either a node index or, with the top bit set, a leaf:
 //! `LEAF | first << 4 | count` (count ≤ 15, first < 2²⁷), the range `first .. first + count`
@@ -16,7 +19,7 @@
 //! a stack with their entry distance, and are skipped on popping once a closer hit is known.
 //! Shadow rays (`any`) stop at the first hit.
 
-use super::build::{build_binary, BNode};
+use super::build::{build_wide, Bx};
 use super::TraversalStats;
 use crate::geometry::{Aabb, Ray};
 use crate::math::Vec4;
@@ -41,7 +44,7 @@ pub struct Node4 {
     pub(crate) child: [u32; 4],
 }
 
-const EMPTY_NODE: Node4 = Node4 {
+pub(crate) const EMPTY_NODE: Node4 = Node4 {
     b: [Vec4::INFINITY, Vec4::NEG_INFINITY, Vec4::INFINITY, Vec4::NEG_INFINITY, Vec4::INFINITY, Vec4::NEG_INFINITY],
     child: [EMPTY_CHILD; 4],
 };
@@ -104,19 +107,9 @@ impl Bvh {
     /// Builds the tree over primitives `0 .. n` whose boxes `bound(i)` gives (called once
     /// per primitive, in parallel).
     pub fn build_with(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Self {
-        let Some((root, order)) = build_binary(n, bound) else {
+        let Some((mut nodes, order)) = build_wide(n, bound) else {
             return Self::default();
         };
-        let mut nodes = Vec::with_capacity(order.len() / 2 + 1);
-        match &root {
-            BNode::Leaf { .. } => {
-                nodes.push(EMPTY_NODE);
-                set_child(&mut nodes[0], 0, &root, 0);
-            }
-            BNode::Inner { .. } => {
-                collapse(&root, &mut nodes);
-            }
-        }
         nodes.shrink_to_fit();
         let depth = depth_of(&nodes);
         Self { nodes, depth, order }
@@ -335,53 +328,18 @@ fn depth_of(nodes: &[Node4]) -> u32 {
     deepest
 }
 
-/// Writes child slot `slot` of `node` for binary node `b` (a leaf; inner children are set by
-/// [`collapse`]).
-fn set_child(node: &mut Node4, slot: usize, b: &BNode, child: u32) {
-    let bx = b.bounds();
+/// Writes child slot `slot` of `node`: its box and reference.
+pub(crate) fn set_child(node: &mut Node4, slot: usize, bx: Bx, child: u32) {
     let lanes = [bx.lo.x, bx.hi.x, bx.lo.y, bx.hi.y, bx.lo.z, bx.hi.z];
     for (row, v) in node.b.iter_mut().zip(lanes) {
         row[slot] = v;
     }
-    node.child[slot] = match b {
-        BNode::Leaf { first, count, .. } => LEAF | (first << 4) | count,
-        BNode::Inner { .. } => child,
-    };
+    node.child[slot] = child;
 }
 
-/// Emits the 4-wide node for binary inner node `b` (and its subtree) depth first; returns its
-/// index.
-fn collapse(b: &BNode, nodes: &mut Vec<Node4>) -> u32 {
-    let BNode::Inner { kids, .. } = b else {
-        unreachable!("collapse is called on inner nodes only");
-    };
-    let mut group: [&BNode; 4] = [&kids.0, &kids.1, &kids.0, &kids.0];
-    let mut len = 2;
-    while len < 4 {
-        let mut widest = None;
-        let mut area = f32::NEG_INFINITY;
-        for (i, g) in group[..len].iter().enumerate() {
-            if matches!(g, BNode::Inner { .. }) && g.bounds().half_area() > area {
-                area = g.bounds().half_area();
-                widest = Some(i);
-            }
-        }
-        let Some(i) = widest else { break };
-        let BNode::Inner { kids, .. } = group[i] else { break };
-        group[i] = &kids.0;
-        group[len] = &kids.1;
-        len += 1;
-    }
-    let group = &group[..len];
-    let me = nodes.len() as u32;
-    nodes.push(EMPTY_NODE);
-    for (slot, g) in group.iter().enumerate() {
-        let child = if matches!(g, BNode::Inner { .. }) { collapse(g, nodes) } else { 0 };
-        let mut n = nodes[me as usize];
-        set_child(&mut n, slot, g, child);
-        nodes[me as usize] = n;
-    }
-    me
+/// The reference of a binary leaf.
+pub(crate) fn leaf_ref(first: u32, count: u32) -> u32 {
+    LEAF | (first << 4) | count
 }
 
 /// A BVH-wide check for tests: every primitive is reachable exactly once.
