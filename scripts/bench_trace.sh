@@ -9,8 +9,9 @@
 # 2. cargo build --release -p lambert-cli
 # 3. bench_embree.py (closest hit, any hit, BVH commit, 2 processes; writes the primid refs)
 # 4. bench_mitsuba.py --variants llvm_ad_rgb --cases rays_1m,rays_20k (ray_intersect_preliminary)
-# 5. lambert bench-trace for sphere_1m, sphere_20k and the Stanford dragon
-# 6. a summary: Lambert Mrays/s / peer Mrays/s (above 1: Lambert faster), build ms ratio
+# 5. scripts/embree_memory.py: Embree's BVH memory (resident-memory growth at commit)
+# 6. lambert bench-trace for sphere_1m, sphere_20k and the Stanford dragon
+# 7. a summary: Lambert Mrays/s / peer Mrays/s (above 1: Lambert faster), build ms ratio
 #    (below 1: Lambert faster), bytes per triangle
 # Logs go to target/bench/trace_*. Without ../shared the peers are skipped (Lambert only).
 set -euo pipefail
@@ -26,6 +27,7 @@ RESULTS=$LOGS/trace_results.txt
 mkdir -p "$LOGS"
 : >"$RESULTS"
 : >"$LOGS/trace_lambert.log"
+: >"$LOGS/trace_embree_memory.log"
 
 HAVE_PEERS=1
 if [ ! -d "$PEERS_DIR" ]; then
@@ -49,6 +51,12 @@ if [ "$HAVE_PEERS" = 1 ]; then
   "$PY" "$PEERS_DIR/bench_mitsuba.py" --variants llvm_ad_rgb --cases rays_1m,rays_20k --reps "$REPS" \
     | tee "$LOGS/trace_mitsuba.log" || echo "bench_trace: bench_mitsuba.py failed (see the log)"
   grep '^RESULT' "$LOGS/trace_mitsuba.log" >>"$RESULTS" || true
+  echo "==> Embree memory (scripts/embree_memory.py)"
+  for mesh in sphere_1m sphere_20k; do
+    "$PY" scripts/embree_memory.py "$PEERS_DIR" "$mesh" | tee -a "$LOGS/trace_embree_memory.log" \
+      || echo "bench_trace: embree_memory.py failed"
+  done
+  grep '^RESULT' "$LOGS/trace_embree_memory.log" >>"$RESULTS" || true
 fi
 
 echo "==> lambert bench-trace (--reps $REPS)"
@@ -93,7 +101,7 @@ def ratio(a, b):
 
 rows = []
 for mesh, mits in (("sphere_1m", "rays_1m"), ("sphere_20k", "rays_20k")):
-    # The faster of ray-by-ray and packets of four (both are printed by bench-trace).
+    # The faster of ray-by-ray and frustum packets of 4x4-pixel tiles (both printed by bench-trace).
     def best(what):
         v = [f(("lambert", mesh, w), "Mrays_per_s_best") for w in (what, what.replace("_1t", "_packet_1t").replace("_mt", "_packet_mt"))]
         v = [x for x in v if x is not None]
@@ -107,11 +115,12 @@ for mesh, mits in (("sphere_1m", "rays_1m"), ("sphere_20k", "rays_20k")):
     lb = f(("lambert", mesh, "build_ms"), "build_ms")
     eb = f(("embree", mesh, "bvh_commit_ms"), "bvh_commit_ms")
     bpt = f(("lambert", mesh, "build_ms"), "bytes_per_tri")
+    ebpt = f(("embree", mesh, "commit_rss_bytes"), "bytes_per_tri")
     agree = f(("lambert", mesh, "primid_agreement"), "primid_agreement")
     hits = R.get(("lambert", mesh, "closest_hit_mt"), {}).get("hits", "-")
     ehits = R.get(("embree", mesh, "closest_hit_primid"), {}).get("hits", "-")
-    print(f"\n{mesh}: hits lambert {hits} embree {ehits}; primid agreement {agree}; "
-          f"bytes/triangle {bpt}")
+    print(f"\n{mesh}: hits lambert {hits} embree {ehits}; primid agreement {agree}")
+    print(f"  bytes/triangle   : lambert {bpt}, embree {ebpt} (resident growth at commit) -> ratio {ratio(bpt, ebpt)}  (goal <= 1.0)")
     print(f"  primary 1 thread : lambert {l1} Mrays/s, embree {e1}  -> ratio {ratio(l1, e1)}")
     print(f"  primary all cores: lambert {lm} Mrays/s, embree 2proc {e2} -> {ratio(lm, e2)}, "
           f"mitsuba {mi} -> {ratio(lm, mi)}  (goal >= 1.0 vs mitsuba)")
