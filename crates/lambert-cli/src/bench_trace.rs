@@ -37,7 +37,7 @@ pub struct BenchTraceArgs {
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub reps: u32,
     /// Builds timed (the best is reported)
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub builds: u32,
     /// Threads of the multi-threaded queries (0 = one per core)
     #[arg(short = 't', long, default_value_t = 0)]
@@ -174,7 +174,9 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
     let nrays = rays.len();
     eprintln!("bench-trace {label}: {tris} triangles, {w}x{h} = {nrays} rays, accel {kind}, {threads} threads");
 
-    // Build (rayon's pool: all cores).
+    // Build (rayon's pool: all cores, started before the timing, as Embree's device threads are
+    // before its commit).
+    rayon::broadcast(|_| ());
     let mut best_build = (f64::INFINITY, 0.0);
     let mut accel = None;
     for _ in 0..args.builds {
