@@ -290,5 +290,71 @@ fn rays_through_vertices_and_edges_are_never_missed() {
                 assert!(a.intersect(&r, 0.0, f32::INFINITY, &mut s).is_some(), "{}: ray to {p} missed", a.kind());
             }
         }
+        // The same rays as frustum packets (one origin; sorted by octant so that packets
+        // share direction signs and take the frustum traversal).
+        let mut rays: Vec<Ray> = targets.iter().map(|&p| Ray::new(origin, (p - origin).normalize())).collect();
+        rays.sort_by_key(|r| (r.dir.x < 0.0, r.dir.y < 0.0, r.dir.z < 0.0));
+        let bvh = &accels[2];
+        assert_eq!(bvh.kind(), AccelKind::Bvh);
+        let mut hits = vec![None; rays.len()];
+        bvh.intersect_packets_into(&rays, 0.0, f32::INFINITY, &mut hits, &mut s);
+        let mut occ = vec![false; rays.len()];
+        bvh.occluded_packets_into(&rays, 0.0, f32::INFINITY, &mut occ, &mut s);
+        for ((r, h), o) in rays.iter().zip(&hits).zip(&occ) {
+            assert!(h.is_some() && *o, "packet ray {r:?} missed");
+        }
     }
+}
+
+#[test]
+fn frustum_packets_from_inside_a_closed_mesh_all_hit() {
+    // 64 origins inside the sphere, 16,384 directions each (a million rays), traced as
+    // packets of one origin; directions sorted by octant so most packets are frusta.
+    let m = lambert::testing::displaced_icosphere(lambert::testing::SPHERE_20K_SUBDIVISIONS);
+    let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
+    let mut rng = Mix(777);
+    let mut s = TraversalStats::default();
+    let mut packet_occ = TraversalStats::default();
+    let mut single = TraversalStats::default();
+    for _ in 0..64 {
+        let o = loop {
+            let p = Vec3::new(rng.next(), rng.next(), rng.next());
+            if p.length() < 1.0 {
+                break p * 0.85;
+            }
+        };
+        let mut rays: Vec<Ray> = (0..16_384)
+            .map(|_| loop {
+                let d = Vec3::new(rng.next(), rng.next(), rng.next());
+                if d.length() > 1e-3 && d.length() < 1.0 {
+                    break Ray::new(o, d.normalize());
+                }
+            })
+            .collect();
+        // Coherent packets: by octant, then by cell of a 16×16 grid over two of the
+        // direction's components.
+        let key = |r: &Ray| {
+            let cell = |c: f32| (c.abs() * 16.0) as i32;
+            (r.dir.x < 0.0, r.dir.y < 0.0, r.dir.z < 0.0, cell(r.dir.x), cell(r.dir.y))
+        };
+        rays.sort_by_key(key);
+        let mut hits = vec![None; rays.len()];
+        accel.intersect_packets_into(&rays, 0.0, f32::INFINITY, &mut hits, &mut s);
+        let mut occ = vec![false; rays.len()];
+        accel.occluded_packets_into(&rays, 0.0, f32::INFINITY, &mut occ, &mut packet_occ);
+        let escaped: Vec<&Ray> =
+            rays.iter().zip(&hits).zip(&occ).filter(|((_, h), o)| h.is_none() || !**o).map(|((r, _), _)| r).collect();
+        assert!(
+            escaped.is_empty(),
+            "{} packet rays escaped, e.g. {:?}",
+            escaped.len(),
+            &escaped[..escaped.len().min(3)]
+        );
+        for r in rays.iter().step_by(64) {
+            accel.intersect(r, 0.0, f32::INFINITY, &mut single);
+        }
+    }
+    // The rays went through the frustum traversal: fewer node tests than ray by ray
+    // (estimated from every 64th ray).
+    assert!(s.nodes_visited < single.nodes_visited * 64 / 2, "{} vs {}", s.nodes_visited, single.nodes_visited * 64);
 }

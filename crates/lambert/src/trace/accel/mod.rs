@@ -12,9 +12,11 @@
 //! - [`TriangleAccel`]: triangle meshes with the watertight ray–triangle test of
 //!   [`triangle`] built in, the triangles copied into the structure's leaf order, four to a
 //!   block ([`triangle::Tri4`]) that one 4-wide test checks at once (the fast path, and the
-//!   bottom level of instancing). [`TriangleAccel::intersect_packets_into`] traces packets of
-//!   four rays ([`packet`]); on the benchmark they are about 20% slower than ray-by-ray
-//!   queries, which stay the fast path.
+//!   bottom level of instancing). Coherent rays with one origin go faster as frustum packets
+//!   ([`packet`]): [`TriangleAccel::intersect_image_into`] traces an image's primary rays in
+//!   4×4-pixel tiles (about twice the ray-by-ray throughput on the benchmark), and
+//!   [`TriangleAccel::intersect_packets_into`] runs of 16 consecutive rays; both give the
+//!   ray-by-ray results.
 //!
 //! Every query takes a [`TraversalStats`] that it increments (nodes or cells visited,
 //! primitives tested) for the traversal-cost visualisation and the statistics.
