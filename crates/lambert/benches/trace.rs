@@ -3,7 +3,9 @@
 //! camera), one thread:
 //!
 //! - `trace/build/sphere_20k/{bvh,grid}`: building over 20,480 triangles
-//! - `trace/bvh/sphere_20k/1920x1080/{closest,occluded}`: closest and any-hit queries
+//! - `trace/bvh/sphere_20k/1920x1080/{closest,occluded}`: closest and any-hit queries, ray by
+//!   ray, and `{closest,occluded}_tiles`: the same rays as frustum packets of 4×4 pixels
+//!   (`TriangleAccel::intersect_image_into`)
 //! - the same for `sphere_1m` (1,310,720 triangles) when `LAMBERT_BENCH_1M=1`
 //!
 //! Run: `cargo bench -p lambert --bench trace` (`-- build` for one group). The figures beside
@@ -41,6 +43,22 @@ fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32) {
         b.iter(|| {
             let mut s = TraversalStats::default();
             rays.iter().filter(|r| accel.occluded(r, 0.0, f32::INFINITY, &mut s)).count()
+        })
+    });
+    let mut hits = vec![None; rays.len()];
+    group.bench_function("closest_tiles", |b| {
+        b.iter(|| {
+            let mut s = TraversalStats::default();
+            accel.intersect_image_into(&rays, 1920, 0.0, f32::INFINITY, &mut hits, &mut s);
+            hits.iter().filter(|h| h.is_some()).count()
+        })
+    });
+    let mut occ = vec![false; rays.len()];
+    group.bench_function("occluded_tiles", |b| {
+        b.iter(|| {
+            let mut s = TraversalStats::default();
+            accel.occluded_image_into(&rays, 1920, 0.0, f32::INFINITY, &mut occ, &mut s);
+            occ.iter().filter(|&&o| o).count()
         })
     });
     group.finish();
