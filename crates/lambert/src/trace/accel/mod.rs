@@ -412,23 +412,7 @@ impl TriangleAccel {
         out: &mut [Option<TriangleHit>],
         stats: &mut TraversalStats,
     ) {
-        let Imp::Bvh(b) = &self.imp else {
-            return self.intersect_into(rays, tmin, tmax, out, stats);
-        };
-        let n = rays.len().min(out.len());
-        for start in (0..n).step_by(packet::SIZE) {
-            let mut idx = [0usize; packet::SIZE];
-            let len = packet::SIZE.min(n - start);
-            for (k, i) in idx.iter_mut().enumerate() {
-                *i = start + k;
-            }
-            let idx = &idx[..len];
-            if !packet::closest(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
-                for &i in idx {
-                    out[i] = self.intersect(&rays[i], tmin, tmax, stats);
-                }
-            }
-        }
+        self.closest_grouped(rays, packet::Grouping::Runs, (tmin, tmax), out, stats);
     }
 
     /// As [`TriangleAccel::occluded_into`], in frustum packets with the BVH (see
@@ -441,23 +425,7 @@ impl TriangleAccel {
         out: &mut [bool],
         stats: &mut TraversalStats,
     ) {
-        let Imp::Bvh(b) = &self.imp else {
-            return self.occluded_into(rays, tmin, tmax, out, stats);
-        };
-        let n = rays.len().min(out.len());
-        for start in (0..n).step_by(packet::SIZE) {
-            let mut idx = [0usize; packet::SIZE];
-            let len = packet::SIZE.min(n - start);
-            for (k, i) in idx.iter_mut().enumerate() {
-                *i = start + k;
-            }
-            let idx = &idx[..len];
-            if !packet::occluded(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
-                for &i in idx {
-                    out[i] = self.occluded(&rays[i], tmin, tmax, stats);
-                }
-            }
-        }
+        self.occluded_grouped(rays, packet::Grouping::Runs, (tmin, tmax), out, stats);
     }
 
     /// Closest hits of an image's rays, row-major in rows of `width` (the last row may be
@@ -473,16 +441,7 @@ impl TriangleAccel {
         out: &mut [Option<TriangleHit>],
         stats: &mut TraversalStats,
     ) {
-        let Imp::Bvh(b) = &self.imp else {
-            return self.intersect_into(rays, tmin, tmax, out, stats);
-        };
-        packet::for_each_tile(rays.len().min(out.len()), width, |idx| {
-            if !packet::closest(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
-                for &i in idx {
-                    out[i] = self.intersect(&rays[i], tmin, tmax, stats);
-                }
-            }
-        });
+        self.closest_grouped(rays, packet::Grouping::Tiles { width }, (tmin, tmax), out, stats);
     }
 
     /// Any-hit answers of an image's rays in square tiles, as
@@ -496,11 +455,48 @@ impl TriangleAccel {
         out: &mut [bool],
         stats: &mut TraversalStats,
     ) {
-        let Imp::Bvh(b) = &self.imp else {
+        self.occluded_grouped(rays, packet::Grouping::Tiles { width }, (tmin, tmax), out, stats);
+    }
+
+    /// Closest hits in packets grouped as `grouping` (ray by ray without a BVH, and for the
+    /// packets that cannot be frusta).
+    fn closest_grouped(
+        &self,
+        rays: &[Ray],
+        grouping: packet::Grouping,
+        (tmin, tmax): (f32, f32),
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        let Imp::Bvh(bvh) = &self.imp else {
+            return self.intersect_into(rays, tmin, tmax, out, stats);
+        };
+        let target = packet::Target { bvh, blocks: &self.blocks };
+        packet::for_each_group(rays.len().min(out.len()), grouping, |idx| {
+            if !packet::closest(target, rays, idx, tmin, tmax, out, stats) {
+                for &i in idx {
+                    out[i] = self.intersect(&rays[i], tmin, tmax, stats);
+                }
+            }
+        });
+    }
+
+    /// Any-hit answers in packets grouped as `grouping` (see
+    /// [`TriangleAccel::closest_grouped`]).
+    fn occluded_grouped(
+        &self,
+        rays: &[Ray],
+        grouping: packet::Grouping,
+        (tmin, tmax): (f32, f32),
+        out: &mut [bool],
+        stats: &mut TraversalStats,
+    ) {
+        let Imp::Bvh(bvh) = &self.imp else {
             return self.occluded_into(rays, tmin, tmax, out, stats);
         };
-        packet::for_each_tile(rays.len().min(out.len()), width, |idx| {
-            if !packet::occluded(packet::Target { bvh: b, blocks: &self.blocks }, rays, idx, tmin, tmax, out, stats) {
+        let target = packet::Target { bvh, blocks: &self.blocks };
+        packet::for_each_group(rays.len().min(out.len()), grouping, |idx| {
+            if !packet::occluded(target, rays, idx, tmin, tmax, out, stats) {
                 for &i in idx {
                     out[i] = self.occluded(&rays[i], tmin, tmax, stats);
                 }

@@ -60,27 +60,49 @@ pub(crate) struct Target<'a> {
     pub blocks: &'a [Tri4],
 }
 
-/// Calls `f` with the indices of each [`TILE`]×[`TILE`] tile of `len` rays stored row-major
-/// in rows of `width` (the last row may be short): tiles left to right in bands of [`TILE`]
-/// rows, top to bottom; tiles at the right and bottom edges are smaller.
-pub(crate) fn for_each_tile(len: usize, width: usize, mut f: impl FnMut(&[usize])) {
-    let width = width.max(1);
-    let rows = len.div_ceil(width);
+/// How consecutive rays form packets.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Grouping {
+    /// Runs of [`SIZE`] consecutive rays.
+    Runs,
+    /// [`TILE`]×[`TILE`] tiles of an image stored row-major in rows of `width` rays (the last
+    /// row may be short): tiles left to right in bands of [`TILE`] rows, top to bottom; tiles
+    /// at the right and bottom edges are smaller.
+    Tiles { width: usize },
+}
+
+/// Calls `f` with the ray indices of each packet of `len` rays grouped as `grouping`.
+pub(crate) fn for_each_group(len: usize, grouping: Grouping, mut f: impl FnMut(&[usize])) {
     let mut idx = [0usize; SIZE];
-    for y0 in (0..rows).step_by(TILE) {
-        for x0 in (0..width).step_by(TILE) {
-            let mut n = 0;
-            for y in y0..(y0 + TILE).min(rows) {
-                for x in x0..(x0 + TILE).min(width) {
-                    let i = y * width + x;
-                    if i < len {
-                        idx[n] = i;
-                        n += 1;
+    match grouping {
+        Grouping::Runs => {
+            for start in (0..len).step_by(SIZE) {
+                let n = SIZE.min(len - start);
+                for (k, i) in idx[..n].iter_mut().enumerate() {
+                    *i = start + k;
+                }
+                f(&idx[..n]);
+            }
+        }
+        Grouping::Tiles { width } => {
+            let width = width.max(1);
+            let rows = len.div_ceil(width);
+            for y0 in (0..rows).step_by(TILE) {
+                for x0 in (0..width).step_by(TILE) {
+                    let mut n = 0;
+                    for y in y0..(y0 + TILE).min(rows) {
+                        for x in x0..(x0 + TILE).min(width) {
+                            let i = y * width + x;
+                            if i < len {
+                                idx[n] = i;
+                                n += 1;
+                            }
+                        }
+                    }
+                    if n > 0 {
+                        f(&idx[..n]);
                     }
                 }
-            }
-            if n > 0 {
-                f(&idx[..n]);
             }
         }
     }
