@@ -664,3 +664,60 @@ fn ray_tracer_settings_are_read_and_checked() {
     let scene = Scene { materials: vec![Material::default()], ..Default::default() };
     assert!(lambert::render(&scene, &rt(8, 8)).unwrap_err().to_string().contains("camera"));
 }
+
+#[test]
+fn tile_packets_find_the_single_ray_hits() {
+    // The busy scene (meshes, shapes, a plane, mirror and glass) plus rotated and scaled
+    // instances, through a pinhole camera: each 4×4 tile of primary rays as one packet gives
+    // the hits of ray-by-ray queries (object, primitive, t), with every bounding volume.
+    use lambert::trace::accel::packet::{Spans, SIZE};
+    use lambert::trace::camera::CameraRays;
+    let mut s = busy_scene();
+    let m = s.add_material(Material::default());
+    let id = s.add_mesh(Shape::Sphere { center: Vec3::ZERO, radius: 0.4 }.tessellate());
+    for i in 0..4 {
+        let t = Transform::translate(Vec3::new(i as f32 - 1.5, 2.2, -1.0))
+            * Transform::rotate_axis(Vec3::new(1.0, 1.0, 0.0), 0.3 * i as f32).unwrap()
+            * Transform::scale(Vec3::new(1.0 + 0.3 * i as f32, 1.0, 0.7)).unwrap();
+        s.add_object(format!("instance {i}"), Geometry::Mesh(id), t, m);
+    }
+    let cam = &s.cameras[0];
+    let (w, h) = (64, 48);
+    let rays = CameraRays::new(cam, w, h);
+    for bv in BoundingVolumeKind::ALL {
+        let ts = TraceScene::build(&s, AccelKind::Bvh, bv);
+        let (mut stats, mut single) = (TraceStats::default(), TraceStats::default());
+        let (mut hits, mut packets) = (0, 0);
+        for ty in (0..h).step_by(4) {
+            for tx in (0..w).step_by(4) {
+                let mut tile = Vec::new();
+                let mut spans = Spans::uniform(0.0, 0.0);
+                for (k, (x, y)) in (ty..ty + 4).flat_map(|y| (tx..tx + 4).map(move |x| (x, y))).enumerate() {
+                    let (r, t0, t1) = rays.ray(x as f32 + 0.5, y as f32 + 0.5);
+                    (spans.tmin[k], spans.tmax[k]) = (t0, t1);
+                    tile.push(r);
+                }
+                let order: Vec<usize> = (0..SIZE).collect();
+                let mut out = vec![None; SIZE];
+                // Tiles whose rays straddle a direction sign cannot be frusta (the renderer
+                // traces those ray by ray).
+                if !ts.intersect_packet(&tile, &order, &spans, &mut out, &mut stats) {
+                    continue;
+                }
+                packets += 1;
+                for (k, r) in tile.iter().enumerate() {
+                    let want = ts.intersect(r, spans.tmin[k], spans.tmax[k], &mut single);
+                    let key = |h: &lambert::trace::Hit| (h.object, h.primitive, h.t);
+                    assert_eq!(want.as_ref().map(key), out[k].as_ref().map(key), "{bv:?} ray {r:?}");
+                    hits += want.is_some() as usize;
+                }
+            }
+        }
+        assert!(packets * 10 > (w as usize / 4) * (h as usize / 4) * 8, "{bv:?}: only {packets} tiles were packets");
+        assert!(hits > w as usize * h as usize / 4, "{bv:?}: only {hits} hits");
+        assert!(
+            stats.traversal.nodes_visited < single.traversal.nodes_visited,
+            "{bv:?}: packets did not share node tests"
+        );
+    }
+}

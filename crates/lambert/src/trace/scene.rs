@@ -11,6 +11,7 @@
 //!   ([`crate::trace::bounds`]) tested before the object's own intersection; the statistics
 //!   count how many object tests it saved.
 
+use super::accel::packet::{Spans, SIZE as PACKET};
 use super::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
 use super::bounds::{BoundingVolume, BoundingVolumeKind};
 use super::hit::Hit;
@@ -314,6 +315,91 @@ impl<'a> TraceScene<'a> {
         *stats += inner;
         let (o, h) = top_best.or(best)?;
         Some(self.hit_details(o, ray, h))
+    }
+
+    /// The nearest hits of a packet of rays `rays[idx[k]]` (at most [`PACKET`], one origin,
+    /// such as a tile of primary rays), each within its span `spans` (by position k), into
+    /// `out[idx[k]]`: the top level and the meshes are traversed as frustum packets
+    /// ([`super::accel::packet`]), shapes and bounding volumes ray by ray. The hits are those
+    /// of [`TraceScene::intersect`], up to the choice between surfaces hit at exactly the same
+    /// t. False (and `out` untouched) when the rays cannot form a packet or the top level is
+    /// not a BVH: trace them one by one.
+    pub fn intersect_packet(
+        &self,
+        rays: &[Ray],
+        idx: &[usize],
+        spans: &Spans,
+        out: &mut [Option<Hit>],
+        stats: &mut TraceStats,
+    ) -> bool {
+        let n = idx.len().min(PACKET);
+        let mut best: [Option<(u32, LocalHit)>; PACKET] = [None; PACKET];
+        let mut inner = TraceStats::default();
+        let ray = |k: usize| &rays[idx[k]];
+        let ok = self.top.packet_closest(rays, &idx[..n], spans, &mut stats.traversal, |prim, lanes, tfar| {
+            let o = self.top_objects[prim as usize];
+            let obj = &self.objects[o as usize];
+            // The bounding volume, ray by ray.
+            let mut pass = 0u32;
+            for k in (0..n).filter(|k| lanes & (1 << k) != 0) {
+                if Self::volume_passes(obj, ray(k), spans.tmin[k], tfar[k], &mut inner) {
+                    pass |= 1 << k;
+                }
+            }
+            if pass == 0 {
+                return;
+            }
+            match &obj.geometry {
+                ObjectGeometry::Mesh(id) => {
+                    let Some(m) = self.meshes[*id as usize].as_ref() else { return };
+                    // The rays in object space (one origin still) and their current spans.
+                    let mut local = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
+                    let mut lanes_of = [0usize; PACKET];
+                    let mut sub = Spans::uniform(0.0, 0.0);
+                    let mut count = 0;
+                    for k in (0..n).filter(|k| pass & (1 << k) != 0) {
+                        local[count] = self.object_ray(obj, ray(k));
+                        lanes_of[count] = k;
+                        (sub.tmin[count], sub.tmax[count]) = (spans.tmin[k], tfar[k]);
+                        count += 1;
+                    }
+                    let order: [usize; PACKET] = std::array::from_fn(|i| i);
+                    let mut hits = [None; PACKET];
+                    m.accel.closest_of_packet(&local[..count], &order[..count], &sub, &mut hits, &mut inner.traversal);
+                    for (h, &k) in hits[..count].iter().zip(&lanes_of) {
+                        if let Some(h) = h.filter(|h| h.t < tfar[k]) {
+                            tfar[k] = h.t;
+                            best[k] = Some((o, LocalHit::Triangle(h)));
+                        }
+                    }
+                }
+                ObjectGeometry::Shape(shape) => {
+                    for k in (0..n).filter(|k| pass & (1 << k) != 0) {
+                        let r = self.object_ray(obj, ray(k));
+                        if let Some(h) = intersect_shape(shape, &r, spans.tmin[k], tfar[k]) {
+                            tfar[k] = h.t;
+                            best[k] = Some((o, LocalHit::Shape(h)));
+                        }
+                    }
+                }
+            }
+        });
+        if !ok {
+            return false;
+        }
+        *stats += inner;
+        for (k, b) in best[..n].iter_mut().enumerate() {
+            let r = ray(k);
+            let mut t_far = b.as_ref().map_or(spans.tmax[k], |(_, h)| h.t());
+            for &o in &self.unbounded {
+                if let Some(h) = self.intersect_object(o, r, spans.tmin[k], t_far, stats) {
+                    t_far = h.t();
+                    *b = Some((o, h));
+                }
+            }
+            out[idx[k]] = b.map(|(o, h)| self.hit_details(o, r, h));
+        }
+        true
     }
 
     /// Whether anything is hit with `tmin < t < tmax` (early exit).

@@ -222,6 +222,32 @@ impl Accel {
         }
     }
 
+    /// Closest-hit traversal for a packet of rays `rays[idx[k]]` with one origin, within
+    /// their `spans` (the BVH only): `hit(prim, lanes, tfar)` is called for the candidates,
+    /// with the bit mask of the packet positions whose rays may hit `prim`, and lowers
+    /// `tfar[k]` to any closer hit it finds for ray k. False (nothing called) when the
+    /// structure is not a BVH or the rays cannot form a packet: trace them one by one.
+    pub(crate) fn packet_closest(
+        &self,
+        rays: &[Ray],
+        idx: &[usize],
+        spans: &packet::Spans,
+        stats: &mut TraversalStats,
+        mut hit: impl FnMut(u32, u32, &mut [f32; packet::SIZE]),
+    ) -> bool {
+        let Imp::Bvh(b) = &self.imp else { return false };
+        let order = b.order();
+        let mut tested = 0;
+        let ok = packet::closest_leaves(b, rays, idx, spans, stats, |first, count, lanes, tfar| {
+            for &prim in &order[first as usize..(first + count) as usize] {
+                tested += 1;
+                hit(prim, lanes, tfar);
+            }
+        });
+        stats.prims_tested += tested;
+        ok
+    }
+
     /// Heap bytes of the structure.
     pub fn memory_bytes(&self) -> usize {
         std::mem::size_of::<Self>() + self.imp.memory_bytes()
@@ -473,7 +499,7 @@ impl TriangleAccel {
         };
         let target = packet::Target { bvh, blocks: &self.blocks };
         packet::for_each_group(rays.len().min(out.len()), grouping, |idx| {
-            if !packet::closest(target, rays, idx, tmin, tmax, out, stats) {
+            if !packet::closest(target, rays, idx, &packet::Spans::uniform(tmin, tmax), out, stats) {
                 for &i in idx {
                     out[i] = self.intersect(&rays[i], tmin, tmax, stats);
                 }
@@ -496,12 +522,33 @@ impl TriangleAccel {
         };
         let target = packet::Target { bvh, blocks: &self.blocks };
         packet::for_each_group(rays.len().min(out.len()), grouping, |idx| {
-            if !packet::occluded(target, rays, idx, tmin, tmax, out, stats) {
+            if !packet::occluded(target, rays, idx, &packet::Spans::uniform(tmin, tmax), out, stats) {
                 for &i in idx {
                     out[i] = self.occluded(&rays[i], tmin, tmax, stats);
                 }
             }
         });
+    }
+
+    /// Closest hits of the rays `rays[idx[k]]` (at most [`packet::SIZE`], within their
+    /// `spans`) into `out[idx[k]]`: one frustum packet with the BVH when they share an origin
+    /// and direction signs, ray by ray otherwise.
+    pub(crate) fn closest_of_packet(
+        &self,
+        rays: &[Ray],
+        idx: &[usize],
+        spans: &packet::Spans,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        if let Imp::Bvh(bvh) = &self.imp {
+            if packet::closest(packet::Target { bvh, blocks: &self.blocks }, rays, idx, spans, out, stats) {
+                return;
+            }
+        }
+        for (k, &i) in idx.iter().enumerate() {
+            out[i] = self.intersect(&rays[i], spans.tmin[k], spans.tmax[k], stats);
+        }
     }
 
     /// Heap bytes of the structure, the triangle copies included.

@@ -53,6 +53,37 @@ struct Entry {
     t: f32,
 }
 
+/// Each packet ray's parameter interval, by position in the packet.
+#[derive(Clone, Copy, Debug)]
+pub struct Spans {
+    /// The rays' lower bounds.
+    pub tmin: [f32; SIZE],
+    /// The rays' upper bounds.
+    pub tmax: [f32; SIZE],
+}
+
+impl Spans {
+    /// The same interval for every ray.
+    pub fn uniform(tmin: f32, tmax: f32) -> Self {
+        Self { tmin: [tmin; SIZE], tmax: [tmax; SIZE] }
+    }
+
+    /// The smallest tmin of the first `n` rays, and their tmin four rays at a time.
+    fn lower(&self, n: usize) -> (f32, [Vec4; GROUPS]) {
+        let lo = self.tmin[..n].iter().fold(f32::INFINITY, |m, &t| m.min(t));
+        (lo, std::array::from_fn(|g| Vec4::from_slice(&self.tmin[4 * g..4 * g + 4])))
+    }
+
+    /// The tmax of the first `n` rays four at a time; later lanes −∞ (done).
+    fn upper(&self, n: usize) -> [Vec4; GROUPS] {
+        std::array::from_fn(|g| {
+            Vec4::from_array(std::array::from_fn(
+                |l| if 4 * g + l < n { self.tmax[4 * g + l] } else { f32::NEG_INFINITY },
+            ))
+        })
+    }
+}
+
 /// The triangles packets are traced against: the BVH and its leaves' blocks.
 #[derive(Clone, Copy)]
 pub(crate) struct Target<'a> {
@@ -184,9 +215,9 @@ impl Frustum {
     /// The rays of group `g` that enter the box of `planes` within (tmin, their own hit
     /// distance): exactly the single-ray slab test.
     #[inline(always)]
-    fn enters(&self, planes: &[Vec4; 6], g: usize, tmin: f32, tfar: Vec4) -> u32 {
+    fn enters(&self, planes: &[Vec4; 6], g: usize, tmin: Vec4, tfar: Vec4) -> u32 {
         let inv = &self.inv4[g];
-        let tn = (planes[0] * inv[0]).max(planes[2] * inv[1]).max((planes[4] * inv[2]).max(Vec4::splat(tmin)));
+        let tn = (planes[0] * inv[0]).max(planes[2] * inv[1]).max((planes[4] * inv[2]).max(tmin));
         let tf = (planes[1] * inv[0]).min(planes[3] * inv[1]).min((planes[5] * inv[2]).min(tfar)) * ROBUST;
         tn.cmple(tf).bitmask()
     }
@@ -280,14 +311,13 @@ fn traverse_n<const STACK: usize>(
     stats.nodes_visited += visited;
 }
 
-/// Closest hits of the rays `rays[idx[k]]` (at most [`SIZE`]) into `out[idx[k]]`; false
-/// (and `out` untouched) when they cannot be traced as a packet.
+/// Closest hits of the rays `rays[idx[k]]` (at most [`SIZE`]) within their `spans` into
+/// `out[idx[k]]`; false (and `out` untouched) when they cannot be traced as a packet.
 pub(crate) fn closest(
     target: Target,
     rays: &[Ray],
     idx: &[usize],
-    tmin: f32,
-    tmax: f32,
+    spans: &Spans,
     out: &mut [Option<TriangleHit>],
     stats: &mut TraversalStats,
 ) -> bool {
@@ -296,18 +326,15 @@ pub(crate) fn closest(
     let n = f.n;
     let mut best: [Option<TriangleHit>; SIZE] = [None; SIZE];
     if !bvh.nodes.is_empty() {
-        // Lanes past the last ray start done (−∞).
-        let mut tfar = [Vec4::splat(tmax); GROUPS];
-        for i in n..SIZE {
-            tfar[i / 4][i % 4] = f32::NEG_INFINITY;
-        }
+        let (tmin, tmin4) = spans.lower(n);
+        let mut tfar = spans.upper(n);
         let mut tested = 0u64;
         let mut tri: [Option<RayTri>; SIZE] = [None; SIZE];
         traverse(bvh, &f, tmin, &mut tfar, stats, |f, node, slot, first, count, tfar| {
             let leaf = &blocks[first as usize..(first + count) as usize];
             let planes = f.leaf_planes(node, slot);
             for (g, tf) in tfar.iter_mut().enumerate() {
-                let mut m = f.enters(&planes, g, tmin, *tf);
+                let mut m = f.enters(&planes, g, tmin4[g], *tf);
                 while m != 0 {
                     let l = m.trailing_zeros() as usize;
                     m &= m - 1;
@@ -315,7 +342,7 @@ pub(crate) fn closest(
                     let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[idx[i]]));
                     for block in leaf {
                         tested += block.valid().count_ones() as u64;
-                        if let Some((lane, h)) = rt.intersect4(block, tmin, tf[l]) {
+                        if let Some((lane, h)) = rt.intersect4(block, spans.tmin[i], tf[l]) {
                             tf[l] = h.t;
                             best[i] = Some(TriangleHit { t: h.t, prim: block.prim[lane], b1: h.b1, b2: h.b2 });
                         }
@@ -332,14 +359,13 @@ pub(crate) fn closest(
     true
 }
 
-/// Any-hit answers of the rays `rays[idx[k]]` (at most [`SIZE`]) into `out[idx[k]]`; false
-/// (and `out` untouched) when they cannot be traced as a packet.
+/// Any-hit answers of the rays `rays[idx[k]]` (at most [`SIZE`]) within their `spans` into
+/// `out[idx[k]]`; false (and `out` untouched) when they cannot be traced as a packet.
 pub(crate) fn occluded(
     target: Target,
     rays: &[Ray],
     idx: &[usize],
-    tmin: f32,
-    tmax: f32,
+    spans: &Spans,
     out: &mut [bool],
     stats: &mut TraversalStats,
 ) -> bool {
@@ -348,10 +374,8 @@ pub(crate) fn occluded(
     let n = f.n;
     let mut hit = [false; SIZE];
     if !bvh.nodes.is_empty() {
-        let mut tfar = [Vec4::splat(tmax); GROUPS];
-        for i in n..SIZE {
-            tfar[i / 4][i % 4] = f32::NEG_INFINITY;
-        }
+        let (tmin, tmin4) = spans.lower(n);
+        let mut tfar = spans.upper(n);
         let mut left = n;
         let mut tested = 0u64;
         let mut tri: [Option<RayTri>; SIZE] = [None; SIZE];
@@ -359,7 +383,7 @@ pub(crate) fn occluded(
             let leaf = &blocks[first as usize..(first + count) as usize];
             let planes = f.leaf_planes(node, slot);
             for (g, tf) in tfar.iter_mut().enumerate() {
-                let mut m = f.enters(&planes, g, tmin, *tf);
+                let mut m = f.enters(&planes, g, tmin4[g], *tf);
                 while m != 0 {
                     let l = m.trailing_zeros() as usize;
                     m &= m - 1;
@@ -367,7 +391,7 @@ pub(crate) fn occluded(
                     let rt = tri[i].get_or_insert_with(|| RayTri::new(&rays[idx[i]]));
                     for block in leaf {
                         tested += block.valid().count_ones() as u64;
-                        if rt.intersect4(block, tmin, tmax).is_some() {
+                        if rt.intersect4(block, spans.tmin[i], spans.tmax[i]).is_some() {
                             // Done: −∞ fails every later box test.
                             hit[i] = true;
                             tf[l] = f32::NEG_INFINITY;
@@ -384,5 +408,37 @@ pub(crate) fn occluded(
     for (&i, h) in idx.iter().zip(&hit) {
         out[i] = *h;
     }
+    true
+}
+
+/// Closest-hit traversal of a BVH over any primitives for the rays `rays[idx[k]]` within
+/// their `spans`: `hit(first, count, lanes, tfar)` is called for each leaf (leaf-order range
+/// `first .. first + count`) with the bit mask of the packet positions whose rays enter its
+/// box, and lowers `tfar[k]` to any closer hit it finds for ray k. False (nothing called)
+/// when the rays cannot be traced as a packet.
+pub(crate) fn closest_leaves(
+    bvh: &Bvh,
+    rays: &[Ray],
+    idx: &[usize],
+    spans: &Spans,
+    stats: &mut TraversalStats,
+    mut hit: impl FnMut(u32, u32, u32, &mut [f32; SIZE]),
+) -> bool {
+    let Some(f) = Frustum::new(rays, idx) else { return false };
+    if bvh.nodes.is_empty() {
+        return true;
+    }
+    let (tmin, tmin4) = spans.lower(f.n);
+    let mut tfar = spans.upper(f.n);
+    traverse(bvh, &f, tmin, &mut tfar, stats, |f, node, slot, first, count, tfar| {
+        let planes = f.leaf_planes(node, slot);
+        let lanes = (0..GROUPS).fold(0, |m, g| m | f.enters(&planes, g, tmin4[g], tfar[g]) << (4 * g));
+        if lanes != 0 {
+            let mut flat: [f32; SIZE] = std::array::from_fn(|i| tfar[i / 4][i % 4]);
+            hit(first, count, lanes, &mut flat);
+            *tfar = std::array::from_fn(|g| Vec4::from_slice(&flat[4 * g..4 * g + 4]));
+        }
+        true
+    });
     true
 }

@@ -41,8 +41,16 @@
 //! `overdraw` is 1 where a primary ray hit (a ray tracer paints each sample once) and
 //! `depth_precision` is +∞ (there is no depth buffer).
 //!
-//! Rows of pixels are rendered in parallel; every pixel is a pure function of the scene and
-//! settings, so the image is bit-identical for any thread count.
+//! Primary rays: the image is cut into 4×4-pixel tiles, and each sample index of a tile's
+//! pixels goes through the scene as one frustum packet ([`TraceScene::intersect_packet`]),
+//! which finds the hits ray-by-ray queries would (tiles whose rays straddle a direction
+//! sign, and non-BVH accelerators, are traced ray by ray). When the `traversal_cost` output
+//! is asked for, every primary ray is traced alone, so the heat map shows each ray's own
+//! cost; the `--stats` node counts then count per ray, otherwise per packet. Shadow,
+//! reflection and refraction rays are traced one by one.
+//!
+//! Bands of four rows are rendered in parallel; every pixel is a pure function of the scene
+//! and settings, so the image is bit-identical for any thread count.
 
 use crate::film::{Film, PixelSample};
 use crate::geometry::Ray;
@@ -50,9 +58,10 @@ use crate::math::{Mat4, Vec3};
 use crate::render::Progress;
 use crate::sampling::sample_offsets;
 use crate::scene::{Light, Material, Scene};
-use crate::settings::{RenderSettings, SamplePattern};
+use crate::settings::{Aov, RenderSettings, SamplePattern};
 use crate::shading::optics::{fresnel_dielectric, reflect, refract};
 use crate::shading::{illuminate, Occluder, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
+use crate::trace::accel::packet::{Spans, SIZE as PACKET, TILE};
 use crate::trace::camera::CameraRays;
 use crate::trace::hit::Hit;
 use crate::trace::scene::{TraceScene, TraceStats};
@@ -278,57 +287,83 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
     let want_aovs = !settings.aovs.is_empty();
     let done = AtomicU64::new(0);
 
-    let rows: Vec<(Vec<Vec3>, Vec<PixelSample>, TraceStats)> = (0..height)
+    // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one sample
+    // index at a time), unless the traversal-cost output asks for each ray's own cost.
+    let packets = !settings.aovs.contains(&Aov::TraversalCost);
+    let offsets_of = |x: usize, y: usize| -> Cow<[[f32; 2]]> {
+        if shared {
+            Cow::Borrowed(&shared_offsets)
+        } else {
+            Cow::Owned(snapped(sample_offsets(settings.sample_pattern, spp, settings.seed, x as u32, y as u32)))
+        }
+    };
+    let bands: Vec<(Vec<Vec3>, Vec<PixelSample>, TraceStats)> = (0..height.div_ceil(TILE))
         .into_par_iter()
-        .map(|y| {
-            let mut row_stats = TraceStats::default();
-            let mut colors = Vec::with_capacity(width);
-            let mut samples = Vec::with_capacity(if want_aovs { width } else { 0 });
-            for x in 0..width {
-                let offsets: Cow<[[f32; 2]]> = if shared {
-                    Cow::Borrowed(&shared_offsets)
-                } else {
-                    Cow::Owned(snapped(sample_offsets(settings.sample_pattern, spp, settings.seed, x as u32, y as u32)))
-                };
-                let rep = nearest_centre(&offsets);
-                let inv = 1.0 / offsets.len() as f32;
-                let mut acc = PixelSample::background(Vec3::ZERO);
-                let (mut c, mut nw, mut nc, mut albedo, mut cost) =
-                    (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 0.0);
-                for (s, o) in offsets.iter().enumerate() {
-                    let smp = primary_sample(
-                        &integrator,
-                        &rays,
-                        &clip_from_world,
-                        &camera_from_world,
-                        x as f32 + o[0],
-                        y as f32 + o[1],
-                        &mut row_stats,
-                    );
-                    cost += smp.traversal_cost;
-                    c += smp.color;
-                    nw += smp.n_world;
-                    nc += smp.n_camera;
-                    albedo += smp.albedo;
-                    if s == rep {
-                        acc = smp;
+        .map(|band| {
+            let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
+            let mut band_stats = TraceStats::default();
+            let mut colors = vec![Vec3::ZERO; (y1 - y0) * width];
+            let mut samples = vec![PixelSample::background(Vec3::ZERO); if want_aovs { colors.len() } else { 0 }];
+            for x0 in (0..width).step_by(TILE) {
+                let pixels: Vec<(usize, usize)> =
+                    (y0..y1).flat_map(|y| (x0..(x0 + TILE).min(width)).map(move |x| (x, y))).collect();
+                let offsets: Vec<Cow<[[f32; 2]]>> = pixels.iter().map(|&(x, y)| offsets_of(x, y)).collect();
+                let mut acc = vec![PixelSum::default(); pixels.len()];
+                let most = offsets.iter().map(|o| o.len()).max().unwrap_or(0);
+                for s in 0..most {
+                    // This sample's rays of the tile's pixels.
+                    let mut idx = [0usize; PACKET];
+                    let mut spans = Spans::uniform(0.0, 0.0);
+                    let mut tile_rays = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
+                    let mut n = 0;
+                    for (p, (&(x, y), o)) in pixels.iter().zip(&offsets).enumerate() {
+                        if let Some(o) = o.get(s) {
+                            let (ray, tmin, tmax) = rays.ray(x as f32 + o[0], y as f32 + o[1]);
+                            (tile_rays[n], spans.tmin[n], spans.tmax[n], idx[n]) = (ray, tmin, tmax, p);
+                            n += 1;
+                        }
+                    }
+                    let order: [usize; PACKET] = std::array::from_fn(|i| i);
+                    let mut hits = [None; PACKET];
+                    let traced = packets
+                        && ts.intersect_packet(&tile_rays[..n], &order[..n], &spans, &mut hits, &mut band_stats);
+                    for k in 0..n {
+                        let (p, ray) = (idx[k], &tile_rays[k]);
+                        let (hit, cost) = if traced {
+                            (hits[k].take(), 0.0)
+                        } else {
+                            let mut primary = TraceStats::default();
+                            let hit = ts.intersect(ray, spans.tmin[k], spans.tmax[k], &mut primary);
+                            band_stats += primary;
+                            (hit, primary.cost() as f32)
+                        };
+                        let smp = primary_sample(
+                            &integrator,
+                            &clip_from_world,
+                            &camera_from_world,
+                            ray,
+                            hit,
+                            cost,
+                            &mut band_stats,
+                        );
+                        acc[p].add(smp, s == nearest_centre(&offsets[p]));
                     }
                 }
-                colors.push(c * inv);
-                if want_aovs {
-                    acc.color = c * inv;
-                    acc.n_world = nw * inv;
-                    acc.n_camera = nc * inv;
-                    acc.albedo = albedo * inv;
-                    acc.traversal_cost = cost;
-                    samples.push(acc);
+                for ((&(x, y), a), o) in pixels.iter().zip(acc).zip(&offsets) {
+                    let at = (y - y0) * width + x;
+                    let (color, sample) = a.resolve(o.len());
+                    colors[at] = color;
+                    if want_aovs {
+                        samples[at] = sample;
+                    }
                 }
             }
-            let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+            let d = done.fetch_add((y1 - y0) as u64, Ordering::Relaxed) + (y1 - y0) as u64;
             progress.advance(d, height as u64);
-            (colors, samples, row_stats)
+            (colors, samples, band_stats)
         })
         .collect();
+    let rows = bands;
 
     let mut total = TraceStats::default();
     let mut color = Vec::with_capacity(width * height);
@@ -371,25 +406,58 @@ fn nearest_centre(offsets: &[[f32; 2]]) -> usize {
     (0..offsets.len()).min_by_key(|&s| d(&offsets[s])).unwrap_or(0)
 }
 
-/// Traces one primary sample at window position (x, y).
+/// The sums of one pixel's samples, and the sample nearest its centre (whose depth and ids
+/// the pixel reports).
+#[derive(Clone, Copy, Default)]
+struct PixelSum {
+    color: Vec3,
+    n_world: Vec3,
+    n_camera: Vec3,
+    albedo: Vec3,
+    cost: f32,
+    rep: Option<PixelSample>,
+}
+
+impl PixelSum {
+    fn add(&mut self, smp: PixelSample, nearest_centre: bool) {
+        self.color += smp.color;
+        self.n_world += smp.n_world;
+        self.n_camera += smp.n_camera;
+        self.albedo += smp.albedo;
+        self.cost += smp.traversal_cost;
+        if nearest_centre {
+            self.rep = Some(smp);
+        }
+    }
+
+    /// The pixel's colour (the mean of `count` samples) and its AOV record: the mean colour,
+    /// normals and albedo, the summed traversal cost, the rest from the central sample.
+    fn resolve(self, count: usize) -> (Vec3, PixelSample) {
+        let inv = 1.0 / count.max(1) as f32;
+        let mut s = self.rep.unwrap_or_else(|| PixelSample::background(Vec3::ZERO));
+        s.color = self.color * inv;
+        s.n_world = self.n_world * inv;
+        s.n_camera = self.n_camera * inv;
+        s.albedo = self.albedo * inv;
+        s.traversal_cost = self.cost;
+        (s.color, s)
+    }
+}
+
+/// The primary sample of `ray` given its nearest hit (and the traversal cost of finding it).
 fn primary_sample(
     w: &Whitted,
-    rays: &CameraRays,
     clip_from_world: &Mat4,
     camera_from_world: &Mat4,
-    x: f32,
-    y: f32,
+    ray: &Ray,
+    hit: Option<Hit>,
+    cost: f32,
     stats: &mut TraceStats,
 ) -> PixelSample {
-    let (ray, tmin, tmax) = rays.ray(x, y);
-    let mut primary = TraceStats::default();
-    let hit = w.scene.intersect(&ray, tmin, tmax, &mut primary);
-    *stats += primary;
-    let cost = primary.cost() as f32;
     let Some(hit) = hit else {
         return PixelSample { traversal_cost: cost, ..PixelSample::background(w.background) };
     };
-    let color = w.shade(&hit, &ray, 0, Media::default(), stats);
+    let color = w.shade(&hit, ray, 0, Media::default(), stats);
     let (n, material) = w.normal(&hit, ray.dir);
     let clip = *clip_from_world * hit.point.extend(1.0);
     let p_eye = camera_from_world.transform_point3(hit.point);
