@@ -324,6 +324,9 @@ impl<'a> TraceScene<'a> {
     /// of [`TraceScene::intersect`], up to the choice between surfaces hit at exactly the same
     /// t. False (and `out` untouched) when the rays cannot form a packet or the top level is
     /// not a BVH: trace them one by one.
+    ///
+    /// # Panics
+    /// When an index of `idx` is out of range of `rays` or `out` (a caller's bug, not input).
     pub fn intersect_packet(
         &self,
         rays: &[Ray],

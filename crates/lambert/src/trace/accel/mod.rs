@@ -484,8 +484,7 @@ impl TriangleAccel {
         self.occluded_grouped(rays, packet::Grouping::Tiles { width }, (tmin, tmax), out, stats);
     }
 
-    /// Closest hits in packets grouped as `grouping` (ray by ray without a BVH, and for the
-    /// packets that cannot be frusta).
+    /// Closest hits in packets grouped as `grouping` (see [`TriangleAccel::grouped`]).
     fn closest_grouped(
         &self,
         rays: &[Ray],
@@ -494,21 +493,18 @@ impl TriangleAccel {
         out: &mut [Option<TriangleHit>],
         stats: &mut TraversalStats,
     ) {
-        let Imp::Bvh(bvh) = &self.imp else {
-            return self.intersect_into(rays, tmin, tmax, out, stats);
-        };
-        let target = packet::Target { bvh, blocks: &self.blocks };
-        packet::for_each_group(rays.len().min(out.len()), grouping, |idx| {
-            if !packet::closest(target, rays, idx, &packet::Spans::uniform(tmin, tmax), out, stats) {
-                for &i in idx {
-                    out[i] = self.intersect(&rays[i], tmin, tmax, stats);
-                }
-            }
-        });
+        self.grouped(
+            rays,
+            grouping,
+            out,
+            stats,
+            packet::closest,
+            |r, s| self.intersect(r, tmin, tmax, s),
+            (tmin, tmax),
+        );
     }
 
-    /// Any-hit answers in packets grouped as `grouping` (see
-    /// [`TriangleAccel::closest_grouped`]).
+    /// Any-hit answers in packets grouped as `grouping` (see [`TriangleAccel::grouped`]).
     fn occluded_grouped(
         &self,
         rays: &[Ray],
@@ -517,14 +513,44 @@ impl TriangleAccel {
         out: &mut [bool],
         stats: &mut TraversalStats,
     ) {
+        self.grouped(
+            rays,
+            grouping,
+            out,
+            stats,
+            packet::occluded,
+            |r, s| self.occluded(r, tmin, tmax, s),
+            (tmin, tmax),
+        );
+    }
+
+    /// One query over `rays` in packets grouped as `grouping`, all within (tmin, tmax):
+    /// `packet` for each group with the BVH, `single` ray by ray without one and for the
+    /// groups that cannot be frusta.
+    #[allow(clippy::too_many_arguments)] // a private helper: two queries' parts
+    fn grouped<T>(
+        &self,
+        rays: &[Ray],
+        grouping: packet::Grouping,
+        out: &mut [T],
+        stats: &mut TraversalStats,
+        packet: impl Fn(packet::Target, &[Ray], &[usize], &packet::Spans, &mut [T], &mut TraversalStats) -> bool,
+        single: impl Fn(&Ray, &mut TraversalStats) -> T,
+        (tmin, tmax): (f32, f32),
+    ) {
+        let n = rays.len().min(out.len());
         let Imp::Bvh(bvh) = &self.imp else {
-            return self.occluded_into(rays, tmin, tmax, out, stats);
+            for (r, o) in rays[..n].iter().zip(out.iter_mut()) {
+                *o = single(r, stats);
+            }
+            return;
         };
         let target = packet::Target { bvh, blocks: &self.blocks };
-        packet::for_each_group(rays.len().min(out.len()), grouping, |idx| {
-            if !packet::occluded(target, rays, idx, &packet::Spans::uniform(tmin, tmax), out, stats) {
+        let spans = packet::Spans::uniform(tmin, tmax);
+        packet::for_each_group(n, grouping, |idx| {
+            if !packet(target, rays, idx, &spans, out, stats) {
                 for &i in idx {
-                    out[i] = self.occluded(&rays[i], tmin, tmax, stats);
+                    out[i] = single(&rays[i], stats);
                 }
             }
         });

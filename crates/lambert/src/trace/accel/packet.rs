@@ -361,6 +361,9 @@ pub(crate) fn closest(
 
 /// Any-hit answers of the rays `rays[idx[k]]` (at most [`SIZE`]) within their `spans` into
 /// `out[idx[k]]`; false (and `out` untouched) when they cannot be traced as a packet.
+///
+/// Its leaf loop is [`closest`]'s with a different action on a hit; sharing it through a
+/// closure measured 3 % slower on the benchmark, so the two stay written out.
 pub(crate) fn occluded(
     target: Target,
     rays: &[Ray],

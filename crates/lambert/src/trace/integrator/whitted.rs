@@ -309,6 +309,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                     (y0..y1).flat_map(|y| (x0..(x0 + TILE).min(width)).map(move |x| (x, y))).collect();
                 let offsets: Vec<Cow<[[f32; 2]]>> = pixels.iter().map(|&(x, y)| offsets_of(x, y)).collect();
                 let mut acc = vec![PixelSum::default(); pixels.len()];
+                let central: Vec<usize> = offsets.iter().map(|o| nearest_centre(o)).collect();
                 let most = offsets.iter().map(|o| o.len()).max().unwrap_or(0);
                 for s in 0..most {
                     // This sample's rays of the tile's pixels.
@@ -346,7 +347,7 @@ pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress)
                             cost,
                             &mut band_stats,
                         );
-                        acc[p].add(smp, s == nearest_centre(&offsets[p]));
+                        acc[p].add(smp, s == central[p]);
                     }
                 }
                 for ((&(x, y), a), o) in pixels.iter().zip(acc).zip(&offsets) {
