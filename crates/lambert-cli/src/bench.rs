@@ -1,5 +1,5 @@
 //! `lambert bench`: times the rasterizer on the peers' benchmark scenes
-//! (`lambert::testing::benchmark_scene`) or on any model framed like them, and prints
+//! (`lambert_bench::benchmark_scene`) or on any model framed like them, and prints
 //! machine-readable `RESULT` lines beside the peer scripts' (`../shared/bench/peers/`).
 //!
 //! ```text
@@ -10,10 +10,10 @@
 //! ```
 
 use anyhow::{bail, Context};
-use lambert::testing::{
+use lambert::{Prepared, RenderSettings, Scene, Stat, VisibilityKind};
+use lambert_bench::{
     benchmark_scene, displaced_icosphere, framed_benchmark_scene, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS,
 };
-use lambert::{RenderSettings, Scene};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -35,7 +35,7 @@ pub struct BenchArgs {
     pub cull: bool,
     /// Hidden-surface method; for `bsp` the tree is built once (its build time is reported)
     /// and every frame only traverses it, as for a moving camera
-    #[arg(long, default_value = "zbuffer", value_parser = clap::builder::PossibleValuesParser::new(["zbuffer", "painter", "bsp"]))]
+    #[arg(long, default_value = "zbuffer", value_parser = clap::builder::PossibleValuesParser::new(VisibilityKind::NAMES))]
     pub visibility: String,
     /// Worker threads (0 = one per core)
     #[arg(short = 't', long, default_value_t = 0)]
@@ -80,8 +80,7 @@ fn load_timed(path: &Path, repeats: u32) -> anyhow::Result<Scene> {
     let mut model = None;
     for _ in 0..repeats {
         let t = Instant::now();
-        let scene =
-            lambert::scene::load::load_model(path).with_context(|| format!("loading model {}", path.display()))?;
+        let scene = lambert::load_model(path).with_context(|| format!("loading model {}", path.display()))?;
         best = best.min(ms_since(t));
         model = Some(scene);
     }
@@ -116,53 +115,35 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         bail!("--load-only needs a model file for --mesh, not {}", args.mesh);
     }
     let setup_ms = ms_since(t);
-    settings = RenderSettings {
-        width: args.width.unwrap_or(settings.width),
-        height: args.height.unwrap_or(settings.height),
-        threads: args.threads,
-        cull_backfaces: args.cull,
-        visibility: match args.visibility.as_str() {
-            "painter" => lambert::settings::Visibility::Painter,
-            "bsp" => lambert::settings::Visibility::Bsp,
-            _ => lambert::settings::Visibility::ZBuffer,
-        },
-        // Time the algorithm, not its diagnosis.
-        painter_check: false,
-        ..settings
-    };
-    settings.validate().context("bench settings")?;
-    scene.validate().with_context(|| format!("benchmark scene {label}"))?;
+    apply_args(&mut settings, &args).context("bench settings")?;
+    let scene = Prepared::new(scene).with_context(|| format!("benchmark scene {label}"))?;
     if let Some(out) = &args.output {
         lambert::image::io::check_output_path(out).with_context(|| format!("output {}", out.display()))?;
     }
-    let tris = scene.triangle_count();
+    let tris = scene.scene().triangle_count();
     let cull = if args.cull { "cull" } else { "nocull" };
     eprintln!(
         "bench {label}: {tris} triangles, {}x{}, {cull}, threads {}, scene built in {setup_ms:.1} ms",
-        settings.width,
-        settings.height,
+        settings.film.width,
+        settings.film.height,
         if args.threads == 0 { "all".to_string() } else { args.threads.to_string() },
     );
 
-    // BSP: one tree for every frame.
-    let bsp = (settings.visibility == lambert::settings::Visibility::Bsp).then(|| {
-        let b = lambert::raster::SceneBsp::build(&scene, &settings);
-        let st = b.tree.stats();
+    // The prepared scene builds what the frames need once (the BSP tree: one tree for every
+    // frame, as for a moving camera), on this first render.
+    let first = lambert::render(&scene, &settings).context("rendering the preparation frame")?;
+    if args.visibility == "bsp" {
+        let stat = |s: Stat| first.stats.get(s).unwrap_or(f64::NAN);
         println!(
             "RESULT lambert bsp {label} build_ms {:.2} nodes {} depth {} splits {} fragments {}",
-            b.build_ms, st.nodes, st.depth, st.splits, st.fragments
+            stat(Stat::BspBuildMs),
+            stat(Stat::BspNodes),
+            stat(Stat::BspDepth),
+            stat(Stat::BspSplits),
+            stat(Stat::BspFragments)
         );
-        b
-    });
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build().context("thread pool")?;
-    let frame = || -> anyhow::Result<lambert::Film> {
-        Ok(match &bsp {
-            Some(b) => pool.install(|| {
-                lambert::raster::render_view(&scene, &settings, &scene.cameras[0], Some(b), &lambert::render::Silent)
-            })?,
-            None => lambert::render(&scene, &settings)?,
-        })
-    };
+    }
+    let frame = || -> anyhow::Result<lambert::Film> { Ok(lambert::render(&scene, &settings)?) };
     // Warm up, then time each frame.
     for _ in 0..args.warmup {
         frame().context("rendering a warm-up frame")?;
@@ -186,13 +167,29 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     );
 
     if let (Some(out), Some(film)) = (&args.output, &last) {
-        let written = lambert::image::io::write_film(out, film, &settings)
+        let written = lambert::image::io::write_film(out, film, &settings.output)
             .with_context(|| format!("writing {}", out.display()))?;
         for p in written {
             println!("OUTPUT {}", p.display());
         }
     }
     Ok(())
+}
+
+/// The bench's command-line settings over the benchmark's own.
+fn apply_args(settings: &mut RenderSettings, args: &BenchArgs) -> lambert::Result<()> {
+    if let Some(w) = args.width {
+        settings.set("width", w)?;
+    }
+    if let Some(h) = args.height {
+        settings.set("height", h)?;
+    }
+    settings.set("threads", args.threads)?;
+    settings.set("cull_backfaces", args.cull)?;
+    settings.set("visibility", args.visibility.as_str())?;
+    // Time the algorithm, not its diagnosis.
+    settings.set("painter_check", false)?;
+    settings.validate()
 }
 
 #[cfg(test)]

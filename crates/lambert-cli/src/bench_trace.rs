@@ -15,10 +15,10 @@
 //! ```
 
 use anyhow::{bail, Context};
-use lambert::geometry::Ray;
-use lambert::testing::{displaced_icosphere, framed_benchmark_scene, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
-use lambert::trace::accel::bench::{peer_primary_rays, read_npy_i32, world_triangles};
-use lambert::trace::accel::{AccelKind, TraversalStats, TriangleAccel, TriangleHit};
+use lambert::raycast::{AccelKind, TraversalStats, TriangleAccel, TriangleHit, PACKET_TILE};
+use lambert::Ray;
+use lambert_bench::{displaced_icosphere, framed_benchmark_scene, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
+use lambert_bench::{peer_primary_rays, read_npy_i32, world_triangles};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -157,8 +157,7 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
                 bail!("--mesh {}: not sphere_1m, sphere_20k or an existing model file", path.display());
             }
             let t = Instant::now();
-            let model =
-                lambert::scene::load::load_model(path).with_context(|| format!("loading model {}", path.display()))?;
+            let model = lambert::load_model(path).with_context(|| format!("loading model {}", path.display()))?;
             let label = path.file_name().map_or_else(|| "model".into(), |n| n.to_string_lossy().into_owned());
             println!("RESULT lambert load {label} ms {:.1}", ms_since(t));
             let (scene, _) = framed_benchmark_scene(model);
@@ -169,7 +168,7 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
     let tris = indices.len();
     let threads =
         if args.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { args.threads };
-    let (w, h) = (lambert::testing::BENCH_WIDTH, lambert::testing::BENCH_HEIGHT);
+    let (w, h) = (lambert_bench::BENCH_WIDTH, lambert_bench::BENCH_HEIGHT);
     let rays = peer_primary_rays(w, h);
     let nrays = rays.len();
     eprintln!("bench-trace {label}: {tris} triangles, {w}x{h} = {nrays} rays, accel {kind}, {threads} threads");
@@ -207,7 +206,7 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
         }
     };
     // Packets: square tiles of the image, a band of tile rows per work item.
-    let band = w as usize * lambert::trace::accel::packet::TILE;
+    let band = w as usize * PACKET_TILE;
     let closest4 = |r: &[Ray], o: &mut [Option<TriangleHit>], s: &mut TraversalStats| {
         accel.intersect_image_into(r, w as usize, 0.0, f32::INFINITY, o, s);
     };
@@ -306,7 +305,7 @@ mod tests {
 
     #[test]
     fn parallel_queries_fill_every_slot() {
-        let rays = vec![Ray::new(lambert::math::Vec3::ZERO, lambert::math::Vec3::X); 10_000];
+        let rays = vec![Ray::new(lambert::Vec3::ZERO, lambert::Vec3::X); 10_000];
         let mut out = vec![0u32; rays.len()];
         let s = run_queries(&rays, &mut out, 3, CHUNK, |r, o, s| {
             for slot in o.iter_mut().take(r.len()) {

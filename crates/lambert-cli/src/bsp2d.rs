@@ -8,9 +8,8 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use lambert::math::Vec2;
-use lambert::raster::visibility::bsp::{BspSettings, PartitionChoice};
-use lambert::raster::visibility::bsp2d::{random_segments, read_segments, Bsp2dTree};
+use lambert::visibility::{random_segments, read_segments, Bsp2dTree, BspSettings, PartitionChoice};
+use lambert::Vec2;
 use std::path::PathBuf;
 
 /// The most random segments `--random` accepts (the drawing stays readable well below).
@@ -32,7 +31,7 @@ pub struct Bsp2dArgs {
     #[arg(short, long, value_name = "FILE.svg")]
     pub output: PathBuf,
     /// Partition choice: `least-crossing` (the notes' heuristic) or `first-polygon`.
-    #[arg(long, default_value = "least-crossing")]
+    #[arg(long, default_value = "least-crossing", value_parser = clap::builder::PossibleValuesParser::new(PartitionChoice::NAMES))]
     pub choice: String,
     /// Candidate lines per node for `least-crossing`.
     #[arg(long, value_name = "N", default_value_t = 8)]
@@ -60,11 +59,7 @@ fn parse_eye(s: &str) -> Result<Vec2> {
 /// # Errors
 /// Bad arguments, an unreadable or malformed segment file, a failed write.
 pub fn run(args: Bsp2dArgs) -> Result<()> {
-    let choice = match args.choice.as_str() {
-        "least-crossing" => PartitionChoice::LeastCrossing,
-        "first-polygon" => PartitionChoice::FirstPolygon,
-        other => bail!("invalid --choice: `{other}` (expected `least-crossing` or `first-polygon`)"),
-    };
+    let choice: PartitionChoice = args.choice.parse().context("invalid --choice")?;
     if args.candidates == 0 {
         bail!("invalid --candidates: must be at least 1");
     }

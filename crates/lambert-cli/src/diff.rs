@@ -12,7 +12,7 @@ use lambert::image::io::{
 use lambert::image::metrics::{compare, difference_image};
 use lambert::image::tonemap::srgb_decode;
 use lambert::image::Image;
-use lambert::math::Vec3;
+use lambert::Vec3;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -2,9 +2,7 @@
 
 use anyhow::Result;
 use clap::Args;
-use lambert::camera::Projection;
-use lambert::math::Vec3;
-use lambert::scene::{Geometry, Light, Scene};
+use lambert::{Geometry, Light, Projection, Scene, Vec3};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -21,20 +19,24 @@ pub struct InfoArgs {
 /// # Errors
 /// An unreadable or invalid scene.
 pub fn run(args: InfoArgs) -> Result<()> {
-    let loaded = crate::about_file(lambert::scene::load::load_path(&args.scene), "loading", &args.scene)?;
+    let loaded = crate::about_file(lambert::load(&args.scene), "loading", &args.scene)?;
     let mut text = describe(&loaded.scene);
-    if !loaded.settings.is_empty() {
+    // The render settings the scene sets (those that differ from the defaults).
+    let set: Vec<(&str, lambert::Value)> = lambert::KEYS
+        .iter()
+        .filter_map(|k| loaded.settings.get(k.name).ok().filter(|v| *v != k.default_value()).map(|v| (k.name, v)))
+        .collect();
+    if !set.is_empty() {
         let _ = writeln!(text, "render settings:");
-        for (key, value) in &loaded.settings {
+        for (key, value) in set {
             let _ = writeln!(text, "  {key} = {value}");
         }
     }
     // The painter's-algorithm diagnosis through the scene's camera 0, at the scene's aspect
     // ratio: which triangles cannot be ordered by depth (cycles, interpenetration).
     if let Some(camera) = loaded.scene.cameras.first() {
-        let settings = lambert::RenderSettings::from_table(&loaded.settings).unwrap_or_default();
-        let report =
-            lambert::raster::painter_report(&loaded.scene, camera, settings.width as f32 / settings.height as f32);
+        let prepared = lambert::Prepared::new(loaded.scene.clone())?;
+        let report = prepared.painter_report(camera, loaded.settings.film.aspect());
         let verdict = if report.is_orderable() { "drawable in depth order" } else { "NOT drawable in depth order" };
         let _ = writeln!(text, "painter's algorithm (camera 0): {verdict}: {report}");
     }
@@ -185,9 +187,7 @@ fn describe_projection(p: &Projection) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use lambert::geometry::Shape;
-    use lambert::math::Transform;
-    use lambert::scene::Material;
+    use lambert::{Material, Shape, Transform};
 
     #[test]
     fn describe_counts_and_lists_everything() {

@@ -42,6 +42,8 @@ enum Command {
     BenchTrace(bench_trace::BenchTraceArgs),
     /// Build a 2D BSP tree over line segments (a file or random ones) and draw it as SVG.
     Bsp2d(bsp2d::Bsp2dArgs),
+    /// List every render setting (the keys of `[render]` and `--set`): values, default, meaning.
+    Settings,
 }
 
 /// The exit code of errors (usage and input errors alike, as clap uses for usage errors).
@@ -57,6 +59,10 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(args).map(|()| ExitCode::SUCCESS),
         Command::Bsp2d(args) => bsp2d::run(args).map(|()| ExitCode::SUCCESS),
         Command::BenchTrace(args) => bench_trace::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Settings => {
+            print!("{}", settings_table());
+            Ok(ExitCode::SUCCESS)
+        }
     };
     match result {
         Ok(code) => code,
@@ -65,6 +71,16 @@ fn main() -> ExitCode {
             ExitCode::from(ERROR_EXIT)
         }
     }
+}
+
+/// Every settings key with its default and meaning, and on the next line its values.
+fn settings_table() -> String {
+    let mut out = String::new();
+    for k in lambert::KEYS {
+        let head = format!("{} = {}", k.name, k.default_value());
+        out.push_str(&format!("{head:<32} {}\n    values: {}\n", k.help, k.values));
+    }
+    out
 }
 
 /// The error and its causes on one line (`context: cause: cause`), skipping causes whose text
@@ -98,6 +114,14 @@ pub(crate) fn about_file<T>(result: lambert::Result<T>, doing: &str, path: &std:
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_settings_table_lists_every_key() {
+        let t = settings_table();
+        assert_eq!(t.lines().count(), 2 * lambert::KEYS.len());
+        assert!(t.contains("visibility = \"zbuffer\""), "{t}");
+        assert!(t.contains("values: \"zbuffer\" | \"painter\" | \"bsp\""), "{t}");
+    }
 
     #[test]
     fn errors_print_on_one_line_without_repeats() {

@@ -1,7 +1,7 @@
 //! The progress bar of `lambert render` (indicatif), shown only on a terminal.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use lambert::render::Progress;
+use lambert::Progress;
 use std::io::IsTerminal;
 
 /// A progress bar on stderr, or nothing when stderr is not a terminal or `quiet` is set.

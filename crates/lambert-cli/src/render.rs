@@ -3,8 +3,8 @@
 //! Settings come from three places, applied in this order to one table (later wins): the
 //! scene file's `[render]` table, every `--set key=value` (in command-line order), then the
 //! dedicated flags (`--width`, `--spp`, `--aov`, ...). A dedicated flag therefore always wins
-//! over a `--set` of the same key. Both go through [`lambert::settings::apply_override`], so
-//! they accept exactly the names and values of the scene file.
+//! over a `--set` of the same key. Both go through [`lambert::RenderSettings::set`], so they
+//! accept exactly the names and values of the scene file.
 
 use crate::about_file;
 use crate::progress::Bar;
@@ -12,8 +12,7 @@ use anyhow::{Context, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
 use lambert::image::io::{check_output_path, write_film};
-use lambert::settings::{apply_override, Aov};
-use lambert::RenderSettings;
+use lambert::{Aov, RenderSettings, Renderer, ShadingMode, SpecularModel, Value, VisibilityKind};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -43,19 +42,19 @@ pub struct RenderArgs {
     #[arg(short = 't', long)]
     pub threads: Option<usize>,
     /// Which pipeline renders (setting `renderer`).
-    #[arg(long, value_parser = PossibleValuesParser::new(["raster", "raytrace"]))]
+    #[arg(long, value_parser = PossibleValuesParser::new(Renderer::NAMES))]
     pub renderer: Option<String>,
     /// Default shading mode (setting `shading`).
-    #[arg(long, value_parser = PossibleValuesParser::new(["flat", "gouraud", "phong"]))]
+    #[arg(long, value_parser = PossibleValuesParser::new(ShadingMode::NAMES))]
     pub shading: Option<String>,
     /// Specular model (setting `specular`).
-    #[arg(long, value_parser = PossibleValuesParser::new(["phong", "blinn"]))]
+    #[arg(long, value_parser = PossibleValuesParser::new(SpecularModel::NAMES))]
     pub specular: Option<String>,
     /// Hidden-surface method (setting `visibility`).
-    #[arg(long, value_parser = PossibleValuesParser::new(["zbuffer", "painter", "bsp"]))]
+    #[arg(long, value_parser = PossibleValuesParser::new(VisibilityKind::NAMES))]
     pub visibility: Option<String>,
     /// An extra output (repeatable); replaces the scene's `aovs` list.
-    #[arg(long = "aov", value_name = "NAME", value_parser = PossibleValuesParser::new(Aov::ALL.map(|a| a.name())))]
+    #[arg(long = "aov", value_name = "NAME", value_parser = PossibleValuesParser::new(Aov::NAMES))]
     pub aovs: Vec<String>,
     /// Any render setting as key=value, e.g. --set tonemap=aces (repeatable; dedicated flags win).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -82,27 +81,27 @@ pub fn run(args: RenderArgs) -> Result<()> {
     check_output_path(&output)?;
 
     let started = Instant::now();
-    let mut loaded = about_file(lambert::scene::load::load_path(&args.scene), "loading", &args.scene)?;
-    let settings = settings_from(&mut loaded.settings, &args)
-        .with_context(|| format!("render settings for {}", args.scene.display()))?;
+    let loaded = about_file(lambert::load(&args.scene), "loading", &args.scene)?;
+    let mut settings = loaded.settings;
+    apply_args(&mut settings, &args).with_context(|| format!("render settings for {}", args.scene.display()))?;
+    let scene = about_file(lambert::Prepared::new(loaded.scene), "loading", &args.scene)?;
     let loaded_in = started.elapsed();
 
     let progress = Bar::new(args.quiet);
     let started = Instant::now();
-    let film =
-        about_file(lambert::render_with_progress(&loaded.scene, &settings, &progress), "rendering", &args.scene)?;
+    let film = about_file(lambert::render_with_progress(&scene, &settings, &progress), "rendering", &args.scene)?;
     let rendered_in = started.elapsed();
     progress.finish();
 
-    let written = write_film(&output, &film, &settings)?;
+    let written = write_film(&output, &film, &settings.output)?;
     if !args.quiet {
         for line in &film.log {
             eprintln!("warning: {line}");
         }
     }
     if args.stats {
-        for (name, value) in &film.stats {
-            eprintln!("  {name}: {value:.1}");
+        for (stat, value) in film.stats.iter() {
+            eprintln!("  {stat}: {value:.1}");
         }
     }
     if !args.quiet {
@@ -115,8 +114,8 @@ pub fn run(args: RenderArgs) -> Result<()> {
             output.display(),
             film.width(),
             film.height(),
-            loaded.scene.triangle_count(),
-            settings.spp,
+            scene.scene().triangle_count(),
+            settings.sampling.spp,
             loaded_in.as_secs_f64(),
             rendered_in.as_secs_f64(),
         );
@@ -133,37 +132,33 @@ fn default_output(scene: &Path) -> PathBuf {
     PathBuf::from(format!("{stem}.png"))
 }
 
-/// Applies `--set`, then the dedicated flags, to the scene's `[render]` table and reads the
-/// settings from it.
-fn settings_from(table: &mut toml::Table, args: &RenderArgs) -> Result<RenderSettings> {
+/// Applies every `--set`, then the dedicated flags, to the scene's settings, and checks the
+/// result.
+fn apply_args(settings: &mut RenderSettings, args: &RenderArgs) -> lambert::Result<()> {
     for assignment in &args.sets {
-        apply_override(table, assignment)?;
+        settings.set_assignment(assignment)?;
     }
-    let mut flags: Vec<String> = Vec::new();
-    let mut flag = |key: &str, value: Option<String>| {
+    let flags: [(&str, Option<Value>); 10] = [
+        ("width", args.width.map(Value::from)),
+        ("height", args.height.map(Value::from)),
+        ("spp", args.spp.map(Value::from)),
+        ("seed", args.seed.map(Value::from)),
+        ("threads", args.threads.map(Value::from)),
+        ("camera", args.camera.map(Value::from)),
+        ("renderer", args.renderer.as_deref().map(Value::from)),
+        ("shading", args.shading.as_deref().map(Value::from)),
+        ("specular", args.specular.as_deref().map(Value::from)),
+        ("visibility", args.visibility.as_deref().map(Value::from)),
+    ];
+    for (key, value) in flags {
         if let Some(v) = value {
-            flags.push(format!("{key}={v}"));
+            settings.set(key, v)?;
         }
-    };
-    flag("width", args.width.map(|v| v.to_string()));
-    flag("height", args.height.map(|v| v.to_string()));
-    flag("spp", args.spp.map(|v| v.to_string()));
-    flag("seed", args.seed.map(|v| v.to_string()));
-    flag("threads", args.threads.map(|v| v.to_string()));
-    flag("camera", args.camera.map(|v| v.to_string()));
-    flag("renderer", args.renderer.as_ref().map(|v| format!("\"{v}\"")));
-    flag("shading", args.shading.as_ref().map(|v| format!("\"{v}\"")));
-    flag("specular", args.specular.as_ref().map(|v| format!("\"{v}\"")));
-    flag("visibility", args.visibility.as_ref().map(|v| format!("\"{v}\"")));
+    }
     if !args.aovs.is_empty() {
-        // The names were checked by clap against `Aov::ALL`, so they need no escaping.
-        let list: Vec<String> = args.aovs.iter().map(|a| format!("\"{a}\"")).collect();
-        flag("aovs", Some(format!("[{}]", list.join(", "))));
+        settings.set("aovs", args.aovs.clone())?;
     }
-    for assignment in &flags {
-        apply_override(table, assignment)?;
-    }
-    Ok(RenderSettings::from_table(table)?)
+    settings.validate()
 }
 
 #[cfg(test)]
@@ -183,22 +178,22 @@ mod tests {
 
     #[test]
     fn flags_win_over_set_and_set_over_the_scene() {
-        let mut table = toml::Table::new();
-        table.insert("width".into(), toml::Value::Integer(10));
-        table.insert("spp".into(), toml::Value::Integer(2));
+        let mut s = RenderSettings::default().with("width", 10).and_then(|s| s.with("spp", 2)).unwrap();
         let args = parse(&["s.toml", "--set", "width=20", "--width", "30", "--set", "height=7", "--aov", "depth"]);
-        let s = settings_from(&mut table, &args).unwrap();
-        assert_eq!((s.width, s.height, s.spp), (30, 7, 2));
-        assert_eq!(s.aovs, vec![Aov::Depth]);
+        apply_args(&mut s, &args).unwrap();
+        assert_eq!((s.film.width, s.film.height, s.sampling.spp), (30, 7, 2));
+        assert_eq!(s.film.aovs, vec![Aov::Depth]);
         let args =
             parse(&["s.toml", "--shading", "flat", "--specular", "phong", "--aov", "object_id", "--aov", "albedo"]);
-        let s = settings_from(&mut toml::Table::new(), &args).unwrap();
-        assert_eq!(s.shading, lambert::shading::ShadingMode::Flat);
-        assert_eq!(s.specular, lambert::shading::SpecularModel::Phong);
-        assert_eq!(s.aovs, vec![Aov::ObjectId, Aov::Albedo]);
+        let mut s = RenderSettings::default();
+        apply_args(&mut s, &args).unwrap();
+        assert_eq!(s.shading.mode, ShadingMode::Flat);
+        assert_eq!(s.shading.specular, SpecularModel::Phong);
+        assert_eq!(s.film.aovs, vec![Aov::ObjectId, Aov::Albedo]);
         let args = parse(&["s.toml", "--set", "renderer=raster", "--renderer", "raytrace"]);
-        let s = settings_from(&mut toml::Table::new(), &args).unwrap();
-        assert_eq!(s.renderer, lambert::settings::Renderer::Raytrace);
+        let mut s = RenderSettings::default();
+        apply_args(&mut s, &args).unwrap();
+        assert_eq!(s.renderer, Renderer::Raytrace);
     }
 
     #[test]

@@ -1,9 +1,9 @@
 //! End-to-end tests of the `lambert` binary: exit codes, error messages, output files.
 
-use lambert::film::AovImage;
 use lambert::image::io::{read_exr_layers, read_image, read_image_encoded, write_exr_rgb, write_png_rgb8};
 use lambert::image::Image;
 use lambert::math::Vec3;
+use lambert::AovImage;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -291,7 +291,7 @@ fn render_writes_aov_layers_with_integer_ids() {
     let ids = layers.iter().find(|(n, _)| n == "object_id").unwrap();
     let AovImage::Id(ids) = &ids.1 else { panic!("object_id is not a u32 layer: {:?}", ids.1) };
     assert_eq!(*ids.get(24, 16), 0, "the sphere is object 0");
-    assert_eq!(*ids.get(0, 0), lambert::film::NO_ID, "background");
+    assert_eq!(*ids.get(0, 0), lambert::NO_ID, "background");
 
     // With a PNG, the AOVs go to sibling EXR files.
     let o = lambert(dir.path(), &["render", "scene.toml", "-o", "p.png", "--aov", "material_id", "-q"]);

@@ -2,7 +2,97 @@
 
 use crate::image::Image;
 use crate::math::Vec3;
-use crate::settings::{Aov, RenderSettings};
+use crate::names::named_enum;
+use crate::stats::RenderStats;
+
+named_enum! {
+    /// An output besides colour (an arbitrary output variable; setting `aovs`).
+    pub enum Aov: "AOV" {
+        /// The z-buffer value: window depth z_w = (z_ndc + 1)/2 ∈ [0, 1]; background 1.
+        Depth = "depth",
+        /// Eye-space z (negative in front of the camera); background −∞.
+        ZEye = "z_eye",
+        /// Euclidean distance from the eye (the ray tracer's hit distance t for unit rays);
+        /// background +∞.
+        Distance = "distance",
+        /// Unit shading normal, world space; background (0, 0, 0).
+        NormalWorld = "normal_world",
+        /// Unit shading normal, camera space; background (0, 0, 0).
+        NormalCamera = "normal_camera",
+        /// Diffuse reflectance after textures and vertex colours; background (0, 0, 0).
+        Albedo = "albedo",
+        /// Index of the object in the scene; background u32::MAX.
+        ObjectId = "object_id",
+        /// Index of the material; background u32::MAX.
+        MaterialId = "material_id",
+        /// Index of the triangle within its object; background u32::MAX.
+        PrimitiveId = "primitive_id",
+        /// How many times the pixel was painted (fragment writes averaged over its samples):
+        /// the wasted work of the painter's algorithm; background 0.
+        Overdraw = "overdraw",
+        /// The eye-space size of one depth-buffer step at the pixel's depth (for the depth
+        /// format in use): small near the near plane, large far away; background +∞.
+        DepthPrecision = "depth_precision",
+        /// Ray tracer: accelerator node (or grid cell) visits plus primitive tests of the
+        /// pixel's primary rays, summed over its samples (a heat map of traversal cost); 0 for
+        /// the rasterizer.
+        TraversalCost = "traversal_cost",
+    }
+}
+
+impl Aov {
+    /// Whether this AOV is a diagnostic that gets a false-colour heat map next to a PNG
+    /// output, and whether that map is on a log scale.
+    pub fn heat_map(self) -> Option<HeatScale> {
+        match self {
+            Aov::Overdraw | Aov::TraversalCost => Some(HeatScale::Linear),
+            Aov::DepthPrecision => Some(HeatScale::Log),
+            Aov::Depth
+            | Aov::ZEye
+            | Aov::Distance
+            | Aov::NormalWorld
+            | Aov::NormalCamera
+            | Aov::Albedo
+            | Aov::ObjectId
+            | Aov::MaterialId
+            | Aov::PrimitiveId => None,
+        }
+    }
+}
+
+/// The scale of a heat map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HeatScale {
+    /// Values mapped linearly from 0 to the maximum.
+    Linear,
+    /// Values mapped by their logarithm between the minimum and maximum.
+    Log,
+}
+
+/// What a render produces: the image size and the extra outputs (keys `width`, `height`,
+/// `aovs`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FilmSettings {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Extra outputs, in output order.
+    pub aovs: Vec<Aov>,
+}
+
+impl Default for FilmSettings {
+    fn default() -> Self {
+        Self { width: 640, height: 480, aovs: Vec::new() }
+    }
+}
+
+impl FilmSettings {
+    /// Width over height.
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+}
 
 /// The pixels of one AOV.
 #[derive(Clone, Debug, PartialEq)]
@@ -81,7 +171,7 @@ pub struct Film {
     pub aovs: Vec<(Aov, AovImage)>,
     /// What the renderer measured and counted (stage times in ms, triangle counts, ...), in
     /// pipeline order, for `--stats` and for learners.
-    pub stats: Vec<(String, f64)>,
+    pub stats: RenderStats,
     /// Messages for the user about this render (e.g. a painter's-algorithm view that cannot
     /// be ordered), which the CLI prints.
     pub log: Vec<String>,
@@ -93,7 +183,7 @@ impl Film {
     ///
     /// # Panics
     /// When a buffer does not hold `width × height` pixels (a renderer bug).
-    pub fn from_samples(settings: &RenderSettings, color: Vec<Vec3>, samples: Vec<PixelSample>) -> Film {
+    pub fn from_samples(settings: &FilmSettings, color: Vec<Vec3>, samples: Vec<PixelSample>) -> Film {
         let (w, h) = (settings.width, settings.height);
         let color = Image::from_vec(w, h, color).expect("one colour per pixel");
         let aovs = if samples.is_empty() {
@@ -122,7 +212,7 @@ impl Film {
                 })
                 .collect()
         };
-        Film { color, aovs, stats: Vec::new(), log: Vec::new() }
+        Film { color, aovs, stats: RenderStats::default(), log: Vec::new() }
     }
 
     /// The AOV `aov`, if it was rendered.

@@ -1,37 +1,148 @@
 //! # Lambert
 //!
 //! A CPU rendering engine implementing the classical computer-graphics course: viewing and
-//! projection, z-buffer rasterization with edge equations, the empirical illumination model
-//! with flat, Gouraud and Phong shading, and (in later modules) ray tracing and texturing.
+//! projection, z-buffer rasterization with edge equations, the painter's algorithm and BSP
+//! trees, the empirical illumination model with flat, Gouraud and Phong shading, and Whitted
+//! ray tracing over the same scenes ([`notes`] maps each heading of the course notes to the
+//! code that implements it).
 //!
-//! Data flows one way: files → loaders ([`scene::load`]) → one [`Scene`] → a renderer
-//! ([`render`]) → a [`Film`] of linear float pixels plus AOVs → writers ([`image::io`]).
+//! Data flows one way: files → [`load`] → one [`Scene`] → [`Prepared`] (what the renderers
+//! build once and reuse) → [`render`] → a [`Film`] of linear float pixels plus AOVs →
+//! [`image::io::write_film`].
 //!
-//! ```no_run
-//! let loaded = lambert::scene::load::load_path("scenes/showcase.toml".as_ref()).unwrap();
-//! let settings = lambert::RenderSettings::from_table(&loaded.settings).unwrap();
-//! let film = lambert::render(&loaded.scene, &settings).unwrap();
-//! lambert::image::io::write_film("showcase.png".as_ref(), &film, &settings).unwrap();
 //! ```
+//! # fn main() -> lambert::Result<()> {
+//! # let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+//! # let scene_path = dir.join("scenes/shading_phong.toml");
+//! # let out = std::env::temp_dir().join(format!("lambert-doctest-{}.png", std::process::id()));
+//! let lambert::Loaded { scene, mut settings, .. } = lambert::load(&scene_path)?;
+//! settings.set("width", 160)?;
+//! settings.set("height", 120)?;
+//! let scene = lambert::Prepared::new(scene)?;
+//! let film = lambert::render(&scene, &settings)?;
+//! lambert::image::io::write_film(&out, &film, &settings.output)?;
+//! // The second render of the prepared scene reuses what the first one built.
+//! settings.set("renderer", "raytrace")?;
+//! let traced = lambert::render(&scene, &settings)?;
+//! assert_eq!((traced.width(), traced.height()), (160, 120));
+//! # std::fs::remove_file(&out).ok();
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! The public modules are the areas a user calls into directly: [`camera`] (the viewing and
+//! projection transforms), [`shading`] (the illumination model and optics), [`image`]
+//! (image files and metrics), [`raycast`] (ray queries against meshes and scenes) and
+//! [`visibility`] (BSP trees and the painter's algorithm as building blocks). Everything
+//! else is reached through the types re-exported here.
 
 pub mod camera;
-pub mod error;
-pub mod film;
-pub mod geometry;
+mod error;
+mod film;
+mod frame;
+mod geometry;
 pub mod image;
 pub mod math;
-pub mod raster;
-pub mod render;
-pub mod sampling;
-pub mod scene;
-pub mod settings;
+mod names;
+pub mod notes;
+mod prepared;
+mod progress;
+mod raster;
+mod render;
+mod sampling;
+mod scene;
+mod settings;
 pub mod shading;
-pub mod testing;
-pub mod trace;
+mod stats;
+mod trace;
 
-pub use camera::Camera;
+pub use camera::{Camera, Intrinsics, PoseConvention, Projection};
 pub use error::{Error, FileLoc, Result};
-pub use film::{AovImage, Film};
-pub use render::{render, render_with_progress};
-pub use scene::Scene;
-pub use settings::{Aov, RenderSettings};
+pub use film::{Aov, AovImage, Film, FilmSettings, HeatScale, PixelSample, NO_ID};
+pub use geometry::{Aabb, Mesh, Ray, Shape};
+pub use image::{Image, OutputSettings};
+pub use math::{Mat3, Mat4, Quat, Transform, Vec2, Vec3, Vec4};
+pub use names::UnknownName;
+pub use prepared::Prepared;
+pub use progress::{Progress, Silent};
+pub use raster::visibility::{PainterSettings, Visibility, VisibilityKind};
+pub use raster::zbuffer::{DepthFormat, DepthSettings};
+pub use raster::RasterSettings;
+pub use render::{render, render_view, render_with_progress, Renderer};
+pub use sampling::{Rng, SamplePattern, SamplingSettings, MAX_SPP};
+pub use scene::auto::{complete as complete_scene, frame_bounds, DEFAULT_ASPECT};
+pub use scene::load::{append_scene, load, load_model, load_model_with_sources, Format, Loaded};
+pub use scene::{
+    Attenuation, Geometry, Light, Material, MaterialId, MeshId, Object, Scene, Texture, TextureId, TextureSlot,
+    TextureSlots, WrapMode,
+};
+pub use settings::{InactiveMethods, Key, RenderSettings, Value, Values, KEYS};
+pub use shading::{ShadingMode, ShadingSettings, SpecularModel};
+pub use stats::{RenderStats, Stat};
+pub use trace::accel::AccelKind;
+pub use trace::bounds::BoundingVolumeKind;
+pub use trace::{TraceSettings, MAX_DEPTH};
+
+/// Loads a scene from the text of a scene file; `path` names it in messages and relative
+/// file references resolve against its folder.
+///
+/// # Errors
+/// As [`load`], naming `path` with the line and field.
+pub fn load_scene_str(text: &str, path: &std::path::Path) -> Result<Loaded> {
+    scene::file::parse(text, path)
+}
+
+/// Loads a scene from any serde source with the scene file's structure — a table built in
+/// code, a Python dict — through the same schema and checks as a scene file, with errors
+/// naming the field. File references resolve against `base`.
+///
+/// ```
+/// let table: toml::Table = toml::toml! {
+///     [render]
+///     width = 32
+///     [[camera]]
+///     eye = [0, 0, 4]
+///     look_at = [0, 0, 0]
+///     [[object]]
+///     shape = "sphere"
+///     radius = 1
+/// };
+/// let loaded = lambert::load_scene_from(toml::Value::Table(table), ".".as_ref()).unwrap();
+/// assert_eq!(loaded.settings.film.width, 32);
+/// assert_eq!(loaded.scene.objects.len(), 1);
+/// ```
+///
+/// # Errors
+/// As [`load`], naming the field.
+pub fn load_scene_from<'de, D: serde::Deserializer<'de>>(source: D, base: &std::path::Path) -> Result<Loaded>
+where
+    D::Error: std::fmt::Display,
+{
+    scene::file::from_deserializer(source, base)
+}
+
+/// Ray queries, for users who cast rays themselves (and for benchmarks): triangle
+/// acceleration structures (list, grid, BVH with frustum packets) and the ray tracer's
+/// scene, with instancing and per-object bounding volumes.
+pub mod raycast {
+    pub use crate::trace::accel::packet::{Spans, SIZE as PACKET_SIZE, TILE as PACKET_TILE};
+    pub use crate::trace::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
+    pub use crate::trace::bounds::{AabbVolume, BoundingSphere, BoundingVolume, BoundingVolumeKind, Kdop, Obb};
+    pub use crate::trace::camera::CameraRays;
+    pub use crate::trace::intersect;
+    pub use crate::trace::{Differentials, Hit, TraceScene, TraceStats};
+}
+
+/// The visibility algorithms other than the z-buffer as building blocks (notes: "Painter's
+/// Algorithm", "Binary Space Partitioning Trees"): 3D and 2D BSP trees, the painter's sort
+/// keys and the detector of views it cannot draw.
+pub mod visibility {
+    pub use crate::raster::visibility::bsp::{
+        polygon_area, BspSettings, BspStats, BspTree, Fragment, PartitionChoice, MAX_CANDIDATES,
+    };
+    pub use crate::raster::visibility::bsp2d::{random_segments, read_segments, Bsp2dTree, Segment};
+    pub use crate::raster::visibility::painter::{
+        detect_overlaps, detect_overlaps_for, painter_order, OverlapReport, PainterKey, Viewer,
+    };
+    pub use crate::raster::visibility::{PainterSettings, Visibility, VisibilityKind};
+}

@@ -1,29 +1,34 @@
-//! The entry point: render a scene with the settings' renderer.
+//! The entry point: render a prepared scene with the settings' renderer.
 
+use crate::camera::Camera;
 use crate::film::Film;
-use crate::scene::Scene;
-use crate::settings::{RenderSettings, Renderer};
+use crate::frame::Frame;
+use crate::names::named_enum;
+use crate::prepared::Prepared;
+use crate::progress::{Progress, Silent};
+use crate::raster::visibility::Visibility;
+use crate::settings::RenderSettings;
+use crate::stats::RenderStats;
+use crate::trace::integrator::whitted::Whitted;
 use crate::Result;
 
-/// Reports progress of a long render, from any worker thread.
-pub trait Progress: Sync {
-    /// `done` of `total` work units are finished.
-    fn advance(&self, done: u64, total: u64);
+named_enum! {
+    /// Which renderer draws the image (setting `renderer`).
+    #[derive(Default)]
+    pub enum Renderer: "renderer" {
+        /// The z-buffer rasterizer (with the painter's algorithm and BSP trees as options).
+        #[default]
+        Raster = "raster",
+        /// The Whitted ray tracer.
+        Raytrace = "raytrace",
+    }
 }
 
-/// Reports nothing.
-pub struct Silent;
-
-impl Progress for Silent {
-    fn advance(&self, _: u64, _: u64) {}
-}
-
-/// Renders `scene` with `settings`.
+/// Renders `scene` with `settings`, through the settings' camera.
 ///
 /// # Errors
-/// Invalid settings or scene (see [`RenderSettings::validate`], [`Scene::validate`]), or a
-/// missing camera.
-pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Film> {
+/// Invalid settings (see [`RenderSettings::validate`]) or a missing camera.
+pub fn render(scene: &Prepared, settings: &RenderSettings) -> Result<Film> {
     render_with_progress(scene, settings, &Silent)
 }
 
@@ -31,15 +36,51 @@ pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Film> {
 ///
 /// # Errors
 /// As [`render`].
-pub fn render_with_progress(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress) -> Result<Film> {
+pub fn render_with_progress(scene: &Prepared, settings: &RenderSettings, progress: &dyn Progress) -> Result<Film> {
+    let camera = scene.scene().camera(settings.camera)?;
+    render_view(scene, settings, camera, progress)
+}
+
+/// Renders `scene` through `camera` (any camera, not only the scene's: a camera path, a
+/// turntable); the settings' `camera` index is ignored.
+///
+/// # Errors
+/// Invalid settings or camera.
+pub fn render_view(
+    scene: &Prepared,
+    settings: &RenderSettings,
+    camera: &Camera,
+    progress: &dyn Progress,
+) -> Result<Film> {
     settings.validate()?;
-    scene.validate()?;
+    camera.projection.validate()?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(settings.threads)
         .build()
         .map_err(|e| crate::Error::invalid("threads", e.to_string()))?;
-    pool.install(|| match settings.renderer {
-        Renderer::Raster => crate::raster::render(scene, settings, progress),
-        Renderer::Raytrace => crate::trace::render(scene, settings, progress),
+    let frame =
+        Frame { camera, film: &settings.film, sampling: &settings.sampling, shading: &settings.shading, progress };
+    pool.install(|| {
+        // What this render built (nothing, when the prepared scene already had it), then
+        // what the renderer measured.
+        let mut stats = RenderStats::default();
+        let mut film = match settings.renderer {
+            Renderer::Raster => {
+                let meshes = scene.raster(&mut stats);
+                let bsp = match &settings.raster.visibility {
+                    Visibility::Bsp(b) => Some(scene.bsp(b, &mut stats)),
+                    Visibility::ZBuffer | Visibility::Painter(_) => None,
+                };
+                crate::raster::render(&meshes, &frame, &settings.raster, bsp.as_deref())?
+            }
+            Renderer::Raytrace => {
+                let ts = scene.trace(&settings.trace, &mut stats);
+                let whitted = Whitted { scene: &ts, shading: settings.shading, settings: settings.trace };
+                crate::trace::render::render(&ts, &frame, &whitted)
+            }
+        };
+        stats.extend(&film.stats);
+        film.stats = stats;
+        Ok(film)
     })
 }

@@ -7,9 +7,9 @@
 //!   (5 subdivisions, 20,480 triangles) all hit, and rays aimed exactly at its vertices and
 //!   edge midpoints all hit.
 
-use lambert::geometry::{Aabb, Ray};
-use lambert::math::Vec3;
-use lambert::trace::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
+use lambert::raycast::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
+use lambert::Vec3;
+use lambert::{Aabb, Ray};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
@@ -158,7 +158,7 @@ proptest! {
     #[test]
     fn list_grid_and_bvh_agree_on_a_mesh(rays in prop::collection::vec((v3(1.5), v3(1.0)), 200)) {
         // The displaced icosphere at 3 subdivisions (1,280 triangles), rays from around and inside.
-        let m = lambert::testing::displaced_icosphere(3);
+        let m = lambert_bench::displaced_icosphere(3);
         let accels = all_kinds(&m.positions, &m.indices);
         // Each ray aims at a point near the centre, so most hit (from outside or inside).
         let rays: Vec<Ray> = rays
@@ -176,9 +176,9 @@ proptest! {
 fn packets_of_primary_rays_equal_single_rays() {
     // The peers' camera at 192×108 on the 5-subdivision sphere: one origin, so frustum
     // packets (4×4 tiles and runs of 16), against ray-by-ray queries.
-    let m = lambert::testing::displaced_icosphere(lambert::testing::SPHERE_20K_SUBDIVISIONS);
+    let m = lambert_bench::displaced_icosphere(lambert_bench::SPHERE_20K_SUBDIVISIONS);
     let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
-    let rays = lambert::trace::accel::bench::peer_primary_rays(192, 108);
+    let rays = lambert_bench::peer_primary_rays(192, 108);
     let mut s = TraversalStats::default();
     let mut tiles = vec![None; rays.len()];
     accel.intersect_image_into(&rays, 192, 0.0, f32::INFINITY, &mut tiles, &mut s);
@@ -242,7 +242,7 @@ impl Mix {
 
 #[test]
 fn a_million_rays_from_inside_a_closed_mesh_all_hit() {
-    let m = lambert::testing::displaced_icosphere(lambert::testing::SPHERE_20K_SUBDIVISIONS);
+    let m = lambert_bench::displaced_icosphere(lambert_bench::SPHERE_20K_SUBDIVISIONS);
     let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
     let mut rng = Mix(12345);
     let mut s = TraversalStats::default();
@@ -273,7 +273,7 @@ fn a_million_rays_from_inside_a_closed_mesh_all_hit() {
 
 #[test]
 fn rays_through_vertices_and_edges_are_never_missed() {
-    let m = lambert::testing::displaced_icosphere(4);
+    let m = lambert_bench::displaced_icosphere(4);
     let accels = all_kinds(&m.positions, &m.indices);
     let mut targets: Vec<Vec3> = m.positions.clone();
     for t in &m.indices {
@@ -310,7 +310,7 @@ fn rays_through_vertices_and_edges_are_never_missed() {
 fn frustum_packets_from_inside_a_closed_mesh_all_hit() {
     // 64 origins inside the sphere, 16,384 directions each (a million rays), traced as
     // packets of one origin; directions sorted by octant so most packets are frusta.
-    let m = lambert::testing::displaced_icosphere(lambert::testing::SPHERE_20K_SUBDIVISIONS);
+    let m = lambert_bench::displaced_icosphere(lambert_bench::SPHERE_20K_SUBDIVISIONS);
     let accel = TriangleAccel::build(AccelKind::Bvh, &m.positions, &m.indices);
     let mut rng = Mix(777);
     let mut s = TraversalStats::default();

@@ -3,11 +3,12 @@
 //! near-linearly with least-crossing, the SVG is well-formed, and the detector finds cyclic
 //! overlap and interpenetration and nothing in a scene of separated convex objects.
 
-use lambert::math::{Vec2, Vec3};
-use lambert::raster::visibility::bsp::{polygon_area, BspSettings, BspTree, Fragment, PartitionChoice};
-use lambert::raster::visibility::bsp2d::{random_segments, Bsp2dTree, Segment};
-use lambert::raster::visibility::painter::{detect_overlaps, detect_overlaps_for, Viewer};
-use lambert::sampling::rng::Rng;
+use lambert::visibility::{
+    detect_overlaps, detect_overlaps_for, polygon_area, random_segments, Bsp2dTree, BspSettings, BspTree, Fragment,
+    PartitionChoice, Segment, Viewer,
+};
+use lambert::Rng;
+use lambert::{Vec2, Vec3};
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -25,7 +26,7 @@ fn soup(rng: &mut Rng, n: usize, spread: f32) -> Vec<[Vec3; 3]> {
         .collect()
 }
 
-fn mesh_triangles(m: &lambert::geometry::Mesh) -> Vec<[Vec3; 3]> {
+fn mesh_triangles(m: &lambert::Mesh) -> Vec<[Vec3; 3]> {
     m.indices.iter().map(|i| i.map(|k| m.positions[k as usize])).collect()
 }
 
@@ -136,7 +137,7 @@ proptest! {
 #[test]
 fn back_to_front_on_a_closed_mesh_from_many_viewpoints() {
     // The displaced icosphere is closed and non-convex: every ray crosses it at least twice.
-    let tris = mesh_triangles(&lambert::testing::displaced_icosphere(3));
+    let tris = mesh_triangles(&lambert_bench::displaced_icosphere(3));
     let tree = BspTree::build(&tris, &BspSettings::default());
     let mut rng = Rng::new(&[77]);
     let mut compared = 0;
@@ -152,7 +153,7 @@ fn back_to_front_on_a_closed_mesh_from_many_viewpoints() {
 fn the_painter_with_the_bsp_order_reproduces_the_nearest_hit() {
     // One tree, many viewpoints (a camera path): the last fragment painted under each ray is
     // the nearest hit, as a z-buffer would show.
-    let tris = mesh_triangles(&lambert::testing::displaced_icosphere(2));
+    let tris = mesh_triangles(&lambert_bench::displaced_icosphere(2));
     let tree = BspTree::build(&tris, &BspSettings::default());
     for k in 0..16 {
         let a = k as f32 * 0.4;
@@ -207,13 +208,13 @@ fn splits_grow_near_linearly_with_least_crossing() {
     let mut ratios = Vec::new();
     for level in 2..=5 {
         let (ratio, lc, fp) =
-            row(&format!("icosphere level {level}"), &mesh_triangles(&lambert::testing::displaced_icosphere(level)));
+            row(&format!("icosphere level {level}"), &mesh_triangles(&lambert_bench::displaced_icosphere(level)));
         assert!(lc < fp, "least-crossing ({lc}) should split less than first-polygon ({fp})");
         ratios.push(ratio);
     }
     let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/meshes/stanford-bunny/bun_zipper_res4.ply");
     if bunny.exists() {
-        let scene = lambert::scene::load::load_model(&bunny).unwrap();
+        let scene = lambert::load_model(&bunny).unwrap();
         let (ratio, _, _) = row("bunny res4", &mesh_triangles(&scene.meshes[0]));
         assert!(ratio < 3.0, "bunny: {ratio} splits per triangle");
     }

@@ -7,6 +7,8 @@
 //! expected and difference images are written to `target/golden-failures/`.
 //! `BLESS=1 cargo test --test golden` rewrites the references.
 
+mod common;
+
 use lambert::image::io::{read_image_encoded, write_png_rgb8};
 use lambert::image::tonemap::to_srgb8;
 use lambert::image::Image;
@@ -19,17 +21,15 @@ fn root() -> PathBuf {
 
 fn render_scene(name: &str) -> Image<[u8; 3]> {
     let path = root().join("scenes").join(format!("{name}.toml"));
-    let loaded = lambert::scene::load::load_path(&path).unwrap_or_else(|e| panic!("{e}"));
-    let mut table = loaded.settings.clone();
-    let mut settings = RenderSettings::from_table(&table).unwrap();
-    if settings.width > 128 {
-        let h = (settings.height as u64 * 128 / settings.width as u64).max(1);
-        lambert::settings::apply_override(&mut table, "width=128").unwrap();
-        lambert::settings::apply_override(&mut table, &format!("height={h}")).unwrap();
-        settings = RenderSettings::from_table(&table).unwrap();
+    let loaded = lambert::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut settings: RenderSettings = loaded.settings;
+    if settings.film.width > 128 {
+        let h = (settings.film.height as u64 * 128 / settings.film.width as u64).max(1);
+        settings.set("width", 128).unwrap();
+        settings.set("height", h).unwrap();
     }
-    let film = lambert::render(&loaded.scene, &settings).unwrap_or_else(|e| panic!("{name}: {e}"));
-    film.color.map(|c| to_srgb8(*c, settings.exposure, settings.tonemap))
+    let film = common::render(&loaded.scene, &settings).unwrap_or_else(|e| panic!("{name}: {e}"));
+    film.color.map(|c| to_srgb8(*c, settings.output.exposure, settings.output.tonemap))
 }
 
 fn check(name: &str) {

@@ -2,11 +2,11 @@
 //! third-party assets in `assets/` (see assets/README.md), on malformed files in
 //! `tests/data/bad/`, and (the sweep) on every model in `/work/shared/assets` when present.
 
-use lambert::camera::Camera;
-use lambert::geometry::Aabb;
-use lambert::math::{Vec2, Vec3};
-use lambert::scene::load::{load_model, load_path};
-use lambert::scene::{auto, Geometry, Light, Scene};
+use lambert::Aabb;
+use lambert::Camera;
+use lambert::{load as load_path, load_model};
+use lambert::{Geometry, Light, Scene};
+use lambert::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
 
 fn asset(rel: &str) -> PathBuf {
@@ -132,7 +132,7 @@ fn obj_textures_from_mtl_and_clear_texture_errors() {
     assert_eq!(s.textures[d].image.width(), 1024);
     // The colour texture was decoded from sRGB: darker than the linear-data copy.
     let (td, tb) = (s.textures[d].image.pixels(), s.textures[b].image.pixels());
-    let mean = |t: &[lambert::math::Vec4]| t.iter().map(|p| p.x).sum::<f32>() / t.len() as f32;
+    let mean = |t: &[lambert::Vec4]| t.iter().map(|p| p.x).sum::<f32>() / t.len() as f32;
     assert!(mean(td) < mean(tb));
     assert!(loaded.sources.iter().any(|p| p.ends_with("quad.mtl")));
     assert!(loaded.sources.iter().any(|p| p.ends_with("spot.png")));
@@ -255,7 +255,7 @@ fn gltf_orientation_test_arrows_point_at_their_targets() {
     assert_eq!(ext.triangle_count(), 524);
     assert_eq!(vertex_count(&ext), 1048);
     assert_eq!(ext.meshes, emb.meshes, "data URIs give the same meshes");
-    fn world_bounds<'a>(s: &'a Scene, name: &str) -> (&'a lambert::scene::Object, Vec<Vec3>) {
+    fn world_bounds<'a>(s: &'a Scene, name: &str) -> (&'a lambert::Object, Vec<Vec3>) {
         let o = s.objects.iter().find(|o| o.name == name).unwrap_or_else(|| panic!("no {name}"));
         let Geometry::Mesh(id) = o.geometry else { panic!() };
         let m = &s.meshes[id as usize];
@@ -278,7 +278,7 @@ fn gltf_orientation_test_arrows_point_at_their_targets() {
 fn gltf_cameras_and_lights() {
     let s = load_model(&asset("gltf/cameras/glTF/Cameras.gltf")).unwrap();
     assert_eq!(s.cameras.len(), 2);
-    use lambert::camera::Projection;
+    use lambert::Projection;
     match s.cameras[0].projection {
         Projection::Perspective { vfov_deg, near, far } => {
             assert!((vfov_deg - 0.7f32.to_degrees()).abs() < 1e-4);
@@ -362,8 +362,8 @@ fn load_path_frames_bare_models() {
         let l = load_path(&asset(file)).unwrap();
         assert_eq!(l.scene.cameras.len(), 1);
         assert_eq!(l.scene.lights.len(), 3);
-        assert!(l.settings.is_empty());
-        assert!(camera_sees(&l.scene.cameras[0], l.scene.bounds(), auto::DEFAULT_ASPECT), "{file}");
+        assert_eq!(l.settings, lambert::RenderSettings::default());
+        assert!(camera_sees(&l.scene.cameras[0], l.scene.bounds(), lambert::DEFAULT_ASPECT), "{file}");
     }
 }
 
@@ -439,8 +439,8 @@ fn sweep_every_shared_asset() {
         // The automatic camera sees the whole model; a file's own camera need not, so check
         // the framing it would get.
         let b = s.bounds();
-        let cam = if s.cameras[0].name == "auto" { s.cameras[0].clone() } else { auto::frame_bounds(b, 4.0 / 3.0) };
-        assert!(camera_sees(&cam, b, auto::DEFAULT_ASPECT), "{}", f.display());
+        let cam = if s.cameras[0].name == "auto" { s.cameras[0].clone() } else { lambert::frame_bounds(b, 4.0 / 3.0) };
+        assert!(camera_sees(&cam, b, lambert::DEFAULT_ASPECT), "{}", f.display());
         println!("{}: {} triangles, {:.0} ms", f.display(), s.triangle_count(), t.elapsed().as_secs_f64() * 1e3);
     }
 }

@@ -1,42 +1,16 @@
 //! Rasterizer integration tests against analytic answers: perspective-correct
 //! interpolation, clipping, each shading mode, each light type, determinism.
 
-use lambert::camera::{Camera, Projection};
-use lambert::geometry::{Mesh, Shape};
-use lambert::math::{Transform, Vec2, Vec3};
-use lambert::scene::{Attenuation, Geometry, Light, Material, Scene};
-use lambert::settings::{Aov, DepthFormat, RenderSettings, SamplePattern};
-use lambert::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
-use lambert::{AovImage, Film};
+mod common;
+use common::{ids, one_object_scene, pixel_ray, scalar, settings};
 
-fn settings(w: u32, h: u32) -> RenderSettings {
-    RenderSettings { width: w, height: h, ..Default::default() }
-}
-
-fn scalar(film: &Film, aov: Aov) -> &lambert::image::Image<f32> {
-    match film.aov(aov) {
-        Some(AovImage::Scalar(im)) => im,
-        other => panic!("no scalar {aov:?}: {other:?}"),
-    }
-}
-
-fn ids(film: &Film, aov: Aov) -> &lambert::image::Image<u32> {
-    match film.aov(aov) {
-        Some(AovImage::Id(im)) => im,
-        other => panic!("no id {aov:?}: {other:?}"),
-    }
-}
-
-/// The world-space ray through the centre of pixel (x, y).
-fn pixel_ray(cam: &Camera, w: u32, h: u32, x: u32, y: u32) -> (Vec3, Vec3) {
-    let aspect = w as f32 / h as f32;
-    let inv = cam.clip_from_world(aspect).inverse();
-    let ndc_x = (x as f32 + 0.5) / w as f32 * 2.0 - 1.0;
-    let ndc_y = 1.0 - (y as f32 + 0.5) / h as f32 * 2.0;
-    let near = inv.project_point3(Vec3::new(ndc_x, ndc_y, -1.0));
-    let far = inv.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
-    (near, (far - near).normalize())
-}
+use lambert::shading::{illuminate, NoOcclusion, SurfaceMaterial, SurfacePoint};
+use lambert::{Aov, DepthFormat, SamplePattern};
+use lambert::{Attenuation, Geometry, Light, Material, Scene};
+use lambert::{Camera, Projection};
+use lambert::{Mesh, Shape};
+use lambert::{ShadingMode, SpecularModel};
+use lambert::{Transform, Vec2, Vec3};
 
 fn triangle_mesh(p: [Vec3; 3]) -> Mesh {
     let mut m = Mesh { name: "tri".into(), positions: p.to_vec(), indices: vec![[0, 1, 2]], ..Default::default() };
@@ -60,16 +34,6 @@ fn hit_triangle(o: Vec3, d: Vec3, p: [Vec3; 3]) -> Option<f32> {
     (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
 }
 
-fn one_object_scene(mesh: Mesh, material: Material, camera: Camera, lights: Vec<Light>) -> Scene {
-    let mut s = Scene::default();
-    let m = s.add_material(material);
-    let id = s.add_mesh(mesh);
-    s.add_object("obj", Geometry::Mesh(id), Transform::IDENTITY, m);
-    s.cameras.push(camera);
-    s.lights = lights;
-    s
-}
-
 #[test]
 fn eye_space_depth_is_perspective_correct_and_clipping_is_exact() {
     // A large tilted triangle that crosses the near plane and extends behind the eye.
@@ -83,9 +47,12 @@ fn eye_space_depth_is_perspective_correct_and_clipping_is_exact() {
     .unwrap();
     let scene = one_object_scene(triangle_mesh(p), Material::default(), cam.clone(), vec![]);
     let (w, h) = (96, 64);
-    let film =
-        lambert::render(&scene, &RenderSettings { aovs: vec![Aov::ZEye, Aov::Distance, Aov::Depth], ..settings(w, h) })
-            .unwrap();
+    let film = common::render(&scene, &{
+        let mut s = settings(w, h);
+        s.film.aovs = vec![Aov::ZEye, Aov::Distance, Aov::Depth];
+        s
+    })
+    .unwrap();
     let (z_eye, dist, depth) = (scalar(&film, Aov::ZEye), scalar(&film, Aov::Distance), scalar(&film, Aov::Depth));
     let (mut covered, mut mismatched) = (0, 0);
     for y in 0..h {
@@ -136,8 +103,12 @@ fn camera_inside_a_closed_mesh_sees_it_everywhere() {
     let m = s.add_material(Material::default());
     s.add_object("ball", Geometry::Shape(Shape::Sphere { center: Vec3::ZERO, radius: 5.0 }), Transform::IDENTITY, m);
     s.cameras.push(cam);
-    let film =
-        lambert::render(&s, &RenderSettings { aovs: vec![Aov::ObjectId, Aov::Distance], ..settings(40, 30) }).unwrap();
+    let film = common::render(&s, &{
+        let mut s = settings(40, 30);
+        s.film.aovs = vec![Aov::ObjectId, Aov::Distance];
+        s
+    })
+    .unwrap();
     assert!(ids(&film, Aov::ObjectId).pixels().iter().all(|&i| i == 0));
     // The tessellated sphere lies between the inscribed and the circumscribed radius.
     assert!(scalar(&film, Aov::Distance).pixels().iter().all(|&d| (4.9..=5.001).contains(&d)));
@@ -217,7 +188,12 @@ fn phong_shading_matches_per_pixel_illumination_for_every_light_and_specular_mod
     for lights in all_lights() {
         for model in [SpecularModel::Phong, SpecularModel::Blinn] {
             let (scene, cam) = plane_scene(ShadingMode::Phong, lights.clone(), 0.6);
-            let film = lambert::render(&scene, &RenderSettings { specular: model, ..settings(w, h) }).unwrap();
+            let film = common::render(&scene, &{
+                let mut s = settings(w, h);
+                s.shading.specular = model;
+                s
+            })
+            .unwrap();
             let mut checked = 0;
             for y in 0..h {
                 for x in 0..w {
@@ -242,10 +218,10 @@ fn gouraud_interpolates_vertex_colours_and_flat_is_constant_per_face() {
     let (w, h) = (64, 48);
     let lights = all_lights()[2].clone();
     let (scene, cam) = plane_scene(ShadingMode::Gouraud, lights.clone(), 0.6);
-    let film = lambert::render(&scene, &settings(w, h)).unwrap();
+    let film = common::render(&scene, &settings(w, h)).unwrap();
     // The quad's four corners lit per vertex; the interior is their (perspective-correct)
     // barycentric blend, so it differs from per-pixel lighting under a close point light.
-    let phong = lambert::render(&plane_scene(ShadingMode::Phong, lights.clone(), 0.6).0, &settings(w, h)).unwrap();
+    let phong = common::render(&plane_scene(ShadingMode::Phong, lights.clone(), 0.6).0, &settings(w, h)).unwrap();
     let diff: f32 =
         film.color.pixels().iter().zip(phong.color.pixels()).map(|(a, b)| (*a - *b).abs().max_element()).sum();
     assert!(diff > 1.0, "Gouraud should miss the point light's highlight: {diff}");
@@ -289,7 +265,12 @@ fn gouraud_interpolates_vertex_colours_and_flat_is_constant_per_face() {
         .unwrap(),
     );
     s.lights = all_lights()[1].clone();
-    let film = lambert::render(&s, &RenderSettings { aovs: vec![Aov::PrimitiveId], ..settings(64, 64) }).unwrap();
+    let film = common::render(&s, &{
+        let mut s = settings(64, 64);
+        s.film.aovs = vec![Aov::PrimitiveId];
+        s
+    })
+    .unwrap();
     let prim = ids(&film, Aov::PrimitiveId);
     let mut colour_of = std::collections::HashMap::new();
     for (c, p) in film.color.pixels().iter().zip(prim.pixels()) {
@@ -319,7 +300,7 @@ fn lambert_sphere_matches_the_closed_form() {
     let l = Vec3::new(1.0, 1.0, 1.0).normalize();
     s.lights = vec![Light::Directional { direction: -l, color: Vec3::ONE, intensity: 1.0 }];
     let n = 96;
-    let film = lambert::render(&s, &settings(n, n)).unwrap();
+    let film = common::render(&s, &settings(n, n)).unwrap();
     let mut checked = 0;
     for y in 0..n {
         for x in 0..n {
@@ -366,16 +347,32 @@ fn image_is_bit_identical_for_any_thread_count() {
         .unwrap(),
     );
     s.lights = all_lights().into_iter().flatten().collect();
-    let base = RenderSettings {
-        spp: 4,
-        sample_pattern: SamplePattern::Stratified,
-        depth_format: DepthFormat::Fixed24,
-        aovs: vec![Aov::Depth, Aov::ObjectId],
-        ..settings(150, 100)
+    let base = {
+        let mut s = settings(150, 100);
+        s.sampling.spp = 4;
+        s.sampling.pattern = SamplePattern::Stratified;
+        s.raster.depth.format = DepthFormat::Fixed24;
+        s.film.aovs = vec![Aov::Depth, Aov::ObjectId];
+        s
     };
-    let one = lambert::render(&s, &RenderSettings { threads: 1, ..base.clone() }).unwrap();
-    let two = lambert::render(&s, &RenderSettings { threads: 2, ..base.clone() }).unwrap();
-    let four = lambert::render(&s, &RenderSettings { threads: 4, ..base }).unwrap();
+    let one = common::render(&s, &{
+        let mut s = base.clone();
+        s.threads = 1;
+        s
+    })
+    .unwrap();
+    let two = common::render(&s, &{
+        let mut s = base.clone();
+        s.threads = 2;
+        s
+    })
+    .unwrap();
+    let four = common::render(&s, &{
+        let mut s = base;
+        s.threads = 4;
+        s
+    })
+    .unwrap();
     assert!(one
         .color
         .pixels()
@@ -410,7 +407,13 @@ fn antialiasing_averages_edges_but_never_ids() {
         .unwrap(),
     );
     s.lights = vec![Light::Ambient { color: Vec3::ONE, intensity: 1.0 }];
-    let film = lambert::render(&s, &RenderSettings { spp: 16, aovs: vec![Aov::ObjectId], ..settings(32, 32) }).unwrap();
+    let film = common::render(&s, &{
+        let mut s = settings(32, 32);
+        s.sampling.spp = 16;
+        s.film.aovs = vec![Aov::ObjectId];
+        s
+    })
+    .unwrap();
     let partial = film.color.pixels().iter().filter(|c| c.x > 0.01 && c.x < 0.99).count();
     assert!(partial >= 20, "edge pixels should be fractional: {partial}");
     assert!(ids(&film, Aov::ObjectId).pixels().iter().all(|&i| i == 0 || i == u32::MAX));

@@ -1,13 +1,12 @@
 //! The TOML scene file format: every field, the hierarchy, the feature scenes, and errors
 //! that name the file, the line and the field.
 
-use lambert::camera::Projection;
-use lambert::geometry::Shape;
-use lambert::math::{Mat4, Vec3};
-use lambert::scene::file::{load, parse};
-use lambert::scene::load::Loaded;
-use lambert::scene::{Geometry, Light};
-use lambert::shading::ShadingMode;
+use lambert::Projection;
+use lambert::ShadingMode;
+use lambert::Shape;
+use lambert::{load, load_scene_str as parse, Loaded};
+use lambert::{Geometry, Light};
+use lambert::{Mat4, Vec3};
 use std::path::{Path, PathBuf};
 
 fn data_dir() -> PathBuf {
@@ -54,20 +53,23 @@ fn a_minimal_scene_loads_with_defaults() {
     assert_eq!(l.scene.materials.len(), 1);
     assert_eq!(l.scene.materials[0].diffuse, Vec3::splat(0.8));
     assert_eq!(l.scene.background, Vec3::ZERO);
-    assert!(l.settings.is_empty());
+    assert_eq!(l.settings, lambert::RenderSettings::default());
     assert_eq!(l.sources, vec![inline_path()]);
 }
 
 #[test]
-fn render_table_is_passed_through_untouched() {
+fn render_table_sets_the_settings() {
     let l = ok("background = [0.1, 0.2, 0.3]\n[render]\nwidth = 64\nshading = \"flat\"\naovs = [\"depth\"]\n");
     assert_eq!(l.scene.background, Vec3::new(0.1, 0.2, 0.3));
-    assert_eq!(l.settings.get("width").and_then(|v| v.as_integer()), Some(64));
-    let s = lambert::RenderSettings::from_table(&l.settings).unwrap();
-    assert_eq!((s.width, s.shading), (64, ShadingMode::Flat));
+    assert_eq!(l.settings.get("width").unwrap(), lambert::Value::Int(64));
+    let s = &l.settings;
+    assert_eq!((s.film.width, s.shading.mode), (64, ShadingMode::Flat));
+    assert_eq!(s.film.aovs, vec![lambert::Aov::Depth]);
     // Dotted keys work too.
     let l = ok("render.spp = 4\n");
-    assert_eq!(l.settings.get("spp").and_then(|v| v.as_integer()), Some(4));
+    assert_eq!(l.settings.sampling.spp, 4);
+    let e = err_at("render.spp = 0\n", 1);
+    assert!(e.contains("spp"), "{e}");
 }
 
 #[test]
@@ -191,7 +193,7 @@ material = "all"
     assert_eq!(l.scene.textures.len(), 2);
     let srgb = &l.scene.textures[d.texture as usize];
     let lin = &l.scene.textures[n.texture as usize];
-    assert_eq!(srgb.wrap_u, lambert::scene::WrapMode::Clamp);
+    assert_eq!(srgb.wrap_u, lambert::WrapMode::Clamp);
     // Texel (0, 0) is sRGB code 188: linear ≈ 0.503 as colour, 188/255 as data.
     let c = srgb.image.pixels()[0];
     assert!((c.x - 0.503).abs() < 0.005, "{c}");
@@ -246,10 +248,7 @@ outer_angle_deg = 20
     );
     let Light::Spot { inner_angle, outer_angle, color, range, attenuation, .. } = s else { panic!() };
     assert!((inner_angle - 10f32.to_radians()).abs() < 1e-6 && (outer_angle - 20f32.to_radians()).abs() < 1e-6);
-    assert_eq!(
-        (*color, *range, *attenuation),
-        (Vec3::new(1.0, 0.5, 0.25), f32::INFINITY, lambert::scene::Attenuation::NONE)
-    );
+    assert_eq!((*color, *range, *attenuation), (Vec3::new(1.0, 0.5, 0.25), f32::INFINITY, lambert::Attenuation::NONE));
 }
 
 #[test]
@@ -388,7 +387,8 @@ fn every_feature_scene_parses_and_validates() {
         .map(|p| {
             let l = load(&p).unwrap_or_else(|e| panic!("{e}"));
             l.scene.validate().unwrap();
-            let s = lambert::RenderSettings::from_table(&l.settings).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            let s = &l.settings;
+            s.validate().unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             assert!(s.camera < l.scene.cameras.len(), "{}: no camera {}", p.display(), s.camera);
             assert!(!l.scene.objects.is_empty(), "{} is empty", p.display());
             p.file_stem().unwrap().to_string_lossy().into_owned()
@@ -673,5 +673,5 @@ fn the_documented_complete_example_loads() {
     assert_eq!((l.scene.cameras.len(), l.scene.materials.len(), l.scene.lights.len()), (2, 4, 3));
     assert_eq!(l.scene.objects.len(), 4);
     assert_eq!(l.scene.textures.len(), 1);
-    lambert::RenderSettings::from_table(&l.settings).unwrap();
+    l.settings.validate().unwrap();
 }

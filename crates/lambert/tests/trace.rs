@@ -2,47 +2,17 @@
 //! agreement with the rasterizer (colour and AOVs), shadow acne and light leaks, mirrors,
 //! nested glass, determinism, bounding volumes and accelerators.
 
-use lambert::camera::{Camera, Projection};
-use lambert::geometry::{Mesh, Ray, Shape};
-use lambert::math::{Transform, Vec3};
-use lambert::scene::{Attenuation, Geometry, Light, Material, Scene};
-use lambert::settings::{Aov, RenderSettings, Renderer};
+mod common;
+use common::{camera, ids, matte, mesh_object, rt, scalar, vector};
+
+use lambert::raycast::{TraceScene, TraceStats};
 use lambert::shading::optics::{critical_sine, refract};
-use lambert::trace::accel::AccelKind;
-use lambert::trace::bounds::BoundingVolumeKind;
-use lambert::trace::{TraceScene, TraceStats};
-use lambert::{AovImage, Film};
-
-fn rt(w: u32, h: u32) -> RenderSettings {
-    RenderSettings { renderer: Renderer::Raytrace, width: w, height: h, ..Default::default() }
-}
-
-fn camera(eye: Vec3, at: Vec3) -> Camera {
-    Camera::look_at(eye, at, Vec3::Y, Projection::Perspective { vfov_deg: 40.0, near: 0.1, far: 100.0 }).unwrap()
-}
-
-fn matte(name: &str, c: Vec3) -> Material {
-    Material { ambient: Vec3::ZERO, ..Material::diffuse(name, c) }
-}
-
-fn scalar(film: &Film, aov: Aov) -> &lambert::image::Image<f32> {
-    match film.aov(aov) {
-        Some(AovImage::Scalar(im)) => im,
-        other => panic!("no scalar {aov:?}: {other:?}"),
-    }
-}
-
-fn ids(film: &Film, aov: Aov) -> &lambert::image::Image<u32> {
-    match film.aov(aov) {
-        Some(AovImage::Id(im)) => im,
-        other => panic!("no id {aov:?}: {other:?}"),
-    }
-}
-
-fn mesh_object(scene: &mut Scene, name: &str, mesh: Mesh, t: Transform, material: u32) {
-    let id = scene.add_mesh(mesh);
-    scene.add_object(name, Geometry::Mesh(id), t, material);
-}
+use lambert::{AccelKind, BoundingVolumeKind};
+use lambert::{Aov, RenderSettings, Renderer};
+use lambert::{Attenuation, Geometry, Light, Material, Scene};
+use lambert::{Camera, Projection};
+use lambert::{Ray, Shape};
+use lambert::{Transform, Vec3};
 
 #[test]
 fn snell_round_trip_through_a_glass_slab_keeps_the_direction() {
@@ -52,7 +22,7 @@ fn snell_round_trip_through_a_glass_slab_keeps_the_direction() {
     let m = scene.add_material(Material::default());
     let slab = Shape::Cuboid { min: Vec3::new(-50.0, 0.0, -50.0), max: Vec3::new(50.0, 1.0, 50.0) };
     scene.add_object("slab", Geometry::Shape(slab), Transform::IDENTITY, m);
-    let ts = TraceScene::build(&scene, AccelKind::Bvh, BoundingVolumeKind::None);
+    let ts = TraceScene::build(std::sync::Arc::new(scene.clone()), AccelKind::Bvh, BoundingVolumeKind::None);
     let mut stats = TraceStats::default();
     for deg in [0.0f32, 15.0, 30.0, 45.0, 60.0, 75.0] {
         let a = deg.to_radians();
@@ -108,7 +78,7 @@ fn analytic_lambert_sphere_matches_the_closed_form_per_pixel() {
     let dir = Vec3::new(-0.6, -0.5, -0.4).normalize();
     scene.lights.push(Light::Directional { direction: dir, color: Vec3::ONE, intensity: 1.3 });
     scene.cameras.push(camera(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0)));
-    let film = lambert::render(&scene, &rt(w, h)).unwrap();
+    let film = common::render(&scene, &rt(w, h)).unwrap();
     let (mut checked, mut bad) = (0, 0);
     for y in 0..h {
         for x in 0..w {
@@ -172,16 +142,9 @@ fn agreement_scene() -> Scene {
     scene
 }
 
-fn vector(film: &Film, aov: Aov) -> &lambert::image::Image<Vec3> {
-    match film.aov(aov) {
-        Some(AovImage::Vector(im)) => im,
-        other => panic!("no vector {aov:?}: {other:?}"),
-    }
-}
-
 /// Renders `scene` with both pipelines and checks colour and AOVs agree.
 fn check_agreement(scene: &Scene, base: RenderSettings) {
-    let (w, h) = (base.width, base.height);
+    let (w, h) = (base.film.width, base.film.height);
     let aovs = vec![
         Aov::Depth,
         Aov::ZEye,
@@ -193,10 +156,22 @@ fn check_agreement(scene: &Scene, base: RenderSettings) {
         Aov::NormalCamera,
         Aov::Albedo,
     ];
-    let raster =
-        lambert::render(scene, &RenderSettings { aovs: aovs.clone(), ..base.clone() }.with_renderer(Renderer::Raster))
-            .unwrap();
-    let traced = lambert::render(scene, &RenderSettings { aovs, ..base }).unwrap();
+    let raster = common::render(
+        scene,
+        &{
+            let mut s = base.clone();
+            s.film.aovs = aovs.clone();
+            s
+        }
+        .with_renderer(Renderer::Raster),
+    )
+    .unwrap();
+    let traced = common::render(scene, &{
+        let mut s = base;
+        s.film.aovs = aovs;
+        s
+    })
+    .unwrap();
     let n = (w * h) as usize;
     let (mut sum, mut within) = (0.0f64, 0usize);
     for (a, b) in raster.color.pixels().iter().zip(traced.color.pixels()) {
@@ -247,7 +222,11 @@ fn ray_tracer_and_rasterizer_agree_pixel_for_pixel() {
 
 #[test]
 fn ray_tracer_and_rasterizer_agree_with_supersampling_and_orthographic_cameras() {
-    check_agreement(&agreement_scene(), RenderSettings { spp: 4, ..rt(96, 72) });
+    check_agreement(&agreement_scene(), {
+        let mut s = rt(96, 72);
+        s.sampling.spp = 4;
+        s
+    });
     let mut scene = agreement_scene();
     let eye = Vec3::new(0.5, 1.5, 6.0);
     scene.cameras[0] = Camera::look_at(
@@ -264,16 +243,6 @@ fn ray_tracer_and_rasterizer_agree_with_supersampling_and_orthographic_cameras()
         intensity: 0.9,
     };
     check_agreement(&scene, rt(96, 72));
-}
-
-trait WithRenderer {
-    fn with_renderer(self, r: Renderer) -> Self;
-}
-
-impl WithRenderer for RenderSettings {
-    fn with_renderer(self, r: Renderer) -> Self {
-        RenderSettings { renderer: r, ..self }
-    }
 }
 
 type AddFloor = Box<dyn Fn(&mut Scene, u32)>;
@@ -316,7 +285,12 @@ fn no_shadow_acne_at_grazing_light() {
         add(&mut scene, m);
         scene.lights.push(Light::Directional { direction: dir, color: Vec3::ONE, intensity: 1.0 });
         scene.cameras.push(camera(Vec3::new(0.0, 2.0, 5.0), Vec3::new(0.0, 0.0, -5.0)));
-        let film = lambert::render(&scene, &RenderSettings { aovs: vec![Aov::ObjectId], ..rt(64, 48) }).unwrap();
+        let film = common::render(&scene, &{
+            let mut s = rt(64, 48);
+            s.film.aovs = vec![Aov::ObjectId];
+            s
+        })
+        .unwrap();
         let expected = a.cos();
         let mut lit = 0;
         for (p, id) in film.color.pixels().iter().zip(ids(&film, Aov::ObjectId).pixels()) {
@@ -362,12 +336,12 @@ fn no_light_leaks_into_closed_boxes() {
         )
         .unwrap();
         scene.cameras.push(cam);
-        let film = lambert::render(&scene, &rt(48, 48)).unwrap();
+        let film = common::render(&scene, &rt(48, 48)).unwrap();
         let brightest = film.color.pixels().iter().map(|p| p.max_element()).fold(0.0, f32::max);
         assert_eq!(brightest, 0.0, "light leaked into the box (mesh: {as_mesh})");
         // The same walls seen from outside are lit.
         scene.cameras[0] = camera(Vec3::new(0.5, 0.6, 4.0), Vec3::ZERO);
-        let outside = lambert::render(&scene, &rt(48, 48)).unwrap();
+        let outside = common::render(&scene, &rt(48, 48)).unwrap();
         assert!(outside.color.pixels().iter().any(|p| p.x > 0.5));
     }
 }
@@ -413,8 +387,8 @@ fn a_mirror_facing_a_checkerboard_reproduces_it() {
     direct.lights.push(Light::Ambient { color: Vec3::ONE, intensity: 1.0 });
     direct.cameras.push(cam);
     let (w, h) = (80, 60);
-    let a = lambert::render(&mirrored, &rt(w, h)).unwrap();
-    let b = lambert::render(&direct, &rt(w, h)).unwrap();
+    let a = common::render(&mirrored, &rt(w, h)).unwrap();
+    let b = common::render(&direct, &rt(w, h)).unwrap();
     let same =
         a.color.pixels().iter().zip(b.color.pixels()).filter(|(p, q)| (**p - **q).abs().max_element() < 1e-3).count();
     assert!(same as f32 >= 0.99 * (w * h) as f32, "{same} of {}", w * h);
@@ -447,12 +421,17 @@ fn glass_scene(inner: Option<f32>, ior: f32) -> Scene {
 }
 
 fn render_settings(s: &Scene, settings: &RenderSettings) -> Vec<Vec3> {
-    lambert::render(s, settings).unwrap().color.pixels().to_vec()
+    common::render(s, settings).unwrap().color.pixels().to_vec()
 }
 
 #[test]
 fn index_matched_and_nested_glass() {
-    let settings = RenderSettings { fresnel: false, max_depth: 8, ..rt(64, 48) };
+    let settings = {
+        let mut s = rt(64, 48);
+        s.trace.fresnel = false;
+        s.trace.max_depth = 8;
+        s
+    };
     let board = {
         let mut s = glass_scene(None, 1.0);
         s.objects.pop();
@@ -473,7 +452,11 @@ fn index_matched_and_nested_glass() {
     let water = render_settings(&glass_scene(Some(1.0), 1.5), &settings);
     assert!(water.iter().zip(&single).filter(|(a, b)| (**a - **b).length() > 0.1).count() > 20);
     // Fresnel weighting changes the picture (reflections at grazing angles).
-    let fresnel = render_settings(&glass_scene(None, 1.5), &RenderSettings { fresnel: true, ..settings.clone() });
+    let fresnel = render_settings(&glass_scene(None, 1.5), &{
+        let mut s = settings.clone();
+        s.trace.fresnel = true;
+        s
+    });
     assert!(fresnel != single);
 }
 
@@ -521,9 +504,24 @@ fn busy_scene() -> Scene {
 #[test]
 fn deterministic_for_any_thread_count() {
     let s = busy_scene();
-    let settings = RenderSettings { spp: 4, aovs: vec![Aov::TraversalCost, Aov::Depth], ..rt(64, 48) };
-    let one = lambert::render(&s, &RenderSettings { threads: 1, ..settings.clone() }).unwrap();
-    let two = lambert::render(&s, &RenderSettings { threads: 2, ..settings }).unwrap();
+    let settings = {
+        let mut s = rt(64, 48);
+        s.sampling.spp = 4;
+        s.film.aovs = vec![Aov::TraversalCost, Aov::Depth];
+        s
+    };
+    let one = common::render(&s, &{
+        let mut s = settings.clone();
+        s.threads = 1;
+        s
+    })
+    .unwrap();
+    let two = common::render(&s, &{
+        let mut s = settings;
+        s.threads = 2;
+        s
+    })
+    .unwrap();
     assert!(one.color.pixels() == two.color.pixels(), "colour differs");
     assert!(one.aovs == two.aovs, "AOVs differ");
     assert!(scalar(&one, Aov::TraversalCost).pixels().iter().any(|c| *c > 0.0));
@@ -532,11 +530,26 @@ fn deterministic_for_any_thread_count() {
 #[test]
 fn accelerators_and_bounding_volumes_change_speed_not_pictures() {
     let s = busy_scene();
-    let base = RenderSettings { aovs: vec![Aov::ObjectId], ..rt(48, 36) };
-    let reference = lambert::render(&s, &RenderSettings { accel: AccelKind::List, ..base.clone() }).unwrap();
+    let base = {
+        let mut s = rt(48, 36);
+        s.film.aovs = vec![Aov::ObjectId];
+        s
+    };
+    let reference = common::render(&s, &{
+        let mut s = base.clone();
+        s.trace.accel = AccelKind::List;
+        s
+    })
+    .unwrap();
     for accel in AccelKind::ALL {
         for bv in BoundingVolumeKind::ALL {
-            let film = lambert::render(&s, &RenderSettings { accel, bounding_volume: bv, ..base.clone() }).unwrap();
+            let film = common::render(&s, &{
+                let mut s = base.clone();
+                s.trace.accel = accel;
+                s.trace.bounding_volume = bv;
+                s
+            })
+            .unwrap();
             let differ: Vec<(usize, f32)> = film
                 .color
                 .pixels()
@@ -552,7 +565,7 @@ fn accelerators_and_bounding_volumes_change_speed_not_pictures() {
                 differ.len(),
                 &differ[..differ.len().min(5)]
             );
-            let saved = film.stats.iter().find(|(k, _)| k.contains("saved")).map(|(_, v)| *v).unwrap();
+            let saved = film.stats.get(lambert::Stat::VolumeRejects).expect("the ray tracer counts volume rejects");
             if bv != BoundingVolumeKind::None && accel == AccelKind::List {
                 assert!(saved > 0.0, "{bv:?} saved no object test");
             }
@@ -574,12 +587,13 @@ fn instances_share_one_mesh_accelerator() {
     let one = {
         let mut s1 = s.clone();
         s1.objects.truncate(1);
-        TraceScene::build(&s1, AccelKind::Bvh, BoundingVolumeKind::None).memory_bytes()
+        TraceScene::build(std::sync::Arc::new(s1.clone()), AccelKind::Bvh, BoundingVolumeKind::None).memory_bytes()
     };
-    let all = TraceScene::build(&s, AccelKind::Bvh, BoundingVolumeKind::None).memory_bytes();
+    let all =
+        TraceScene::build(std::sync::Arc::new(s.clone()), AccelKind::Bvh, BoundingVolumeKind::None).memory_bytes();
     assert!(all < one + 100 * 256, "100 instances cost {all} bytes, one {one}");
     // And every instance is hit where it is.
-    let ts = TraceScene::build(&s, AccelKind::Bvh, BoundingVolumeKind::Obb);
+    let ts = TraceScene::build(std::sync::Arc::new(s.clone()), AccelKind::Bvh, BoundingVolumeKind::Obb);
     let mut stats = TraceStats::default();
     for (k, o) in s.objects.iter().enumerate() {
         let c = o.world_from_object.point(Vec3::ZERO);
@@ -612,7 +626,7 @@ fn bounding_volumes_never_miss_what_the_object_hits() {
     let id = s.add_mesh(Shape::Sphere { center: Vec3::ZERO, radius: 0.5 }.tessellate());
     let t = Transform::translate(Vec3::new(0.0, -1.5, 0.5)) * Transform::scale(Vec3::new(2.0, 0.5, 1.0)).unwrap();
     s.add_object("squashed mesh", Geometry::Mesh(id), t, m);
-    let plain = TraceScene::build(&s, AccelKind::List, BoundingVolumeKind::None);
+    let plain = TraceScene::build(std::sync::Arc::new(s.clone()), AccelKind::List, BoundingVolumeKind::None);
     let mut state = 12345u64;
     let mut next = move || {
         state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -631,7 +645,7 @@ fn bounding_volumes_never_miss_what_the_object_hits() {
     let hits = reference.iter().flatten().count();
     assert!(hits > 4000, "{hits}");
     for kind in BoundingVolumeKind::ALL {
-        let ts = TraceScene::build(&s, AccelKind::List, kind);
+        let ts = TraceScene::build(std::sync::Arc::new(s.clone()), AccelKind::List, kind);
         let mut st = TraceStats::default();
         for (r, want) in rays.iter().zip(&reference) {
             let got = ts.intersect(r, 0.0, f32::INFINITY, &mut st).map(|h| (h.object, h.t));
@@ -645,24 +659,22 @@ fn bounding_volumes_never_miss_what_the_object_hits() {
 
 #[test]
 fn ray_tracer_settings_are_read_and_checked() {
-    let mut t = toml::Table::new();
+    let mut s = RenderSettings::default();
     for a in ["renderer=raytrace", "accel=grid", "max_depth=3", "fresnel=false", "bounding_volume=obb"] {
-        lambert::settings::apply_override(&mut t, a).unwrap();
+        s.set_assignment(a).unwrap();
     }
-    let s = RenderSettings::from_table(&t).unwrap();
+    let t = s.trace;
     assert_eq!(
-        (s.renderer, s.accel, s.max_depth, s.fresnel, s.bounding_volume),
+        (s.renderer, t.accel, t.max_depth, t.fresnel, t.bounding_volume),
         (Renderer::Raytrace, AccelKind::Grid, 3, false, BoundingVolumeKind::Obb)
     );
     for (bad, key) in [("max_depth=1000", "max_depth"), ("bounding_volume=cone", "cone"), ("accel=kd", "kd")] {
-        let mut t = toml::Table::new();
-        lambert::settings::apply_override(&mut t, bad).unwrap();
-        let e = RenderSettings::from_table(&t).unwrap_err().to_string();
+        let e = RenderSettings::default().set_assignment(bad).unwrap_err().to_string();
         assert!(e.contains(key), "{bad}: {e}");
     }
     // A missing camera is an error, not a panic.
     let scene = Scene { materials: vec![Material::default()], ..Default::default() };
-    assert!(lambert::render(&scene, &rt(8, 8)).unwrap_err().to_string().contains("camera"));
+    assert!(common::render(&scene, &rt(8, 8)).unwrap_err().to_string().contains("camera"));
 }
 
 #[test]
@@ -670,8 +682,8 @@ fn tile_packets_find_the_single_ray_hits() {
     // The busy scene (meshes, shapes, a plane, mirror and glass) plus rotated and scaled
     // instances, through a pinhole camera: each 4×4 tile of primary rays as one packet gives
     // the hits of ray-by-ray queries (object, primitive, t), with every bounding volume.
-    use lambert::trace::accel::packet::{Spans, SIZE};
-    use lambert::trace::camera::CameraRays;
+    use lambert::raycast::CameraRays;
+    use lambert::raycast::{Spans, PACKET_SIZE as SIZE};
     let mut s = busy_scene();
     let m = s.add_material(Material::default());
     let id = s.add_mesh(Shape::Sphere { center: Vec3::ZERO, radius: 0.4 }.tessellate());
@@ -685,7 +697,7 @@ fn tile_packets_find_the_single_ray_hits() {
     let (w, h) = (64, 48);
     let rays = CameraRays::new(cam, w, h);
     for bv in BoundingVolumeKind::ALL {
-        let ts = TraceScene::build(&s, AccelKind::Bvh, bv);
+        let ts = TraceScene::build(std::sync::Arc::new(s.clone()), AccelKind::Bvh, bv);
         let (mut stats, mut single) = (TraceStats::default(), TraceStats::default());
         let (mut hits, mut packets) = (0, 0);
         for ty in (0..h).step_by(4) {
@@ -707,7 +719,7 @@ fn tile_packets_find_the_single_ray_hits() {
                 packets += 1;
                 for (k, r) in tile.iter().enumerate() {
                     let want = ts.intersect(r, spans.tmin[k], spans.tmax[k], &mut single);
-                    let key = |h: &lambert::trace::Hit| (h.object, h.primitive, h.t);
+                    let key = |h: &lambert::raycast::Hit| (h.object, h.primitive, h.t);
                     assert_eq!(want.as_ref().map(key), out[k].as_ref().map(key), "{bv:?} ray {r:?}");
                     hits += want.is_some() as usize;
                 }

@@ -1,12 +1,14 @@
 //! Visibility: z-buffer precision, z-fighting and its remedies, overdraw; the painter's
 //! algorithm and BSP order against the z-buffer.
 
-use lambert::camera::{Camera, Projection};
-use lambert::geometry::Shape;
-use lambert::math::{Transform, Vec3};
-use lambert::scene::{Geometry, Light, Material, Scene};
-use lambert::settings::{Aov, DepthFormat, RenderSettings};
+mod common;
+
 use lambert::AovImage;
+use lambert::Shape;
+use lambert::{Aov, DepthFormat, RenderSettings};
+use lambert::{Camera, Projection};
+use lambert::{Geometry, Light, Material, Scene};
+use lambert::{Transform, Vec3};
 
 fn ids(film: &lambert::Film) -> Vec<u32> {
     match film.aov(Aov::ObjectId) {
@@ -51,14 +53,25 @@ fn zfight_scene(near: f32, decal_bias: f32) -> Scene {
 }
 
 fn wrong_surface_pixels(scene: &Scene, settings: RenderSettings) -> usize {
-    let film = lambert::render(scene, &RenderSettings { aovs: vec![Aov::ObjectId], ..settings }).unwrap();
+    let film = common::render(scene, &{
+        let mut s = settings;
+        s.film.aovs = vec![Aov::ObjectId];
+        s
+    })
+    .unwrap();
     let id = ids(&film);
     assert!(id.iter().all(|&i| i != u32::MAX), "the quads fill the view");
     id.iter().filter(|&&i| i == 0).count()
 }
 
 fn base() -> RenderSettings {
-    RenderSettings { width: 96, height: 64, depth_format: DepthFormat::Fixed24, ..Default::default() }
+    {
+        let mut s = RenderSettings::default();
+        s.film.width = 96;
+        s.film.height = 64;
+        s.raster.depth.format = DepthFormat::Fixed24;
+        s
+    }
 }
 
 #[test]
@@ -69,10 +82,21 @@ fn z_fighting_appears_at_24_bits_with_a_tiny_near_plane_and_each_remedy_removes_
     assert_eq!(wrong_surface_pixels(&zfight_scene(1.0, 0.0), base()), 0);
     // Remedy 2: higher precision. A float32 z_w has the same 24-bit mantissa near 1, where
     // these depths lie (z_w = 1 − n/d·… ≈ 0.99998), so it does NOT help on its own...
-    let float = RenderSettings { depth_format: DepthFormat::Float32, ..base() };
+    let float = {
+        let mut s = base();
+        s.raster.depth.format = DepthFormat::Float32;
+        s
+    };
     assert!(wrong_surface_pixels(&zfight_scene(0.001, 0.0), float.clone()) > 100);
     // ...but reversed-z with float32 stores 1 − z_w computed from 1/w, where the float is dense.
-    assert_eq!(wrong_surface_pixels(&zfight_scene(0.001, 0.0), RenderSettings { reversed_z: true, ..float }), 0);
+    assert_eq!(
+        wrong_surface_pixels(&zfight_scene(0.001, 0.0), {
+            let mut s = float;
+            s.raster.depth.reversed_z = true;
+            s
+        }),
+        0
+    );
     // Remedy 3: polygon offset on the nearer surface (a decal pulled towards the viewer).
     assert_eq!(wrong_surface_pixels(&zfight_scene(0.001, -4.0), base()), 0);
 }
@@ -102,14 +126,15 @@ fn depth_precision_is_concentrated_near_the_near_plane() {
         .unwrap(),
     );
     for format in [DepthFormat::Fixed24, DepthFormat::Float32] {
-        let st = RenderSettings {
-            width: 32,
-            height: 64,
-            depth_format: format,
-            aovs: vec![Aov::DepthPrecision, Aov::ZEye],
-            ..Default::default()
+        let st = {
+            let mut s = RenderSettings::default();
+            s.film.width = 32;
+            s.film.height = 64;
+            s.raster.depth.format = format;
+            s.film.aovs = vec![Aov::DepthPrecision, Aov::ZEye];
+            s
         };
-        let film = lambert::render(&s, &st).unwrap();
+        let film = common::render(&s, &st).unwrap();
         let (prec, z) = (scalar(&film, Aov::DepthPrecision), scalar(&film, Aov::ZEye));
         // Bottom rows are near, upper rows of the floor far.
         let (near_px, far_px) = ((63 * 32 + 16) as usize, (24 * 32 + 16) as usize);
@@ -154,10 +179,13 @@ fn overdraw_counts_every_painted_fragment() {
             )
             .unwrap(),
         );
-        let film = lambert::render(
-            &s,
-            &RenderSettings { width: 64, height: 48, aovs: vec![Aov::Overdraw], ..Default::default() },
-        )
+        let film = common::render(&s, &{
+            let mut s = RenderSettings::default();
+            s.film.width = 64;
+            s.film.height = 48;
+            s.film.aovs = vec![Aov::Overdraw];
+            s
+        })
         .unwrap();
         scalar(&film, Aov::Overdraw)
     };
@@ -168,8 +196,8 @@ fn overdraw_counts_every_painted_fragment() {
     assert_eq!(count(&twice, 1.0) + 2 * count(&twice, 2.0), count(&once, 1.0) + count(&twice, 2.0));
 }
 
-use lambert::geometry::Mesh;
-use lambert::settings::Visibility;
+use lambert::Mesh;
+use lambert::Visibility;
 
 fn camera_at(eye: Vec3) -> Camera {
     Camera::look_at(
@@ -252,15 +280,16 @@ fn separated() -> Scene {
 }
 
 fn render_with(scene: &Scene, visibility: Visibility) -> lambert::Film {
-    let st = RenderSettings {
-        width: 96,
-        height: 72,
-        visibility,
-        cull_backfaces: true,
-        aovs: vec![Aov::ObjectId, Aov::Overdraw],
-        ..Default::default()
+    let st = {
+        let mut s = RenderSettings::default();
+        s.film.width = 96;
+        s.film.height = 72;
+        s.raster.visibility = visibility;
+        s.raster.cull_backfaces = true;
+        s.film.aovs = vec![Aov::ObjectId, Aov::Overdraw];
+        s
     };
-    lambert::render(scene, &st).unwrap()
+    common::render(scene, &st).unwrap()
 }
 
 fn differing_pixels(a: &lambert::Film, b: &lambert::Film) -> usize {
@@ -271,8 +300,8 @@ fn differing_pixels(a: &lambert::Film, b: &lambert::Film) -> usize {
 fn painter_and_bsp_match_the_zbuffer_without_cycles() {
     let s = separated();
     let z = render_with(&s, Visibility::ZBuffer);
-    let painter = render_with(&s, Visibility::Painter);
-    let bsp = render_with(&s, Visibility::Bsp);
+    let painter = render_with(&s, Visibility::Painter(Default::default()));
+    let bsp = render_with(&s, Visibility::Bsp(Default::default()));
     assert_eq!(differing_pixels(&z, &painter), 0);
     // BSP splits polygons: only pixels on split edges may differ (rounding of the new edges).
     assert!(differing_pixels(&z, &bsp) <= 96 * 72 / 200, "{}", differing_pixels(&z, &bsp));
@@ -280,7 +309,7 @@ fn painter_and_bsp_match_the_zbuffer_without_cycles() {
     // Painting without a depth test repaints pixels: more work than the z-buffer's.
     let paints = |f: &lambert::Film| scalar(f, Aov::Overdraw).iter().sum::<f32>();
     assert!(paints(&painter) >= paints(&z));
-    let report = lambert::raster::painter_report(&s, &s.cameras[0], 96.0 / 72.0);
+    let report = lambert::Prepared::new(s.clone()).unwrap().painter_report(&s.cameras[0], 96.0 / 72.0);
     assert!(report.is_orderable(), "{report}");
 }
 
@@ -288,14 +317,14 @@ fn painter_and_bsp_match_the_zbuffer_without_cycles() {
 fn painter_fails_on_cyclic_overlap_and_interpenetration_where_bsp_does_not() {
     for (name, s) in [("pinwheel", pinwheel()), ("interpenetrating", interpenetrating())] {
         let z = render_with(&s, Visibility::ZBuffer);
-        let painter = render_with(&s, Visibility::Painter);
-        let bsp = render_with(&s, Visibility::Bsp);
+        let painter = render_with(&s, Visibility::Painter(Default::default()));
+        let bsp = render_with(&s, Visibility::Bsp(Default::default()));
         let wrong = differing_pixels(&z, &painter);
         assert!(wrong > 40, "{name}: the painter's algorithm should be wrong somewhere ({wrong} px)");
         let bsp_wrong = differing_pixels(&z, &bsp);
         assert!(bsp_wrong <= 96 * 72 / 200, "{name}: BSP differs from the z-buffer on {bsp_wrong} px");
         // The diagnosis says why, and the render log reports it.
-        let report = lambert::raster::painter_report(&s, &s.cameras[0], 96.0 / 72.0);
+        let report = lambert::Prepared::new(s.clone()).unwrap().painter_report(&s.cameras[0], 96.0 / 72.0);
         assert!(!report.is_orderable(), "{name}: {report}");
         assert!(!painter.log.is_empty(), "{name}: the render log should warn");
         if name == "pinwheel" {
@@ -309,24 +338,32 @@ fn painter_fails_on_cyclic_overlap_and_interpenetration_where_bsp_does_not() {
 #[test]
 fn one_bsp_tree_serves_a_camera_path() {
     let s = separated();
-    let st = RenderSettings {
-        width: 48,
-        height: 36,
-        visibility: Visibility::Bsp,
-        cull_backfaces: true,
-        ..Default::default()
+    let st = {
+        let mut s = RenderSettings::default();
+        s.film.width = 48;
+        s.film.height = 36;
+        s.raster.visibility = Visibility::Bsp(Default::default());
+        s.raster.cull_backfaces = true;
+        s
     };
     let path: Vec<Camera> = (0..4).map(|k| camera_at(Vec3::new(-1.5 + k as f32, 0.5, 0.5))).collect();
-    let frames = lambert::raster::render_path(&s, &st, &path, &lambert::render::Silent).unwrap();
+    let prepared = lambert::Prepared::new(s.clone()).unwrap();
+    let frames: Vec<lambert::Film> =
+        path.iter().map(|c| lambert::render_view(&prepared, &st, c, &lambert::Silent).unwrap()).collect();
     assert_eq!(frames.len(), 4);
     for (k, f) in frames.iter().enumerate() {
-        let zst = RenderSettings { visibility: Visibility::ZBuffer, ..st.clone() };
+        let zst = {
+            let mut s = st.clone();
+            s.raster.visibility = Visibility::ZBuffer;
+            s
+        };
         let mut one = s.clone();
         one.cameras = vec![path[k].clone()];
-        let z = lambert::render(&one, &zst).unwrap();
+        let z = common::render(&one, &zst).unwrap();
         assert!(differing_pixels(&z, f) <= 48 * 36 / 100, "frame {k}");
-        // The same tree (same build time recorded) in every frame.
-        let build = |f: &lambert::Film| f.stats.iter().find(|(n, _)| n == "bsp build ms").map(|(_, v)| *v);
-        assert_eq!(build(f), build(&frames[0]));
+        // One tree for every frame: built by the first, reused by the others.
+        let built = f.stats.get(lambert::Stat::BspBuilds).expect("BSP renders count their builds");
+        assert_eq!(built, if k == 0 { 1.0 } else { 0.0 }, "frame {k}");
+        assert_eq!(f.stats.get(lambert::Stat::BspNodes), frames[0].stats.get(lambert::Stat::BspNodes));
     }
 }

@@ -33,11 +33,12 @@
 //! or `Y` for greyscale). [`read_image_encoded`] returns the stored values without decoding
 //! sRGB. [`read_exr_layers`] returns every layer of an EXR file, for checking AOVs.
 
+use crate::film::{Aov, HeatScale};
 use crate::film::{AovImage, Film};
 use crate::image::tonemap::{srgb_decode, to_srgb8};
+use crate::image::OutputSettings;
 use crate::image::{check_size, Image};
 use crate::math::Vec3;
-use crate::settings::{Aov, RenderSettings};
 use crate::{Error, Result};
 use std::fs::{self, File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -109,14 +110,14 @@ pub fn check_output_path(path: &Path) -> Result<()> {
 }
 
 /// Writes a film: the colour in the format of `path`'s extension and every AOV of the film
-/// (see the module docs for the layout). `settings` supplies `exposure` and `tonemap` for PNG.
+/// (see the module docs for the layout), with `settings`' exposure and tone map for PNG.
 ///
 /// Returns every path written, the colour file first.
 ///
 /// # Errors
 /// An unknown extension or missing folder ([`check_output_path`]), an empty film, or an I/O
 /// or encoding error naming the file. Nothing is left behind on error.
-pub fn write_film(path: &Path, film: &Film, settings: &RenderSettings) -> Result<Vec<PathBuf>> {
+pub fn write_film(path: &Path, film: &Film, settings: &OutputSettings) -> Result<Vec<PathBuf>> {
     check_output_path(path)?;
     check_size(film.width(), film.height())?;
     let mut staged = Staged::default();
@@ -132,8 +133,8 @@ pub fn write_film(path: &Path, film: &Film, settings: &RenderSettings) -> Result
                     encode_exr(tmp, &aov_path, film.width(), film.height(), channels, attributes)
                 })?;
                 // Diagnostics also get a false-colour heat map `<stem>.<aov>.png` to look at.
-                if let (AovImage::Scalar(values), true) = (image, HEAT_MAPS.contains(&aov.name())) {
-                    let heat = super::heatmap::heat_map(values, aov.name() == "depth_precision");
+                if let (AovImage::Scalar(values), Some(scale)) = (image, aov.heat_map()) {
+                    let heat = super::heatmap::heat_map(values, scale == HeatScale::Log);
                     let heat_path = aov_path.with_extension("png");
                     staged.stage(&heat_path, |tmp| encode_png(tmp, &heat_path, &heat))?;
                 }
@@ -150,9 +151,6 @@ pub fn write_film(path: &Path, film: &Film, settings: &RenderSettings) -> Result
     }
     staged.commit()
 }
-
-/// The AOVs that get a heat map next to a PNG output (depth precision on a log scale).
-pub const HEAT_MAPS: [&str; 3] = ["overdraw", "depth_precision", "traversal_cost"];
 
 /// The file an AOV goes to next to a PNG output: `<stem>.<aov>.exr` in the same folder.
 pub fn aov_sibling_path(png_path: &Path, aov: Aov) -> PathBuf {
@@ -533,7 +531,7 @@ mod tests {
                 (Aov::Albedo, AovImage::Vector(albedo)),
                 (Aov::ObjectId, AovImage::Id(ids)),
             ],
-            stats: Vec::new(),
+            stats: Default::default(),
             log: Vec::new(),
         }
     }
@@ -552,7 +550,7 @@ mod tests {
         let dir = temp_dir("exr");
         let path = dir.join("film.exr");
         let film = test_film();
-        let written = write_film(&path, &film, &RenderSettings::default()).unwrap();
+        let written = write_film(&path, &film, &OutputSettings::default()).unwrap();
         assert_eq!(written, vec![path.clone()]);
         no_temp_files_in(&dir);
 
@@ -585,7 +583,7 @@ mod tests {
         let dir = temp_dir("png");
         let path = dir.join("out.png");
         let film = test_film();
-        let settings = RenderSettings { exposure: -1.0, ..Default::default() };
+        let settings = OutputSettings { exposure: -1.0, ..Default::default() };
         let written = write_film(&path, &film, &settings).unwrap();
         let names: Vec<_> = written.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
         assert_eq!(names, ["out.png", "out.depth.exr", "out.normal_world.exr", "out.albedo.exr", "out.object_id.exr"]);
@@ -622,7 +620,7 @@ mod tests {
         assert!(check_output_path(&dir.join("d.png")).is_err());
         // Nothing was written by the failed writes either.
         let film = test_film();
-        assert!(write_film(&dir.join("x.tiff"), &film, &RenderSettings::default()).is_err());
+        assert!(write_film(&dir.join("x.tiff"), &film, &OutputSettings::default()).is_err());
         assert!(!dir.join("x.tiff").exists());
         no_temp_files_in(&dir);
         fs::remove_dir_all(dir).unwrap();
@@ -635,7 +633,7 @@ mod tests {
         // An AOV of the wrong size makes the write fail after the colour was staged.
         film.aovs.push((Aov::PrimitiveId, AovImage::Id(Image::new(2, 2, 0))));
         for name in ["bad.png", "bad.exr"] {
-            assert!(write_film(&dir.join(name), &film, &RenderSettings::default()).is_err());
+            assert!(write_film(&dir.join(name), &film, &OutputSettings::default()).is_err());
         }
         let entries: Vec<_> = fs::read_dir(&dir).unwrap().collect();
         assert!(entries.is_empty(), "{entries:?}");

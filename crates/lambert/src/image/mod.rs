@@ -15,6 +15,16 @@ pub mod tonemap;
 
 use crate::{Error, Result};
 
+/// How a film becomes display values in 8-bit outputs (keys `exposure`, `tonemap`); linear
+/// outputs (EXR) ignore them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OutputSettings {
+    /// Exposure in stops: colour × 2^exposure before tone mapping.
+    pub exposure: f32,
+    /// Tone map for 8-bit output.
+    pub tonemap: tonemap::ToneMap,
+}
+
 /// The largest width or height Lambert renders or loads (2^15): above this an image of
 /// float RGB would need more than 12 GiB, far past any sane use on a CPU.
 pub const MAX_DIMENSION: u32 = 32768;

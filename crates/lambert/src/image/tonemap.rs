@@ -6,19 +6,20 @@
 //! 3. sRGB transfer function (IEC 61966-2-1) and rounding to 8 bits.
 
 use crate::math::Vec3;
-use serde::Deserialize;
+use crate::names::named_enum;
 
-/// A tone-mapping operator.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ToneMap {
-    /// Clip to [0, 1].
-    #[default]
-    Clamp,
-    /// c / (1 + c).
-    Reinhard,
-    /// Narkowicz's fit of the ACES reference rendering transform.
-    Aces,
+named_enum! {
+    /// A tone-mapping operator.
+    #[derive(Default)]
+    pub enum ToneMap: "tone map" {
+        /// Clip to [0, 1].
+        #[default]
+        Clamp = "clamp",
+        /// c / (1 + c).
+        Reinhard = "reinhard",
+        /// Narkowicz's fit of the ACES reference rendering transform.
+        Aces = "aces",
+    }
 }
 
 impl ToneMap {

@@ -17,8 +17,6 @@
 pub const SUBPIXEL_BITS: u32 = 8;
 /// One pixel in fixed point.
 pub const FIXED_ONE: i32 = 1 << SUBPIXEL_BITS;
-/// Half a pixel in fixed point (pixel centres are at half-integers).
-pub const FIXED_HALF: i32 = FIXED_ONE / 2;
 
 /// Snaps a window coordinate (pixels) to fixed point, rounding to nearest.
 #[inline]

@@ -22,82 +22,69 @@
 //! depth, z_eye, distance and the ids are never averaged: they are the values of the
 //! pixel's sample nearest to its centre.
 
-pub mod bin;
-pub mod clip;
-pub mod edge;
-pub mod order;
-pub mod shade;
-pub mod tile;
-pub mod vertex;
-pub mod visibility;
-pub mod zbuffer;
+mod bin;
+mod clip;
+pub(crate) mod edge;
+mod order;
+mod prepare;
+mod shade;
+mod tile;
+mod vertex;
+pub(crate) mod visibility;
+pub(crate) mod zbuffer;
 
-use crate::camera::{Camera, Viewport};
-use crate::film::Film;
-use crate::geometry::Mesh;
+use crate::film::{Aov, Film};
+use crate::frame::Frame;
 use crate::math::Vec3;
-use crate::render::Progress;
-use crate::sampling::sample_offsets;
-use crate::scene::{Geometry, Scene};
-use crate::settings::{Aov, RenderSettings, SamplePattern, Visibility};
+use crate::sampling::{sample_offsets, SamplePattern};
 use crate::shading::ShadingMode;
+use crate::stats::{Laps, RenderStats, Stat};
 use crate::Result;
 use bin::{SampleSpan, TileGrid, CLIPPED_FLAG, TILE};
 use edge::FIXED_ONE;
-pub use order::{painter_report, SceneBsp};
+pub(crate) use order::{painter_report, SceneBsp};
+pub(crate) use prepare::RasterScene;
 use rayon::prelude::*;
 use shade::{Sample, ShadeContext};
 use std::sync::atomic::{AtomicU64, Ordering};
 use tile::{SampleBuffer, TileRaster};
 use vertex::{Draw, VertexContext, Viewer, WindowMap};
+use visibility::Visibility;
+use zbuffer::DepthSettings;
 
-/// Renders `scene` with the rasterizer, by the settings' visibility method.
-///
-/// # Errors
-/// When the settings' camera index does not exist.
-pub fn render(scene: &Scene, settings: &RenderSettings, progress: &dyn Progress) -> Result<Film> {
-    let camera = scene.camera(settings.camera)?;
-    let bsp = (settings.visibility == Visibility::Bsp).then(|| SceneBsp::build(scene, settings));
-    render_view(scene, settings, camera, bsp.as_ref(), progress)
+/// The rasterizer's settings (keys `cull_backfaces`, the z-buffer's, `visibility` and the
+/// visibility methods').
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RasterSettings {
+    /// Drop back-facing triangles (as OpenGL's `GL_CULL_FACE`).
+    pub cull_backfaces: bool,
+    /// The z-buffer: format, polygon offset, reversed-z.
+    pub depth: DepthSettings,
+    /// The hidden-surface method.
+    pub visibility: Visibility,
 }
 
-/// Renders one frame per camera (a camera path). With BSP visibility the tree is built once,
-/// in world space, and only its traversal order changes from frame to frame (notes: "BSP Tree
-/// works best for moving viewpoints: just change traversal order of tree").
-///
-/// # Errors
-/// As [`render`].
-pub fn render_path(
-    scene: &Scene,
-    settings: &RenderSettings,
-    cameras: &[Camera],
-    progress: &dyn Progress,
-) -> Result<Vec<Film>> {
-    let bsp = (settings.visibility == Visibility::Bsp).then(|| SceneBsp::build(scene, settings));
-    cameras.iter().map(|c| render_view(scene, settings, c, bsp.as_ref(), progress)).collect()
-}
-
-/// Renders one view through `camera`; `bsp` is the scene's tree (required when the
-/// visibility method is BSP: build it once with [`SceneBsp::build`] and reuse it).
+/// Renders one frame of a prepared scene; `bsp` is the scene's tree, required when the
+/// visibility method is BSP (built once by the prepared scene and reused for every view:
+/// notes, "BSP Tree works best for moving viewpoints: just change traversal order of tree").
 ///
 /// # Errors
 /// When BSP visibility is asked for without a tree.
-pub fn render_view(
-    scene: &Scene,
-    settings: &RenderSettings,
-    camera: &Camera,
+pub(crate) fn render(
+    prepared: &RasterScene,
+    frame: &Frame,
+    settings: &RasterSettings,
     bsp: Option<&SceneBsp>,
-    progress: &dyn Progress,
 ) -> Result<Film> {
-    let mut stats = Vec::new();
-    let mut clock = std::time::Instant::now();
-    let mut lap = |name: &str, stats: &mut Vec<(String, f64)>| {
-        stats.push((format!("{name} ms"), clock.elapsed().as_secs_f64() * 1e3));
-        clock = std::time::Instant::now();
-    };
-    let vp = Viewport::new(settings.width, settings.height);
+    let scene = prepared.scene();
+    let camera = frame.camera;
+    let (film_settings, sampling, progress) = (frame.film, frame.sampling, frame.progress);
+    let depth = &settings.depth;
+    let mut stats = RenderStats::default();
+    let mut laps = Laps::start();
+    let vp = crate::camera::Viewport::new(film_settings.width, film_settings.height);
     let (near, far) = camera.projection.near_far();
-    let window = if settings.reversed_z {
+    let window = if depth.reversed_z {
         WindowMap::new(vp).with_reversed_z(near, far, camera.projection.is_perspective())
     } else {
         WindowMap::new(vp)
@@ -105,37 +92,17 @@ pub fn render_view(
     let clip_from_world = camera.clip_from_world(vp.aspect());
     let viewer =
         Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
-    let vctx = VertexContext { clip_from_world, window, viewer, lights: &scene.lights, specular: settings.specular };
-
-    // Meshes the rasterizer makes itself: tessellated shapes, and meshes lacking normals.
-    let arena: Vec<Option<Mesh>> = scene
-        .objects
-        .iter()
-        .map(|o| match &o.geometry {
-            Geometry::Shape(s) => Some(s.tessellate()),
-            Geometry::Mesh(id) => {
-                let m = &scene.meshes[*id as usize];
-                m.normals.is_none().then(|| {
-                    let mut m = m.clone();
-                    m.compute_normals();
-                    m
-                })
-            }
-        })
-        .collect();
+    let vctx =
+        VertexContext { clip_from_world, window, viewer, lights: &scene.lights, specular: frame.shading.specular };
 
     let draws: Vec<Draw> = scene
         .objects
         .iter()
         .enumerate()
         .map(|(i, o)| {
-            let mesh = match (&arena[i], &o.geometry) {
-                (Some(m), _) => m,
-                (None, Geometry::Mesh(id)) => &scene.meshes[*id as usize],
-                (None, Geometry::Shape(_)) => unreachable!("shapes are always tessellated into the arena"),
-            };
+            let mesh = prepared.mesh(i);
             let material = &scene.materials[o.material as usize];
-            let mode = material.shading.unwrap_or(settings.shading);
+            let mode = material.shading.unwrap_or(frame.shading.mode);
             let out = vertex::process(&vctx, mesh, &o.world_from_object);
             let gouraud =
                 (mode == ShadingMode::Gouraud).then(|| vertex::gouraud_colors(&vctx, mesh, material, &out.attr));
@@ -150,8 +117,8 @@ pub fn render_view(
                 raster: tile::DrawRaster {
                     front_ccw: !o.world_from_object.swaps_handedness(),
                     depth_bias: [
-                        settings.depth_bias_factor + material.depth_bias_factor,
-                        settings.depth_bias_units + material.depth_bias_units,
+                        depth.bias_factor + material.depth_bias_factor,
+                        depth.bias_units + material.depth_bias_units,
                     ],
                 },
                 clip_from_object: out.clip_from_object,
@@ -163,12 +130,12 @@ pub fn render_view(
         })
         .collect();
 
-    lap("vertex", &mut stats);
-    let spp = settings.spp;
-    let shared = settings.sample_pattern == SamplePattern::RotatedGrid || spp == 1;
+    laps.lap(&mut stats, Stat::VertexMs);
+    let spp = sampling.spp;
+    let shared = sampling.pattern == SamplePattern::RotatedGrid || spp == 1;
     let to_fixed = |o: [f32; 2]| [(o[0] * FIXED_ONE as f32) as i32, (o[1] * FIXED_ONE as f32) as i32];
     let shared_offsets: Vec<[i32; 2]> =
-        sample_offsets(settings.sample_pattern, spp, settings.seed, 0, 0).into_iter().map(to_fixed).collect();
+        sample_offsets(sampling.pattern, spp, sampling.seed, 0, 0).into_iter().map(to_fixed).collect();
     let span = if shared {
         let lo = shared_offsets.iter().fold([i32::MAX; 2], |a, o| [a[0].min(o[0]), a[1].min(o[1])]);
         let hi = shared_offsets.iter().fold([i32::MIN; 2], |a, o| [a[0].max(o[0]), a[1].max(o[1])]);
@@ -176,41 +143,45 @@ pub fn render_view(
     } else {
         SampleSpan::WHOLE_PIXEL
     };
-    let grid = TileGrid::new(settings.width, settings.height);
-    let tctx = bin::TriangleContext { window, grid, lights: &scene.lights, viewer, specular: settings.specular, span };
+    let grid = TileGrid::new(film_settings.width, film_settings.height);
+    let tctx =
+        bin::TriangleContext { window, grid, lights: &scene.lights, viewer, specular: frame.shading.specular, span };
     let mut log = Vec::new();
-    let sequence = order::sequence(scene, settings, camera, vp.aspect(), &draws, bsp, &mut stats, &mut log)?;
-    lap("drawing order", &mut stats);
+    let sequence =
+        order::sequence(prepared, &settings.visibility, camera, vp.aspect(), &draws, bsp, &mut stats, &mut log)?;
+    laps.lap(&mut stats, Stat::DrawingOrderMs);
     let items = bin::bin_all(&tctx, &draws, sequence.as_deref());
-    lap("triangle setup and binning", &mut stats);
-    stats.push(("triangles submitted".into(), draws.iter().map(|d| d.mesh.indices.len()).sum::<usize>() as f64));
-    stats.push(("triangle-tile pairs binned".into(), items.iter().map(|i| i.refs.len()).sum::<usize>() as f64));
-    stats.push(("triangles made by clipping".into(), items.iter().map(|i| i.clipped.len()).sum::<usize>() as f64));
+    laps.lap(&mut stats, Stat::BinningMs);
+    stats.set(Stat::TrianglesSubmitted, draws.iter().map(|d| d.mesh.indices.len()).sum::<usize>() as f64);
+    stats.set(Stat::TileBins, items.iter().map(|i| i.refs.len()).sum::<usize>() as f64);
+    stats.set(Stat::TrianglesClipped, items.iter().map(|i| i.clipped.len()).sum::<usize>() as f64);
 
     let sctx = ShadeContext {
         draws: &draws,
         items: &items,
         lights: &scene.lights,
         viewer,
-        specular: settings.specular,
+        specular: frame.shading.specular,
         camera_from_world: camera.camera_from_world().matrix(),
         background: scene.background,
-        format: settings.depth_format,
-        want_aovs: !settings.aovs.is_empty(),
-        reversed: settings.reversed_z,
+        format: depth.format,
+        reversed: depth.reversed_z,
         near_far_perspective: (near, far, camera.projection.is_perspective()),
     };
 
-    let count_writes = settings.aovs.contains(&Aov::Overdraw);
+    let count_writes = film_settings.aovs.contains(&Aov::Overdraw);
     let done = AtomicU64::new(0);
     let total = grid.count() as u64;
 
     // The image is split into bands one tile high, which are disjoint slices of the film;
     // each band's tiles are rendered in turn by one worker and resolved straight into it.
-    let (width, height) = (settings.width as usize, settings.height as usize);
+    let (width, height) = (film_settings.width as usize, film_settings.height as usize);
     let mut color = vec![scene.background; width * height];
-    let mut aov_samples: Vec<Sample> =
-        if settings.aovs.is_empty() { Vec::new() } else { vec![Sample::background(scene.background); width * height] };
+    let mut aov_samples: Vec<Sample> = if film_settings.aovs.is_empty() {
+        Vec::new()
+    } else {
+        vec![Sample::background(scene.background); width * height]
+    };
     let band = width * TILE as usize;
     let sample_bands: Vec<Option<&mut [Sample]>> = if aov_samples.is_empty() {
         (0..grid.rows).map(|_| None).collect()
@@ -218,18 +189,18 @@ pub fn render_view(
         aov_samples.chunks_mut(band).map(Some).collect()
     };
     color.par_chunks_mut(band).zip(sample_bands).enumerate().for_each_init(
-        || SampleBuffer::new(0, 0, 1, settings.depth_format),
+        || SampleBuffer::new(0, 0, 1, depth.format),
         |buf, (ty, (color_band, mut sample_band))| {
             for tx in 0..grid.cols {
                 let t = ty * grid.cols as usize + tx as usize;
                 let (x0, y0) = (tx * TILE, ty as u32 * TILE);
-                let (w, h) = (TILE.min(settings.width - x0), TILE.min(settings.height - y0));
+                let (w, h) = (TILE.min(film_settings.width - x0), TILE.min(film_settings.height - y0));
                 let offsets: Vec<[i32; 2]> = if shared {
                     shared_offsets.clone()
                 } else {
                     (0..h)
                         .flat_map(|y| (0..w).map(move |x| (x, y)))
-                        .flat_map(|(x, y)| sample_offsets(settings.sample_pattern, spp, settings.seed, x0 + x, y0 + y))
+                        .flat_map(|(x, y)| sample_offsets(sampling.pattern, spp, sampling.seed, x0 + x, y0 + y))
                         .map(to_fixed)
                         .collect()
                 };
@@ -239,12 +210,12 @@ pub fn render_view(
                     offsets: &offsets,
                     shared_pattern: shared,
                     span,
-                    format: settings.depth_format,
-                    reversed: settings.reversed_z,
-                    depth_test: settings.visibility == Visibility::ZBuffer,
+                    format: depth.format,
+                    reversed: depth.reversed_z,
+                    depth_test: settings.visibility.depth_test(),
                     count_writes,
                 };
-                buf.reset(w, h, spp, settings.depth_format, settings.reversed_z, count_writes);
+                buf.reset(w, h, spp, depth.format, depth.reversed_z, count_writes);
                 for (ii, item) in items.iter().enumerate() {
                     let refs = &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize];
                     if item.prims.is_empty() {
@@ -286,9 +257,9 @@ pub fn render_view(
         },
     );
 
-    lap("raster and shade", &mut stats);
-    let mut film = Film::from_samples(settings, color, aov_samples);
-    lap("film", &mut stats);
+    laps.lap(&mut stats, Stat::RasterShadeMs);
+    let mut film = Film::from_samples(film_settings, color, aov_samples);
+    laps.lap(&mut stats, Stat::FilmMs);
     film.stats = stats;
     film.log = log;
     Ok(film)

@@ -3,27 +3,22 @@
 //! diagnosis of views the painter's algorithm cannot draw.
 
 use super::bin::SeqPrim;
+use super::prepare::RasterScene;
 use super::vertex::Draw;
 use super::visibility;
+use super::visibility::bsp::BspSettings;
+use super::visibility::Visibility;
 use crate::camera::Camera;
 use crate::math::Vec3;
-use crate::scene::{Geometry, Scene};
-use crate::settings::{RenderSettings, Visibility};
+use crate::stats::{RenderStats, Stat};
 use crate::{Error, Result};
 
 /// The scene's triangles in world space, in submission order (objects, then triangles),
 /// as the rasterizer draws them (shapes tessellated).
-fn world_triangles(scene: &Scene) -> (Vec<[Vec3; 3]>, Vec<(u32, u32)>) {
+fn world_triangles(prepared: &RasterScene) -> (Vec<[Vec3; 3]>, Vec<(u32, u32)>) {
     let (mut tris, mut sources) = (Vec::new(), Vec::new());
-    for (i, o) in scene.objects.iter().enumerate() {
-        let tess;
-        let mesh = match &o.geometry {
-            Geometry::Mesh(id) => &scene.meshes[*id as usize],
-            Geometry::Shape(sh) => {
-                tess = sh.tessellate();
-                &tess
-            }
-        };
+    for (i, o) in prepared.scene().objects.iter().enumerate() {
+        let mesh = prepared.mesh(i);
         let m = o.world_from_object.matrix();
         for (t, idx) in mesh.indices.iter().enumerate() {
             tris.push(idx.map(|k| m.transform_point3(mesh.positions[k as usize])));
@@ -45,23 +40,22 @@ pub struct SceneBsp {
 
 impl SceneBsp {
     /// Builds the tree with the settings' partition choice, candidates and seed.
-    pub fn build(scene: &Scene, settings: &RenderSettings) -> Self {
+    pub(crate) fn build(prepared: &RasterScene, settings: &BspSettings) -> Self {
         let t0 = std::time::Instant::now();
-        let (tris, sources) = world_triangles(scene);
-        let bs = visibility::bsp::BspSettings {
-            choice: settings.bsp_partition,
-            candidates: settings.bsp_candidates,
-            seed: settings.seed,
-        };
-        let tree = visibility::bsp::BspTree::build(&tris, &bs);
+        let (tris, sources) = world_triangles(prepared);
+        let tree = visibility::bsp::BspTree::build(&tris, settings);
         Self { tree, sources, build_ms: t0.elapsed().as_secs_f64() * 1e3 }
     }
 }
 
 /// The painter's-algorithm diagnosis of a view: which triangles cannot be ordered by depth
 /// (cyclic overlap, interpenetration), for the camera's view at `aspect`.
-pub fn painter_report(scene: &Scene, camera: &Camera, aspect: f32) -> visibility::painter::OverlapReport {
-    let (tris, _) = world_triangles(scene);
+pub(crate) fn painter_report(
+    prepared: &RasterScene,
+    camera: &Camera,
+    aspect: f32,
+) -> visibility::painter::OverlapReport {
+    let (tris, _) = world_triangles(prepared);
     let v = camera.camera_from_world().matrix();
     let p = camera.clip_from_camera(aspect);
     let (mut eye, mut screen, mut index) = (Vec::new(), Vec::new(), Vec::new());
@@ -99,19 +93,19 @@ pub fn painter_report(scene: &Scene, camera: &Camera, aspect: f32) -> visibility
 /// # Errors
 /// BSP visibility without a tree.
 #[allow(clippy::too_many_arguments)]
-pub fn sequence(
-    scene: &Scene,
-    settings: &RenderSettings,
+pub(crate) fn sequence(
+    prepared: &RasterScene,
+    visibility: &Visibility,
     camera: &Camera,
     aspect: f32,
     draws: &[Draw],
     bsp: Option<&SceneBsp>,
-    stats: &mut Vec<(String, f64)>,
+    stats: &mut RenderStats,
     log: &mut Vec<String>,
 ) -> Result<Option<Vec<SeqPrim>>> {
-    Ok(match settings.visibility {
+    Ok(match visibility {
         Visibility::ZBuffer => None,
-        Visibility::Painter => {
+        Visibility::Painter(painter) => {
             // Eye-space depth d = −z_eye of every vertex, then the triangles farthest first.
             let v = camera.camera_from_world().matrix();
             let mut depths = Vec::new();
@@ -123,12 +117,12 @@ pub fn sequence(
                     prims.push(SeqPrim { draw: d as u32, tri: t as u32, bary: None });
                 }
             }
-            let order = visibility::painter::painter_order(&depths, settings.painter_key);
-            if settings.painter_check {
-                let report = painter_report(scene, camera, aspect);
-                stats.push(("painter undecidable pairs".into(), report.undecidable_pairs.len() as f64));
-                stats.push(("painter interpenetrating pairs".into(), report.interpenetrating_pairs.len() as f64));
-                stats.push(("painter cycles".into(), report.cycles.len() as f64));
+            let order = super::visibility::painter::painter_order(&depths, painter.key);
+            if painter.check {
+                let report = painter_report(prepared, camera, aspect);
+                stats.set(Stat::PainterUndecidable, report.undecidable_pairs.len() as f64);
+                stats.set(Stat::PainterInterpenetrating, report.interpenetrating_pairs.len() as f64);
+                stats.set(Stat::PainterCycles, report.cycles.len() as f64);
                 if !report.is_orderable() {
                     log.push(format!(
                         "painter's algorithm: this view cannot be drawn correctly in depth order: {report}"
@@ -137,17 +131,16 @@ pub fn sequence(
             }
             Some(order.into_iter().map(|i| prims[i as usize]).collect())
         }
-        Visibility::Bsp => {
+        Visibility::Bsp(_) => {
             let bsp = bsp.ok_or_else(|| Error::invalid("visibility", "BSP visibility needs the scene's BspTree"))?;
             let st = bsp.tree.stats();
             for (k, val) in [
-                ("bsp build ms", bsp.build_ms),
-                ("bsp nodes", st.nodes as f64),
-                ("bsp depth", st.depth as f64),
-                ("bsp splits", st.splits as f64),
-                ("bsp fragments", st.fragments as f64),
+                (Stat::BspNodes, st.nodes as f64),
+                (Stat::BspDepth, st.depth as f64),
+                (Stat::BspSplits, st.splits as f64),
+                (Stat::BspFragments, st.fragments as f64),
             ] {
-                stats.push((k.into(), val));
+                stats.set(k, val);
             }
             // The viewpoint; an orthographic camera views from infinitely far back.
             let eye =

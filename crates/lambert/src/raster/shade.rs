@@ -35,8 +35,6 @@ pub struct ShadeContext<'a> {
     pub background: Vec3,
     /// Depth storage.
     pub format: DepthFormat,
-    /// Whether any AOV beyond colour is wanted.
-    pub want_aovs: bool,
     /// Reversed-z keys.
     pub reversed: bool,
     /// The camera's near and far planes and whether it is a perspective one, for the depth

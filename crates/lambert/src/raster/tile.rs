@@ -98,6 +98,7 @@ pub struct DrawRaster {
 
 impl DrawRaster {
     /// An unbiased object with the usual winding.
+    #[cfg(test)]
     pub const PLAIN: Self = Self { front_ccw: true, depth_bias: [0.0, 0.0] };
 }
 

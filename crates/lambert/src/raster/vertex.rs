@@ -55,7 +55,7 @@ impl WindowMap {
 
     /// Perspective divide and viewport: clip → window (x, y snapped to fixed point).
     #[inline]
-    pub fn to_screen(&self, c: Vec4) -> ScreenVertex {
+    pub fn to_screen(self, c: Vec4) -> ScreenVertex {
         let inv_w = 1.0 / c.w;
         let (x, y, z) = (c.x * inv_w, c.y * inv_w, c.z * inv_w);
         let (fx, fy) = ((x + 1.0) * self.half_w, (1.0 - y) * self.half_h);
@@ -91,7 +91,7 @@ pub struct Viewer {
 impl Viewer {
     /// The unit vector from `p` towards the viewer.
     #[inline]
-    pub fn to_eye(&self, p: Vec3) -> Vec3 {
+    pub fn to_eye(self, p: Vec3) -> Vec3 {
         if self.perspective {
             (self.eye - p).normalize_or(-self.forward)
         } else {

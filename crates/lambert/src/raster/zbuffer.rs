@@ -21,7 +21,32 @@
 //! smallest resolvable difference: 2⁻²⁴ for fixed24, and 2^(e − 23) for float32 with e the
 //! exponent of the triangle's largest depth (OpenGL's definitions).
 
-pub use crate::settings::DepthFormat;
+crate::names::named_enum! {
+    /// How the z-buffer stores depth (notes: "Typically 24 bits"; setting `depth_format`).
+    #[derive(Default)]
+    pub enum DepthFormat: "depth format" {
+        /// 32-bit float window depth.
+        #[default]
+        Float32 = "float32",
+        /// 24-bit unsigned fixed point, z_w · (2²⁴ − 1) rounded to nearest.
+        Fixed24 = "fixed24",
+    }
+}
+
+/// The z-buffer's settings (keys `depth_format`, `depth_bias_factor`, `depth_bias_units`,
+/// `reversed_z`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DepthSettings {
+    /// Storage format.
+    pub format: DepthFormat,
+    /// Polygon offset: multiple of the triangle's maximum depth slope.
+    pub bias_factor: f32,
+    /// Polygon offset: multiple of the smallest resolvable depth difference.
+    pub bias_units: f32,
+    /// Reversed-z: the buffer stores 1 − z_w (computed from 1/w, so far depths keep float
+    /// precision) and nearer means larger. Only with [`DepthFormat::Float32`].
+    pub reversed_z: bool,
+}
 
 /// The largest 24-bit depth.
 pub const FIXED24_MAX: u32 = (1 << 24) - 1;

@@ -8,7 +8,18 @@
 //!   uniformly jittered sample per cell, seeded by (seed, x, y).
 
 use super::Rng;
-use crate::settings::SamplePattern;
+
+crate::names::named_enum! {
+    /// Where each pixel's antialiasing samples lie (setting `sample_pattern`).
+    #[derive(Default)]
+    pub enum SamplePattern: "sample pattern" {
+        /// A fixed rotated grid (n × n grid rotated by atan(1/2)), the same in every pixel.
+        #[default]
+        RotatedGrid = "rotated-grid",
+        /// One jittered sample in each cell of a near-square grid, seeded per pixel.
+        Stratified = "stratified",
+    }
+}
 
 /// Sample offsets for pixel (x, y).
 pub fn sample_offsets(pattern: SamplePattern, n: u32, seed: u64, x: u32, y: u32) -> Vec<[f32; 2]> {

@@ -10,47 +10,39 @@ pub mod optics;
 
 pub use illumination::{illuminate, NoOcclusion, Occluder, SurfaceMaterial, SurfacePoint};
 
-use serde::Deserialize;
+use crate::names::named_enum;
 
-/// Where illumination is evaluated on a polygon (notes: "Shading Methods").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ShadingMode {
-    /// Once per polygon, at its centroid, with the face normal.
-    Flat,
-    /// Once per vertex with the vertex normal; colours interpolated across the polygon.
-    Gouraud,
-    /// Normals interpolated across the polygon; illumination at every pixel.
-    #[default]
-    Phong,
-}
-
-/// The specular term (notes: "Empirical model of specular").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SpecularModel {
-    /// (v̂·r̂)^n with r̂ = 2(n̂·l̂)n̂ − l̂.
-    Phong,
-    /// (n̂·Ĥ)^n with Ĥ = (l̂ + v̂)/‖l̂ + v̂‖.
-    #[default]
-    Blinn,
-}
-
-impl std::fmt::Display for ShadingMode {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            ShadingMode::Flat => "flat",
-            ShadingMode::Gouraud => "gouraud",
-            ShadingMode::Phong => "phong",
-        })
+named_enum! {
+    /// Where illumination is evaluated on a polygon (notes: "Shading Methods").
+    #[derive(Default)]
+    pub enum ShadingMode: "shading mode" {
+        /// Once per polygon, at its centroid, with the face normal.
+        Flat = "flat",
+        /// Once per vertex with the vertex normal; colours interpolated across the polygon.
+        Gouraud = "gouraud",
+        /// Normals interpolated across the polygon; illumination at every pixel.
+        #[default]
+        Phong = "phong",
     }
 }
 
-impl std::fmt::Display for SpecularModel {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            SpecularModel::Phong => "phong",
-            SpecularModel::Blinn => "blinn",
-        })
+named_enum! {
+    /// The specular term (notes: "Empirical model of specular").
+    #[derive(Default)]
+    pub enum SpecularModel: "specular model" {
+        /// (v̂·r̂)^n with r̂ = 2(n̂·l̂)n̂ − l̂.
+        Phong = "phong",
+        /// (n̂·Ĥ)^n with Ĥ = (l̂ + v̂)/‖l̂ + v̂‖.
+        #[default]
+        Blinn = "blinn",
     }
+}
+
+/// How surfaces are lit, for both renderers (keys `shading`, `specular`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ShadingSettings {
+    /// Default shading mode (materials may override it).
+    pub mode: ShadingMode,
+    /// Specular model.
+    pub specular: SpecularModel,
 }

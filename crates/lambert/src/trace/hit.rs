@@ -47,6 +47,26 @@ pub struct Hit {
 }
 
 impl Hit {
+    /// The shading normal as both renderers light the hit seen along `dir`: the face normal
+    /// for flat shading, the interpolated one otherwise (`default` unless the material sets a
+    /// mode), flipped on the back faces of double-sided materials.
+    pub fn lit_normal(
+        &self,
+        material: &crate::scene::Material,
+        default: crate::shading::ShadingMode,
+        dir: Vec3,
+    ) -> Vec3 {
+        let n = match material.shading.unwrap_or(default) {
+            crate::shading::ShadingMode::Flat => self.geometric_normal,
+            crate::shading::ShadingMode::Gouraud | crate::shading::ShadingMode::Phong => self.shading_normal,
+        };
+        if self.is_back_face(dir) && material.double_sided {
+            -n
+        } else {
+            n
+        }
+    }
+
     /// True when the ray of direction `dir` hit the back side.
     #[inline]
     pub fn is_back_face(&self, dir: Vec3) -> bool {

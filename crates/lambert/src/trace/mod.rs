@@ -7,16 +7,44 @@
 //! - [`hit`]: the hit record;
 //! - [`scene`]: the trace-side scene (instancing, per-object bounding volumes);
 //! - [`camera`]: primary rays through the camera model;
-//! - [`integrator`]: the Whitted integrator (shadow rays, reflection, refraction).
+//! - [`render`]: the frame loop every integrator shares (tiles, samples, primary packets);
+//! - [`integrator`]: the integrators: Whitted (shadow rays, reflection, refraction).
 
-pub mod accel;
+pub(crate) mod accel;
 pub mod bounds;
-pub mod camera;
-pub mod hit;
-pub mod integrator;
+pub(crate) mod camera;
+pub(crate) mod hit;
+pub(crate) mod integrator;
 pub mod intersect;
-pub mod scene;
+pub(crate) mod render;
+pub(crate) mod scene;
 
 pub use hit::{Differentials, Hit};
-pub use integrator::whitted::render;
 pub use scene::{TraceScene, TraceStats};
+
+/// The largest `max_depth` (bounce count) of the ray tracer.
+pub const MAX_DEPTH: u32 = 64;
+
+/// The ray tracer's settings (keys `accel`, `bounding_volume`, `max_depth`, `fresnel`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct TraceSettings {
+    /// The acceleration structure.
+    pub accel: accel::AccelKind,
+    /// The per-object bounding volume tested before the object.
+    pub bounding_volume: bounds::BoundingVolumeKind,
+    /// The most reflection/refraction bounces, 0 ..= [`MAX_DEPTH`].
+    pub max_depth: u32,
+    /// Fresnel weighting of reflection and refraction of transparent materials.
+    pub fresnel: bool,
+}
+
+impl Default for TraceSettings {
+    fn default() -> Self {
+        Self {
+            accel: accel::AccelKind::Bvh,
+            bounding_volume: bounds::BoundingVolumeKind::None,
+            max_depth: 5,
+            fresnel: true,
+        }
+    }
+}

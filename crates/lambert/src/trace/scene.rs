@@ -21,6 +21,7 @@ use crate::math::{Mat3, Mat4, Vec2, Vec3};
 use crate::scene::{Geometry, Scene};
 use std::borrow::Cow;
 use std::f32::consts::PI;
+use std::sync::Arc;
 
 /// Counters of one render (or one ray), summed over threads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -52,11 +53,10 @@ impl TraceStats {
 }
 
 /// A mesh as the ray tracer needs it.
-struct TraceMesh<'a> {
+struct TraceMesh {
     accel: TriangleAccel,
-    mesh: &'a Mesh,
-    /// The mesh's normals, or computed ones when it has none.
-    normals: Cow<'a, [Vec3]>,
+    /// Computed normals when the mesh has none.
+    computed_normals: Option<Vec<Vec3>>,
 }
 
 enum ObjectGeometry {
@@ -91,9 +91,11 @@ impl LocalHit {
     }
 }
 
-/// The ray tracer's view of a [`Scene`].
-pub struct TraceScene<'a> {
-    meshes: Vec<Option<TraceMesh<'a>>>,
+/// The ray tracer's view of a [`Scene`]: owns (a share of) the scene and every acceleration
+/// structure, so it can be kept and reused across renders and cameras.
+pub struct TraceScene {
+    scene: Arc<Scene>,
+    meshes: Vec<Option<TraceMesh>>,
     objects: Vec<TraceObject>,
     top: Accel,
     /// Top-level primitive → object index.
@@ -133,10 +135,10 @@ fn shape_hull_points(shape: &Shape) -> Vec<Vec3> {
     }
 }
 
-impl<'a> TraceScene<'a> {
+impl TraceScene {
     /// Builds the meshes' accelerators (in parallel), the objects' bounding volumes and the
     /// top-level accelerator. The scene must be valid ([`Scene::validate`]).
-    pub fn build(scene: &'a Scene, accel: AccelKind, volume_kind: BoundingVolumeKind) -> Self {
+    pub fn build(scene: Arc<Scene>, accel: AccelKind, volume_kind: BoundingVolumeKind) -> Self {
         use rayon::prelude::*;
         let mut used = vec![false; scene.meshes.len()];
         for o in &scene.objects {
@@ -150,19 +152,16 @@ impl<'a> TraceScene<'a> {
             .zip(used.par_iter())
             .map(|(mesh, &used)| {
                 used.then(|| {
-                    let normals = match &mesh.normals {
-                        Some(n) => Cow::Borrowed(n.as_slice()),
-                        None => {
-                            let mut m = Mesh {
-                                positions: mesh.positions.clone(),
-                                indices: mesh.indices.clone(),
-                                ..Default::default()
-                            };
-                            m.compute_normals();
-                            Cow::Owned(m.normals.unwrap_or_default())
-                        }
-                    };
-                    TraceMesh { accel: TriangleAccel::build(accel, &mesh.positions, &mesh.indices), mesh, normals }
+                    let computed_normals = mesh.normals.is_none().then(|| {
+                        let mut m = Mesh {
+                            positions: mesh.positions.clone(),
+                            indices: mesh.indices.clone(),
+                            ..Default::default()
+                        };
+                        m.compute_normals();
+                        m.normals.unwrap_or_default()
+                    });
+                    TraceMesh { accel: TriangleAccel::build(accel, &mesh.positions, &mesh.indices), computed_normals }
                 })
             })
             .collect();
@@ -221,7 +220,12 @@ impl<'a> TraceScene<'a> {
             objects.push(obj);
         }
         let top = Accel::build(accel, &top_bounds);
-        TraceScene { meshes, objects, top, top_objects, unbounded, accel, volume_kind }
+        TraceScene { scene, meshes, objects, top, top_objects, unbounded, accel, volume_kind }
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
     }
 
     /// The accelerator kind.
@@ -445,7 +449,8 @@ impl<'a> TraceScene<'a> {
             LocalHit::Triangle(th) => {
                 let ObjectGeometry::Mesh(id) = obj.geometry else { unreachable!("triangle hits come from meshes") };
                 let tm = self.meshes[id as usize].as_ref().expect("a hit mesh was built");
-                let mesh = tm.mesh;
+                let mesh = &self.scene.meshes[id as usize];
+                let normals = tm.computed_normals.as_deref().or(mesh.normals.as_deref()).unwrap_or_default();
                 let idx = mesh.indices[th.prim as usize].map(|k| k as usize);
                 let b = Vec3::new(1.0 - th.b1 - th.b2, th.b1, th.b2);
                 let [p0, p1, p2] = idx.map(|k| mesh.positions[k]);
@@ -455,7 +460,7 @@ impl<'a> TraceScene<'a> {
                 let gn = world_normal(e1.cross(e2), fallback);
                 // As the rasterizer: each vertex normal to world space and normalized, then
                 // interpolated and normalized.
-                let vn = idx.map(|k| world_normal(tm.normals[k], Vec3::Z));
+                let vn = idx.map(|k| world_normal(normals[k], Vec3::Z));
                 let sn = (vn[0] * b.x + vn[1] * b.y + vn[2] * b.z).normalize_or(Vec3::Z);
                 let lerp2 = |a: &[Vec2]| a[idx[0]] * b.x + a[idx[1]] * b.y + a[idx[2]] * b.z;
                 let (uv, dpdu, dpdv) = match mesh.uvs.as_deref() {

@@ -103,26 +103,28 @@ pub fn polygon_area(p: &[Vec3]) -> f32 {
     0.5 * s.length()
 }
 
-/// How the partition plane of a node is chosen.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PartitionChoice {
-    /// The notes' heuristic: among `candidates` randomly chosen polygons, the plane that
-    /// crosses the fewest others (with a small balance term, see the module docs).
-    #[default]
-    LeastCrossing,
-    /// The node's first polygon (in input order): the baseline.
-    FirstPolygon,
+crate::names::named_enum! {
+    /// How the partition plane of a node is chosen (setting `bsp_partition`).
+    #[derive(Default)]
+    pub enum PartitionChoice: "BSP partition choice" {
+        /// The notes' heuristic: among `candidates` randomly chosen polygons, the plane that
+        /// crosses the fewest others (with a small balance term, see the module docs).
+        #[default]
+        LeastCrossing = "least-crossing",
+        /// The node's first polygon (in input order): the baseline.
+        FirstPolygon = "first-polygon",
+    }
 }
 
-/// Settings of [`BspTree::build`].
+/// Settings of [`BspTree::build`] (keys `bsp_partition`, `bsp_candidates`; the seed of the
+/// candidate selection is the render's `seed`).
 ///
 /// | field | type | default | meaning |
 /// |---|---|---|---|
 /// | `choice` | [`PartitionChoice`] | `least-crossing` | how each node's plane is chosen |
 /// | `candidates` | u32 | 8 | candidate planes per node (least-crossing); 0 counts as 1 |
 /// | `seed` | u64 | 0 | seed of the candidate selection |
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct BspSettings {
     /// How each node's partition plane is chosen.
     pub choice: PartitionChoice,
@@ -131,6 +133,10 @@ pub struct BspSettings {
     /// Seed of the random candidate selection.
     pub seed: u64,
 }
+
+/// The most candidate planes per node (`bsp_candidates`): each costs a pass over the node's
+/// polygons.
+pub const MAX_CANDIDATES: u32 = 1024;
 
 impl Default for BspSettings {
     fn default() -> Self {
@@ -506,7 +512,7 @@ mod tests {
 
     #[test]
     fn the_build_is_deterministic_for_a_seed() {
-        let m = crate::testing::displaced_icosphere(2);
+        let m = crate::geometry::Shape::Sphere { center: Vec3::ZERO, radius: 1.0 }.tessellate();
         let t: Vec<[Vec3; 3]> = m.indices.iter().map(|i| i.map(|k| m.positions[k as usize])).collect();
         let s = BspSettings::default();
         let a = BspTree::build(&t, &s);

@@ -40,17 +40,18 @@
 
 use crate::math::{Vec2, Vec3};
 
-/// The depth key of the painter's sort.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PainterKey {
-    /// The nearest vertex's depth (the notes' "minimum depth").
-    #[default]
-    Min,
-    /// The farthest vertex's depth.
-    Max,
-    /// The mean of the three vertex depths.
-    Centroid,
+crate::names::named_enum! {
+    /// The depth that sorts a triangle in the painter's algorithm (setting `painter_key`).
+    #[derive(Default)]
+    pub enum PainterKey: "painter key" {
+        /// The nearest vertex's depth (the notes' "minimum depth").
+        #[default]
+        Min = "min",
+        /// The farthest vertex's depth.
+        Max = "max",
+        /// The mean of the three vertex depths.
+        Centroid = "centroid",
+    }
 }
 
 impl PainterKey {

@@ -4,12 +4,12 @@
 //! (perspective, frustum, orthographic) or with pinhole `intrinsics` (a K matrix, see
 //! [`crate::camera::intrinsics`]).
 
+use super::schema::At;
 use super::schema::{CameraDef, PoseConventionDef, ProjectionKind};
 use super::{finite3, Builder};
 use crate::camera::{Camera, Intrinsics, PoseConvention, Projection};
 use crate::math::{Mat3, Mat4, Vec4};
 use crate::Result;
-use toml::Spanned;
 
 /// Default vertical field of view, degrees.
 pub(super) const DEFAULT_FOV_DEG: f32 = 45.0;
@@ -25,7 +25,7 @@ const POSE_ROTATION_TOLERANCE: f32 = 1e-3;
 
 impl Builder<'_> {
     /// Adds every `[[camera]]`, in file order (the render setting `camera` indexes them).
-    pub(super) fn cameras(&mut self, defs: &[Spanned<CameraDef>]) -> Result<()> {
+    pub(super) fn cameras(&mut self, defs: &[At<CameraDef>]) -> Result<()> {
         for (i, def) in defs.iter().enumerate() {
             let span = def.span();
             let c = def.get_ref();

@@ -2,12 +2,12 @@
 //! "Illumination"). Each `type` takes only its own fields; `direction` is the way the light
 //! travels (a sun overhead has direction [0, −1, 0]).
 
+use super::schema::At;
 use super::schema::{LightDef, LightKind};
 use super::{finite3, Builder};
 use crate::math::Vec3;
 use crate::scene::{Attenuation, Light};
 use crate::Result;
-use toml::Spanned;
 
 /// Default spot inner cone half-angle, degrees (glTF's default).
 pub(super) const DEFAULT_INNER_ANGLE_DEG: f32 = 0.0;
@@ -16,7 +16,7 @@ pub(super) const DEFAULT_OUTER_ANGLE_DEG: f32 = 45.0;
 
 impl Builder<'_> {
     /// Adds every `[[light]]`.
-    pub(super) fn lights(&mut self, defs: &[Spanned<LightDef>]) -> Result<()> {
+    pub(super) fn lights(&mut self, defs: &[At<LightDef>]) -> Result<()> {
         for (i, def) in defs.iter().enumerate() {
             let span = def.span();
             let l = def.get_ref();

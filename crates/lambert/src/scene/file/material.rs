@@ -4,20 +4,20 @@
 //! Colour textures (`diffuse_texture`, `specular_texture`, `emission_texture`) are decoded
 //! from sRGB to linear; data textures (`normal_texture`, `bump_texture`) stay as stored.
 
+use super::schema::At;
 use super::schema::{MaterialDef, Triple, WrapDef};
 use super::Builder;
 use crate::math::Vec3;
 use crate::scene::{Material, MaterialId, TextureId, TextureSlot, WrapMode};
 use crate::Result;
 use std::ops::Range;
-use toml::Spanned;
 
 /// The name that objects without a `material` use, if the file defines it.
 pub(super) const DEFAULT_MATERIAL: &str = "default";
 
 impl Builder<'_> {
     /// Adds every `[[material]]`, in file order.
-    pub(super) fn materials(&mut self, defs: &[Spanned<MaterialDef>]) -> Result<()> {
+    pub(super) fn materials(&mut self, defs: &[At<MaterialDef>]) -> Result<()> {
         for (i, def) in defs.iter().enumerate() {
             let span = def.span();
             let m = def.get_ref();
@@ -27,8 +27,9 @@ impl Builder<'_> {
             if name.is_empty() {
                 return Err(ctx.error(&span, Some("name"), &label, "`name` must not be empty"));
             }
-            if let Some((_, line)) = self.materials.get(&name) {
-                let msg = format!("duplicate material name '{name}' (first defined at line {line})");
+            if let Some((_, first)) = self.materials.get(&name) {
+                let at = first.map_or_else(|| "earlier".to_string(), |line| format!("at line {line}"));
+                let msg = format!("duplicate material name '{name}' (first defined {at})");
                 return Err(ctx.error(&span, Some("name"), &label, msg));
             }
             let label = format!("material '{name}'");
@@ -88,7 +89,7 @@ impl Builder<'_> {
             mat.textures.normal = slot(self, "normal_texture", &m.normal_texture, false)?;
             mat.textures.bump = slot(self, "bump_texture", &m.bump_texture, false)?;
             let id = self.scene.add_material(mat);
-            self.materials.insert(name, (id, ctx.line_at(span.start)));
+            self.materials.insert(name, (id, ctx.line_of(span.start)));
         }
         Ok(())
     }

@@ -40,6 +40,7 @@ mod schema;
 
 use crate::scene::load::Loaded;
 use crate::scene::{MaterialId, Scene, TextureId};
+use crate::settings::{RenderSettings, Value};
 use crate::{Error, FileLoc, Result};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -49,7 +50,7 @@ use std::path::{Path, PathBuf};
 ///
 /// # Errors
 /// When the file cannot be read, or as [`parse`].
-pub fn load(path: &Path) -> Result<Loaded> {
+pub(crate) fn load(path: &Path) -> Result<Loaded> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     parse(&text, path)
 }
@@ -57,26 +58,50 @@ pub fn load(path: &Path) -> Result<Loaded> {
 /// Loads a scene from the text of a scene file. `path` names the file in error messages,
 /// and relative file references (meshes, textures) are resolved against its folder.
 ///
-/// The `[render]` table is returned untouched in [`Loaded::settings`]; its keys and value
-/// types are checked here (so a typo names its line), its ranges later by
-/// [`crate::RenderSettings::from_table`].
+/// The `[render]` table's keys go through [`RenderSettings::set`] one by one, so a typo or a
+/// bad value names its line.
 ///
 /// # Errors
 /// [`Error::Parse`] naming the file, the line and the field for malformed TOML, unknown
 /// fields, wrong types, and semantic errors (unknown material, missing file, bad shape
 /// parameters, degenerate cameras or transforms); finally [`Scene::validate`]'s errors,
 /// wrapped with the file.
-pub fn parse(text: &str, path: &Path) -> Result<Loaded> {
-    let ctx = Ctx::new(text, path);
+pub(crate) fn parse(text: &str, path: &Path) -> Result<Loaded> {
+    let ctx = Ctx::new(Some(text), path);
     let doc: schema::SceneDoc = toml::from_str(text).map_err(|e| ctx.toml_error(&e))?;
-    toml::from_str::<schema::RenderCheck>(text).map_err(|e| ctx.toml_error(&e))?;
+    build(&ctx, doc)
+}
 
-    let mut b = Builder::new(&ctx);
+/// Loads a scene from any serde source with the scene file's structure (a table built in
+/// code, a Python dict): the same schema and checks as [`parse`], with errors naming the
+/// field (but no line). File references resolve against `base`, which also names the scene
+/// in messages.
+///
+/// # Errors
+/// As [`parse`].
+pub(crate) fn from_deserializer<'de, D: serde::Deserializer<'de>>(d: D, base: &Path) -> Result<Loaded>
+where
+    D::Error: std::fmt::Display,
+{
+    let name = base.join("<scene>");
+    let ctx = Ctx::new(None, &name);
+    let doc: schema::SceneDoc =
+        serde::Deserialize::deserialize(d).map_err(|e| Error::parse(FileLoc::file(&name), e.to_string()))?;
+    build(&ctx, doc)
+}
+
+fn build(ctx: &Ctx, doc: schema::SceneDoc) -> Result<Loaded> {
+    let mut settings = RenderSettings::default();
+    for (key, value) in &doc.render {
+        let fail = |e: String| Error::parse(ctx.render_key_loc(key), e);
+        let value = Value::from_toml(value).map_err(fail)?;
+        settings.set(key, value).map_err(|e| fail(e.to_string()))?;
+    }
+    let mut b = Builder::new(ctx);
     if let Some(bg) = doc.background {
         let bg = crate::math::Vec3::from(bg.0);
         if !bg.is_finite() || bg.min_element() < 0.0 {
-            let span = 0..text.len();
-            return Err(ctx.error(&span, Some("background"), "", format!("{bg} must be finite and ≥ 0")));
+            return Err(ctx.error(&(0..0), Some("background"), "", format!("{bg} must be finite and ≥ 0")));
         }
         b.scene.background = bg;
     }
@@ -86,33 +111,40 @@ pub fn parse(text: &str, path: &Path) -> Result<Loaded> {
     b.objects(&doc.object)?;
 
     let Builder { scene, sources, .. } = b;
-    scene.validate().map_err(|e| Error::parse(FileLoc::file(path), e.to_string()))?;
-    Ok(Loaded { scene, settings: doc.render, sources })
+    scene.validate().map_err(|e| Error::parse(FileLoc::file(ctx.path), e.to_string()))?;
+    Ok(Loaded { scene, settings, sources })
 }
 
-/// The text being parsed, for turning byte offsets into lines and relative paths into
-/// paths.
+/// The text being parsed (if the scene came from text), for turning byte offsets into lines
+/// and relative paths into paths.
 pub(crate) struct Ctx<'a> {
     path: &'a Path,
-    text: &'a str,
+    /// The text; `None` for scenes from other sources, whose errors have no line.
+    text: Option<&'a str>,
     base: PathBuf,
 }
 
 impl<'a> Ctx<'a> {
-    fn new(text: &'a str, path: &'a Path) -> Self {
+    fn new(text: Option<&'a str>, path: &'a Path) -> Self {
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self { path, text, base }
     }
 
-    /// The 1-based line of a byte offset.
+    /// The 1-based line of a byte offset (1 without text).
     fn line_at(&self, offset: usize) -> usize {
-        let offset = offset.min(self.text.len());
-        self.text.as_bytes()[..offset].iter().filter(|&&b| b == b'\n').count() + 1
+        let text = self.text.unwrap_or_default();
+        let offset = offset.min(text.len());
+        text.as_bytes()[..offset].iter().filter(|&&b| b == b'\n').count() + 1
+    }
+
+    /// The line of a byte offset, if the scene came from text.
+    fn line_of(&self, offset: usize) -> Option<usize> {
+        self.text.map(|_| self.line_at(offset))
     }
 
     /// The byte offset of `key = ...` (or `key.sub = ...`) inside `span`, if written there.
     fn key_offset(&self, span: &Range<usize>, key: &str) -> Option<usize> {
-        let s = self.text.get(span.clone())?;
+        let s = self.text?.get(span.clone())?;
         let mut from = 0;
         while let Some(i) = s[from..].find(key) {
             let at = from + i;
@@ -133,6 +165,20 @@ impl<'a> Ctx<'a> {
         self.line_at(at)
     }
 
+    /// Where the `[render]` key `key` is written: in the `[render]` table, or as a dotted
+    /// `render.key` anywhere.
+    fn render_key_loc(&self, key: &str) -> FileLoc {
+        let text = self.text.unwrap_or_default();
+        let table = text.find("[render]").map(|start| {
+            let end = text[start + 1..].find("\n[").map_or(text.len(), |i| start + 1 + i);
+            start..end
+        });
+        let at = table
+            .and_then(|span| self.key_offset(&span, key))
+            .or_else(|| self.key_offset(&(0..text.len()), &format!("render.{key}")));
+        FileLoc { path: self.path.to_path_buf(), line: at.and_then(|a| self.line_of(a)), field: Some(key.to_string()) }
+    }
+
     /// An error about `key` (or the whole table when `None`) of the table at `span`, which
     /// messages call `label` (e.g. `object 'ball'`).
     fn error(&self, span: &Range<usize>, key: Option<&str>, label: &str, message: impl Into<String>) -> Error {
@@ -142,8 +188,8 @@ impl<'a> Ctx<'a> {
             (false, None) => Some(label.to_string()),
             (true, None) => None,
         };
-        let loc = FileLoc { path: self.path.to_path_buf(), line: Some(self.key_line(span, key)), field };
-        Error::parse(loc, message)
+        let line = self.text.map(|_| self.key_line(span, key));
+        Error::parse(FileLoc { path: self.path.to_path_buf(), line, field }, message)
     }
 
     /// A toml/serde error with the line of its span and, when it can be told, the field.
@@ -156,9 +202,10 @@ impl<'a> Ctx<'a> {
 
     /// The key of the `key = value` whose value starts on the same line before `offset`.
     fn key_before(&self, offset: usize) -> Option<String> {
-        let offset = offset.min(self.text.len());
-        let line_start = self.text[..offset].rfind('\n').map_or(0, |i| i + 1);
-        let head = &self.text[line_start..offset];
+        let text = self.text?;
+        let offset = offset.min(text.len());
+        let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+        let head = &text[line_start..offset];
         let eq = head.rfind('=')?;
         let key = head[..eq].rsplit(['{', ',']).next()?.trim().trim_matches('"');
         (!key.is_empty() && !key.contains(char::is_whitespace)).then(|| key.to_string())
@@ -182,7 +229,7 @@ pub(crate) struct Builder<'a> {
     scene: Scene,
     sources: Vec<PathBuf>,
     /// Material ids by name, with the line that defined them.
-    materials: HashMap<String, (MaterialId, usize)>,
+    materials: HashMap<String, (MaterialId, Option<usize>)>,
     /// The built-in material for objects that name none, once it is needed.
     default_material: Option<MaterialId>,
     /// Decoded textures by file and colour space.
@@ -245,7 +292,7 @@ mod tests {
     fn lines_and_keys_are_found_in_the_text() {
         let text = "a = 1\n[[object]]\nname = \"x\"\n  radius = 2\nchildren = [{ name = \"y\", size = 3 }]\n";
         let path = Path::new("s.toml");
-        let ctx = Ctx::new(text, path);
+        let ctx = Ctx::new(Some(text), path);
         assert_eq!(ctx.line_at(0), 1);
         assert_eq!(ctx.line_at(text.find("radius").unwrap()), 4);
         let span = text.find("[[object]]").unwrap()..text.len();

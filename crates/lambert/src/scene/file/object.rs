@@ -7,6 +7,7 @@
 //! rotates about the fixed world axes x first, then y, then z: R = R_z · R_y · R_x.
 //! A node's `material` applies to it and to descendants that name none.
 
+use super::schema::At;
 use super::schema::{ObjectDef, ShapeKind, Triple};
 use super::{finite3, Builder};
 use crate::geometry::Shape;
@@ -14,7 +15,6 @@ use crate::math::{Mat4, Quat, Transform, Vec3, Vec4};
 use crate::scene::{Geometry, MaterialId};
 use crate::Result;
 use std::ops::Range;
-use toml::Spanned;
 
 /// Default side of the square a rasterizer draws for a plane.
 pub(super) const DEFAULT_PLANE_SIZE: f32 = 100.0;
@@ -54,7 +54,7 @@ struct NodeCtx<'p> {
 
 impl Builder<'_> {
     /// Adds every top-level `[[object]]` and its descendants.
-    pub(super) fn objects(&mut self, defs: &[Spanned<ObjectDef>]) -> Result<()> {
+    pub(super) fn objects(&mut self, defs: &[At<ObjectDef>]) -> Result<()> {
         for (i, def) in defs.iter().enumerate() {
             let at = NodeCtx {
                 path: format!("object[{i}]"),
@@ -67,7 +67,7 @@ impl Builder<'_> {
         Ok(())
     }
 
-    fn node(&mut self, def: &Spanned<ObjectDef>, at: &NodeCtx<'_>) -> Result<()> {
+    fn node(&mut self, def: &At<ObjectDef>, at: &NodeCtx<'_>) -> Result<()> {
         let span = def.span();
         let o = def.get_ref();
         let ctx = self.ctx;

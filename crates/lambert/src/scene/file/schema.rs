@@ -2,8 +2,11 @@
 //! it (`docs/scene-format.md` documents every field).
 //!
 //! Every struct denies unknown fields, so a typo is an error naming the field and its line.
-//! Array entries (`[[camera]]`, `[[object]]`, ...) are wrapped in [`Spanned`] so semantic
-//! errors found later can name the line where the entry starts. Tables that may be written
+//! Array entries (`[[camera]]`, `[[object]]`, ...) are wrapped in [`At`] so semantic
+//! errors found later can name the line where the entry starts. `At` takes its span from
+//! toml's span-reporting deserializer when the scene comes from text, and has none when it
+//! comes from any other serde source (a table built in code, a Python dict): the same
+//! schema and builders validate both, and errors then name the field without a line. Tables that may be written
 //! with dotted keys (`render.width = 64`, `intrinsics.fx = 500`) are *not* spanned: toml only
 //! records spans for header and inline tables.
 //!
@@ -14,7 +17,83 @@
 
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
-use toml::Spanned;
+use std::ops::Range;
+
+/// A table of the file and, when it was read from text, where it is (byte offsets).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct At<T> {
+    span: Option<Range<usize>>,
+    value: T,
+}
+
+impl<T> At<T> {
+    /// The byte range of the table in the text (empty when it did not come from text: the
+    /// builders' errors then have no line).
+    pub fn span(&self) -> Range<usize> {
+        self.span.clone().unwrap_or(0..0)
+    }
+
+    /// The table.
+    pub fn get_ref(&self) -> &T {
+        &self.value
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for At<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde_spanned::__unstable::{END_FIELD, NAME, START_FIELD, VALUE_FIELD};
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = At<T>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a table")
+            }
+            fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<At<T>, A::Error> {
+                let Some(first) = map.next_key::<String>()? else {
+                    let empty =
+                        de::value::MapDeserializer::<std::iter::Empty<((), ())>, A::Error>::new(std::iter::empty());
+                    return T::deserialize(empty).map(|value| At { span: None, value });
+                };
+                if first != START_FIELD {
+                    // A plain table (no spans): `first` is its first key.
+                    let rest = Prepend { first: Some(first), map };
+                    return T::deserialize(de::value::MapAccessDeserializer::new(rest))
+                        .map(|value| At { span: None, value });
+                }
+                // toml's spanned form: start, end, value.
+                let start: usize = map.next_value()?;
+                let end = match map.next_key::<String>()? {
+                    Some(k) if k == END_FIELD => map.next_value::<usize>()?,
+                    _ => return Err(de::Error::custom("malformed span")),
+                };
+                match map.next_key::<String>()? {
+                    Some(k) if k == VALUE_FIELD => Ok(At { span: Some(start..end), value: map.next_value()? }),
+                    _ => Err(de::Error::custom("malformed span")),
+                }
+            }
+        }
+        d.deserialize_struct(NAME, &[START_FIELD, END_FIELD, VALUE_FIELD], V(std::marker::PhantomData))
+    }
+}
+
+/// A map with its first key already read.
+struct Prepend<A> {
+    first: Option<String>,
+    map: A,
+}
+
+impl<'de, A: de::MapAccess<'de>> de::MapAccess<'de> for Prepend<A> {
+    type Error = A::Error;
+    fn next_key_seed<K: de::DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, A::Error> {
+        match self.first.take() {
+            Some(k) => seed.deserialize(de::IntoDeserializer::<A::Error>::into_deserializer(k)).map(Some),
+            None => self.map.next_key_seed(seed),
+        }
+    }
+    fn next_value_seed<V: de::DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, A::Error> {
+        self.map.next_value_seed(seed)
+    }
+}
 
 /// Three numbers, `[x, y, z]` (integers allowed).
 pub(super) type V3 = [f32; 3];
@@ -64,25 +143,16 @@ impl<'de> Deserialize<'de> for Triple {
 pub(super) struct SceneDoc {
     /// Linear RGB where nothing is hit.
     pub background: Option<Triple>,
-    /// `[render]`, passed through to `RenderSettings::from_table`.
+    /// `[render]`: each key goes through `RenderSettings::set`.
     pub render: toml::Table,
     /// `[[camera]]`.
-    pub camera: Vec<Spanned<CameraDef>>,
+    pub camera: Vec<At<CameraDef>>,
     /// `[[material]]`.
-    pub material: Vec<Spanned<MaterialDef>>,
+    pub material: Vec<At<MaterialDef>>,
     /// `[[light]]`.
-    pub light: Vec<Spanned<LightDef>>,
+    pub light: Vec<At<LightDef>>,
     /// `[[object]]`.
-    pub object: Vec<Spanned<ObjectDef>>,
-}
-
-/// Checks the `[render]` table's keys and types early, with spans (ranges are checked after
-/// the command line's overrides).
-#[derive(Debug, Deserialize)]
-pub(super) struct RenderCheck {
-    #[serde(default)]
-    #[allow(dead_code, reason = "deserialized only to report errors with their line")]
-    pub render: Option<crate::RenderSettings>,
+    pub object: Vec<At<ObjectDef>>,
 }
 
 /// `projection = ...`.
@@ -237,7 +307,7 @@ pub(super) struct ObjectDef {
     // Geometry: exactly one of these three.
     pub shape: Option<ShapeKind>,
     pub mesh: Option<String>,
-    pub children: Option<Vec<Spanned<ObjectDef>>>,
+    pub children: Option<Vec<At<ObjectDef>>>,
     // Shape parameters.
     pub center: Option<V3>,
     pub radius: Option<f32>,

@@ -1,6 +1,6 @@
 //! Loading scenes and models from files.
 //!
-//! [`load_path`] picks the loader by extension (case-insensitive): `.toml` scene files
+//! [`load`] picks the loader by extension (case-insensitive): `.toml` scene files
 //! ([`crate::scene::file`]); `.obj` (+ `.mtl`, [`obj`]), `.gltf` / `.glb` ([`gltf`]), `.ply`
 //! and gzip-compressed `.ply.gz` ([`ply`]) model files, which are completed by
 //! [`crate::scene::auto::complete`] with a camera and lights when they define none.
@@ -11,9 +11,9 @@
 //! file gives none. Every mesh is validated ([`crate::geometry::Mesh::validate`]) before it
 //! is returned; zero-area triangles are kept.
 
-pub mod gltf;
-pub mod obj;
-pub mod ply;
+pub(crate) mod gltf;
+pub(crate) mod obj;
+pub(crate) mod ply;
 pub(crate) mod texture;
 
 use super::{Geometry, Light, Scene};
@@ -27,14 +27,14 @@ use std::path::{Path, PathBuf};
 pub struct Loaded {
     /// The scene.
     pub scene: Scene,
-    /// The scene file's `[render]` table (empty for a bare model), to which the CLI applies
-    /// its overrides before [`crate::RenderSettings::from_table`].
-    pub settings: toml::Table,
+    /// The settings of the scene file's `[render]` table (the defaults for a bare model), to
+    /// which callers apply their own with [`crate::RenderSettings::set`].
+    pub settings: crate::RenderSettings,
     /// Every file read, for `info`.
     pub sources: Vec<PathBuf>,
 }
 
-/// The file formats [`load_path`] reads.
+/// The file formats [`load`] reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
     /// A Lambert scene file (`.toml`).
@@ -82,13 +82,13 @@ impl Format {
 /// # Errors
 /// [`Error::UnsupportedFormat`] for an unknown extension; otherwise the loader's errors, each
 /// naming the file and the line or field.
-pub fn load_path(path: &Path) -> Result<Loaded> {
+pub fn load(path: &Path) -> Result<Loaded> {
     match Format::from_path(path)? {
         Format::SceneFile => crate::scene::file::load(path),
         Format::Obj | Format::Gltf | Format::Ply | Format::PlyGz => {
             let (mut scene, sources) = load_model_with_sources(path)?;
             super::auto::complete(&mut scene);
-            Ok(Loaded { scene, settings: toml::Table::new(), sources })
+            Ok(Loaded { scene, settings: crate::RenderSettings::default(), sources })
         }
     }
 }
@@ -114,7 +114,7 @@ pub fn load_model_with_sources(path: &Path) -> Result<(Scene, Vec<PathBuf>)> {
     if format == Format::SceneFile {
         return Err(Error::UnsupportedFormat {
             path: path.into(),
-            reason: "a scene file is not a model (load it with load_path)".into(),
+            reason: "a scene file is not a model (load it with lambert::load)".into(),
         });
     }
     let mut bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;

@@ -149,6 +149,7 @@ impl Bvh {
     }
 
     /// The number of 4-wide nodes.
+    #[cfg(test)]
     pub fn node_count(&self) -> usize {
         self.nodes.len()
     }

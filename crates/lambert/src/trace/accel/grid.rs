@@ -132,6 +132,7 @@ impl Grid {
     }
 
     /// Cells per axis.
+    #[cfg(test)]
     pub fn resolution(&self) -> [u32; 3] {
         self.res
     }

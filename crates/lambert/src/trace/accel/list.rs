@@ -20,11 +20,6 @@ impl List {
         self.count as usize
     }
 
-    /// True when there is no primitive.
-    pub fn is_empty(&self) -> bool {
-        self.count == 0
-    }
-
     /// Closest hit: `hit(prim, t_max_so_far)` returns a distance below `t_max_so_far`.
     #[inline]
     pub fn intersect(

@@ -21,7 +21,6 @@
 //! Every query takes a [`TraversalStats`] that it increments (nodes or cells visited,
 //! primitives tested) for the traversal-cost visualisation and the statistics.
 
-pub mod bench;
 pub mod build;
 pub mod bvh;
 pub mod grid;
@@ -36,47 +35,17 @@ use grid::Grid;
 use list::List;
 use triangle::{PackedTri, RayTri, Tri4};
 
-/// Which structure (the render setting `accel`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum AccelKind {
-    /// Brute force: every primitive tested.
-    List,
-    /// Uniform grid with 3D-DDA traversal.
-    Grid,
-    /// Bounding volume hierarchy (binned SAH, 4-wide).
-    #[default]
-    Bvh,
-}
-
-impl AccelKind {
-    /// Every kind, in declaration order.
-    pub const ALL: [AccelKind; 3] = [AccelKind::List, AccelKind::Grid, AccelKind::Bvh];
-
-    /// The setting's name: `list`, `grid` or `bvh`.
-    pub fn name(self) -> &'static str {
-        match self {
-            AccelKind::List => "list",
-            AccelKind::Grid => "grid",
-            AccelKind::Bvh => "bvh",
-        }
-    }
-}
-
-impl std::fmt::Display for AccelKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for AccelKind {
-    type Err = crate::Error;
-
-    fn from_str(s: &str) -> crate::Result<Self> {
-        AccelKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| crate::Error::invalid("accel", format!("`{s}` is not one of list, grid, bvh")))
+crate::names::named_enum! {
+    /// Which structure (the render setting `accel`).
+    #[derive(Default)]
+    pub enum AccelKind: "acceleration structure" {
+        /// Brute force: every primitive tested.
+        List = "list",
+        /// Uniform grid with 3D-DDA traversal.
+        Grid = "grid",
+        /// Bounding volume hierarchy (binned SAH, 4-wide).
+        #[default]
+        Bvh = "bvh",
     }
 }
 

@@ -21,7 +21,6 @@ pub mod sphere;
 
 use crate::geometry::Ray;
 use crate::math::Vec3;
-use serde::Deserialize;
 
 pub use aabb::AabbVolume;
 pub use kdop::Kdop;
@@ -34,37 +33,22 @@ pub const PAD_REL: f32 = 1e-5;
 /// Absolute padding, world units.
 pub const PAD_ABS: f32 = 1e-6;
 
-/// Which bounding volume the ray tracer tests before each object (setting
-/// `bounding_volume`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum BoundingVolumeKind {
-    /// No per-object test.
-    #[default]
-    None,
-    /// A bounding sphere.
-    Sphere,
-    /// An axis-aligned bounding box.
-    Aabb,
-    /// An oriented bounding box.
-    Obb,
-    /// A k-DOP of 7 slab directions.
-    Kdop,
-}
-
-impl BoundingVolumeKind {
-    /// Every kind.
-    pub const ALL: [BoundingVolumeKind; 5] = [Self::None, Self::Sphere, Self::Aabb, Self::Obb, Self::Kdop];
-
-    /// The name used in settings.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::None => "none",
-            Self::Sphere => "sphere",
-            Self::Aabb => "aabb",
-            Self::Obb => "obb",
-            Self::Kdop => "kdop",
-        }
+crate::names::named_enum! {
+    /// Which bounding volume the ray tracer tests before each object (setting
+    /// `bounding_volume`).
+    #[derive(Default)]
+    pub enum BoundingVolumeKind: "bounding volume" {
+        /// No per-object test.
+        #[default]
+        None = "none",
+        /// A bounding sphere.
+        Sphere = "sphere",
+        /// An axis-aligned bounding box.
+        Aabb = "aabb",
+        /// An oriented bounding box.
+        Obb = "obb",
+        /// A k-DOP of 7 slab directions.
+        Kdop = "kdop",
     }
 }
 

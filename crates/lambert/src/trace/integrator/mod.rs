@@ -1,6 +1,47 @@
-//! Integrators: how the ray tracer turns hits into colour.
+//! Integrators: how the ray tracer turns the primary rays' hits into colour. Each is one
+//! implementation of [`Integrator`] in its own file; the frame loop around them (tiles,
+//! samples, packets, film) is [`crate::trace::render`], written once.
 //!
 //! - [`whitted`]: Whitted-style recursive ray tracing (shadow rays, mirror reflection,
 //!   refraction with Fresnel weights).
 
 pub mod whitted;
+
+use super::hit::Hit;
+use super::scene::TraceStats;
+use crate::geometry::Ray;
+use crate::math::Vec3;
+use crate::scene::Scene;
+
+/// Where one primary sample is in the frame, for integrators that draw random numbers
+/// (each a pure function of seed, pixel, sample index and dimension, so images do not depend
+/// on the thread count or on how the image is split), and the counters it adds to.
+#[allow(
+    dead_code,
+    reason = "read by sampling integrators (distributed and path tracing); Whitted draws no random numbers"
+)]
+pub struct SampleContext<'a> {
+    /// The pixel.
+    pub pixel: [u32; 2],
+    /// The sample's index within the pixel.
+    pub sample: u32,
+    /// The render's seed.
+    pub seed: u64,
+    /// Traversal counters of this thread.
+    pub stats: &'a mut TraceStats,
+}
+
+/// A light-transport algorithm of the ray tracer.
+pub trait Integrator: Sync {
+    /// The scene being rendered (materials, lights).
+    fn scene(&self) -> &Scene;
+
+    /// The radiance arriving at the eye along the primary ray `ray`, whose nearest hit is
+    /// `hit`.
+    fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3;
+
+    /// The radiance of a ray that leaves the scene.
+    fn background(&self, _ray: &Ray) -> Vec3 {
+        self.scene().background
+    }
+}

@@ -24,17 +24,13 @@
 //! c = 0.1·albedo + 0.8·albedo·max(N·L, 0) + 0.5·max(N·H, 0)^32·[N·L > 0],   albedo = (0.9, 0.6, 0.3)
 //! ```
 //!
-//! mapped onto the illumination model ([`crate::shading::illumination`]): an ambient light of
+//! mapped onto the illumination model ([`lambert::shading::illumination`]): an ambient light of
 //! intensity 0.1 with material ambient = albedo, one directional light of intensity 1 with
 //! diffuse = 0.8·albedo, specular 0.5, shininess 32, [`SpecularModel::Blinn`], evaluated per
 //! pixel ([`ShadingMode::Phong`]).
 
-use crate::camera::{Camera, Projection};
-use crate::geometry::Mesh;
-use crate::math::{Transform, Vec3};
-use crate::scene::{Geometry, Light, Material, Scene};
-use crate::settings::RenderSettings;
-use crate::shading::{ShadingMode, SpecularModel};
+use lambert::{Camera, Geometry, Light, Material, Mesh, Projection, RenderSettings, Scene, Transform, Vec3};
+use lambert::{ShadingMode, SpecularModel};
 
 /// The most subdivisions [`displaced_icosphere`] accepts: level 10 has 20,971,520 triangles
 /// (about 0.5 GiB of mesh); level 11 would need more memory than any test should.
@@ -244,14 +240,11 @@ pub fn bench_camera() -> Camera {
 /// The settings of the peers' benchmark: 1920×1080, 1 spp, Phong shading, Blinn specular, no
 /// culling, all threads.
 pub fn bench_settings() -> RenderSettings {
-    RenderSettings {
-        width: BENCH_WIDTH,
-        height: BENCH_HEIGHT,
-        shading: ShadingMode::Phong,
-        specular: SpecularModel::Blinn,
-        cull_backfaces: false,
-        ..RenderSettings::default()
-    }
+    let mut s = RenderSettings::default();
+    (s.film.width, s.film.height) = (BENCH_WIDTH, BENCH_HEIGHT);
+    s.shading = lambert::ShadingSettings { mode: ShadingMode::Phong, specular: SpecularModel::Blinn };
+    s.raster.cull_backfaces = false;
+    s
 }
 
 /// The peers' benchmark scene around `mesh` (placed as is, identity transform): the camera
@@ -305,7 +298,7 @@ pub fn framed_benchmark_scene(model: Scene) -> (Scene, RenderSettings) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shading::{illuminate, NoOcclusion, SurfaceMaterial, SurfacePoint};
+    use lambert::shading::{illuminate, NoOcclusion, SurfaceMaterial, SurfacePoint};
 
     #[test]
     fn triangle_and_vertex_counts_match_the_peers() {
@@ -386,7 +379,7 @@ mod tests {
         let (scene, settings) = benchmark_scene(displaced_icosphere(1));
         scene.validate().unwrap();
         settings.validate().unwrap();
-        assert_eq!((settings.width, settings.height), (1920, 1080));
+        assert_eq!((settings.film.width, settings.film.height), (1920, 1080));
         let m = &scene.materials[0];
         let sm = SurfaceMaterial::new(m, Vec3::ONE);
         let l = -bench_light_direction();
@@ -397,7 +390,7 @@ mod tests {
             let spec = if ndl > 0.0 { n.dot(h).max(0.0).powf(32.0) } else { 0.0 };
             0.1 * BENCH_ALBEDO + 0.8 * BENCH_ALBEDO * ndl + Vec3::splat(0.5 * spec)
         };
-        let mut rng = crate::sampling::rng::Rng::new(&[7]);
+        let mut rng = lambert::Rng::new(&[7]);
         let mut lit = 0;
         for _ in 0..2000 {
             let mut d = || rng.next_f32() * 2.0 - 1.0;
@@ -405,7 +398,7 @@ mod tests {
             let p = Vec3::new(d(), d(), d());
             let v = (BENCH_EYE - p).normalize();
             let sp = SurfacePoint { position: p, normal: n, to_eye: v };
-            let c = illuminate(&sp, &sm, &scene.lights, settings.specular, &NoOcclusion);
+            let c = illuminate(&sp, &sm, &scene.lights, settings.shading.specular, &NoOcclusion);
             let want = gl(n, v);
             assert!((c - want).abs().max_element() < 1e-5, "n {n} v {v}: {c} vs GL {want}");
             lit += (n.dot(l) > 0.0) as usize;

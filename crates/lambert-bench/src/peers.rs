@@ -13,10 +13,8 @@
 //!
 //! in f64 in numpy's order, rounded to f32 at the end, with origins at the eye.
 
-use crate::geometry::Ray;
-use crate::math::Vec3;
-use crate::scene::{Geometry, Scene};
-use crate::testing::{BENCH_EYE, BENCH_VFOV_DEG};
+use crate::scenes::{BENCH_EYE, BENCH_VFOV_DEG};
+use lambert::{Geometry, Ray, Scene, Vec3};
 use std::path::Path;
 
 type D3 = [f64; 3];
@@ -73,9 +71,9 @@ pub fn world_triangles(scene: &Scene) -> (Vec<Vec3>, Vec<[u32; 3]>) {
 ///
 /// # Errors
 /// The file cannot be read, is not an `.npy` file, or is not a C-order `<i4` 2D array.
-pub fn read_npy_i32(path: &Path) -> crate::Result<((usize, usize), Vec<i32>)> {
-    let bytes = std::fs::read(path).map_err(|e| crate::Error::io(path, e))?;
-    let bad = |why: &str| crate::Error::invalid(path.display().to_string(), why.to_string());
+pub fn read_npy_i32(path: &Path) -> lambert::Result<((usize, usize), Vec<i32>)> {
+    let bytes = std::fs::read(path).map_err(|e| lambert::Error::io(path, e))?;
+    let bad = |why: &str| lambert::Error::invalid(path.display().to_string(), why.to_string());
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err(bad("not an .npy file (no \\x93NUMPY magic)"));
     }
@@ -99,7 +97,7 @@ pub fn read_npy_i32(path: &Path) -> crate::Result<((usize, usize), Vec<i32>)> {
         .map(str::trim)
         .filter(|s| !s.is_empty())
         .map(|s| s.parse::<usize>().map_err(|_| bad("shape is not integers")))
-        .collect::<crate::Result<_>>()?;
+        .collect::<lambert::Result<_>>()?;
     let [rows, cols] = dims[..] else {
         return Err(bad("not a 2D array"));
     };

@@ -1,5 +1,5 @@
 //! Criterion benches of the acceleration structures on the peers' ray-casting benchmark
-//! (`lambert::trace::accel::bench::peer_primary_rays`: 1920×1080 primary rays from the peers'
+//! (`lambert_bench::peer_primary_rays`: 1920×1080 primary rays from the peers'
 //! camera), one thread:
 //!
 //! - `trace/build/sphere_20k/{bvh,grid}`: building over 20,480 triangles
@@ -8,13 +8,13 @@
 //!   (`TriangleAccel::intersect_image_into`)
 //! - the same for `sphere_1m` (1,310,720 triangles) when `LAMBERT_BENCH_1M=1`
 //!
-//! Run: `cargo bench -p lambert --bench trace` (`-- build` for one group). The figures beside
+//! Run: `cargo bench -p lambert-bench --bench trace` (`-- build` for one group). The figures beside
 //! Embree and Mitsuba come from `lambert bench-trace` / `scripts/bench_trace.sh`.
 
 use criterion::Criterion;
-use lambert::testing::{displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
-use lambert::trace::accel::bench::peer_primary_rays;
-use lambert::trace::accel::{AccelKind, TraversalStats, TriangleAccel};
+use lambert::raycast::{AccelKind, TraversalStats, TriangleAccel};
+use lambert_bench::peer_primary_rays;
+use lambert_bench::{displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
 use std::hint::black_box;
 use std::time::Duration;
 

@@ -2,8 +2,8 @@
 //! when they exist in `$PEERS_ROOT/inputs` (default `~/.cache/lambert-peers/inputs`; made by
 //! `bash ../shared/bench/peers/setup.sh`). Without them the tests print a message and pass.
 
-use lambert::math::Vec3;
-use lambert::testing::{displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
+use lambert::Vec3;
+use lambert_bench::{displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
 use std::path::PathBuf;
 
 /// The largest difference allowed between our f32 values and the script's. Both compute in

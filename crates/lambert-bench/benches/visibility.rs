@@ -1,4 +1,4 @@
-//! Criterion benches of the visibility building blocks (`lambert::raster::visibility`):
+//! Criterion benches of the visibility building blocks (`lambert::visibility`):
 //!
 //! - `raster/visibility/bsp/build/{sphere_20k,sphere_327k}`: BSP build time with the
 //!   least-crossing choice on the peers' displaced icosphere (subdivisions 5 and 7: 20,480
@@ -8,13 +8,12 @@
 //! - `raster/visibility/painter/{order,detect_overlaps}/sphere_20k`: the painter's sort and
 //!   the cyclic-overlap detector on the benchmark view of the 20k sphere.
 //!
-//! Run: `cargo bench -p lambert --bench visibility` (`-- --test` runs each once).
+//! Run: `cargo bench -p lambert-bench --bench visibility` (`-- --test` runs each once).
 
 use criterion::{black_box, Criterion};
-use lambert::math::{Vec2, Vec3};
-use lambert::raster::visibility::bsp::{BspSettings, BspTree};
-use lambert::raster::visibility::painter::{detect_overlaps, painter_order, PainterKey};
-use lambert::testing::{displaced_icosphere, BENCH_EYE};
+use lambert::visibility::{detect_overlaps, painter_order, BspSettings, BspTree, PainterKey};
+use lambert::{Vec2, Vec3};
+use lambert_bench::{displaced_icosphere, BENCH_EYE};
 use std::time::Duration;
 
 fn triangles(subdivisions: u32) -> Vec<[Vec3; 3]> {

@@ -1,5 +1,5 @@
 //! Criterion benches of the z-buffer rasterizer on the peers' benchmark scenes
-//! (`lambert::testing::benchmark_scene`: 1920×1080, Blinn-Phong per pixel, one directional
+//! (`lambert_bench::benchmark_scene`: 1920×1080, Blinn-Phong per pixel, one directional
 //! light), with and without back-face culling:
 //!
 //! - `raster/zbuffer/sphere_20k/1920x1080/{nocull,cull}` (20,480 triangles)
@@ -9,18 +9,22 @@
 //!   methods on the same scene (BSP: the tree built once outside the timing, as for a camera
 //!   path; its build is timed in the `visibility` bench).
 //!
-//! Run: `cargo bench -p lambert --bench raster` (`-- sphere_20k` for one group).
+//! Run: `cargo bench -p lambert-bench --bench raster` (`-- sphere_20k` for one group).
 
 use criterion::Criterion;
-use lambert::testing::{benchmark_scene, displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
+use lambert::{Prepared, VisibilityKind};
+use lambert_bench::{benchmark_scene, displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
 use std::time::Duration;
 
 fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32, samples: usize) {
     let (scene, settings) = benchmark_scene(displaced_icosphere(subdivisions));
-    let mut group = c.benchmark_group(format!("raster/zbuffer/{name}/{}x{}", settings.width, settings.height));
+    let scene = Prepared::new(scene).expect("the benchmark scene is valid");
+    let mut group =
+        c.benchmark_group(format!("raster/zbuffer/{name}/{}x{}", settings.film.width, settings.film.height));
     group.sample_size(samples).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
     for cull in [false, true] {
-        let settings = lambert::RenderSettings { cull_backfaces: cull, ..settings.clone() };
+        let mut settings = settings.clone();
+        settings.raster.cull_backfaces = cull;
         group.bench_function(if cull { "cull" } else { "nocull" }, |b| {
             b.iter(|| lambert::render(&scene, &settings).expect("benchmark scene renders"))
         });
@@ -29,28 +33,15 @@ fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32, samples: usize) 
 }
 
 fn bench_visibility(c: &mut Criterion) {
-    use lambert::settings::Visibility;
     let (scene, settings) = benchmark_scene(displaced_icosphere(SPHERE_20K_SUBDIVISIONS));
-    let mut group = c.benchmark_group(format!("raster/visibility/sphere_20k/{}x{}", settings.width, settings.height));
+    // The prepared scene builds the BSP tree once, on the warm-up, as for a camera path.
+    let scene = Prepared::new(scene).expect("the benchmark scene is valid");
+    let mut group =
+        c.benchmark_group(format!("raster/visibility/sphere_20k/{}x{}", settings.film.width, settings.film.height));
     group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
-    for (name, v) in [("zbuffer", Visibility::ZBuffer), ("painter", Visibility::Painter), ("bsp", Visibility::Bsp)] {
-        let settings = lambert::RenderSettings { visibility: v, ..settings.clone() };
-        if v == Visibility::Bsp {
-            let bsp = lambert::raster::SceneBsp::build(&scene, &settings);
-            group.bench_function(name, |b| {
-                b.iter(|| {
-                    lambert::raster::render_view(
-                        &scene,
-                        &settings,
-                        &scene.cameras[0],
-                        Some(&bsp),
-                        &lambert::render::Silent,
-                    )
-                })
-            });
-        } else {
-            group.bench_function(name, |b| b.iter(|| lambert::render(&scene, &settings).expect("renders")));
-        }
+    for name in VisibilityKind::NAMES {
+        let settings = settings.clone().with("visibility", *name).expect("a visibility method");
+        group.bench_function(*name, |b| b.iter(|| lambert::render(&scene, &settings).expect("renders")));
     }
     group.finish();
 }

@@ -1,0 +1,11 @@
+//! Benchmark inputs for Lambert, kept out of the library: the peer renderers' scenes
+//! ([`scenes`]: the displaced icosphere of `../shared/bench/peers/make_inputs.py`, its
+//! camera, lights and material) and their ray-casting inputs ([`peers`]: primary rays, `.npy`
+//! references). The `lambert bench` and `lambert bench-trace` commands and the criterion
+//! benches (`cargo bench -p lambert-bench`) use them.
+
+pub mod peers;
+pub mod scenes;
+
+pub use peers::{peer_primary_rays, read_npy_i32, world_triangles};
+pub use scenes::*;

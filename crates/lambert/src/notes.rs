@@ -1,0 +1,36 @@
+//! # The course notes, heading by heading
+//!
+//! Each heading of the course notes (`../shared/seed/`), and the one place in Lambert that
+//! implements it. "Phong" names two things in the notes, and both keep the name: the Phong
+//! *specular model* (r̂·v̂)ⁿ, beside Blinn's, and Phong *shading*, normals interpolated per
+//! pixel, beside flat and Gouraud.
+//!
+//! | notes heading | what it covers | where |
+//! | --- | --- | --- |
+//! | Vector Equations | length, angle (θ = arccos), projection, dot and cross products, normals | `math/vector.rs` |
+//! | Viewing Transformation; Rotation Matrix Component | look-at: R_v from eye, look-at point and up; V = R_v T(−eye) | [`crate::camera::viewing`] |
+//! | Perspective projection (matrix, NDC) | symmetric and general frustum (typo fixed), orthographic; NDC | [`crate::camera::projection`] |
+//! | Viewport | NDC to pixels; pinhole K matrices (OpenCV/OpenGL poses) | [`crate::camera::viewport`], [`crate::camera::intrinsics`] |
+//! | Painter's Algorithm | sort by minimum (or maximum, centroid) depth, draw farthest first; cyclic overlap and interpenetration detected | `raster/visibility/painter.rs` ([`crate::visibility`]) |
+//! | Binary Space Partitioning Trees; Picking a partition line | 3D BSP over triangles, least-crossing planes, back-to-front traversal; the 2D version drawn as SVG | `raster/visibility/bsp.rs`, `bsp2d.rs` ([`crate::visibility`]) |
+//! | Z-buffer: Algorithm | initialize zbuf to the maximal value; keep the nearer sample | `raster/zbuffer.rs`, `raster/tile.rs` |
+//! | Equation for z from projection matrix | z′ = (z(f+n) − 2fn)/(z(f−n)); its precision; z-fighting remedies (near plane, reversed-z, polygon offset) | `raster/zbuffer.rs`, [`crate::camera::projection`] |
+//! | Linear interpolating interior z values; Compute coefficients using edge parameters | plane equation z = A_z x + B_z y + C_z | `raster/tile.rs` |
+//! | Edge Equation for interpolation | A = y₀ − y₁, B = x₁ − x₀, C; fixed-point snapping; top-left fill rule | `raster/edge.rs` |
+//! | Clipping (homogeneous) | Sutherland–Hodgman against the six frustum planes | `raster/clip.rs` |
+//! | Map values in screen space to values in eye space and interpolate | perspective-correct interpolation | `raster/shade.rs` |
+//! | Illumination; Empirical Illumination in OpenGL | I = I_ambient + I_diffuse + I_specular; directional, point and spot lights, attenuation | [`crate::shading::illumination`] |
+//! | Empirical model of specular: Phong Illumination; Difference between Phong and Blinn | (r̂·v̂)ⁿ and (n̂·Ĥ)ⁿ | [`crate::shading::illumination`] ([`crate::SpecularModel`]) |
+//! | Shading Methods | flat (centroid, face normal), Gouraud (per vertex), Phong (per pixel) | `raster/bin.rs`, `raster/vertex.rs`, `raster/shade.rs` ([`crate::ShadingMode`]) |
+//! | Anti-aliasing | supersampling: rotated grid, stratified | `sampling/pattern.rs` |
+//! | Ray Tracing | rays from the eye through the same camera | `trace/camera.rs` |
+//! | Ray-Sphere, Ray-Polygon, Ray-Triangle Intersection | sphere (robust form), plane, polygon, disk, quad, box; watertight triangles | `trace/intersect/`, `trace/accel/triangle.rs` |
+//! | Shadow ray origin | shadow rays from the offset hit point | `trace/integrator/whitted.rs` |
+//! | Computing transition direction t; Total internal reflection | t = n v + (n c₁ − c₂) n, TIR, Fresnel | [`crate::shading::optics`] |
+//! | Acceleration Methods | bounding volumes (sphere, AABB, OBB, k-DOP), uniform grid, BVH | `trace/bounds/`, `trace/accel/` ([`crate::raycast`]) |
+//! | Whitted recursion | I = I_local + k_r I_r + k_t I_t | `trace/integrator/whitted.rs` |
+//!
+//! The notes' remaining headings — Texture, Mapping objects to texture, Cube mapping,
+//! Magnification, MIP Mapping, Finding MIP Level, summed-area tables, Shadow Mapping,
+//! environment, bump and displacement maps, distributed ray tracing and Image-Based
+//! Rendering — are the subject of the issues that follow; this page grows with them.

@@ -1,0 +1,128 @@
+//! The prepared scene: a scene plus everything the renderers build from it once and reuse
+//! for every later render, camera and setting that does not change it — the ray tracer's
+//! acceleration structures, the rasterizer's tessellations and normals, the BSP tree (and,
+//! later, MIP pyramids and shadow maps).
+//!
+//! A [`Prepared`] owns its scene behind an [`Arc`], so it can be kept (in a Python object,
+//! across the frames of an animation) without borrowing anything. Each structure is built on
+//! the first render that needs it; a later render with another acceleration-structure kind
+//! or BSP setting replaces it. The statistics of every render say what it built
+//! ([`Stat::AccelBuilds`], [`Stat::BspBuilds`], [`Stat::RasterMeshBuilds`]), so reuse can be
+//! checked.
+
+use crate::camera::Camera;
+use crate::raster::visibility::painter::OverlapReport;
+use crate::raster::visibility::BspSettings;
+use crate::raster::{RasterScene, SceneBsp};
+use crate::scene::Scene;
+use crate::stats::{RenderStats, Stat};
+use crate::trace::{TraceScene, TraceSettings};
+use crate::Result;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// A validated scene and the structures built from it, shared by every render of it.
+pub struct Prepared {
+    scene: Arc<Scene>,
+    raster: OnceLock<Arc<RasterScene>>,
+    trace: Mutex<Option<Built<(crate::trace::accel::AccelKind, crate::trace::bounds::BoundingVolumeKind), TraceScene>>>,
+    bsp: Mutex<Option<Built<BspSettings, SceneBsp>>>,
+}
+
+/// A structure built for a key of settings.
+struct Built<K, T> {
+    key: K,
+    value: Arc<T>,
+}
+
+impl Prepared {
+    /// Validates `scene` and wraps it; nothing is built until a render needs it.
+    ///
+    /// # Errors
+    /// [`Scene::validate`]'s errors.
+    pub fn new(scene: Scene) -> Result<Self> {
+        Self::shared(Arc::new(scene))
+    }
+
+    /// [`Prepared::new`] for a scene shared with others.
+    ///
+    /// # Errors
+    /// [`Scene::validate`]'s errors.
+    pub fn shared(scene: Arc<Scene>) -> Result<Self> {
+        scene.validate()?;
+        Ok(Self { scene, raster: OnceLock::new(), trace: Mutex::new(None), bsp: Mutex::new(None) })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The rasterizer's meshes, built on first use.
+    pub(crate) fn raster(&self, stats: &mut RenderStats) -> Arc<RasterScene> {
+        let mut made = 0;
+        let r = self.raster.get_or_init(|| {
+            let r = RasterScene::build(self.scene.clone());
+            made = r.meshes_made();
+            Arc::new(r)
+        });
+        stats.set(Stat::RasterMeshBuilds, made as f64);
+        r.clone()
+    }
+
+    /// The ray tracer's scene for `settings`' structure kinds, built on first use (or when
+    /// the kinds changed since the last build).
+    pub(crate) fn trace(&self, settings: &TraceSettings, stats: &mut RenderStats) -> Arc<TraceScene> {
+        let key = (settings.accel, settings.bounding_volume);
+        let mut slot = self.trace.lock().unwrap_or_else(|e| e.into_inner());
+        let clock = std::time::Instant::now();
+        let built = match slot.as_ref().filter(|b| b.key == key) {
+            Some(b) => {
+                stats.set(Stat::AccelBuilds, 0.0);
+                b.value.clone()
+            }
+            None => {
+                let ts = Arc::new(TraceScene::build(self.scene.clone(), key.0, key.1));
+                *slot = Some(Built { key, value: ts.clone() });
+                stats.set(Stat::AccelBuilds, 1.0);
+                ts
+            }
+        };
+        stats.set(Stat::AccelBuildMs, clock.elapsed().as_secs_f64() * 1e3);
+        stats.set(Stat::AccelBytes, built.memory_bytes() as f64);
+        built
+    }
+
+    /// The BSP tree for `settings`, built on first use (or when the settings changed).
+    pub(crate) fn bsp(&self, settings: &BspSettings, stats: &mut RenderStats) -> Arc<SceneBsp> {
+        let raster = self.raster(stats);
+        let mut slot = self.bsp.lock().unwrap_or_else(|e| e.into_inner());
+        let built = match slot.as_ref().filter(|b| b.key == *settings) {
+            Some(b) => {
+                stats.set(Stat::BspBuilds, 0.0);
+                stats.set(Stat::BspBuildMs, 0.0);
+                b.value.clone()
+            }
+            None => {
+                let tree = Arc::new(SceneBsp::build(&raster, settings));
+                *slot = Some(Built { key: *settings, value: tree.clone() });
+                stats.set(Stat::BspBuilds, 1.0);
+                stats.set(Stat::BspBuildMs, tree.build_ms);
+                tree
+            }
+        };
+        built
+    }
+
+    /// The painter's-algorithm diagnosis of the view through `camera` at `aspect` (width
+    /// over height): which triangles cannot be ordered by depth (cyclic overlap,
+    /// interpenetration).
+    pub fn painter_report(&self, camera: &Camera, aspect: f32) -> OverlapReport {
+        crate::raster::painter_report(&self.raster(&mut RenderStats::default()), camera, aspect)
+    }
+}
+
+impl std::fmt::Debug for Prepared {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Prepared").field("objects", &self.scene.objects.len()).finish_non_exhaustive()
+    }
+}

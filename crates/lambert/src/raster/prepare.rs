@@ -1,0 +1,61 @@
+//! What the rasterizer prepares once per scene and reuses for every frame: a triangle mesh
+//! for every object (analytic shapes tessellated, normals computed for meshes without them).
+
+use crate::geometry::Mesh;
+use crate::scene::{Geometry, Scene};
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// A scene as the rasterizer draws it.
+pub(crate) struct RasterScene {
+    scene: Arc<Scene>,
+    /// Per object: the mesh the rasterizer made for it (a tessellated shape, or a copy of a
+    /// mesh with computed normals), or `None` to draw the scene's mesh as it is.
+    made: Vec<Option<Arc<Mesh>>>,
+}
+
+impl RasterScene {
+    /// Tessellates the shapes and computes missing normals (in parallel; one mesh without
+    /// normals shared by many objects is completed once).
+    pub(crate) fn build(scene: Arc<Scene>) -> Self {
+        let completed: Vec<Option<Arc<Mesh>>> = scene
+            .meshes
+            .par_iter()
+            .map(|m| {
+                m.normals.is_none().then(|| {
+                    let mut m = m.clone();
+                    m.compute_normals();
+                    Arc::new(m)
+                })
+            })
+            .collect();
+        let made = scene
+            .objects
+            .par_iter()
+            .map(|o| match &o.geometry {
+                Geometry::Shape(s) => Some(Arc::new(s.tessellate())),
+                Geometry::Mesh(id) => completed[*id as usize].clone(),
+            })
+            .collect();
+        Self { scene, made }
+    }
+
+    /// The scene.
+    pub(crate) fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The triangle mesh of object `i`.
+    pub(crate) fn mesh(&self, i: usize) -> &Mesh {
+        match (&self.made[i], &self.scene.objects[i].geometry) {
+            (Some(m), _) => m,
+            (None, Geometry::Mesh(id)) => &self.scene.meshes[*id as usize],
+            (None, Geometry::Shape(_)) => unreachable!("shapes are always tessellated"),
+        }
+    }
+
+    /// How many meshes this preparation made (tessellations and normal completions).
+    pub(crate) fn meshes_made(&self) -> usize {
+        self.made.iter().flatten().count()
+    }
+}

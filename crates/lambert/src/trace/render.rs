@@ -1,0 +1,252 @@
+//! The ray tracer's frame loop, shared by every integrator: tiles, samples, primary rays,
+//! seeding, progress and film accumulation. An [`Integrator`] only says what radiance a
+//! primary ray brings back; everything else about a frame is here, once.
+//!
+//! Primary rays: the image is cut into 4×4-pixel tiles, and each sample index of a tile's
+//! pixels goes through the scene as one frustum packet ([`TraceScene::intersect_packet`]),
+//! which finds the hits ray-by-ray queries would (tiles whose rays straddle a direction
+//! sign, and non-BVH accelerators, are traced ray by ray). When the `traversal_cost` output
+//! is asked for, every primary ray is traced alone, so the heat map shows each ray's own
+//! cost; the `--stats` node counts then count per ray, otherwise per packet.
+//!
+//! Outputs follow the rasterizer's definitions: colour, normals and albedo are averages over
+//! a pixel's samples; depth (the window depth of the hit through the camera's projection),
+//! z_eye, distance and the ids come from the sample nearest the pixel centre. The extra
+//! `traversal_cost` AOV sums node visits and primitive tests of the pixel's primary rays.
+//! For analytic shapes `primitive_id` is the shape's face (the box's 0..6, else 0), not a
+//! triangle of the tessellation the rasterizer draws.
+//! `overdraw` is 1 where a primary ray hit (a ray tracer paints each sample once) and
+//! `depth_precision` is +∞ (there is no depth buffer).
+//!
+//! Bands of four rows are rendered in parallel; every pixel is a pure function of the scene,
+//! the settings and (for integrators that sample) the seed, pixel and sample index, so the
+//! image is bit-identical for any thread count.
+
+use super::accel::packet::{Spans, SIZE as PACKET, TILE};
+use super::camera::CameraRays;
+use super::hit::Hit;
+use super::integrator::{Integrator, SampleContext};
+use super::scene::{TraceScene, TraceStats};
+use crate::film::{Aov, Film, PixelSample};
+use crate::frame::Frame;
+use crate::geometry::Ray;
+use crate::math::{Mat4, Vec3};
+use crate::sampling::{sample_offsets, SamplePattern};
+use crate::stats::{RenderStats, Stat};
+use rayon::prelude::*;
+use std::borrow::Cow;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Renders one frame of `scene` through `integrator`; the statistics of the frame go to the
+/// film (those of the acceleration build are the caller's).
+pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrator: &I) -> Film {
+    let clock = std::time::Instant::now();
+    let (camera, film_settings, sampling) = (frame.camera, frame.film, frame.sampling);
+    let rays = CameraRays::new(camera, film_settings.width, film_settings.height);
+    let view = View {
+        clip_from_world: camera.clip_from_world(film_settings.aspect()),
+        camera_from_world: camera.camera_from_world().matrix(),
+    };
+    let (width, height) = (film_settings.width as usize, film_settings.height as usize);
+    let spp = sampling.spp;
+    let shared = sampling.pattern == SamplePattern::RotatedGrid || spp == 1;
+    let shared_offsets = snapped(sample_offsets(sampling.pattern, spp, sampling.seed, 0, 0));
+    let want_aovs = !film_settings.aovs.is_empty();
+    let done = AtomicU64::new(0);
+
+    // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one sample
+    // index at a time), unless the traversal-cost output asks for each ray's own cost.
+    let packets = !film_settings.aovs.contains(&Aov::TraversalCost);
+    let offsets_of = |x: usize, y: usize| -> Cow<[[f32; 2]]> {
+        if shared {
+            Cow::Borrowed(&shared_offsets)
+        } else {
+            Cow::Owned(snapped(sample_offsets(sampling.pattern, spp, sampling.seed, x as u32, y as u32)))
+        }
+    };
+    let bands: Vec<(Vec<Vec3>, Vec<PixelSample>, TraceStats)> = (0..height.div_ceil(TILE))
+        .into_par_iter()
+        .map(|band| {
+            let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
+            let mut band_stats = TraceStats::default();
+            let mut colors = vec![Vec3::ZERO; (y1 - y0) * width];
+            let mut samples = vec![PixelSample::background(Vec3::ZERO); if want_aovs { colors.len() } else { 0 }];
+            for x0 in (0..width).step_by(TILE) {
+                let pixels: Vec<(usize, usize)> =
+                    (y0..y1).flat_map(|y| (x0..(x0 + TILE).min(width)).map(move |x| (x, y))).collect();
+                let offsets: Vec<Cow<[[f32; 2]]>> = pixels.iter().map(|&(x, y)| offsets_of(x, y)).collect();
+                let mut acc = vec![PixelSum::default(); pixels.len()];
+                let central: Vec<usize> = offsets.iter().map(|o| nearest_centre(o)).collect();
+                let most = offsets.iter().map(|o| o.len()).max().unwrap_or(0);
+                for s in 0..most {
+                    // This sample's rays of the tile's pixels.
+                    let mut idx = [0usize; PACKET];
+                    let mut spans = Spans::uniform(0.0, 0.0);
+                    let mut tile_rays = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
+                    let mut n = 0;
+                    for (p, (&(x, y), o)) in pixels.iter().zip(&offsets).enumerate() {
+                        if let Some(o) = o.get(s) {
+                            let (ray, tmin, tmax) = rays.ray(x as f32 + o[0], y as f32 + o[1]);
+                            (tile_rays[n], spans.tmin[n], spans.tmax[n], idx[n]) = (ray, tmin, tmax, p);
+                            n += 1;
+                        }
+                    }
+                    let order: [usize; PACKET] = std::array::from_fn(|i| i);
+                    let mut hits = [None; PACKET];
+                    let traced = packets
+                        && scene.intersect_packet(&tile_rays[..n], &order[..n], &spans, &mut hits, &mut band_stats);
+                    for k in 0..n {
+                        let (p, ray) = (idx[k], &tile_rays[k]);
+                        let (hit, cost) = if traced {
+                            (hits[k].take(), 0.0)
+                        } else {
+                            let mut primary = TraceStats::default();
+                            let hit = scene.intersect(ray, spans.tmin[k], spans.tmax[k], &mut primary);
+                            band_stats += primary;
+                            (hit, primary.cost() as f32)
+                        };
+                        let (x, y) = pixels[p];
+                        let mut ctx = SampleContext {
+                            pixel: [x as u32, y as u32],
+                            sample: s as u32,
+                            seed: sampling.seed,
+                            stats: &mut band_stats,
+                        };
+                        let smp = primary_sample(integrator, frame, &view, ray, hit, cost, &mut ctx);
+                        acc[p].add(smp, s == central[p]);
+                    }
+                }
+                for ((&(x, y), a), o) in pixels.iter().zip(acc).zip(&offsets) {
+                    let at = (y - y0) * width + x;
+                    let (color, sample) = a.resolve(o.len());
+                    colors[at] = color;
+                    if want_aovs {
+                        samples[at] = sample;
+                    }
+                }
+            }
+            let d = done.fetch_add((y1 - y0) as u64, Ordering::Relaxed) + (y1 - y0) as u64;
+            frame.progress.advance(d, height as u64);
+            (colors, samples, band_stats)
+        })
+        .collect();
+
+    let mut total = TraceStats::default();
+    let mut color = Vec::with_capacity(width * height);
+    let mut samples = Vec::with_capacity(if want_aovs { width * height } else { 0 });
+    for (c, s, st) in bands {
+        color.extend(c);
+        samples.extend(s);
+        total += st;
+    }
+    let mut stats = RenderStats::default();
+    stats.set(Stat::TraceShadeMs, clock.elapsed().as_secs_f64() * 1e3);
+    stats.set(Stat::NodesVisited, total.traversal.nodes_visited as f64);
+    stats.set(Stat::PrimitiveTests, total.traversal.prims_tested as f64);
+    stats.set(Stat::ObjectTests, total.object_tests as f64);
+    stats.set(Stat::VolumeTests, total.volume_tests as f64);
+    stats.set(Stat::VolumeRejects, total.volume_rejects as f64);
+    let mut film = Film::from_samples(film_settings, color, samples);
+    film.stats = stats;
+    film
+}
+
+/// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
+/// (`raster::edge::SUBPIXEL_BITS` = 8 fractional bits, truncated), so both pipelines
+/// sample exactly the same points.
+pub const SAMPLE_GRID: f32 = 256.0;
+
+/// Sample offsets snapped to [`SAMPLE_GRID`].
+fn snapped(offsets: Vec<[f32; 2]>) -> Vec<[f32; 2]> {
+    offsets.into_iter().map(|o| o.map(|v| (v * SAMPLE_GRID).trunc() / SAMPLE_GRID)).collect()
+}
+
+/// The sample nearest the pixel centre (the one whose depth and ids the pixel reports),
+/// the first of equally near ones, measured on the sample grid as the rasterizer does.
+fn nearest_centre(offsets: &[[f32; 2]]) -> usize {
+    let half = (SAMPLE_GRID * 0.5) as i64;
+    let d = |o: &[f32; 2]| {
+        let (dx, dy) = ((o[0] * SAMPLE_GRID) as i64 - half, (o[1] * SAMPLE_GRID) as i64 - half);
+        dx * dx + dy * dy
+    };
+    (0..offsets.len()).min_by_key(|&s| d(&offsets[s])).unwrap_or(0)
+}
+
+/// The sums of one pixel's samples, and the sample nearest its centre (whose depth and ids
+/// the pixel reports).
+#[derive(Clone, Copy, Default)]
+struct PixelSum {
+    color: Vec3,
+    n_world: Vec3,
+    n_camera: Vec3,
+    albedo: Vec3,
+    cost: f32,
+    rep: Option<PixelSample>,
+}
+
+impl PixelSum {
+    fn add(&mut self, smp: PixelSample, nearest_centre: bool) {
+        self.color += smp.color;
+        self.n_world += smp.n_world;
+        self.n_camera += smp.n_camera;
+        self.albedo += smp.albedo;
+        self.cost += smp.traversal_cost;
+        if nearest_centre {
+            self.rep = Some(smp);
+        }
+    }
+
+    /// The pixel's colour (the mean of `count` samples) and its AOV record: the mean colour,
+    /// normals and albedo, the summed traversal cost, the rest from the central sample.
+    fn resolve(self, count: usize) -> (Vec3, PixelSample) {
+        let inv = 1.0 / count.max(1) as f32;
+        let mut s = self.rep.unwrap_or_else(|| PixelSample::background(Vec3::ZERO));
+        s.color = self.color * inv;
+        s.n_world = self.n_world * inv;
+        s.n_camera = self.n_camera * inv;
+        s.albedo = self.albedo * inv;
+        s.traversal_cost = self.cost;
+        (s.color, s)
+    }
+}
+
+/// The camera's matrices, for the depth outputs.
+struct View {
+    clip_from_world: Mat4,
+    camera_from_world: Mat4,
+}
+
+/// The primary sample of `ray` given its nearest hit (and the traversal cost of finding it).
+fn primary_sample<I: Integrator>(
+    integrator: &I,
+    frame: &Frame,
+    view: &View,
+    ray: &Ray,
+    hit: Option<Hit>,
+    cost: f32,
+    ctx: &mut SampleContext,
+) -> PixelSample {
+    let Some(hit) = hit else {
+        return PixelSample { traversal_cost: cost, ..PixelSample::background(integrator.background(ray)) };
+    };
+    let color = integrator.radiance(ray, &hit, ctx);
+    let material = &integrator.scene().materials[hit.material as usize];
+    let n = hit.lit_normal(material, frame.shading.mode, ray.dir);
+    let clip = view.clip_from_world * hit.point.extend(1.0);
+    let p_eye = view.camera_from_world.transform_point3(hit.point);
+    PixelSample {
+        color,
+        depth: (clip.z / clip.w + 1.0) * 0.5,
+        z_eye: p_eye.z,
+        distance: p_eye.length(),
+        n_world: n,
+        n_camera: view.camera_from_world.transform_vector3(n).normalize_or(Vec3::ZERO),
+        albedo: material.diffuse * hit.vertex_color,
+        object: hit.object,
+        material: hit.material,
+        primitive: hit.primitive,
+        overdraw: 1.0,
+        depth_precision: f32::INFINITY,
+        traversal_cost: cost,
+    }
+}
