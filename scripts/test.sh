@@ -15,6 +15,9 @@ cargo fmt --all --check
 step "cargo clippy --workspace --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets -- -D warnings
 
+step "cargo doc -p lambert -p lambert-bench --no-deps (warnings denied: every intra-doc link resolves)"
+RUSTDOCFLAGS="-D warnings" cargo doc -p lambert -p lambert-bench --no-deps
+
 step "cargo test --workspace"
 cargo test --workspace
 

@@ -60,10 +60,9 @@ fn read_peers_ply(data: &[u8]) -> Ply {
 
 fn compare(name: &str, level: u32) {
     let path = peers_inputs().join(format!("{name}.ply"));
-    let Ok(data) = std::fs::read(&path) else {
-        eprintln!("skipped: {} is absent (run bash ../shared/bench/peers/setup.sh)", path.display());
-        return;
-    };
+    let data = std::fs::read(&path).unwrap_or_else(|e| {
+        panic!("{}: {e} (run bash ../shared/bench/peers/setup.sh, then rebuild the tests)", path.display())
+    });
     let ply = read_peers_ply(&data);
     let mesh = displaced_icosphere(level);
     assert_eq!(mesh.positions.len(), ply.positions.len(), "{name}: vertex count");
@@ -88,11 +87,13 @@ fn compare(name: &str, level: u32) {
 }
 
 #[test]
+#[cfg_attr(not(peers_inputs), ignore = "needs the peers' inputs: bash ../shared/bench/peers/setup.sh")]
 fn sphere_20k_matches_make_inputs_py() {
     compare("sphere_20k", SPHERE_20K_SUBDIVISIONS);
 }
 
 #[test]
+#[cfg_attr(not(peers_inputs), ignore = "needs the peers' inputs: bash ../shared/bench/peers/setup.sh")]
 fn sphere_1m_matches_make_inputs_py() {
     compare("sphere_1m", SPHERE_1M_SUBDIVISIONS);
 }

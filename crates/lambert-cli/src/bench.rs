@@ -118,7 +118,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     apply_args(&mut settings, &args).context("bench settings")?;
     let scene = Prepared::new(scene).with_context(|| format!("benchmark scene {label}"))?;
     if let Some(out) = &args.output {
-        lambert::image::io::check_output_path(out).with_context(|| format!("output {}", out.display()))?;
+        lambert::output::check_output_path(out).with_context(|| format!("output {}", out.display()))?;
     }
     let tris = scene.scene().triangle_count();
     let cull = if args.cull { "cull" } else { "nocull" };
@@ -167,7 +167,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     );
 
     if let (Some(out), Some(film)) = (&args.output, &last) {
-        let written = lambert::image::io::write_film(out, film, &settings.output)
+        let written = lambert::output::write_film(out, film, &settings.output)
             .with_context(|| format!("writing {}", out.display()))?;
         for p in written {
             println!("OUTPUT {}", p.display());

@@ -6,12 +6,11 @@
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use lambert::image::io::{
-    check_output_path, read_image_encoded, write_exr_rgb, write_png_rgb8, Encoding, OutputFormat,
-};
+use lambert::image::io::{read_image_encoded, write_exr_rgb, write_png_rgb8, Encoding};
 use lambert::image::metrics::{compare, difference_image};
 use lambert::image::tonemap::srgb_decode;
 use lambert::image::Image;
+use lambert::output::{check_output_path, OutputFormat};
 use lambert::Vec3;
 use std::path::PathBuf;
 use std::process::ExitCode;

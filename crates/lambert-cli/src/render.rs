@@ -11,7 +11,7 @@ use crate::progress::Bar;
 use anyhow::{Context, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
-use lambert::image::io::{check_output_path, write_film};
+use lambert::output::{check_output_path, write_film};
 use lambert::{Aov, RenderSettings, Renderer, ShadingMode, SpecularModel, Value, VisibilityKind};
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -1,8 +1,9 @@
 //! End-to-end tests of the `lambert` binary: exit codes, error messages, output files.
 
-use lambert::image::io::{read_exr_layers, read_image, read_image_encoded, write_exr_rgb, write_png_rgb8};
+use lambert::image::io::{read_image, read_image_encoded, write_exr_rgb, write_png_rgb8};
 use lambert::image::Image;
 use lambert::math::Vec3;
+use lambert::output::read_exr_layers;
 use lambert::AovImage;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

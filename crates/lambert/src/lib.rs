@@ -8,7 +8,7 @@
 //!
 //! Data flows one way: files → [`load`] → one [`Scene`] → [`Prepared`] (what the renderers
 //! build once and reuse) → [`render`] → a [`Film`] of linear float pixels plus AOVs →
-//! [`image::io::write_film`].
+//! [`output::write_film`].
 //!
 //! ```
 //! # fn main() -> lambert::Result<()> {
@@ -20,7 +20,7 @@
 //! settings.set("height", 120)?;
 //! let scene = lambert::Prepared::new(scene)?;
 //! let film = lambert::render(&scene, &settings)?;
-//! lambert::image::io::write_film(&out, &film, &settings.output)?;
+//! lambert::output::write_film(&out, &film, &settings.output)?;
 //! // The second render of the prepared scene reuses what the first one built.
 //! settings.set("renderer", "raytrace")?;
 //! let traced = lambert::render(&scene, &settings)?;
@@ -31,10 +31,11 @@
 //! ```
 //!
 //! The public modules are the areas a user calls into directly: [`camera`] (the viewing and
-//! projection transforms), [`shading`] (the illumination model and optics), [`image`]
-//! (image files and metrics), [`raycast`] (ray queries against meshes and scenes) and
-//! [`visibility`] (BSP trees and the painter's algorithm as building blocks). Everything
-//! else is reached through the types re-exported here.
+//! projection transforms), [`math`] (the notes' vector equations), [`shading`] (the
+//! illumination model and optics), [`image`] (image files, tone mapping, metrics),
+//! [`output`] (films written as PNG or EXR with their AOVs), [`raycast`] (ray queries against
+//! meshes and scenes) and [`visibility`] (BSP trees and the painter's algorithm as building
+//! blocks). Everything else is reached through the types re-exported here.
 
 pub mod camera;
 mod error;
@@ -42,9 +43,11 @@ mod film;
 mod frame;
 mod geometry;
 pub mod image;
+mod load;
 pub mod math;
 mod names;
 pub mod notes;
+pub mod output;
 mod prepared;
 mod progress;
 mod raster;
@@ -61,6 +64,9 @@ pub use error::{Error, FileLoc, Result};
 pub use film::{Aov, AovImage, Film, FilmSettings, HeatScale, PixelSample, NO_ID};
 pub use geometry::{Aabb, Mesh, Ray, Shape};
 pub use image::{Image, OutputSettings};
+pub use load::auto::{complete as complete_scene, frame_bounds, DEFAULT_ASPECT};
+pub use load::model::{load_model, load_model_with_sources};
+pub use load::{load, Format, Loaded};
 pub use math::{Mat3, Mat4, Quat, Transform, Vec2, Vec3, Vec4};
 pub use names::UnknownName;
 pub use prepared::Prepared;
@@ -68,15 +74,13 @@ pub use progress::{Progress, Silent};
 pub use raster::visibility::{PainterSettings, Visibility, VisibilityKind};
 pub use raster::zbuffer::{DepthFormat, DepthSettings};
 pub use raster::RasterSettings;
-pub use render::{render, render_view, render_with_progress, Renderer};
+pub use render::{render, render_view, render_with_progress};
 pub use sampling::{Rng, SamplePattern, SamplingSettings, MAX_SPP};
-pub use scene::auto::{complete as complete_scene, frame_bounds, DEFAULT_ASPECT};
-pub use scene::load::{append_scene, load, load_model, load_model_with_sources, Format, Loaded};
 pub use scene::{
     Attenuation, Geometry, Light, Material, MaterialId, MeshId, Object, Scene, Texture, TextureId, TextureSlot,
     TextureSlots, WrapMode,
 };
-pub use settings::{InactiveMethods, Key, RenderSettings, Value, Values, KEYS};
+pub use settings::{InactiveMethods, Key, RenderSettings, Renderer, Value, Values, KEYS};
 pub use shading::{ShadingMode, ShadingSettings, SpecularModel};
 pub use stats::{RenderStats, Stat};
 pub use trace::accel::AccelKind;
@@ -89,7 +93,7 @@ pub use trace::{TraceSettings, MAX_DEPTH};
 /// # Errors
 /// As [`load`], naming `path` with the line and field.
 pub fn load_scene_str(text: &str, path: &std::path::Path) -> Result<Loaded> {
-    scene::file::parse(text, path)
+    load::file::parse(text, path)
 }
 
 /// Loads a scene from any serde source with the scene file's structure — a table built in
@@ -118,7 +122,7 @@ pub fn load_scene_from<'de, D: serde::Deserializer<'de>>(source: D, base: &std::
 where
     D::Error: std::fmt::Display,
 {
-    scene::file::from_deserializer(source, base)
+    load::file::from_deserializer(source, base)
 }
 
 /// Ray queries, for users who cast rays themselves (and for benchmarks): triangle

@@ -11,7 +11,7 @@
 //! | Viewing Transformation; Rotation Matrix Component | look-at: R_v from eye, look-at point and up; V = R_v T(−eye) | [`crate::camera::viewing`] |
 //! | Perspective projection (matrix, NDC) | symmetric and general frustum (typo fixed), orthographic; NDC | [`crate::camera::projection`] |
 //! | Viewport | NDC to pixels; pinhole K matrices (OpenCV/OpenGL poses) | [`crate::camera::viewport`], [`crate::camera::intrinsics`] |
-//! | Painter's Algorithm | sort by minimum (or maximum, centroid) depth, draw farthest first; cyclic overlap and interpenetration detected | `raster/visibility/painter.rs` ([`crate::visibility`]) |
+//! | Painter's Algorithm | sort by minimum (or maximum, centroid) depth, draw farthest first; cyclic overlap and interpenetration detected | `raster/visibility/painter/` ([`crate::visibility`]) |
 //! | Binary Space Partitioning Trees; Picking a partition line | 3D BSP over triangles, least-crossing planes, back-to-front traversal; the 2D version drawn as SVG | `raster/visibility/bsp.rs`, `bsp2d.rs` ([`crate::visibility`]) |
 //! | Z-buffer: Algorithm | initialize zbuf to the maximal value; keep the nearer sample | `raster/zbuffer.rs`, `raster/tile.rs` |
 //! | Equation for z from projection matrix | z′ = (z(f+n) − 2fn)/(z(f−n)); its precision; z-fighting remedies (near plane, reversed-z, polygon offset) | `raster/zbuffer.rs`, [`crate::camera::projection`] |

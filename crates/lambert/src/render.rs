@@ -3,26 +3,13 @@
 use crate::camera::Camera;
 use crate::film::Film;
 use crate::frame::Frame;
-use crate::names::named_enum;
 use crate::prepared::Prepared;
 use crate::progress::{Progress, Silent};
 use crate::raster::visibility::Visibility;
-use crate::settings::RenderSettings;
+use crate::settings::{RenderSettings, Renderer};
 use crate::stats::RenderStats;
 use crate::trace::integrator::whitted::Whitted;
 use crate::Result;
-
-named_enum! {
-    /// Which renderer draws the image (setting `renderer`).
-    #[derive(Default)]
-    pub enum Renderer: "renderer" {
-        /// The z-buffer rasterizer (with the painter's algorithm and BSP trees as options).
-        #[default]
-        Raster = "raster",
-        /// The Whitted ray tracer.
-        Raytrace = "raytrace",
-    }
-}
 
 /// Renders `scene` with `settings`, through the settings' camera.
 ///

@@ -18,19 +18,30 @@
 use crate::film::{Aov, FilmSettings};
 use crate::image::tonemap::ToneMap;
 use crate::image::OutputSettings;
-use crate::names::{did_you_mean, UnknownName};
+use crate::names::{did_you_mean, named_enum, UnknownName};
 use crate::raster::visibility::bsp::{PartitionChoice, MAX_CANDIDATES};
 use crate::raster::visibility::painter::PainterKey;
 use crate::raster::visibility::{BspSettings, PainterSettings, Visibility, VisibilityKind};
 use crate::raster::zbuffer::DepthFormat;
 use crate::raster::RasterSettings;
-use crate::render::Renderer;
 use crate::sampling::{SamplePattern, SamplingSettings, MAX_SPP};
 use crate::shading::{ShadingMode, ShadingSettings, SpecularModel};
 use crate::trace::accel::AccelKind;
 use crate::trace::bounds::BoundingVolumeKind;
 use crate::trace::{TraceSettings, MAX_DEPTH};
 use crate::{Error, Result};
+
+named_enum! {
+    /// Which renderer draws the image (setting `renderer`).
+    #[derive(Default)]
+    pub enum Renderer: "renderer" {
+        /// The z-buffer rasterizer (with the painter's algorithm and BSP trees as options).
+        #[default]
+        Raster = "raster",
+        /// The Whitted ray tracer.
+        Raytrace = "raytrace",
+    }
+}
 
 /// Every setting of a render, composed per concern. Set fields directly, or by key with
 /// [`RenderSettings::set`] (the keys are listed in [`KEYS`] and `docs/scene-format.md`).
@@ -490,10 +501,10 @@ pub const KEYS: &[Key] = &[
     },
     Key {
         name: "bsp_candidates",
-        values: int(1, MAX_CANDIDATES as i64),
-        help: "BSP tree: random candidate planes per node (least-crossing)",
+        values: int(0, MAX_CANDIDATES as i64),
+        help: "BSP tree: random candidate planes per node (least-crossing; 0 counts as 1)",
         set: |s, v| {
-            s.bsp_mut().candidates = to_u32(v.int(1, MAX_CANDIDATES as i64)?);
+            s.bsp_mut().candidates = to_u32(v.int(0, MAX_CANDIDATES as i64)?);
             Ok(())
         },
         get: |s| s.bsp().candidates.into(),

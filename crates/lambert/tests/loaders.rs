@@ -419,15 +419,15 @@ fn model_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// Every model of `../shared/assets` (beside the repository) loads and is framed. Compiled as
+/// ignored when that folder is absent (see `build.rs`).
 #[test]
+#[cfg_attr(not(shared_assets), ignore = "needs ../shared/assets beside the repository (absent)")]
 fn sweep_every_shared_asset() {
-    let root = Path::new("/work/shared/assets");
-    if !root.is_dir() {
-        println!("skipped: {} is absent", root.display());
-        return;
-    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets");
+    assert!(root.is_dir(), "{} is absent: rebuild the tests to ignore this one", root.display());
     let mut files = Vec::new();
-    model_files(root, &mut files);
+    model_files(&root, &mut files);
     assert!(files.len() >= 20, "{files:?}");
     for f in files {
         let t = std::time::Instant::now();

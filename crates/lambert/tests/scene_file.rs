@@ -675,3 +675,22 @@ fn the_documented_complete_example_loads() {
     assert_eq!(l.scene.textures.len(), 1);
     l.settings.validate().unwrap();
 }
+
+#[test]
+fn the_documented_render_keys_are_the_key_table() {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-format.md")).unwrap();
+    let section = &doc[doc.find("## `[render]`").unwrap()..doc.find("## `[[camera]]`").unwrap()];
+    let mut documented: Vec<String> = section
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .flat_map(|l| {
+            let cell = &l[..l.find(" |").unwrap()];
+            cell.split(", ").map(|k| k.trim_matches('`').to_string()).collect::<Vec<_>>()
+        })
+        .collect();
+    let mut keys: Vec<String> = lambert::KEYS.iter().map(|k| k.name.to_string()).collect();
+    documented.sort();
+    keys.sort();
+    assert_eq!(documented, keys, "docs/scene-format.md's [render] table and lambert::KEYS");
+}

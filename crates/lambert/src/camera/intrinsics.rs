@@ -10,7 +10,7 @@
 //! left = −(cx + ½) n/fx, right = (width − ½ − cx) n/fx,
 //! top = (cy + ½) n/fy, bottom = −(height − ½ − cy) n/fy,
 //! and the OpenGL pose is the OpenCV pose times diag(1, −1, −1).
-//! Skew is not supported (K[0][1] must be 0).
+//! Skew is not supported (`K[0][1]` must be 0).
 
 use super::{Camera, Projection};
 use crate::math::{Mat3, Mat4, Vec4};

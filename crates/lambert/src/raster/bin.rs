@@ -6,8 +6,8 @@
 //! triangles in exactly the order they were submitted, whatever the thread count.
 
 use super::clip::{clip_triangle, Outcode};
-use super::edge::{FIXED_ONE, SUBPIXEL_BITS};
-use super::vertex::{Draw, ScreenVertex, Viewer, WindowMap};
+use super::setup::{is_front, pixel_bounds, signed_area2, SampleSpan, ScreenVertex, CLIPPED_FLAG};
+use super::vertex::{Draw, Viewer, WindowMap};
 use crate::math::Vec3;
 use crate::scene::Light;
 use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
@@ -17,8 +17,6 @@ use rayon::prelude::*;
 pub const CHUNK: usize = 4096;
 /// Tile side in pixels.
 pub const TILE: u32 = 64;
-/// Flag in a triangle reference: the reference is to [`Item::clipped`].
-pub const CLIPPED_FLAG: u32 = 1 << 30;
 
 /// A triangle made by clipping: its window vertices and their barycentric coordinates in the
 /// original triangle.
@@ -99,53 +97,6 @@ impl TileGrid {
     pub fn count(&self) -> usize {
         (self.cols * self.rows) as usize
     }
-}
-
-/// Signed doubled area in fixed point, (v₁ − v₀) × (v₂ − v₀), window coordinates (y down):
-/// negative for triangles counter-clockwise in NDC.
-#[inline]
-pub fn signed_area2(v: &[ScreenVertex; 3]) -> i64 {
-    let (x0, y0) = (v[0].x as i64, v[0].y as i64);
-    (v[1].x as i64 - x0) * (v[2].y as i64 - y0) - (v[1].y as i64 - y0) * (v[2].x as i64 - x0)
-}
-
-/// Whether a triangle of window area `area2` is front-facing for a draw.
-#[inline]
-pub fn is_front(area2: i64, front_ccw: bool) -> bool {
-    (area2 < 0) == front_ccw
-}
-
-/// The range of sample offsets (fixed point, within a pixel) that the render uses: the
-/// exact offset when every pixel has one sample at the same place, else the whole pixel.
-#[derive(Clone, Copy, Debug)]
-pub struct SampleSpan {
-    /// Smallest x and y offset.
-    pub lo: [i32; 2],
-    /// Largest x and y offset.
-    pub hi: [i32; 2],
-}
-
-impl SampleSpan {
-    /// Any offset in the pixel.
-    pub const WHOLE_PIXEL: Self = Self { lo: [0, 0], hi: [FIXED_ONE - 1, FIXED_ONE - 1] };
-}
-
-/// The pixel rectangle [x0, x1] × [y0, y1] (inclusive) whose samples may fall inside the
-/// triangle's bounding box, clamped to `[0, width) × [0, height)`; `None` if it holds no
-/// sample — which, with one sample per pixel, rejects most sub-pixel triangles here, before
-/// they are ever binned.
-#[inline]
-pub fn pixel_bounds(v: &[ScreenVertex; 3], span: SampleSpan, width: u32, height: u32) -> Option<[i32; 4]> {
-    let min_x = v[0].x.min(v[1].x).min(v[2].x);
-    let max_x = v[0].x.max(v[1].x).max(v[2].x);
-    let min_y = v[0].y.min(v[1].y).min(v[2].y);
-    let max_y = v[0].y.max(v[1].y).max(v[2].y);
-    // Sample (px·256 + o) ≥ min  ⇔  px ≥ ⌈(min − o)/256⌉, and (px·256 + o) ≤ max ⇔ px ≤ ⌊(max − o)/256⌋.
-    let x0 = ((min_x - span.hi[0] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(0);
-    let y0 = ((min_y - span.hi[1] + FIXED_ONE - 1) >> SUBPIXEL_BITS).max(0);
-    let x1 = ((max_x - span.lo[0]) >> SUBPIXEL_BITS).min(width as i32 - 1);
-    let y1 = ((max_y - span.lo[1]) >> SUBPIXEL_BITS).min(height as i32 - 1);
-    (x0 <= x1 && y0 <= y1).then_some([x0, y0, x1, y1])
 }
 
 /// What the triangle stage needs besides the draws.

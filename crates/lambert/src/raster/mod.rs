@@ -10,6 +10,11 @@
 //! 4. [`shade`]: perspective-correct interpolation and Phong-mode lighting for each visible
 //!    sample, then the average of each pixel's samples (supersampling antialiasing).
 //!
+//! What the stages share (screen vertices, per-draw raster state, sample spans) is in
+//! [`setup`], below them all, so the stages depend on each other in pipeline order only.
+//! [`prepare`] makes what a scene needs once for every frame (tessellated shapes, normals),
+//! and [`order`] the painter's and BSP drawing orders.
+//!
 //! Tiles are rendered in parallel (rayon); every tile sees its triangles in submission
 //! order, so the image is bit-identical for any thread count.
 //!
@@ -27,6 +32,7 @@ mod clip;
 pub(crate) mod edge;
 mod order;
 mod prepare;
+mod setup;
 mod shade;
 mod tile;
 mod vertex;
@@ -40,11 +46,12 @@ use crate::sampling::{sample_offsets, SamplePattern};
 use crate::shading::ShadingMode;
 use crate::stats::{Laps, RenderStats, Stat};
 use crate::Result;
-use bin::{SampleSpan, TileGrid, CLIPPED_FLAG, TILE};
+use bin::{TileGrid, TILE};
 use edge::FIXED_ONE;
 pub(crate) use order::{painter_report, SceneBsp};
 pub(crate) use prepare::RasterScene;
 use rayon::prelude::*;
+use setup::{SampleSpan, CLIPPED_FLAG};
 use shade::{Sample, ShadeContext};
 use std::sync::atomic::{AtomicU64, Ordering};
 use tile::{SampleBuffer, TileRaster};

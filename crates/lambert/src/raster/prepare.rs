@@ -12,6 +12,8 @@ pub(crate) struct RasterScene {
     /// Per object: the mesh the rasterizer made for it (a tessellated shape, or a copy of a
     /// mesh with computed normals), or `None` to draw the scene's mesh as it is.
     made: Vec<Option<Arc<Mesh>>>,
+    /// Distinct meshes made: one per shape, one per mesh completed with normals.
+    made_count: usize,
 }
 
 impl RasterScene {
@@ -29,6 +31,8 @@ impl RasterScene {
                 })
             })
             .collect();
+        let shapes = scene.objects.iter().filter(|o| matches!(o.geometry, Geometry::Shape(_))).count();
+        let made_count = shapes + completed.iter().flatten().count();
         let made = scene
             .objects
             .par_iter()
@@ -37,7 +41,7 @@ impl RasterScene {
                 Geometry::Mesh(id) => completed[*id as usize].clone(),
             })
             .collect();
-        Self { scene, made }
+        Self { scene, made, made_count }
     }
 
     /// The scene.
@@ -54,8 +58,9 @@ impl RasterScene {
         }
     }
 
-    /// How many meshes this preparation made (tessellations and normal completions).
+    /// How many meshes this preparation made (tessellations and normal completions; a mesh
+    /// shared by many objects is completed once).
     pub(crate) fn meshes_made(&self) -> usize {
-        self.made.iter().flatten().count()
+        self.made_count
     }
 }

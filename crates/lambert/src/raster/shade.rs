@@ -9,7 +9,8 @@
 //! Then, by shading mode: flat takes the triangle's one colour, Gouraud interpolates the
 //! vertex colours, Phong interpolates the normal and evaluates the illumination here.
 
-use super::bin::{Item, CLIPPED_FLAG};
+use super::bin::Item;
+use super::setup::CLIPPED_FLAG;
 use super::tile::{SampleBuffer, BACK_FLAG, EMPTY};
 use super::vertex::{Draw, Viewer};
 use super::zbuffer::{key_depth, DepthFormat};

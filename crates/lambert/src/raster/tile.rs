@@ -8,10 +8,13 @@
 //! λ₁, λ₂ (the notes' interpolation planes of the constant attributes 0/1 at the vertices);
 //! shading happens once per visible sample afterwards ([`super::shade`]).
 
-use super::bin::{is_front, pixel_bounds, signed_area2, SampleSpan, CLIPPED_FLAG};
 use super::edge::{EdgeFunction, FIXED_ONE, SUBPIXEL_BITS};
-use super::vertex::ScreenVertex;
+use super::setup::{is_front, pixel_bounds, signed_area2, SampleSpan, ScreenVertex, CLIPPED_FLAG};
 use super::zbuffer::{clear_key, depth_key, depth_key_reversed, polygon_offset, DepthFormat};
+
+// Defined in `setup` (the vertex stage names it too); re-exported for the render loop's
+// `tile::DrawRaster`.
+pub use super::setup::DrawRaster;
 
 /// Flag in a sample's triangle reference: the triangle is back-facing.
 pub const BACK_FLAG: u32 = 1 << 31;
@@ -85,21 +88,6 @@ impl SampleBuffer {
         }
         self.tri.resize(n, 0);
     }
-}
-
-/// What the scan converter needs of a triangle's object.
-#[derive(Clone, Copy, Debug)]
-pub struct DrawRaster {
-    /// Whether counter-clockwise (in NDC) triangles are front faces.
-    pub front_ccw: bool,
-    /// Polygon offset (factor, units): the render setting plus the material's.
-    pub depth_bias: [f32; 2],
-}
-
-impl DrawRaster {
-    /// An unbiased object with the usual winding.
-    #[cfg(test)]
-    pub const PLAIN: Self = Self { front_ccw: true, depth_bias: [0.0, 0.0] };
 }
 
 /// Where the tile is and how its samples are placed.

@@ -3,31 +3,13 @@
 //! "Normalize Perspective"). Gouraud-shaded objects are also lit here, once per vertex.
 
 use super::edge::snap;
+use super::setup::{DrawRaster, ScreenVertex};
 use crate::camera::Viewport;
 use crate::geometry::Mesh;
 use crate::math::{Mat4, Vec3, Vec4};
 use crate::scene::{Light, Material};
 use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
 use rayon::prelude::*;
-
-/// A vertex after the viewport transform: fixed-point window x, y (and their unsnapped
-/// values), window depth, 1/w.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ScreenVertex {
-    /// x, fixed point (see [`super::edge::SUBPIXEL_BITS`]).
-    pub x: i32,
-    /// y, fixed point, pointing down.
-    pub y: i32,
-    /// x in pixels before snapping (for the depth plane).
-    pub fx: f32,
-    /// y in pixels before snapping.
-    pub fy: f32,
-    /// Window depth z_w = (z_ndc + 1)/2 (with reversed-z: z_r = 1 − z_w, see
-    /// [`super::zbuffer`]).
-    pub z: f32,
-    /// 1/w, for perspective-correct interpolation.
-    pub inv_w: f32,
-}
 
 /// The clip-space to window mapping of one render.
 #[derive(Clone, Copy, Debug)]
@@ -118,7 +100,7 @@ pub struct Draw<'a> {
     /// Whether back faces are dropped.
     pub cull_back: bool,
     /// What the scan converter needs (winding, polygon offset).
-    pub raster: super::tile::DrawRaster,
+    pub raster: DrawRaster,
     /// Clip from object space (clip coordinates are recomputed for the few triangles that
     /// need clipping).
     pub clip_from_object: Mat4,

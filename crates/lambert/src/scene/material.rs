@@ -2,7 +2,21 @@
 //! shininess exponent), plus the fields later pipelines use.
 
 use crate::math::Vec3;
-use crate::shading::ShadingMode;
+use crate::names::named_enum;
+
+named_enum! {
+    /// Where illumination is evaluated on a polygon (notes: "Shading Methods").
+    #[derive(Default)]
+    pub enum ShadingMode: "shading mode" {
+        /// Once per polygon, at its centroid, with the face normal.
+        Flat = "flat",
+        /// Once per vertex with the vertex normal; colours interpolated across the polygon.
+        Gouraud = "gouraud",
+        /// Normals interpolated across the polygon; illumination at every pixel.
+        #[default]
+        Phong = "phong",
+    }
+}
 
 /// Index of a texture in [`crate::scene::Scene::textures`].
 pub type TextureId = u32;

@@ -5,14 +5,11 @@
 //! with a transform and a material. Node hierarchies from files (glTF nodes, scene-file
 //! `[[node]]`s) are flattened into objects at load time, composing the transforms.
 //!
-//! Loaders (`scene::load`) map every supported file format into this model.
+//! Loaders (`crate::load`) map every supported file format into this model.
 
-pub mod auto;
-pub mod file;
-pub mod light;
-pub mod load;
-pub mod material;
-pub mod texture;
+pub(crate) mod light;
+pub(crate) mod material;
+pub(crate) mod texture;
 
 pub use light::{Attenuation, Light};
 pub use material::{Material, TextureId, TextureSlot, TextureSlots};
@@ -125,6 +122,66 @@ impl Scene {
             .sum()
     }
 
+    /// Moves `src`'s meshes, materials, textures, objects, lights and cameras into `dst`,
+    /// remapping their ids, and places them with `world_from_src` (composed onto every object's
+    /// and camera's transform; applied to light positions and directions). Light ranges and
+    /// intensities are kept as they are. `dst`'s background is kept.
+    ///
+    /// Returns the range of the new objects' indices in `dst.objects`.
+    pub fn append(&mut self, src: Scene, world_from_src: Transform) -> std::ops::Range<usize> {
+        let dst = self;
+        let mesh_offset = dst.meshes.len() as u32;
+        let material_offset = dst.materials.len() as u32;
+        let texture_offset = dst.textures.len() as u32;
+        dst.meshes.extend(src.meshes);
+        dst.textures.extend(src.textures);
+        dst.materials.extend(src.materials.into_iter().map(|mut m| {
+            let t = &mut m.textures;
+            for slot in
+                [&mut t.diffuse, &mut t.specular, &mut t.normal, &mut t.bump, &mut t.emission].into_iter().flatten()
+            {
+                slot.texture += texture_offset;
+            }
+            m
+        }));
+        let first = dst.objects.len();
+        dst.objects.extend(src.objects.into_iter().map(|mut o| {
+            if let Geometry::Mesh(id) = &mut o.geometry {
+                *id += mesh_offset;
+            }
+            o.material += material_offset;
+            o.world_from_object = world_from_src * o.world_from_object;
+            o
+        }));
+        let direction = |d: crate::math::Vec3| world_from_src.vector(d).normalize_or(d);
+        dst.lights.extend(src.lights.into_iter().map(|l| match l {
+            Light::Ambient { .. } => l,
+            Light::Directional { direction: d, color, intensity } => {
+                Light::Directional { direction: direction(d), color, intensity }
+            }
+            Light::Point { position, color, intensity, attenuation, range } => {
+                Light::Point { position: world_from_src.point(position), color, intensity, attenuation, range }
+            }
+            Light::Spot { position, direction: d, inner_angle, outer_angle, color, intensity, attenuation, range } => {
+                Light::Spot {
+                    position: world_from_src.point(position),
+                    direction: direction(d),
+                    inner_angle,
+                    outer_angle,
+                    color,
+                    intensity,
+                    attenuation,
+                    range,
+                }
+            }
+        }));
+        dst.cameras.extend(src.cameras.into_iter().map(|mut c| {
+            c.world_from_camera = world_from_src * c.world_from_camera;
+            c
+        }));
+        first..dst.objects.len()
+    }
+
     /// Checks every cross-reference and every mesh, shape, material and camera.
     ///
     /// # Errors
@@ -171,5 +228,54 @@ impl Scene {
             c.projection.validate()?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    #[test]
+    fn append_remaps_ids_and_composes_transforms() {
+        let tri = crate::geometry::Mesh {
+            name: "t".into(),
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            indices: vec![[0, 1, 2]],
+            ..Default::default()
+        };
+        let mut dst = Scene::default();
+        dst.add_mesh(tri.clone());
+        dst.add_material(Material::default());
+        dst.add_object("a", Geometry::Mesh(0), Transform::IDENTITY, 0);
+        let mut src = Scene::default();
+        src.add_mesh(tri);
+        src.textures.push(crate::scene::Texture {
+            name: "t".into(),
+            image: crate::image::Image::new(1, 1, crate::math::Vec4::ONE),
+            wrap_u: Default::default(),
+            wrap_v: Default::default(),
+        });
+        dst.textures.push(src.textures[0].clone());
+        let mut m = Material::default();
+        m.textures.diffuse = Some(TextureSlot { texture: 0 });
+        src.add_material(m);
+        src.add_object("b", Geometry::Mesh(0), Transform::translate(Vec3::X), 0);
+        src.lights.push(Light::Point {
+            position: Vec3::ZERO,
+            color: Vec3::ONE,
+            intensity: 1.0,
+            attenuation: crate::scene::Attenuation::NONE,
+            range: f32::INFINITY,
+        });
+        let r = dst.append(src, Transform::translate(Vec3::Y));
+        assert_eq!(r, 1..2);
+        let o = &dst.objects[1];
+        assert_eq!(o.geometry, Geometry::Mesh(1));
+        assert_eq!(o.material, 1);
+        assert_eq!(o.world_from_object.point(Vec3::ZERO), Vec3::new(1.0, 1.0, 0.0));
+        assert_eq!(dst.materials[1].textures.diffuse, Some(TextureSlot { texture: 1 }));
+        assert!(matches!(dst.lights[0], Light::Point { position, .. } if position == Vec3::Y));
+        dst.validate().unwrap();
     }
 }

@@ -3,28 +3,18 @@
 //!
 //! - [`illumination`]: I_total = I_ambient + I_diffuse + I_specular over all lights, with
 //!   Phong or Blinn specular.
-//! - [`ShadingMode`]: where the rasterizer evaluates it (flat, Gouraud, Phong).
+//! - [`ShadingMode`]: where the rasterizer evaluates it (flat, Gouraud, Phong; chosen per
+//!   material, so it is defined with the material model).
 
 pub mod illumination;
 pub mod optics;
 
+/// The shading method is chosen per material (the scene model's), with a default in
+/// [`ShadingSettings`]; the rasterizer's stages evaluate it.
+pub use crate::scene::material::ShadingMode;
 pub use illumination::{illuminate, NoOcclusion, Occluder, SurfaceMaterial, SurfacePoint};
 
 use crate::names::named_enum;
-
-named_enum! {
-    /// Where illumination is evaluated on a polygon (notes: "Shading Methods").
-    #[derive(Default)]
-    pub enum ShadingMode: "shading mode" {
-        /// Once per polygon, at its centroid, with the face normal.
-        Flat = "flat",
-        /// Once per vertex with the vertex normal; colours interpolated across the polygon.
-        Gouraud = "gouraud",
-        /// Normals interpolated across the polygon; illumination at every pixel.
-        #[default]
-        Phong = "phong",
-    }
-}
 
 named_enum! {
     /// The specular term (notes: "Empirical model of specular").

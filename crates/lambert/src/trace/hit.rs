@@ -73,7 +73,7 @@ impl Hit {
         dir.dot(self.geometric_normal) > 0.0
     }
 
-    /// The size of the origin offset at this hit (see [`ORIGIN_OFFSET_REL`]).
+    /// The size of the origin offset at this hit (see `ORIGIN_OFFSET_REL`).
     #[inline]
     pub fn offset(&self) -> f32 {
         ORIGIN_OFFSET_REL * self.point.abs().max_element().max(self.scale)

@@ -324,7 +324,7 @@ impl TraceScene {
     /// The nearest hits of a packet of rays `rays[idx[k]]` (at most [`PACKET`], one origin,
     /// such as a tile of primary rays), each within its span `spans` (by position k), into
     /// `out[idx[k]]`: the top level and the meshes are traversed as frustum packets
-    /// ([`super::accel::packet`]), shapes and bounding volumes ray by ray. The hits are those
+    /// (`super::accel::packet`), shapes and bounding volumes ray by ray. The hits are those
     /// of [`TraceScene::intersect`], up to the choice between surfaces hit at exactly the same
     /// t. False (and `out` untouched) when the rays cannot form a packet or the top level is
     /// not a BVH: trace them one by one.

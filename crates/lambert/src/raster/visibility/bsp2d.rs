@@ -117,7 +117,7 @@ enum Slot {
 }
 
 impl Bsp2dTree {
-    /// Builds the tree over `segments` (index = [`SegmentFragment::source`]); zero-length or
+    /// Builds the tree over `segments` (index = `SegmentFragment::source`); zero-length or
     /// non-finite segments are skipped and counted in [`BspStats::skipped`].
     pub fn build(segments: &[Segment], settings: &BspSettings) -> Bsp2dTree {
         let finite = |s: &Segment| s.a.is_finite() && s.b.is_finite();
@@ -559,7 +559,7 @@ pub fn parse_segments(text: &str, path: &Path) -> Result<Vec<Segment>> {
 /// Reads a segment file (format in the module docs).
 ///
 /// # Errors
-/// [`Error::Io`] when the file cannot be read; the errors of [`parse_segments`].
+/// [`Error::Io`] when the file cannot be read; the errors of `parse_segments`.
 pub fn read_segments(path: &Path) -> Result<Vec<Segment>> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     parse_segments(&text, path)

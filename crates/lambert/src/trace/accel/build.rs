@@ -1,16 +1,17 @@
 //! Binned SAH construction (Wald, "On fast Construction of SAH-based Bounding Volume
-//! Hierarchies", 2007) of the 4-wide BVH of [`super::bvh`], multi-threaded with rayon.
+//! Hierarchies", 2007) of the 4-wide BVH of [`super::bvh`] (its nodes laid out as in
+//! [`super::node`]), multi-threaded with rayon.
 //!
 //! The tree is a binary SAH tree collapsed to four children per node, built in place: a node's
 //! children are the two sides of its split, then repeatedly the side of largest surface area
 //! that splits again replaced by its own two sides, up to four; nodes are written root first,
 //! each child's subtree after it in slot order (depth first), straight into the node array.
 //!
-//! At each node the primitive centroids are binned into [`BINS`] equal bins (16 for nodes of
-//! at most 64 primitives, 8 for at most 16) along each of the three axes; every bin boundary
-//! is a candidate plane, scored by the surface area heuristic counted in blocks of four
-//! triangles (the leaves are tested four at a time, [`super::triangle::Tri4`]), as Embree
-//! does, which steers splits towards full blocks:
+//! At each node ([`sah`]) the primitive centroids are binned into [`BINS`] equal bins (16
+//! for nodes of at most 64 primitives, 8 for at most 16) along each of the three axes; every
+//! bin boundary is a candidate plane, scored by the surface area heuristic counted in blocks
+//! of four triangles (the leaves are tested four at a time, [`super::triangle::Tri4`]), as
+//! Embree does, which steers splits towards full blocks:
 //!
 //! ```text
 //! cost(split) = C_trav + (A_left · B(N_left) + A_right · B(N_right)) / A_node     (C_trav = 1)
@@ -32,7 +33,9 @@
 //! own, appended in slot order with their indices shifted (the same layout); the primitives'
 //! boxes are gathered and bounded in parallel.
 
-use super::bvh::{leaf_ref, set_child, Node4, EMPTY_NODE, LEAF};
+mod sah;
+
+use super::node::{leaf_ref, set_child, Bx, Node4, EMPTY_NODE, LEAF};
 use crate::geometry::Aabb;
 use crate::math::{Vec3A, Vec4};
 
@@ -55,35 +58,6 @@ pub const SAMPLE: usize = 64;
 /// Slices at least this big are bounded in parallel, in chunks of [`BOUND_CHUNK`].
 const PARALLEL_BOUND: usize = 1 << 16;
 const BOUND_CHUNK: usize = 1 << 15;
-
-/// A box in SIMD-friendly form.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Bx {
-    pub lo: Vec3A,
-    pub hi: Vec3A,
-}
-
-impl Bx {
-    pub const EMPTY: Self = Self { lo: Vec3A::splat(f32::INFINITY), hi: Vec3A::splat(f32::NEG_INFINITY) };
-
-    #[inline]
-    pub fn union(self, o: Self) -> Self {
-        Self { lo: self.lo.min(o.lo), hi: self.hi.max(o.hi) }
-    }
-
-    #[inline]
-    pub fn grow(&mut self, p: Vec3A) {
-        self.lo = self.lo.min(p);
-        self.hi = self.hi.max(p);
-    }
-
-    /// Half the surface area (0 for an empty box).
-    #[inline]
-    pub fn half_area(&self) -> f32 {
-        let e = (self.hi - self.lo).max(Vec3A::ZERO);
-        e.x * e.y + e.y * e.z + e.z * e.x
-    }
-}
 
 /// The 4-wide tree over primitives `0 .. n` (primitive i has box `bound(i)`), its root
 /// first and the rest depth first, and the primitive order its leaves index (`order[i]` =
@@ -210,40 +184,6 @@ struct Split {
     mid: usize,
     left: (Bx, Bx),
     right: (Bx, Bx),
-}
-
-#[derive(Clone, Copy)]
-struct Bin {
-    bounds: Bx,
-    count: u32,
-}
-
-/// The bin of centroid `c` along each axis: ⌊(c − lo)·scale⌋ clamped to 0 ..= NB − 1. The
-/// integer is read from the mantissa of k + 2²³ (exact for 0 ≤ k < 2²³), four lanes at once,
-/// instead of three saturating float-to-int conversions.
-#[inline(always)]
-fn bin_index<const NB: usize>(c: Vec3A, lo: Vec3A, scale: Vec3A) -> [usize; 3] {
-    const TWO_23: f32 = 8_388_608.0;
-    let k = ((c - lo) * scale).max(Vec3A::ZERO).floor().min(Vec3A::splat(NB as f32 - 1.0)) + TWO_23;
-    k.to_array().map(|v| (v.to_bits() & 0x7f_ffff) as usize)
-}
-
-/// Bins per axis, over three axes.
-type Bins<const NB: usize> = [[Bin; NB]; 3];
-
-/// Bins the centroids of `refs` (bin k along an axis holds (c − lo)·scale in [k, k + 1)).
-fn bin_all<'a, const NB: usize>(refs: impl Iterator<Item = &'a PrimRef>, lo: Vec3A, scale: Vec3A) -> Bins<NB> {
-    let mut bins = [[Bin { bounds: Bx::EMPTY, count: 0 }; NB]; 3];
-    for r in refs {
-        let k = bin_index::<NB>(r.centroid(), lo, scale);
-        let b = r.bx();
-        for (axis, k) in k.into_iter().enumerate() {
-            let bin = &mut bins[axis][k];
-            bin.bounds = bin.bounds.union(b);
-            bin.count += 1;
-        }
-    }
-    bins
 }
 
 impl Ctx {
@@ -401,91 +341,6 @@ impl Ctx {
             }
         }
         me
-    }
-
-    /// Bins, scores every plane, partitions `idx` at the best; returns the split position, or
-    /// `None` when a leaf is cheaper (the caller decides if the size allows one).
-    fn sah_split<const NB: usize>(&self, idx: &mut [PrimRef], bounds: &Bx, cb: &Bx) -> Option<Split> {
-        let n = idx.len();
-        let ext = cb.hi - cb.lo;
-        let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(NB as f32 * (1.0 - 1e-6)) / ext, Vec3A::ZERO);
-        // Big nodes bin an evenly spaced sample: the plane is chosen from it, and the
-        // partition below computes both sides' exact boxes.
-        let stride = if n >= SAMPLE_MIN { n / SAMPLE } else { 1 };
-        let binned = n.div_ceil(stride);
-        let bins = bin_all::<NB>(idx.iter().step_by(stride), cb.lo, scale);
-        // Sweep: right-to-left suffix areas, then left-to-right.
-        let mut best = (f32::INFINITY, 0usize, 0usize);
-        for (axis, bins) in bins.iter().enumerate() {
-            if ext[axis] <= 0.0 {
-                continue;
-            }
-            let mut right_cost = [0.0f32; NB];
-            let (mut rb, mut rn) = (Bx::EMPTY, 0u32);
-            for k in (1..NB).rev() {
-                rb = rb.union(bins[k].bounds);
-                rn += bins[k].count;
-                right_cost[k] = rb.half_area() * leaf_cost(rn as usize);
-            }
-            let (mut lb, mut ln) = (Bx::EMPTY, 0u32);
-            for k in 0..NB - 1 {
-                lb = lb.union(bins[k].bounds);
-                ln += bins[k].count;
-                if ln == 0 || ln as usize == binned {
-                    continue;
-                }
-                let c = lb.half_area() * leaf_cost(ln as usize) + right_cost[k + 1];
-                if c < best.0 {
-                    best = (c, axis, k);
-                }
-            }
-        }
-        let area = bounds.half_area();
-        let split_cost = if area > 0.0 { 1.0 + best.0 / area } else { f32::INFINITY };
-        if !split_cost.is_finite() || (n <= MAX_LEAF && split_cost >= leaf_cost(n)) {
-            return None;
-        }
-        let (_, axis, k) = best;
-        // Partition in place, bin <= k to the left, growing both sides' centroid boxes (and,
-        // when a sample was binned, their primitive boxes).
-        let (mut lcb, mut rcb) = (Bx::EMPTY, Bx::EMPTY);
-        let (mut i, mut j) = (0usize, n);
-        // Bin ≤ k exactly when (c − lo)·scale < k + 1 on the axis (the floor is monotone):
-        // one scalar test with the binning's own arithmetic.
-        let (lo_a, scale_a, edge) = (cb.lo[axis], scale[axis], (k + 1) as f32);
-        let left = |c: Vec3A| (c[axis] - lo_a) * scale_a < edge;
-        let (lb, rb) = if stride == 1 {
-            while i < j {
-                let c = idx[i].centroid();
-                if left(c) {
-                    lcb.grow(c);
-                    i += 1;
-                } else {
-                    rcb.grow(c);
-                    j -= 1;
-                    idx.swap(i, j);
-                }
-            }
-            let side = |bins: &[Bin]| bins.iter().fold(Bx::EMPTY, |b, bin| b.union(bin.bounds));
-            (side(&bins[axis][..=k]), side(&bins[axis][k + 1..]))
-        } else {
-            let (mut lb, mut rb) = (Bx::EMPTY, Bx::EMPTY);
-            while i < j {
-                let c = idx[i].centroid();
-                if left(c) {
-                    lcb.grow(c);
-                    lb = lb.union(idx[i].bx());
-                    i += 1;
-                } else {
-                    rcb.grow(c);
-                    rb = rb.union(idx[i].bx());
-                    j -= 1;
-                    idx.swap(i, j);
-                }
-            }
-            (lb, rb)
-        };
-        (i > 0 && i < n).then_some(Split { mid: i, left: (lb, lcb), right: (rb, rcb) })
     }
 }
 

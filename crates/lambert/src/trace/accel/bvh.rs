@@ -1,16 +1,15 @@
 //! The bounding volume hierarchy: a binned-SAH binary tree collapsed into a 4-wide tree (built
-//! in place by [`super::build`]), stored as one flat array of [`Node4`] (128 bytes, one
-//! aligned pair of cache lines: the four child boxes in structure-of-arrays form and four u32
-//! child references).
+//! in place by [`super::build`]), stored as one flat array of [`Node4`] (laid out in
+//! [`super::node`]: 128 bytes, one aligned pair of cache lines: the four child boxes in
+//! structure-of-arrays form and four u32 child references).
 //!
 //! Collapsing: starting from a binary node's two children, the inner child of largest surface
 //! area is repeatedly replaced by its own two children until there are four (or only leaves).
 //! (An 8-wide tree with AVX tests visits a third fewer nodes but was slower on the Zen 1
 //! machines we measure on, which split 256-bit operations in two.)
 //!
-//! A child reference is either a node index or, with the top bit set, a leaf:
-//! `LEAF | first << 4 | count` (count ≤ 15, first < 2²⁷), the range `first .. first + count`
-//! of the primitive order. Unused slots are empty leaves with an empty box.
+//! A child reference is a node index or, with the top bit set ([`LEAF`]), a range of the
+//! primitive order (the encoding is in [`super::node`]).
 //!
 //! Traversal: the four slab tests of a node run together (the loops over the lanes vectorize),
 //! with the ray's reciprocal direction and per-axis near/far planes chosen by its signs; the
@@ -19,35 +18,18 @@
 //! a stack with their entry distance, and are skipped on popping once a closer hit is known.
 //! Shadow rays (`any`) stop at the first hit.
 
-use super::build::{build_wide, Bx};
+use super::build::build_wide;
+use super::node::{Node4, LEAF};
 use super::TraversalStats;
 use crate::geometry::{Aabb, Ray};
 use crate::math::Vec4;
 
-/// Top bit of a child reference: a leaf.
-pub const LEAF: u32 = 1 << 31;
-/// An unused child slot: an empty leaf.
-const EMPTY_CHILD: u32 = LEAF;
 /// The far-distance scale 1 + 2γ₃ of robust traversal.
 pub(crate) const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 /// Traversal stack depth (the build bounds the tree depth well below it).
 const STACK: usize = 256;
 /// The stack of shallow trees (depth ≤ 21), cheaper to set up per ray.
 const SMALL_STACK: usize = 64;
-
-/// A 4-wide node: child boxes as [min x, max x, min y, max y, min z, max z] × 4 lanes.
-/// The lanes are glam's `Vec4` (an SSE register), so the four tests are SIMD instructions.
-#[derive(Clone, Copy, Debug)]
-#[repr(C, align(64))]
-pub struct Node4 {
-    pub(crate) b: [Vec4; 6],
-    pub(crate) child: [u32; 4],
-}
-
-pub(crate) const EMPTY_NODE: Node4 = Node4 {
-    b: [Vec4::INFINITY, Vec4::NEG_INFINITY, Vec4::INFINITY, Vec4::NEG_INFINITY, Vec4::INFINITY, Vec4::NEG_INFINITY],
-    child: [EMPTY_CHILD; 4],
-};
 
 /// The 4-wide BVH over primitives known by their boxes.
 #[derive(Clone, Debug, Default)]
@@ -327,20 +309,6 @@ fn depth_of(nodes: &[Node4]) -> u32 {
         }
     }
     deepest
-}
-
-/// Writes child slot `slot` of `node`: its box and reference.
-pub(crate) fn set_child(node: &mut Node4, slot: usize, bx: Bx, child: u32) {
-    let lanes = [bx.lo.x, bx.hi.x, bx.lo.y, bx.hi.y, bx.lo.z, bx.hi.z];
-    for (row, v) in node.b.iter_mut().zip(lanes) {
-        row[slot] = v;
-    }
-    node.child[slot] = child;
-}
-
-/// The reference of a binary leaf.
-pub(crate) fn leaf_ref(first: u32, count: u32) -> u32 {
-    LEAF | (first << 4) | count
 }
 
 /// A BVH-wide check for tests: every primitive is reachable exactly once.

@@ -27,7 +27,8 @@
 //!
 //! Packets whose rays do not share an origin and direction signs are traced ray by ray.
 
-use super::bvh::{Bvh, Node4, LEAF, ROBUST};
+use super::bvh::{Bvh, ROBUST};
+use super::node::{Node4, LEAF};
 use super::triangle::{RayTri, Tri4};
 use super::{TraversalStats, TriangleHit};
 use crate::geometry::Ray;

@@ -7,7 +7,7 @@
 //! - [`quad`]: p = corner + s·edge_u + t·edge_v with s, t ∈ [0, 1];
 //! - [`cuboid`]: the slab test on an axis-aligned box.
 //!
-//! Triangles (watertight) are in [`crate::trace::accel`]. Every routine takes a ray in the
+//! Triangles (watertight) are in `crate::trace::accel`. Every routine takes a ray in the
 //! shape's object space whose direction need NOT be unit length (an instance's world-space
 //! ray mapped by the inverse transform keeps the world ray's parameter t), and returns the
 //! nearest hit with `tmin < t < tmax`.

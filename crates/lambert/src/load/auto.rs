@@ -15,10 +15,10 @@
 //! the origin; a box of (nearly) zero size, such as a single point, as a sphere of radius 1
 //! around its centre; non-finite boxes as the unit sphere at the origin.
 
-use super::{Light, Scene};
 use crate::camera::{Camera, Projection};
 use crate::geometry::Aabb;
 use crate::math::{Transform, Vec3};
+use crate::scene::{Light, Scene};
 
 /// Vertical field of view of the automatic camera, degrees.
 pub const FOV_DEG: f32 = 40.0;
@@ -47,7 +47,7 @@ pub fn bounding_sphere(bounds: Aabb) -> (Vec3, f32) {
     (center, radius)
 }
 
-/// A perspective camera ([`FOV_DEG`] vertical) that sees the whole of `bounds` in an image of
+/// A perspective camera (`FOV_DEG` vertical) that sees the whole of `bounds` in an image of
 /// the given aspect (width / height; non-positive or non-finite values mean
 /// [`DEFAULT_ASPECT`]). See the module docs for the construction and the fallbacks.
 pub fn frame_bounds(bounds: Aabb, aspect: f32) -> Camera {
@@ -88,7 +88,7 @@ pub fn default_lights() -> Vec<Light> {
 }
 
 /// Adds a framing camera (for [`DEFAULT_ASPECT`]) when the scene has no camera, and
-/// [`default_lights`] when it has no light. Objects always have materials already (the
+/// `default_lights` when it has no light. Objects always have materials already (the
 /// loaders add a default one).
 pub fn complete(scene: &mut Scene) {
     if scene.cameras.is_empty() {

@@ -131,6 +131,6 @@ impl Builder<'_> {
 
 /// Decodes an image file to a linear RGBA texture.
 fn decode_texture(path: &std::path::Path, srgb: bool) -> Result<crate::scene::Texture> {
-    use crate::scene::load::texture::{load_texture_file, ColorSpace};
+    use crate::load::model::texture::{load_texture_file, ColorSpace};
     load_texture_file(path, if srgb { ColorSpace::Srgb } else { ColorSpace::Linear })
 }

@@ -281,7 +281,7 @@ impl Builder<'_> {
         let model = match self.models.get(&path) {
             Some(m) => m.clone(),
             None => {
-                let (m, sources) = crate::scene::load::load_model_with_sources(&path)
+                let (m, sources) = crate::load::model::load_model_with_sources(&path)
                     .map_err(|e| ctx.error(span, Some("mesh"), label, format!("cannot load '{reference}': {e}")))?;
                 self.models.insert(path.clone(), m.clone());
                 for s in &sources {
@@ -290,7 +290,7 @@ impl Builder<'_> {
                 m
             }
         };
-        let range = crate::scene::load::append_scene(&mut self.scene, model, world);
+        let range = self.scene.append(model, world);
         let single = range.len() == 1;
         for object in &mut self.scene.objects[range] {
             if let Some(m) = material {

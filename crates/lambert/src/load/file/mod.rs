@@ -38,7 +38,7 @@ mod material;
 mod object;
 mod schema;
 
-use crate::scene::load::Loaded;
+use crate::load::Loaded;
 use crate::scene::{MaterialId, Scene, TextureId};
 use crate::settings::{RenderSettings, Value};
 use crate::{Error, FileLoc, Result};

@@ -1,0 +1,40 @@
+//! Loaders: files → ONE scene model (plus the render settings a scene file asks for).
+//!
+//! [`load`] picks the loader by extension (case-insensitive): `.toml` scene files
+//! ([`file`]); `.obj` (+ `.mtl`), `.gltf` / `.glb`, `.ply` and gzip-compressed `.ply.gz` model
+//! files ([`model`]), which are completed by [`auto::complete`] with a camera and lights when
+//! they define none. [`model::load_model`] loads a model file exactly as it is.
+//!
+//! Every object gets a material: loaders add [`crate::scene::Material::default`] where the
+//! file gives none. Every mesh is validated ([`crate::geometry::Mesh::validate`]) before it
+//! is returned; zero-area triangles are kept.
+//!
+//! Layers: `format` (what a load returns) below `model` (model files) below `file` (scene
+//! files, which place model files), with this dispatch on top.
+
+pub(crate) mod auto;
+pub(crate) mod file;
+mod format;
+pub(crate) mod model;
+
+pub use format::{Format, Loaded};
+
+use crate::Result;
+use std::path::Path;
+
+/// Loads a scene file, or a model file completed with an automatic camera and lights
+/// ([`auto::complete`]).
+///
+/// # Errors
+/// [`crate::Error::UnsupportedFormat`] for an unknown extension; otherwise the loader's errors, each
+/// naming the file and the line or field.
+pub fn load(path: &Path) -> Result<Loaded> {
+    match Format::from_path(path)? {
+        Format::SceneFile => file::load(path),
+        Format::Obj | Format::Gltf | Format::Ply | Format::PlyGz => {
+            let (mut scene, sources) = model::load_model_with_sources(path)?;
+            auto::complete(&mut scene);
+            Ok(Loaded { scene, settings: crate::settings::RenderSettings::default(), sources })
+        }
+    }
+}

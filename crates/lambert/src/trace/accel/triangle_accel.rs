@@ -1,0 +1,376 @@
+//! [`TriangleAccel`]: the acceleration structures of [`super`] over a triangle mesh, with the
+//! watertight ray–triangle test of [`super::triangle`] built in (the fast path, and the bottom
+//! level of instancing).
+//!
+//! List and grid keep the triangles in mesh order; the BVH copies them into its leaf order,
+//! four to a block ([`Tri4`]) that one 4-wide test checks at once. Besides ray-by-ray
+//! queries, coherent rays with one origin are traced as frustum packets ([`super::packet`]):
+//! in runs of consecutive rays ([`TriangleAccel::intersect_packets_into`]) or in square
+//! tiles of an image ([`TriangleAccel::intersect_image_into`]), with the ray-by-ray results.
+
+use super::bvh::Bvh;
+use super::packet;
+use super::triangle::{PackedTri, RayTri, Tri4};
+use super::{AccelKind, Imp, TraversalStats, TriangleHit};
+use crate::geometry::{Aabb, Ray};
+use crate::math::Vec3;
+
+/// The fast path for triangle meshes (the bottom level of instancing).
+#[derive(Clone, Debug)]
+pub struct TriangleAccel {
+    /// The triangles in mesh order, for list and grid.
+    tris: Vec<PackedTri>,
+    /// The BVH's triangles in leaf order, four to a block; BVH leaves index blocks.
+    blocks: Vec<Tri4>,
+    imp: Imp,
+}
+
+impl TriangleAccel {
+    /// Builds the structure over the triangles `indices` of `positions`. Triangles with an
+    /// index out of range become degenerate (never hit).
+    pub fn build(kind: AccelKind, positions: &[Vec3], indices: &[[u32; 3]]) -> TriangleAccel {
+        use rayon::prelude::*;
+        let tri = |i: usize| PackedTri::new(positions, indices[i], i as u32);
+        let bound = |t: &PackedTri| Aabb::from_points(&[Vec3::from(t.p0), Vec3::from(t.p1), Vec3::from(t.p2)]);
+        if kind != AccelKind::Bvh {
+            let tris: Vec<PackedTri> = (0..indices.len()).into_par_iter().map(tri).collect();
+            let bounds: Vec<Aabb> = tris.par_iter().map(bound).collect();
+            return TriangleAccel { imp: Imp::build(kind, &bounds), tris, blocks: Vec::new() };
+        }
+        // The BVH reads the triangles straight from the mesh, and copies them into its leaf
+        // order four to a block: each leaf's blocks are listed in node order, then filled in
+        // parallel.
+        let mut b = Bvh::build_with(indices.len(), |i| bound(&tri(i)));
+        let mut src: Vec<(u32, u32)> = Vec::with_capacity(indices.len() / 3);
+        b.remap_leaves(|first, count| {
+            let start = src.len() as u32;
+            for f in (first..first + count).step_by(4) {
+                src.push((f, (first + count - f).min(4)));
+            }
+            (start, src.len() as u32 - start)
+        });
+        let order = b.order();
+        let blocks: Vec<Tri4> = src
+            .par_iter()
+            .map(|&(f, n)| {
+                let get = |k: u32| tri(order[(f + k.min(n - 1)) as usize] as usize);
+                Tri4::new(&[get(0), get(1), get(2), get(3)][..n as usize])
+            })
+            .collect();
+        b.forget_order();
+        TriangleAccel { tris: Vec::new(), blocks, imp: Imp::Bvh(b) }
+    }
+
+    /// The structure's kind.
+    pub fn kind(&self) -> AccelKind {
+        match self.imp {
+            Imp::List(_) => AccelKind::List,
+            Imp::Grid(_) => AccelKind::Grid,
+            Imp::Bvh(_) => AccelKind::Bvh,
+        }
+    }
+
+    /// The number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.tris.len() + self.blocks.iter().map(|b| b.valid().count_ones() as usize).sum::<usize>()
+    }
+
+    /// The closest hit in (tmin, tmax).
+    #[inline]
+    pub fn intersect(&self, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraversalStats) -> Option<TriangleHit> {
+        let rt = RayTri::new(ray);
+        let tris = &self.tris;
+        match &self.imp {
+            Imp::List(l) => {
+                let mut best = None;
+                let mut t_far = tmax;
+                stats.prims_tested += l.len() as u64;
+                for t in tris {
+                    if let Some(h) = rt.intersect(t, tmin, t_far) {
+                        t_far = h.t;
+                        best = Some(TriangleHit { t: h.t, prim: t.prim, b1: h.b1, b2: h.b2 });
+                    }
+                }
+                best
+            }
+            Imp::Grid(g) => {
+                let mut best = None;
+                g.intersect(ray, tmin, tmax, stats, |p, t_far| {
+                    let tri = &tris[p as usize];
+                    let h = rt.intersect(tri, tmin, t_far)?;
+                    best = Some(TriangleHit { t: h.t, prim: tri.prim, b1: h.b1, b2: h.b2 });
+                    Some(h.t)
+                })?;
+                best
+            }
+            Imp::Bvh(b) => {
+                let mut best = None;
+                let mut tested = 0u64;
+                let blocks = &self.blocks;
+                b.closest(ray, tmin, tmax, stats, |first, count, t_far| {
+                    for block in &blocks[first as usize..(first + count) as usize] {
+                        tested += block.valid().count_ones() as u64;
+                        if let Some((l, h)) = rt.intersect4(block, tmin, *t_far) {
+                            *t_far = h.t;
+                            best = Some((block.prim[l], h));
+                        }
+                    }
+                });
+                stats.prims_tested += tested;
+                best.map(|(prim, h)| TriangleHit { t: h.t, prim, b1: h.b1, b2: h.b2 })
+            }
+        }
+    }
+
+    /// True when any triangle is hit in (tmin, tmax).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, tmin: f32, tmax: f32, stats: &mut TraversalStats) -> bool {
+        let rt = RayTri::new(ray);
+        let tris = &self.tris;
+        match &self.imp {
+            Imp::List(l) => l.occluded(stats, |p| rt.intersect(&tris[p as usize], tmin, tmax).is_some()),
+            Imp::Grid(g) => {
+                g.occluded(ray, tmin, tmax, stats, |p| rt.intersect(&tris[p as usize], tmin, tmax).is_some())
+            }
+            Imp::Bvh(b) => {
+                let mut tested = 0u64;
+                let blocks = &self.blocks;
+                let found = b.any(ray, tmin, tmax, stats, |first, count| {
+                    for block in &blocks[first as usize..(first + count) as usize] {
+                        tested += block.valid().count_ones() as u64;
+                        if rt.intersect4(block, tmin, tmax).is_some() {
+                            return true;
+                        }
+                    }
+                    false
+                });
+                stats.prims_tested += tested;
+                found
+            }
+        }
+    }
+
+    /// Closest hits of many rays, ray by ray (one thread; split the slice across threads for
+    /// more).
+    pub fn intersect_many(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        stats: &mut TraversalStats,
+    ) -> Vec<Option<TriangleHit>> {
+        let mut out = vec![None; rays.len()];
+        self.intersect_into(rays, tmin, tmax, &mut out, stats);
+        out
+    }
+
+    /// [`TriangleAccel::intersect_many`] into `out` (one result per ray; extra slots are left
+    /// alone).
+    pub fn intersect_into(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        for (ray, slot) in rays.iter().zip(out.iter_mut()) {
+            *slot = self.intersect(ray, tmin, tmax, stats);
+        }
+    }
+
+    /// Any-hit answers of many rays into `out`, ray by ray.
+    pub fn occluded_into(&self, rays: &[Ray], tmin: f32, tmax: f32, out: &mut [bool], stats: &mut TraversalStats) {
+        for (ray, slot) in rays.iter().zip(out.iter_mut()) {
+            *slot = self.occluded(ray, tmin, tmax, stats);
+        }
+    }
+
+    /// As [`TriangleAccel::intersect_into`], but with the BVH consecutive rays go through it
+    /// [`packet::SIZE`] at a time as a frustum packet (`packet`): for coherent rays with one
+    /// origin, such as the primary rays of neighbouring pixels in a row. Packets whose rays do
+    /// not share an origin and direction signs are traced ray by ray. The results are the
+    /// same as ray by ray, up to the choice between triangles hit at exactly the same t.
+    pub fn intersect_packets_into(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        self.closest_grouped(rays, packet::Grouping::Runs, (tmin, tmax), out, stats);
+    }
+
+    /// As [`TriangleAccel::occluded_into`], in frustum packets with the BVH (see
+    /// [`TriangleAccel::intersect_packets_into`]).
+    pub fn occluded_packets_into(
+        &self,
+        rays: &[Ray],
+        tmin: f32,
+        tmax: f32,
+        out: &mut [bool],
+        stats: &mut TraversalStats,
+    ) {
+        self.occluded_grouped(rays, packet::Grouping::Runs, (tmin, tmax), out, stats);
+    }
+
+    /// Closest hits of an image's rays, row-major in rows of `width` (the last row may be
+    /// short), traced as frustum packets of [`packet::TILE`]×[`packet::TILE`] pixels: a square
+    /// tile is a tighter frustum than a run of one row. Results as
+    /// [`TriangleAccel::intersect_packets_into`].
+    pub fn intersect_image_into(
+        &self,
+        rays: &[Ray],
+        width: usize,
+        tmin: f32,
+        tmax: f32,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        self.closest_grouped(rays, packet::Grouping::Tiles { width }, (tmin, tmax), out, stats);
+    }
+
+    /// Any-hit answers of an image's rays in square tiles, as
+    /// [`TriangleAccel::intersect_image_into`].
+    pub fn occluded_image_into(
+        &self,
+        rays: &[Ray],
+        width: usize,
+        tmin: f32,
+        tmax: f32,
+        out: &mut [bool],
+        stats: &mut TraversalStats,
+    ) {
+        self.occluded_grouped(rays, packet::Grouping::Tiles { width }, (tmin, tmax), out, stats);
+    }
+
+    /// Closest hits in packets grouped as `grouping` (see [`TriangleAccel::grouped`]).
+    fn closest_grouped(
+        &self,
+        rays: &[Ray],
+        grouping: packet::Grouping,
+        (tmin, tmax): (f32, f32),
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        self.grouped(
+            rays,
+            grouping,
+            out,
+            stats,
+            packet::closest,
+            |r, s| self.intersect(r, tmin, tmax, s),
+            (tmin, tmax),
+        );
+    }
+
+    /// Any-hit answers in packets grouped as `grouping` (see [`TriangleAccel::grouped`]).
+    fn occluded_grouped(
+        &self,
+        rays: &[Ray],
+        grouping: packet::Grouping,
+        (tmin, tmax): (f32, f32),
+        out: &mut [bool],
+        stats: &mut TraversalStats,
+    ) {
+        self.grouped(
+            rays,
+            grouping,
+            out,
+            stats,
+            packet::occluded,
+            |r, s| self.occluded(r, tmin, tmax, s),
+            (tmin, tmax),
+        );
+    }
+
+    /// One query over `rays` in packets grouped as `grouping`, all within (tmin, tmax):
+    /// `packet` for each group with the BVH, `single` ray by ray without one and for the
+    /// groups that cannot be frusta.
+    #[allow(clippy::too_many_arguments)] // a private helper: two queries' parts
+    fn grouped<T>(
+        &self,
+        rays: &[Ray],
+        grouping: packet::Grouping,
+        out: &mut [T],
+        stats: &mut TraversalStats,
+        packet: impl Fn(packet::Target, &[Ray], &[usize], &packet::Spans, &mut [T], &mut TraversalStats) -> bool,
+        single: impl Fn(&Ray, &mut TraversalStats) -> T,
+        (tmin, tmax): (f32, f32),
+    ) {
+        let n = rays.len().min(out.len());
+        let Imp::Bvh(bvh) = &self.imp else {
+            for (r, o) in rays[..n].iter().zip(out.iter_mut()) {
+                *o = single(r, stats);
+            }
+            return;
+        };
+        let target = packet::Target { bvh, blocks: &self.blocks };
+        let spans = packet::Spans::uniform(tmin, tmax);
+        packet::for_each_group(n, grouping, |idx| {
+            if !packet(target, rays, idx, &spans, out, stats) {
+                for &i in idx {
+                    out[i] = single(&rays[i], stats);
+                }
+            }
+        });
+    }
+
+    /// Closest hits of the rays `rays[idx[k]]` (at most [`packet::SIZE`], within their
+    /// `spans`) into `out[idx[k]]`: one frustum packet with the BVH when they share an origin
+    /// and direction signs, ray by ray otherwise.
+    pub(crate) fn closest_of_packet(
+        &self,
+        rays: &[Ray],
+        idx: &[usize],
+        spans: &packet::Spans,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) {
+        if let Imp::Bvh(bvh) = &self.imp {
+            if packet::closest(packet::Target { bvh, blocks: &self.blocks }, rays, idx, spans, out, stats) {
+                return;
+            }
+        }
+        for (k, &i) in idx.iter().enumerate() {
+            out[i] = self.intersect(&rays[i], spans.tmin[k], spans.tmax[k], stats);
+        }
+    }
+
+    /// Heap bytes of the structure, the triangle copies included.
+    pub fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>()
+            + self.tris.capacity() * std::mem::size_of::<PackedTri>()
+            + self.blocks.capacity() * std::mem::size_of::<Tri4>()
+            + self.imp.memory_bytes()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_quad_is_hit_by_every_kind() {
+        let pos = [
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ];
+        let idx = [[0, 1, 2], [0, 2, 3]];
+        for k in AccelKind::ALL {
+            let a = TriangleAccel::build(k, &pos, &idx);
+            let mut s = TraversalStats::default();
+            let h = a.intersect(&Ray::new(Vec3::new(0.5, -0.5, 2.0), Vec3::NEG_Z), 0.0, f32::INFINITY, &mut s).unwrap();
+            assert_eq!((h.prim, h.t), (0, 2.0), "{k}");
+            let h = a.intersect(&Ray::new(Vec3::new(-0.5, 0.5, 2.0), Vec3::NEG_Z), 0.0, f32::INFINITY, &mut s).unwrap();
+            assert_eq!(h.prim, 1, "{k}");
+            assert!(a.occluded(&Ray::new(Vec3::new(0.0, 0.1, -3.0), Vec3::Z), 0.0, 10.0, &mut s), "{k}");
+            assert!(!a.occluded(&Ray::new(Vec3::new(0.0, 0.1, -3.0), Vec3::Z), 0.0, 2.9, &mut s), "{k}");
+            assert!(a.intersect(&Ray::new(Vec3::new(1.5, 0.0, 2.0), Vec3::NEG_Z), 0.0, 10.0, &mut s).is_none(), "{k}");
+            assert!(s.prims_tested > 0, "{k}");
+        }
+    }
+}
