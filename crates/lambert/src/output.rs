@@ -377,4 +377,29 @@ mod tests {
         assert!(entries.is_empty(), "{entries:?}");
         fs::remove_dir_all(dir).unwrap();
     }
+
+    #[test]
+    fn exr_files_are_byte_identical_from_run_to_run() {
+        // Many ZIP blocks (16 rows each), compressed in parallel: the file must not depend on
+        // which block finished first.
+        let dir = temp_dir("exr-bytes");
+        let (w, h) = (64, 400);
+        let color = Image::from_vec(w, h, (0..w * h).map(|i| Vec3::splat((i % 97) as f32 / 7.0)).collect()).unwrap();
+        let depth = Image::from_vec(w, h, (0..w * h).map(|i| (i % 13) as f32).collect()).unwrap();
+        let film = Film {
+            color,
+            aovs: vec![(Aov::Depth, AovImage::Scalar(depth))],
+            stats: Default::default(),
+            log: Vec::new(),
+        };
+        let bytes: Vec<Vec<u8>> = (0..4)
+            .map(|k| {
+                let path = dir.join(format!("f{k}.exr"));
+                write_film(&path, &film, &OutputSettings::default()).unwrap();
+                fs::read(&path).unwrap()
+            })
+            .collect();
+        assert!(bytes.windows(2).all(|p| p[0] == p[1]));
+        fs::remove_dir_all(dir).unwrap();
+    }
 }

@@ -41,7 +41,13 @@ pub(crate) fn encode_exr(
         });
     }
     let size = Vec2(width as usize, height as usize);
-    let encoding = exr::prelude::Encoding { compression: Compression::ZIP16, ..exr::prelude::Encoding::default() };
+    // Blocks in increasing order: files are byte-identical from run to run (with the default,
+    // unspecified order, parallel compression writes blocks as they finish).
+    let encoding = exr::prelude::Encoding {
+        compression: Compression::ZIP16,
+        line_order: exr::prelude::LineOrder::Increasing,
+        ..exr::prelude::Encoding::default()
+    };
     let layer = Layer::new(size, attributes, encoding, AnyChannels::sort(channels.into()));
     exr::prelude::Image::from_layer(layer).write().to_buffered(&mut *w).map_err(|e| exr_error(path, e))?;
     w.flush().map_err(|e| Error::io(path, e))
