@@ -242,15 +242,9 @@ fn layer_image(
 mod tests {
     use super::*;
     use crate::film::NO_ID;
+    use crate::image::io::stage::testing::{no_temp_files_in, temp_dir};
     use crate::image::io::{read_image, read_image_encoded, Encoding};
     use std::fs;
-
-    fn temp_dir(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("lambert-io-{name}-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        dir
-    }
 
     fn test_film() -> Film {
         let (w, h) = (5, 3);
@@ -272,15 +266,6 @@ mod tests {
             stats: Default::default(),
             log: Vec::new(),
         }
-    }
-
-    fn no_temp_files_in(dir: &Path) {
-        let leftovers: Vec<_> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| n.contains(".tmp-"))
-            .collect();
-        assert!(leftovers.is_empty(), "{leftovers:?}");
     }
 
     #[test]

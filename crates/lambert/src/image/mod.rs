@@ -8,7 +8,7 @@
 //! - [`metrics`]: MSE, RMSE, PSNR and difference images.
 //! - [`heatmap`]: false-colour maps of scalar diagnostics.
 
-pub mod heatmap;
+pub(crate) mod heatmap;
 pub mod io;
 pub mod metrics;
 pub mod tonemap;

@@ -83,7 +83,7 @@ impl Occluder for NoOcclusion {
 /// Unit direction towards the light, distance to it (∞ for directional lights) and the
 /// light's radiance-like strength at the point, or `None` for ambient lights and points the
 /// light cannot reach (outside a spot cone or beyond its range).
-#[inline]
+#[inline(always)]
 pub fn incident(light: &Light, p: Vec3) -> Option<(Vec3, f32, Vec3)> {
     match light {
         Light::Ambient { .. } => None,
@@ -116,7 +116,7 @@ pub fn incident(light: &Light, p: Vec3) -> Option<(Vec3, f32, Vec3)> {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn range_window(d: f32, range: f32) -> f32 {
     if range.is_finite() {
         let x = d / range;
@@ -126,7 +126,7 @@ fn range_window(d: f32, range: f32) -> f32 {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     if e1 <= e0 {
         return if x >= e0 { 1.0 } else { 0.0 };
@@ -137,7 +137,12 @@ fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
 
 /// The specular factor (before surface_s · L) for unit `n`, `to_light`, `to_eye`, where
 /// n̂·l̂ > 0.
-#[inline]
+///
+/// This and the small helpers it and [`incident`] call are always inlined: they sit in the
+/// per-sample light loop of both renderers, and LLVM's heuristics stopped inlining them when
+/// the crate's module layout changed (about 11 % of the culled 1.3M-triangle raster frame
+/// went to calls; measured with `perf record` on `lambert bench`).
+#[inline(always)]
 pub fn specular_factor(model: SpecularModel, n: Vec3, to_light: Vec3, to_eye: Vec3, shininess: f32) -> f32 {
     let base = match model {
         SpecularModel::Phong => {
@@ -163,7 +168,7 @@ pub fn specular_factor(model: SpecularModel, n: Vec3, to_light: Vec3, to_eye: Ve
 /// x^n for x ∈ (0, 1] and n ≥ 0, as 2^(n log₂ x) with polynomial log₂ and exp2
 /// (relative error below 2·10⁻⁵ · max(1, n·|log₂ x|), far under one 8-bit step), several
 /// times faster than `powf`, which dominated per-pixel lighting.
-#[inline]
+#[inline(always)]
 pub fn pow_unit(x: f32, n: f32) -> f32 {
     if x >= 1.0 {
         return 1.0;
@@ -178,7 +183,7 @@ pub fn pow_unit(x: f32, n: f32) -> f32 {
 /// log₂ x for a positive normal float: exponent plus a degree-7 polynomial of the mantissa
 /// m ∈ [√½, √2) in t = (m − 1)/(m + 1) (log₂ m = 2/ln2 · atanh t, |t| ≤ 0.172), error below
 /// 10⁻⁷.
-#[inline]
+#[inline(always)]
 fn log2_approx(x: f32) -> f32 {
     let bits = x.to_bits();
     let mut e = ((bits >> 23) & 0xFF) as i32 - 127;
@@ -196,7 +201,7 @@ fn log2_approx(x: f32) -> f32 {
 
 /// 2^y for y ∈ [−126, 0]: the nearest integer into the exponent, a degree-5 Taylor
 /// polynomial for the fraction f ∈ [−½, ½] (error below 3·10⁻⁷ relative).
-#[inline]
+#[inline(always)]
 fn exp2_approx(y: f32) -> f32 {
     let fi = y.round();
     let f = y - fi;

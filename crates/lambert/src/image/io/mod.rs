@@ -107,24 +107,8 @@ pub fn read_image_encoded(path: &Path) -> Result<(Image<Vec3>, Encoding)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::image::io::stage::testing::{no_temp_files_in, temp_dir};
     use std::fs;
-    use std::path::PathBuf;
-
-    fn temp_dir(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("lambert-io-{name}-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
-    fn no_temp_files_in(dir: &Path) {
-        let leftovers: Vec<_> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|n| n.contains(".tmp-"))
-            .collect();
-        assert!(leftovers.is_empty(), "{leftovers:?}");
-    }
 
     #[test]
     fn plain_writers_and_readers_round_trip() {
