@@ -6,7 +6,8 @@
 //!   readers for PNG, JPEG, Radiance HDR and EXR.
 //! - [`tonemap`]: exposure and clamp / Reinhard / ACES-fitted operators, sRGB encoding.
 //! - [`metrics`]: MSE, RMSE, PSNR and difference images.
-//! - [`heatmap`]: false-colour maps of scalar diagnostics.
+//! - `heatmap` (inside the crate): false-colour maps of scalar diagnostics, written next to
+//!   PNG outputs by [`crate::output`].
 
 pub(crate) mod heatmap;
 pub mod io;
