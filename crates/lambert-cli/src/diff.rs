@@ -10,7 +10,7 @@ use lambert::image::io::{read_image_encoded, write_exr_rgb, write_png_rgb8, Enco
 use lambert::image::metrics::{compare, difference_image};
 use lambert::image::tonemap::srgb_decode;
 use lambert::image::Image;
-use lambert::output::{check_output_path, OutputFormat};
+use lambert::output::{check_not_inputs, check_output_path, OutputFormat};
 use lambert::Vec3;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -50,6 +50,7 @@ pub fn run(args: DiffArgs) -> Result<ExitCode> {
     }
     if let Some(out) = &args.output {
         check_output_path(out)?;
+        check_not_inputs(std::slice::from_ref(out), &[args.a.clone(), args.b.clone()])?;
     }
     let (a, ea) = read_image_encoded(&args.a)?;
     let (b, eb) = read_image_encoded(&args.b)?;

@@ -11,7 +11,7 @@ use crate::progress::Bar;
 use anyhow::{Context, Result};
 use clap::builder::PossibleValuesParser;
 use clap::Args;
-use lambert::output::{check_output_path, write_film};
+use lambert::output::{check_not_inputs, check_output_path, film_paths, write_film};
 use lambert::{Aov, RenderSettings, Renderer, ShadingMode, SpecularModel, Value, VisibilityKind};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -84,6 +84,8 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let loaded = about_file(lambert::load(&args.scene), "loading", &args.scene)?;
     let mut settings = loaded.settings;
     apply_args(&mut settings, &args).with_context(|| format!("render settings for {}", args.scene.display()))?;
+    // No output, given or derived (AOV files, heat maps), may be a file the scene was read from.
+    check_not_inputs(&film_paths(&output, &settings.film.aovs)?, &loaded.sources)?;
     let scene = about_file(lambert::Prepared::new(loaded.scene), "loading", &args.scene)?;
     let loaded_in = started.elapsed();
 

@@ -300,3 +300,42 @@ fn render_writes_aov_layers_with_integer_ids() {
     let layers = read_exr_layers(&dir.path().join("p.material_id.exr")).unwrap();
     assert!(matches!(layers.as_slice(), [(name, AovImage::Id(_))] if name == "material_id"), "{layers:?}");
 }
+
+#[test]
+fn outputs_never_overwrite_inputs() {
+    // A scene `tex.toml` whose texture is `tex.png`: the default output (`tex.png`) and an
+    // explicit `-o tex.png` would both destroy it.
+    let dir = tempfile::tempdir().unwrap();
+    let texture = Image::from_vec(2, 2, vec![[200u8, 10, 10]; 4]).unwrap();
+    write_png_rgb8(&dir.path().join("tex.png"), &texture).unwrap();
+    let scene = "[[camera]]\neye = [0, 0, 3]\nlook_at = [0, 0, 0]\n[[material]]\nname = \"t\"\ndiffuse_texture = \"tex.png\"\n\
+                 [[object]]\nshape = \"sphere\"\nradius = 1\nmaterial = \"t\"\n";
+    std::fs::write(dir.path().join("tex.toml"), scene).unwrap();
+    let before = std::fs::read(dir.path().join("tex.png")).unwrap();
+    for args in [
+        vec!["render", "tex.toml", "--width", "16", "--height", "16"],
+        vec!["render", "tex.toml", "--width", "16", "--height", "16", "-o", "tex.png"],
+        vec!["render", "tex.toml", "--width", "16", "--height", "16", "-o", "./sub/../tex.png"],
+        vec!["render", "tex.toml", "--width", "16", "--height", "16", "-o", "tex.toml.png", "--set", "aovs=[]"],
+    ] {
+        std::fs::create_dir_all(dir.path().join("sub")).unwrap();
+        let o = lambert(dir.path(), &args);
+        if args.contains(&"tex.toml.png") {
+            assert!(o.status.success(), "{}", stderr(&o));
+            continue;
+        }
+        assert_error(&o, 2, &["would overwrite the input file", "tex.png"]);
+    }
+    // An AOV heat map next to the output may not overwrite an input either.
+    std::fs::copy(dir.path().join("tex.png"), dir.path().join("x.overdraw.png")).unwrap();
+    let scene2 = scene.replace("tex.png", "x.overdraw.png");
+    std::fs::write(dir.path().join("x.toml"), scene2).unwrap();
+    let o = lambert(dir.path(), &["render", "x.toml", "--width", "16", "--height", "16", "-o", "x.png", "--aov", "overdraw"]);
+    assert_error(&o, 2, &["would overwrite the input file", "x.overdraw.png"]);
+    assert_eq!(std::fs::read(dir.path().join("tex.png")).unwrap(), before, "the texture is untouched");
+    // `lambert diff a b -o a` would overwrite its own input.
+    std::fs::copy(dir.path().join("tex.png"), dir.path().join("b.png")).unwrap();
+    let o = lambert(dir.path(), &["diff", "tex.png", "b.png", "-o", "tex.png"]);
+    assert_error(&o, 2, &["would overwrite the input file"]);
+    assert_eq!(std::fs::read(dir.path().join("tex.png")).unwrap(), before);
+}

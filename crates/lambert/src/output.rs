@@ -141,6 +141,56 @@ pub fn write_film(path: &Path, film: &Film, settings: &OutputSettings) -> Result
     staged.commit()
 }
 
+/// Every file [`write_film`] writes for a film with `aovs` at `path`: the colour file, then
+/// (PNG) each AOV's `<stem>.<aov>.exr` and each diagnostic's heat map `<stem>.<aov>.png`.
+pub fn film_paths(path: &Path, aovs: &[Aov]) -> Result<Vec<PathBuf>> {
+    let mut paths = vec![path.to_path_buf()];
+    if OutputFormat::from_path(path)? == OutputFormat::Png {
+        for &aov in aovs {
+            let exr = aov_sibling_path(path, aov);
+            if aov.heat_map().is_some() {
+                paths.push(exr.with_extension("png"));
+            }
+            paths.push(exr);
+        }
+    }
+    Ok(paths)
+}
+
+/// Checks that no output path is one of the files an input was read from (a scene's
+/// texture, a model, the scene file itself, an image being compared), so that writing an
+/// output never destroys an input. Paths are compared after resolving `.`/`..` and symbolic
+/// links (an output that does not exist yet is resolved through its folder).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming the output and the input it would overwrite.
+pub fn check_not_inputs(outputs: &[PathBuf], inputs: &[PathBuf]) -> Result<()> {
+    let resolve = |p: &Path| -> PathBuf {
+        if let Ok(c) = std::fs::canonicalize(p) {
+            return c;
+        }
+        match (p.file_name(), std::fs::canonicalize(parent_folder(p))) {
+            (Some(name), Ok(folder)) => folder.join(name),
+            _ => p.to_path_buf(),
+        }
+    };
+    let inputs: Vec<(PathBuf, &PathBuf)> = inputs.iter().map(|i| (resolve(i), i)).collect();
+    for out in outputs {
+        let o = resolve(out);
+        if let Some((_, input)) = inputs.iter().find(|(i, _)| *i == o) {
+            return Err(Error::invalid(
+                "output",
+                format!(
+                    "{} would overwrite the input file {} (choose another output name)",
+                    out.display(),
+                    input.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The file an AOV goes to next to a PNG output: `<stem>.<aov>.exr` in the same folder.
 pub fn aov_sibling_path(png_path: &Path, aov: Aov) -> PathBuf {
     let stem = png_path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
@@ -385,6 +435,28 @@ mod tests {
             })
             .collect();
         assert!(bytes.windows(2).all(|p| p[0] == p[1]));
+        fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn outputs_never_name_an_input() {
+        let dir = temp_dir("inputs");
+        let tex = dir.join("tex.png");
+        fs::write(&tex, b"not really a png").unwrap();
+        let inputs = vec![dir.join("scene.toml"), tex.clone()];
+        // The texture itself, by another spelling of its path.
+        let other = dir.join("sub").join("..").join("tex.png");
+        fs::create_dir_all(dir.join("sub")).unwrap();
+        let e = check_not_inputs(&[other], &inputs).unwrap_err().to_string();
+        assert!(e.contains("would overwrite the input file") && e.contains("tex.png"), "{e}");
+        // The files derived from a PNG output: AOV EXRs and heat maps.
+        let paths = film_paths(&dir.join("tex.png"), &[Aov::Overdraw, Aov::Depth]).unwrap();
+        assert_eq!(paths.len(), 4, "{paths:?}");
+        let heat = dir.join("x.overdraw.png");
+        fs::write(&heat, b"x").unwrap();
+        let outs = film_paths(&dir.join("x.png"), &[Aov::Overdraw]).unwrap();
+        assert!(check_not_inputs(&outs, &[heat]).is_err(), "a heat map may not overwrite an input");
+        assert!(check_not_inputs(&film_paths(&dir.join("out.png"), &[Aov::Depth]).unwrap(), &inputs).is_ok());
         fs::remove_dir_all(dir).unwrap();
     }
 }
