@@ -308,7 +308,8 @@ fn outputs_never_overwrite_inputs() {
     let dir = tempfile::tempdir().unwrap();
     let texture = Image::from_vec(2, 2, vec![[200u8, 10, 10]; 4]).unwrap();
     write_png_rgb8(&dir.path().join("tex.png"), &texture).unwrap();
-    let scene = "[[camera]]\neye = [0, 0, 3]\nlook_at = [0, 0, 0]\n[[material]]\nname = \"t\"\ndiffuse_texture = \"tex.png\"\n\
+    let scene =
+        "[[camera]]\neye = [0, 0, 3]\nlook_at = [0, 0, 0]\n[[material]]\nname = \"t\"\ndiffuse_texture = \"tex.png\"\n\
                  [[object]]\nshape = \"sphere\"\nradius = 1\nmaterial = \"t\"\n";
     std::fs::write(dir.path().join("tex.toml"), scene).unwrap();
     let before = std::fs::read(dir.path().join("tex.png")).unwrap();
@@ -330,7 +331,10 @@ fn outputs_never_overwrite_inputs() {
     std::fs::copy(dir.path().join("tex.png"), dir.path().join("x.overdraw.png")).unwrap();
     let scene2 = scene.replace("tex.png", "x.overdraw.png");
     std::fs::write(dir.path().join("x.toml"), scene2).unwrap();
-    let o = lambert(dir.path(), &["render", "x.toml", "--width", "16", "--height", "16", "-o", "x.png", "--aov", "overdraw"]);
+    let o = lambert(
+        dir.path(),
+        &["render", "x.toml", "--width", "16", "--height", "16", "-o", "x.png", "--aov", "overdraw"],
+    );
     assert_error(&o, 2, &["would overwrite the input file", "x.overdraw.png"]);
     assert_eq!(std::fs::read(dir.path().join("tex.png")).unwrap(), before, "the texture is untouched");
     // `lambert diff a b -o a` would overwrite its own input.

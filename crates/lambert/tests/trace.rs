@@ -733,3 +733,29 @@ fn tile_packets_find_the_single_ray_hits() {
         );
     }
 }
+
+#[test]
+fn the_ray_tree_is_bounded_at_any_depth() {
+    // Two nested glass spheres: every hit reflects and refracts, so an unbounded tree at
+    // max_depth = 64 would hold 2^64 rays. The weight cut-off keeps it small, and what it
+    // leaves out is invisible: depth 64 looks like depth 20.
+    let scene = glass_scene(Some(1.33), 1.5);
+    let deep = {
+        let mut s = rt(24, 24);
+        s.trace.max_depth = 64;
+        s
+    };
+    let shallow = {
+        let mut s = rt(24, 24);
+        s.trace.max_depth = 20;
+        s
+    };
+    let film = common::render(&scene, &deep).unwrap();
+    let (a, b) = (film.color.pixels().to_vec(), render_settings(&scene, &shallow));
+    let worst = a.iter().zip(&b).map(|(x, y)| (*x - *y).abs().max_element()).fold(0.0f32, f32::max);
+    assert!(worst < 1.0 / 255.0, "depth 64 vs 20 differ by {worst}");
+    // The work is bounded too: at most 4096 secondary rays per primary ray, each testing the
+    // three objects and casting one shadow ray per light (here none: ambient only).
+    let tests = film.stats.get(lambert::Stat::ObjectTests).expect("object tests are counted");
+    assert!(tests <= (24 * 24) as f64 * 4097.0 * 3.0, "{tests} object tests");
+}

@@ -12,6 +12,11 @@
 //! beyond the notes) a transparent surface splits k_t by the exact dielectric Fresnel
 //! reflectance F: k_r + k_t F reflected, k_t (1 − F) transmitted.
 //!
+//! The ray tree is bounded: a branch whose weight (the product of the factors from the
+//! primary ray) falls below [`MIN_WEIGHT`] is not traced, and one primary ray's tree traces
+//! at most [`MAX_TREE_RAYS`] reflection and refraction rays, so no scene and no `max_depth`
+//! makes a sample's work grow as 2^depth.
+//!
 //! Media: every ray carries a small stack of the media it is inside (object, ior). A ray
 //! entering an object's front side goes from the stack's top index (1 for air) to the
 //! material's `ior` and pushes it; leaving (hitting a back side) goes from the object's
@@ -58,6 +63,9 @@ pub struct Media {
 }
 
 impl Media {
+    /// Outside everything.
+    pub const EMPTY: Media = Media { objects: [0; MAX_MEDIA], iors: [0.0; MAX_MEDIA], len: 0 };
+
     /// The index of refraction the ray travels in (1 outside everything).
     pub fn current(&self) -> f32 {
         if self.len == 0 {
@@ -94,6 +102,38 @@ impl Media {
             None => (None, self),
         }
     }
+}
+
+/// The smallest weight (the product of the reflection and transmission factors from the
+/// primary ray) of a ray worth tracing: below it a branch can change the pixel by less than
+/// 1/4096 of the radiance it brings, and it is cut. This bounds the tree of two nested glass
+/// spheres at `max_depth = 64`, which would otherwise double at every bounce.
+pub const MIN_WEIGHT: f32 = 1.0 / 4096.0;
+
+/// The most secondary rays (reflection and refraction, not shadow rays) one primary ray's
+/// tree may trace: a last bound on the work of one sample whatever the scene; rays past it
+/// are not traced (each pixel's tree is traced in the same order, so images stay
+/// deterministic).
+pub const MAX_TREE_RAYS: u32 = 4096;
+
+/// Where a ray is in the tree of the primary ray it descends from.
+#[derive(Clone, Copy)]
+struct Branch {
+    /// Bounces since the primary ray.
+    depth: u32,
+    /// The product of the weights from the primary ray (1 for the primary ray).
+    weight: f32,
+    /// The media the ray is inside.
+    media: Media,
+}
+
+impl Branch {
+    const PRIMARY: Branch = Branch { depth: 0, weight: 1.0, media: Media::EMPTY };
+}
+
+/// What is left of one primary ray's budget.
+struct RayTree {
+    rays_left: u32,
 }
 
 /// The Whitted integrator over a built [`TraceScene`].
@@ -147,7 +187,8 @@ impl Integrator for Whitted<'_> {
     }
 
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3 {
-        self.shade(hit, ray, 0, Media::default(), ctx.stats)
+        let mut tree = RayTree { rays_left: MAX_TREE_RAYS };
+        self.shade(hit, ray, Branch::PRIMARY, &mut tree, ctx.stats)
     }
 }
 
@@ -159,16 +200,24 @@ impl Whitted<'_> {
         (hit.lit_normal(material, self.shading.mode, dir), material)
     }
 
-    /// The radiance arriving along `ray` (nearest hit in (tmin, tmax)) at bounce `depth`.
-    pub fn trace(&self, ray: &Ray, tmin: f32, tmax: f32, depth: u32, media: Media, stats: &mut TraceStats) -> Vec3 {
-        match self.scene.intersect(ray, tmin, tmax, stats) {
-            Some(hit) => self.shade(&hit, ray, depth, media, stats),
+    /// The radiance arriving along the secondary ray `ray` of `branch`.
+    fn trace(&self, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
+        tree.rays_left -= 1;
+        match self.scene.intersect(ray, 0.0, f32::INFINITY, stats) {
+            Some(hit) => self.shade(&hit, ray, branch, tree, stats),
             None => self.scene.scene().background,
         }
     }
 
+    /// Whether a child ray of weight `weight` (relative to the primary ray) is traced: it
+    /// must be worth seeing, and the primary ray's tree must have rays left.
+    fn spawn(weight: f32, tree: &RayTree) -> bool {
+        weight >= MIN_WEIGHT && tree.rays_left > 0
+    }
+
     /// The radiance leaving `hit` towards the origin of `ray`.
-    pub fn shade(&self, hit: &Hit, ray: &Ray, depth: u32, media: Media, stats: &mut TraceStats) -> Vec3 {
+    fn shade(&self, hit: &Hit, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
+        let Branch { depth, weight, media } = branch;
         let (n, material) = self.normal(hit, ray.dir);
         let sm = SurfaceMaterial::new(material, hit.vertex_color);
         let sp = SurfacePoint { position: hit.point, normal: n, to_eye: -ray.dir };
@@ -205,18 +254,20 @@ impl Whitted<'_> {
                     let f = if self.settings.fresnel { fresnel_dielectric(-ray.dir.dot(nf), n1, n2) } else { 0.0 };
                     reflect_weight += kt * f;
                     let trans_weight = kt * (1.0 - f);
-                    if trans_weight > 0.0 {
+                    if trans_weight > 0.0 && Self::spawn(weight * trans_weight, tree) {
                         let r = Ray::new(hit.offset_origin(t_dir), t_dir);
-                        color += trans_weight * self.trace(&r, 0.0, f32::INFINITY, depth + 1, inside, stats);
+                        let child = Branch { depth: depth + 1, weight: weight * trans_weight, media: inside };
+                        color += trans_weight * self.trace(&r, child, tree, stats);
                     }
                 }
                 None => reflect_weight += kt, // total internal reflection
             }
         }
-        if reflect_weight > 0.0 {
+        if reflect_weight > 0.0 && Self::spawn(weight * reflect_weight, tree) {
             let r_dir = reflect(ray.dir, nf).normalize_or(-ray.dir);
             let r = Ray::new(hit.offset_origin(r_dir), r_dir);
-            color += reflect_weight * self.trace(&r, 0.0, f32::INFINITY, depth + 1, media, stats);
+            let child = Branch { depth: depth + 1, weight: weight * reflect_weight, media };
+            color += reflect_weight * self.trace(&r, child, tree, stats);
         }
         color
     }
@@ -238,6 +289,7 @@ mod tests {
         let (ior, out) = back_in_glass.left(3);
         assert_eq!((ior, out.current()), (Some(1.5), 1.0));
         assert_eq!(out.left(9).0, None, "leaving what was never entered");
+        assert_eq!(Media::EMPTY, Media::default());
         // Overlapping (not nested) objects leave in any order.
         let (_, only_water) = water.left(3);
         assert_eq!(only_water.current(), 1.33);
