@@ -487,3 +487,17 @@ fn big_obj_timing() {
     let s = load_model(&path).unwrap();
     println!("{}: {} triangles in {:.3} s", path.display(), s.triangle_count(), t.elapsed().as_secs_f64());
 }
+
+#[test]
+fn models_too_large_to_frame_are_refused_with_their_extent() {
+    let dir = tmp_dir("huge");
+    for (name, big) in [("huge.obj", "1e30"), ("huger.obj", "3e38")] {
+        let p = dir.join(name);
+        std::fs::write(&p, format!("v {big} 0 0\nv 0 {big} 0\nv 0 0 {big}\nf 1 2 3\n")).unwrap();
+        let e = load_path(&p).unwrap_err().to_string();
+        assert!(e.contains(name) && e.contains("too large to frame"), "{e}");
+        // As a model file placed by a scene it still loads (its normals are finite).
+        let m = load_model(&p).unwrap();
+        assert!(m.meshes[0].normals.as_ref().unwrap()[0].is_finite());
+    }
+}

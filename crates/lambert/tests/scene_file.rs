@@ -694,3 +694,11 @@ fn the_documented_render_keys_are_the_key_table() {
     keys.sort();
     assert_eq!(documented, keys, "docs/scene-format.md's [render] table and lambert::KEYS");
 }
+
+#[test]
+fn huge_camera_coordinates_name_the_key() {
+    let e = err_at("[[camera]]\neye = [0, 0, 3e38]\nlook_at = [0, 0, 0]\n", 2);
+    assert!(e.contains("camera[0].eye") && e.contains("largest supported"), "{e}");
+    let e = err_at("[[camera]]\neye = [0, 0, 3]\nlook_at = [0, 0, -2e30]\n", 3);
+    assert!(e.contains("camera[0].look_at"), "{e}");
+}

@@ -35,19 +35,47 @@ pub fn view_rotation(look_dir: Vec3, up: Vec3) -> Result<Mat4> {
     Ok(Mat4::from_cols(r.extend(0.0), u.extend(0.0), (-l).extend(0.0), Vec4::W).transpose())
 }
 
+/// The largest coordinate magnitude of an eye or look-at point: beyond it, f32's spacing
+/// exceeds 10⁸ units and the view matrix's products overflow or lose the view direction.
+pub const MAX_COORDINATE: f32 = 1e18;
+
 /// V = R_v T(−eye): camera (eye) space from world space.
 ///
 /// # Errors
-/// When eye == look-at or `up` is parallel to the view direction.
+/// When a point is not finite or beyond [`MAX_COORDINATE`], eye == look-at, or `up` is
+/// parallel to the view direction.
 pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Result<Transform> {
+    for (name, p) in [("camera.eye", eye), ("camera.look_at", target)] {
+        if !p.is_finite() {
+            return Err(Error::invalid(name, format!("{p} is not finite")));
+        }
+        if p.abs().max_element() > MAX_COORDINATE {
+            return Err(Error::invalid(
+                name,
+                format!("{p} is beyond the largest supported coordinate magnitude ({MAX_COORDINATE:e})"),
+            ));
+        }
+    }
     let rv = view_rotation(target - eye, up)?;
     let v = rv * Mat4::from_translation(-eye);
-    Ok(Transform::from_matrix(v).expect("a rotation times a translation is invertible"))
+    Transform::from_matrix(v)
+        .ok_or_else(|| Error::invalid("camera.eye", format!("{eye}: the view matrix is not invertible in f32")))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn huge_and_non_finite_points_are_errors_not_panics() {
+        for eye in [Vec3::splat(3e38), Vec3::new(0.0, 0.0, 2e19), Vec3::new(f32::NAN, 0.0, 1.0), Vec3::INFINITY] {
+            let e = look_at(eye, Vec3::ZERO, Vec3::Y).unwrap_err().to_string();
+            assert!(e.contains("camera.eye"), "{eye}: {e}");
+        }
+        let e = look_at(Vec3::Z, Vec3::splat(-1e30), Vec3::Y).unwrap_err().to_string();
+        assert!(e.contains("camera.look_at") && e.contains("largest supported"), "{e}");
+        assert!(look_at(Vec3::new(0.0, 0.0, 1e17), Vec3::ZERO, Vec3::Y).is_ok());
+    }
 
     #[test]
     fn matches_the_notes_closed_form() {

@@ -76,10 +76,17 @@ impl Mesh {
     /// Computes area-weighted vertex normals (the sum of the unnormalized face normals
     /// (v₁ − v₀) × (v₂ − v₀) around each vertex, normalized). Vertices of only zero-area
     /// triangles get +z.
+    ///
+    /// Triangles with an index out of range are skipped (validation reports them). Meshes
+    /// whose coordinates are so large that the products overflow f32 (beyond about 10¹⁸)
+    /// are measured in units of their largest coordinate, which gives the same directions.
     pub fn compute_normals(&mut self) {
-        let mut acc = vec![Vec3::ZERO; self.positions.len()];
-        for t in &self.indices {
-            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+        let n = self.positions.len();
+        let largest = self.positions.iter().fold(0.0f32, |m, p| m.max(p.abs().max_element()));
+        let unit = if largest > 1e18 && largest.is_finite() { 1.0 / largest } else { 1.0 };
+        let mut acc = vec![Vec3::ZERO; n];
+        for t in self.indices.iter().filter(|t| t.iter().all(|&i| (i as usize) < n)) {
+            let [a, b, c] = t.map(|i| self.positions[i as usize] * unit);
             let n = crate::math::vector::triangle_normal(a, b, c);
             for &i in t {
                 acc[i as usize] += n;
@@ -140,5 +147,30 @@ mod tests {
         let mut m = quad();
         m.uvs = Some(vec![Vec2::ZERO]);
         assert!(m.validate().is_err());
+    }
+
+    #[test]
+    fn normals_of_hostile_meshes_are_computed_without_panics() {
+        // An index past the vertex count (validation reports it later).
+        let mut m = Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            indices: vec![[0, 1, 2], [0, 1, 7]],
+            ..Default::default()
+        };
+        m.compute_normals();
+        assert_eq!(m.normals.as_ref().unwrap()[0], Vec3::Z);
+        assert!(m.validate().unwrap_err().to_string().contains("triangle 1"));
+        // Coordinates whose products overflow f32.
+        for big in [1e30f32, 3e38] {
+            let mut m = Mesh {
+                positions: vec![Vec3::new(big, 0.0, 0.0), Vec3::new(0.0, big, 0.0), Vec3::new(0.0, 0.0, big)],
+                indices: vec![[0, 1, 2]],
+                ..Default::default()
+            };
+            m.compute_normals();
+            let n = m.normals.as_ref().unwrap()[0];
+            assert!((n - Vec3::ONE.normalize()).length() < 1e-5, "{big}: {n}");
+            m.validate().unwrap();
+        }
     }
 }

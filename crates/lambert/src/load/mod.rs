@@ -33,6 +33,19 @@ pub fn load(path: &Path) -> Result<Loaded> {
         Format::SceneFile => file::load(path),
         Format::Obj | Format::Gltf | Format::Ply | Format::PlyGz => {
             let (mut scene, sources) = model::load_model_with_sources(path)?;
+            // The automatic camera must sit within the camera's coordinate range.
+            let b = scene.bounds();
+            let reach = b.min.abs().max(b.max.abs()).max_element();
+            if !b.is_empty() && reach * 4.0 > crate::camera::viewing::MAX_COORDINATE {
+                return Err(crate::Error::parse(
+                    crate::FileLoc::file(path),
+                    format!(
+                        "the model reaches coordinate {reach:e}: too large to frame with a camera (whose \
+                         coordinates must stay within {:e}); scale the model down",
+                        crate::camera::viewing::MAX_COORDINATE
+                    ),
+                ));
+            }
             auto::complete(&mut scene);
             Ok(Loaded { scene, settings: crate::settings::RenderSettings::default(), sources })
         }

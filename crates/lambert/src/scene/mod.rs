@@ -73,7 +73,13 @@ impl Scene {
     /// When the scene has no such camera.
     pub fn camera(&self, index: usize) -> Result<&Camera> {
         self.cameras.get(index).ok_or_else(|| {
-            Error::invalid("camera", format!("camera {index} does not exist (the scene has {})", self.cameras.len()))
+            let reason = match self.cameras.len() {
+                0 => "the scene has no camera (a scene file needs a [[camera]]; model files are framed \
+                      automatically)"
+                    .to_string(),
+                n => format!("camera {index} does not exist (the scene has {n}: 0 ..= {})", n - 1),
+            };
+            Error::invalid("camera", reason)
         })
     }
 

@@ -132,7 +132,18 @@ impl Builder<'_> {
                 let target = finite3(ctx, &span, "look_at", &label, target)?;
                 let up = finite3(ctx, &span, "up", &label, c.up.unwrap_or([0.0, 1.0, 0.0]))?;
                 Camera::look_at(eye, target, up, projection).map_err(|e| {
-                    let key = if eye == target { "look_at" } else { "up" };
+                    // The key the error is about: the one look_at names, else `look_at` for a
+                    // missing view direction and `up` for a parallel up vector.
+                    let named = match &e {
+                        crate::Error::InvalidParameter { name, .. } => name.strip_prefix("camera."),
+                        _ => None,
+                    };
+                    let key = match named {
+                        Some("eye") => "eye",
+                        Some("look_at") => "look_at",
+                        _ if eye == target => "look_at",
+                        _ => "up",
+                    };
                     err(Some(key), e.to_string())
                 })?
             };

@@ -67,6 +67,9 @@ pub(crate) fn load(path: &Path) -> Result<Loaded> {
 /// parameters, degenerate cameras or transforms); finally [`Scene::validate`]'s errors,
 /// wrapped with the file.
 pub(crate) fn parse(text: &str, path: &Path) -> Result<Loaded> {
+    if text.trim().is_empty() {
+        return Err(Error::parse(FileLoc::file(path), "the file is empty (a scene needs a [[camera]] and objects)"));
+    }
     let ctx = Ctx::new(Some(text), path);
     let doc: schema::SceneDoc = toml::from_str(text).map_err(|e| ctx.toml_error(&e))?;
     build(&ctx, doc)
