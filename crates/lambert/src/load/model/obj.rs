@@ -245,6 +245,11 @@ impl<'a> Parser<'a> {
                     rest.split_ascii_whitespace().map(|f| dir.join(f.replace('\\', "/"))).collect()
                 };
                 for f in files {
+                    // Only regular files: a FIFO or `/dev/stdin` would block, `/dev/zero` would
+                    // never end.
+                    if f.exists() && !f.is_file() {
+                        return Err(self.err(n, format!("material library '{}' is not a regular file", f.display())));
+                    }
                     let text = match std::fs::read(&f) {
                         Ok(b) => String::from_utf8_lossy(&b).into_owned(),
                         Err(e) => {
@@ -605,6 +610,8 @@ mod tests {
             ("v 1 2 3\nv 1 2 3\nf 1 2\n", ":3", "at least 3"),
             ("v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1/1 2 3\n", ":4", "out of range"),
             ("v 1 2 3\nmtllib nothere.mtl\n", ":2", "nothere.mtl"),
+            ("v 1 2 3\nmtllib /dev/zero\n", ":2", "not a regular file"),
+            ("v 1 2 3\nmtllib /dev/stdin\n", ":2", "not a regular file"),
             ("# only a comment\n", "t.obj", "no faces"),
         ];
         for (text, place, what) in cases {

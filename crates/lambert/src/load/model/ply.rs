@@ -49,6 +49,16 @@ impl Scalar {
         })
     }
 
+    /// Bytes of one value in a binary body.
+    fn size(self) -> usize {
+        match self {
+            Scalar::I8 | Scalar::U8 => 1,
+            Scalar::I16 | Scalar::U16 => 2,
+            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
+            Scalar::F64 => 8,
+        }
+    }
+
     fn is_float(self) -> bool {
         matches!(self, Scalar::F32 | Scalar::F64)
     }
@@ -351,7 +361,42 @@ pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Scene> {
     }
 }
 
+/// Checks a binary body's size against the header's counts before anything is read or
+/// allocated: each row of an element takes at least its scalars' and list counts' bytes, so
+/// a count the body cannot hold is an error at once instead of a long loop or a huge
+/// allocation. (An ASCII body is read line by line, which ends with the text, and names the
+/// row where it runs short.)
+fn check_counts(path: &Path, header: &Header, body_len: usize) -> Result<()> {
+    let mut need: u128 = 0;
+    for el in &header.elements {
+        let row: usize = match header.format {
+            Format::Ascii => return Ok(()),
+            Format::BinaryLe | Format::BinaryBe => el
+                .props
+                .iter()
+                .map(|p| match p.kind {
+                    Kind::Scalar(t) => t.size(),
+                    Kind::List { count, .. } => count.size(),
+                })
+                .sum(),
+        };
+        need += el.count as u128 * row as u128;
+        if need > body_len as u128 {
+            return Err(Error::parse(
+                FileLoc::line(path, el.line),
+                format!(
+                    "element '{}' declares {} rows, more than the {body_len}-byte body can hold \
+                     (at least {row} bytes a row)",
+                    el.name, el.count
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn read_body(path: &Path, header: &Header, body_len: usize, mut rows: impl Rows) -> Result<Scene> {
+    check_counts(path, header, body_len)?;
     let vertex_el = header
         .elements
         .iter()
@@ -396,7 +441,10 @@ fn read_body(path: &Path, header: &Header, body_len: usize, mut rows: impl Rows)
             .iter()
             .filter_map(|c| c.and_then(|i| if let Kind::Scalar(s) = vertex_el.props[i].kind { Some(s) } else { None }))
             .collect();
-        for row in 0..el.count {
+        // An element without properties has nothing to read (a binary row of it takes no
+        // bytes), however many rows it declares.
+        let count = if el.props.is_empty() { 0 } else { el.count };
+        for row in 0..count {
             let ctx = |rows: &dyn Rows, what: &str| {
                 Error::parse(
                     FileLoc::field(path, format!("element '{}' row {row}, {}", el.name, rows.location())),
@@ -616,5 +664,24 @@ mod tests {
         assert!(e.contains("end_header"), "{e}");
         let e = parse(p(), b"OFF\n").unwrap_err().to_string();
         assert!(e.contains("quad.ply:1"), "{e}");
+    }
+
+    #[test]
+    fn header_counts_the_body_cannot_hold_are_errors_at_once() {
+        // 2^64 − 1 rows of an element without properties: nothing to read, no endless loop.
+        let mut f = b"ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n\
+                     property float z\nelement junk 18446744073709551615\nend_header\n"
+            .to_vec();
+        f.extend([0u8; 12]);
+        let s = parse(p(), &f).unwrap();
+        assert_eq!(s.meshes[0].positions.len(), 1);
+        // A vertex count far beyond the body: refused before reading.
+        let f = b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n\
+                  property float y\nproperty float z\nend_header\n\0\0\0\0";
+        let e = parse(p(), f).unwrap_err().to_string();
+        assert!(e.contains("declares 4000000000 rows") && e.contains(":3"), "{e}");
+        let f = b"ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n\
+                  property float z\nend_header\n0 0 0\n";
+        assert!(parse(p(), f).unwrap_err().to_string().contains("ends after 1 of the 1000000 rows"));
     }
 }
