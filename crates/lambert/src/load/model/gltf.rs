@@ -270,6 +270,19 @@ impl<'a> Ctx<'a> {
                 Err(err(format!("{got} {what} values for {n} positions (accessor data too short?)")))
             }
         };
+        // The reader trusts the index accessor's type (it panics on FLOAT): check it first.
+        if let Some(a) = p.indices() {
+            use gltf::accessor::{DataType, Dimensions};
+            let integer = matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32);
+            if !integer || a.dimensions() != Dimensions::Scalar {
+                return Err(err(format!(
+                    "index accessor {} is {:?} {:?}; indices must be unsigned integer scalars",
+                    a.index(),
+                    a.data_type(),
+                    a.dimensions()
+                )));
+            }
+        }
         let flat: Vec<u32> = match reader.read_indices() {
             Some(i) => i.into_u32().collect(),
             None => (0..n as u32).collect(),
@@ -322,12 +335,57 @@ impl<'a> Ctx<'a> {
     }
 }
 
+/// Checks what the `gltf` crate's validation and readers index or assert without checking
+/// (it panics on these): every accessor a primitive names exists, every buffer view an
+/// accessor names exists and its stride is not smaller than the accessor's element. A file
+/// whose JSON does not even parse is left to the real parse, which reports it with its line.
+fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
+    let Ok(g) = gltf::Gltf::from_slice_without_validation(bytes) else { return Ok(()) };
+    let root = g.document.as_json();
+    let err = |field: String, what: String| Error::parse(FileLoc::field(path, field), what);
+    let (accessors, views) = (root.accessors.len(), root.buffer_views.len());
+    for (mi, m) in root.meshes.iter().enumerate() {
+        for (pi, p) in m.primitives.iter().enumerate() {
+            let named = p.attributes.values().chain(p.indices.as_ref());
+            if let Some(a) = named.map(|a| a.value()).find(|&a| a >= accessors) {
+                return Err(err(
+                    format!("meshes[{mi}].primitives[{pi}]"),
+                    format!("names accessor {a}, but the file has {accessors}"),
+                ));
+            }
+        }
+    }
+    for (ai, a) in root.accessors.iter().enumerate() {
+        let Some(v) = &a.buffer_view else { continue };
+        let Some(view) = root.buffer_views.get(v.value()) else {
+            return Err(err(
+                format!("accessors[{ai}]"),
+                format!("names buffer view {}, but the file has {views}", v.value()),
+            ));
+        };
+        let (gltf::json::validation::Checked::Valid(ct), gltf::json::validation::Checked::Valid(ty)) =
+            (&a.component_type, &a.type_)
+        else {
+            continue; // invalid types are reported by the validation
+        };
+        let element = ct.0.size() * ty.multiplicity();
+        if let Some(stride) = view.byte_stride.filter(|s| s.0 < element) {
+            return Err(err(
+                format!("bufferViews[{}]", v.value()),
+                format!("byteStride {} is smaller than accessor {ai}'s {element}-byte elements", stride.0),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Parses a glTF or GLB file's bytes. External files are resolved next to `path` and
 /// appended to `sources`.
 ///
 /// # Errors
 /// See the module docs.
 pub(crate) fn parse(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Result<Scene> {
+    precheck(path, bytes)?;
     let gltf::Gltf { document: doc, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| map_gltf_error(path, e))?;
     let base = path.parent().unwrap_or(Path::new("."));
     check_uris(path, &doc, base, sources)?;

@@ -55,12 +55,29 @@ pub fn load_model_with_sources(path: &Path) -> Result<(Scene, Vec<PathBuf>)> {
     let mut sources = vec![path.to_path_buf()];
     let scene = match format {
         Format::Obj => obj::parse(path, &String::from_utf8_lossy(&bytes), &mut sources)?,
-        Format::Gltf => gltf::parse(path, &bytes, &mut sources)?,
+        Format::Gltf => parse_gltf_guarded(path, &bytes, &mut sources)?,
         Format::Ply | Format::PlyGz => ply::parse(path, &bytes)?,
         Format::SceneFile => unreachable!("refused above"),
     };
     scene.validate()?;
     Ok((scene, sources))
+}
+
+/// [`gltf::parse`] behind a last-resort guard: the `gltf` crate trusts parts of its input
+/// (accessor component types, strides, indices) and panics on some malformed files. A panic
+/// inside it becomes an error naming the file. This is a backstop, not the fix: the checks
+/// that matter are made before the crate sees the data, and every panic found is a bug to fix
+/// there (the panic message still goes to standard error through the default hook).
+fn parse_gltf_guarded(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Result<Scene> {
+    let guarded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| gltf::parse(path, bytes, sources)));
+    guarded.unwrap_or_else(|panic| {
+        let what = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no message".into());
+        Err(Error::parse(FileLoc::file(path), format!("malformed glTF: the glTF reader gave up on this file ({what})")))
+    })
 }
 
 #[cfg(test)]
@@ -75,5 +92,70 @@ mod tests {
         let e = Format::from_path(Path::new("model.stl")).unwrap_err().to_string();
         assert!(e.contains("model.stl") && e.contains("unsupported"), "{e}");
         assert!(load_model(Path::new("scene.toml")).is_err());
+    }
+
+    #[test]
+    fn a_float_index_accessor_is_an_error_not_a_panic() {
+        // Three positions and an index accessor of component type FLOAT (5126), which the
+        // spec forbids and the gltf crate does not expect.
+        let dir = std::env::temp_dir().join(format!("lambert-gltf-float-idx-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let positions: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let indices: Vec<u8> = [0f32, 1., 2.].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let data = [positions, indices].concat();
+        let uri = format!("data:application/octet-stream;base64,{}", base64(&data));
+        let json = format!(
+            r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"byteLength":48,"uri":"{uri}"}}],
+            "bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":12}}],
+            "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+                         {{"bufferView":1,"componentType":5126,"count":3,"type":"SCALAR"}}],
+            "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
+            "nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}],"scene":0}}"#
+        );
+        let path = dir.join("float_indices.gltf");
+        std::fs::write(&path, json).unwrap();
+        let e = load_model(&path).unwrap_err().to_string();
+        assert!(e.contains("float_indices.gltf") && e.contains("unsigned integer scalars"), "{e}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn malformed_accessors_are_errors_not_panics() {
+        let dir = std::env::temp_dir().join(format!("lambert-gltf-accessors-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let positions: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let uri = format!("data:application/octet-stream;base64,{}", base64(&positions));
+        let doc = |view: &str, attribute: usize| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"byteLength":36,"uri":"{uri}"}}],
+                "bufferViews":[{view}],
+                "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}}],
+                "meshes":[{{"primitives":[{{"attributes":{{"POSITION":{attribute}}}}}]}}],
+                "nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}],"scene":0}}"#
+            )
+        };
+        let cases = [
+            ("stride.gltf", doc(r#"{"buffer":0,"byteLength":36,"byteStride":4}"#, 0)),
+            ("missing_accessor.gltf", doc(r#"{"buffer":0,"byteLength":36}"#, 7)),
+        ];
+        for (name, json) in cases {
+            let path = dir.join(name);
+            std::fs::write(&path, json).unwrap();
+            let e = load_model(&path).unwrap_err().to_string();
+            assert!(e.contains(name) && !e.contains("gave up"), "{name}: {e}");
+        }
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    fn base64(data: &[u8]) -> String {
+        const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut out = String::new();
+        for c in data.chunks(3) {
+            let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+            for k in 0..4 {
+                out.push(if k <= c.len() { A[(n >> (18 - 6 * k) & 63) as usize] as char } else { '=' });
+            }
+        }
+        out
     }
 }
