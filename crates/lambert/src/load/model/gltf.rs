@@ -55,6 +55,12 @@ pub const INFINITE_FAR_RATIO: f32 = 1e5;
 /// Deepest node nesting accepted (guards against cyclic hierarchies in invalid files).
 const MAX_NODE_DEPTH: usize = 1024;
 
+/// The most node placements a file may expand to. Nodes shared by several parents are placed
+/// once per path from a root, so a chain of nodes each naming the next twice doubles at each
+/// link (40 links: 2⁴⁰ placements, a "billion laughs" of instancing); the expansion is
+/// counted before anything is built.
+pub const MAX_NODE_PLACEMENTS: u64 = 1 << 22;
+
 /// Decodes percent-escapes of a relative URI; `None` if the result is not UTF-8.
 fn percent_decode(uri: &str) -> Option<String> {
     let b = uri.as_bytes();
@@ -335,6 +341,33 @@ impl<'a> Ctx<'a> {
     }
 }
 
+/// How many placements the walk from `roots` makes: each node counts once per path from a
+/// root (saturating; `u64::MAX` for a cycle reachable from a root).
+fn count_placements(doc: &gltf::Document, roots: &[gltf::Node]) -> u64 {
+    // Per node: None = not seen, Some(None) = on the current path, Some(Some(n)) = done.
+    let mut memo: Vec<Option<Option<u64>>> = vec![None; doc.nodes().len()];
+    // Recursion depth is the hierarchy's depth: nodes deeper than MAX_NODE_DEPTH are refused
+    // by the walk, and a deeper chain here is counted as unbounded.
+    fn bounded(node: &gltf::Node, memo: &mut Vec<Option<Option<u64>>>, depth: usize) -> u64 {
+        if depth > MAX_NODE_DEPTH {
+            return u64::MAX;
+        }
+        match memo[node.index()] {
+            Some(Some(n)) => return n,
+            Some(None) => return u64::MAX,
+            None => {}
+        }
+        memo[node.index()] = Some(None);
+        let mut n = 1u64;
+        for c in node.children() {
+            n = n.saturating_add(bounded(&c, memo, depth + 1));
+        }
+        memo[node.index()] = Some(Some(n));
+        n
+    }
+    roots.iter().fold(0u64, |total, r| total.saturating_add(bounded(r, &mut memo, 0)))
+}
+
 /// Checks what the `gltf` crate's validation and readers index or assert without checking
 /// (it panics on these): every accessor a primitive names exists, every buffer view an
 /// accessor names exists and its stride is not smaller than the accessor's element. A file
@@ -431,6 +464,23 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Re
             doc.nodes().filter(|n| !children.contains(&n.index())).collect()
         }
     };
+    if roots.is_empty() && doc.nodes().len() > 0 && doc.scenes().len() == 0 {
+        return Err(Error::parse(
+            FileLoc::field(path, "nodes"),
+            "no scene, and every node is the child of another (the node hierarchy is a cycle)",
+        ));
+    }
+    let placements = count_placements(&doc, &roots);
+    if placements > MAX_NODE_PLACEMENTS {
+        return Err(Error::parse(
+            FileLoc::field(path, "nodes"),
+            format!(
+                "the node hierarchy expands to {} placements (nodes shared by many parents, or a cycle), \
+                 more than the {MAX_NODE_PLACEMENTS} Lambert builds",
+                if placements == u64::MAX { "unboundedly many".to_string() } else { placements.to_string() }
+            ),
+        ));
+    }
     let mut stack: Vec<(gltf::Node, Mat4, usize)> = roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY, 0)).collect();
     while let Some((node, parent, depth)) = stack.pop() {
         if depth > MAX_NODE_DEPTH {

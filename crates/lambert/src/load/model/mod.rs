@@ -147,6 +147,35 @@ mod tests {
         std::fs::remove_dir_all(dir).unwrap();
     }
 
+    #[test]
+    fn node_expansion_is_counted_before_building() {
+        // 40 nodes, each naming the next twice: 2^40 placements of the last one.
+        let dir = std::env::temp_dir().join(format!("lambert-gltf-laughs-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let nodes: Vec<String> =
+            (0..40).map(|i| if i < 39 { format!(r#"{{"children":[{0},{0}]}}"#, i + 1) } else { "{}".into() }).collect();
+        let json = format!(
+            r#"{{"asset":{{"version":"2.0"}},"nodes":[{}],"scenes":[{{"nodes":[0]}}],"scene":0}}"#,
+            nodes.join(",")
+        );
+        let path = dir.join("laughs.gltf");
+        std::fs::write(&path, json).unwrap();
+        let e = load_model(&path).unwrap_err().to_string();
+        assert!(e.contains("laughs.gltf") && e.contains("placements"), "{e}");
+        // A cycle with no scene: no root to start from.
+        let cycle = r#"{"asset":{"version":"2.0"},"nodes":[{"children":[1]},{"children":[0]}]}"#;
+        std::fs::write(&path, cycle).unwrap();
+        let e = load_model(&path).unwrap_err().to_string();
+        assert!(e.contains("cycle"), "{e}");
+        // A cycle below a scene's root is unbounded.
+        let cycle =
+            r#"{"asset":{"version":"2.0"},"nodes":[{"children":[1]},{"children":[0]}],"scenes":[{"nodes":[0]}]}"#;
+        std::fs::write(&path, cycle).unwrap();
+        let e = load_model(&path).unwrap_err().to_string();
+        assert!(e.contains("cycle") || e.contains("unboundedly"), "{e}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
     fn base64(data: &[u8]) -> String {
         const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
         let mut out = String::new();
