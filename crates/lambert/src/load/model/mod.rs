@@ -17,6 +17,38 @@ use crate::{Error, FileLoc, Result};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
+/// The largest size a compressed model may inflate to, unless [`MAX_INFLATED_ENV`] says
+/// otherwise: 1 GiB, about 30 million triangles of binary PLY.
+pub const MAX_INFLATED_MIB: u64 = 1024;
+
+/// The environment variable that overrides [`MAX_INFLATED_MIB`] (a number of MiB).
+pub const MAX_INFLATED_ENV: &str = "LAMBERT_MAX_INFLATED_MIB";
+
+/// Inflates gzip data, refusing to grow past `limit` bytes.
+fn inflate(path: &Path, compressed: &[u8], limit: u64) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    flate2::read::MultiGzDecoder::new(compressed)
+        .take(limit.saturating_add(1))
+        .read_to_end(&mut out)
+        .map_err(|e| Error::parse(FileLoc::file(path), format!("cannot decompress gzip data: {e}")))?;
+    if out.len() as u64 > limit {
+        return Err(Error::parse(
+            FileLoc::file(path),
+            format!(
+                "inflates to more than {} MiB (a gzip bomb?); set {MAX_INFLATED_ENV}=<MiB> to allow more",
+                limit >> 20
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+fn max_inflated_bytes() -> u64 {
+    let mib =
+        std::env::var(MAX_INFLATED_ENV).ok().and_then(|v| v.trim().parse::<u64>().ok()).unwrap_or(MAX_INFLATED_MIB);
+    mib.saturating_mul(1 << 20)
+}
+
 /// Loads a model file (`.obj`, `.gltf`, `.glb`, `.ply`, `.ply.gz`): its meshes, materials,
 /// textures, objects and (glTF) cameras and lights, exactly as the file defines them.
 ///
@@ -43,11 +75,7 @@ pub fn load_model_with_sources(path: &Path) -> Result<(Scene, Vec<PathBuf>)> {
     }
     let mut bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     if format == Format::PlyGz {
-        let mut out = Vec::new();
-        flate2::read::MultiGzDecoder::new(&bytes[..])
-            .read_to_end(&mut out)
-            .map_err(|e| Error::parse(FileLoc::file(path), format!("cannot decompress gzip data: {e}")))?;
-        bytes = out;
+        bytes = inflate(path, &bytes, max_inflated_bytes())?;
     }
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(Error::parse(FileLoc::file(path), "the file is empty"));
@@ -145,6 +173,19 @@ mod tests {
             assert!(e.contains(name) && !e.contains("gave up"), "{name}: {e}");
         }
         std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn gzip_bombs_stop_at_the_inflated_size_limit() {
+        use std::io::Write;
+        let mut w = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        w.write_all(&vec![b' '; 3 << 20]).unwrap();
+        let gz = w.finish().unwrap();
+        assert!(gz.len() < 64 << 10, "compresses well");
+        let e = inflate(Path::new("bomb.ply.gz"), &gz, 2 << 20).unwrap_err().to_string();
+        assert!(e.contains("bomb.ply.gz") && e.contains("more than 2 MiB") && e.contains(MAX_INFLATED_ENV), "{e}");
+        assert_eq!(inflate(Path::new("ok.ply.gz"), &gz, 3 << 20).unwrap().len(), 3 << 20);
+        assert_eq!(max_inflated_bytes() >> 20, MAX_INFLATED_MIB, "the default (no override in tests)");
     }
 
     #[test]
