@@ -233,6 +233,10 @@ mod tests {
         let e = s.set("spp", "many").unwrap_err().to_string();
         assert!(e.contains("spp") && e.contains("expected an integer"), "{e}");
         assert!(s.set_assignment("novalue").is_err());
+        let e = s.set("seed", u64::MAX).unwrap_err().to_string();
+        assert!(e.contains("seed") && e.contains("18446744073709551615 is not in 0..="), "{e}");
+        let e = s.set_assignment("seed=18446744073709551615").unwrap_err().to_string();
+        assert!(e.contains("is not in 0..="), "{e}");
         let e = s.set("xyzzy_plugh", 1).unwrap_err().to_string();
         assert!(e.contains("valid settings: renderer, width"), "{e}");
         assert_eq!(s, RenderSettings::default(), "failed sets change nothing");

@@ -70,6 +70,8 @@ impl Value {
         match self {
             Value::Int(i) if (min..=max).contains(i) => Ok(*i),
             Value::Int(i) => Err(format!("{i} is not in {min}..={max}")),
+            // Digits of an integer too large for i64 (from the command line, or `From<u64>`).
+            Value::Str(s) if s.parse::<i128>().is_ok() => Err(format!("{s} is not in {min}..={max}")),
             _ => Err(self.expected("an integer")),
         }
     }
@@ -125,15 +127,18 @@ macro_rules! value_from {
 }
 value_from!(bool => Bool as bool, i32 => Int as i64, i64 => Int as i64, u32 => Int as i64, f32 => Float as f64, f64 => Float as f64);
 
+/// Integers beyond i64 (TOML's integer range) become their digits, which every integer key
+/// then reports as out of its range (never silently clamped).
 impl From<usize> for Value {
     fn from(v: usize) -> Self {
-        Value::Int(i64::try_from(v).unwrap_or(i64::MAX))
+        i64::try_from(v).map_or_else(|_| Value::Str(v.to_string()), Value::Int)
     }
 }
 
+/// As for `usize`.
 impl From<u64> for Value {
     fn from(v: u64) -> Self {
-        Value::Int(i64::try_from(v).unwrap_or(i64::MAX))
+        i64::try_from(v).map_or_else(|_| Value::Str(v.to_string()), Value::Int)
     }
 }
 
