@@ -40,6 +40,9 @@ pub fn run(args: InfoArgs) -> Result<()> {
         let verdict = if report.is_orderable() { "drawable in depth order" } else { "NOT drawable in depth order" };
         let _ = writeln!(text, "painter's algorithm (camera 0): {verdict}: {report}");
     }
+    for w in &loaded.warnings {
+        let _ = writeln!(text, "warning: {w}");
+    }
     let _ = writeln!(text, "sources:");
     for s in &loaded.sources {
         let _ = writeln!(text, "  {}", s.display());

@@ -82,6 +82,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
 
     let started = Instant::now();
     let loaded = about_file(lambert::load(&args.scene), "loading", &args.scene)?;
+    if !args.quiet {
+        for w in &loaded.warnings {
+            eprintln!("warning: {w}");
+        }
+    }
     let mut settings = loaded.settings;
     apply_args(&mut settings, &args).with_context(|| format!("render settings for {}", args.scene.display()))?;
     // No output, given or derived (AOV files, heat maps), may be a file the scene was read from.

@@ -65,7 +65,7 @@ pub use film::{Aov, AovImage, Film, FilmSettings, HeatScale, PixelSample, NO_ID}
 pub use geometry::{Aabb, Mesh, Ray, Shape};
 pub use image::{Image, OutputSettings};
 pub use load::auto::{complete as complete_scene, frame_bounds, DEFAULT_ASPECT};
-pub use load::model::{load_model, load_model_with_sources};
+pub use load::model::{load_model, load_model_file, load_model_with_sources, ModelFile};
 pub use load::{load, Format, Loaded};
 pub use math::{Mat3, Mat4, Quat, Transform, Vec2, Vec3, Vec4};
 pub use names::UnknownName;

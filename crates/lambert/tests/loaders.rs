@@ -501,3 +501,31 @@ fn models_too_large_to_frame_are_refused_with_their_extent() {
         assert!(m.meshes[0].normals.as_ref().unwrap()[0].is_finite());
     }
 }
+
+#[test]
+fn out_of_range_mtl_and_gltf_light_values_are_clamped_with_warnings() {
+    let dir = tmp_dir("clamped");
+    std::fs::write(dir.join("m.mtl"), "newmtl bad\nKd 0.5 -0.2 0.5\nNs -10\nNi 0\nd 1.5\n").unwrap();
+    std::fs::write(dir.join("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl bad\nf 1 2 3\n").unwrap();
+    let l = load_path(&dir.join("m.obj")).unwrap();
+    let m = &l.scene.materials[0];
+    assert_eq!((m.shininess, m.diffuse, m.ior, m.transparency), (0.0, Vec3::new(0.5, 0.0, 0.5), 1.0, 0.0));
+    let w = l.warnings.join("\n");
+    for needle in ["m.mtl:2: 'Kd'", "m.mtl:3: Ns -10", "m.mtl:4: Ni 0", "m.mtl:5: 'd' 1.5"] {
+        assert!(w.contains(needle), "'{needle}' not in:\n{w}");
+    }
+    let gltf = r#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_lights_punctual"],
+        "extensions":{"KHR_lights_punctual":{"lights":[
+            {"type":"point","intensity":-5},
+            {"type":"spot","spot":{"innerConeAngle":0.9,"outerConeAngle":0.5}}]}},
+        "nodes":[{"extensions":{"KHR_lights_punctual":{"light":0}}},{"extensions":{"KHR_lights_punctual":{"light":1}}}],
+        "scenes":[{"nodes":[0,1]}],"scene":0}"#;
+    std::fs::write(dir.join("l.gltf"), gltf).unwrap();
+    let f = lambert::load_model_file(&dir.join("l.gltf")).unwrap();
+    assert!(matches!(f.scene.lights[0], Light::Point { intensity, .. } if intensity == 0.0));
+    assert!(
+        matches!(f.scene.lights[1], Light::Spot { inner_angle, outer_angle, .. } if inner_angle == 0.5 && outer_angle == 0.5)
+    );
+    let w = f.warnings.join("\n");
+    assert!(w.contains("light 0: intensity -5") && w.contains("light 1: cone angles"), "{w}");
+}

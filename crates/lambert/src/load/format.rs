@@ -12,8 +12,11 @@ pub struct Loaded {
     /// The settings of the scene file's `[render]` table (the defaults for a bare model), to
     /// which callers apply their own with [`crate::settings::RenderSettings::set`].
     pub settings: crate::settings::RenderSettings,
-    /// Every file read, for `info`.
+    /// Every file read, for `info` (and so that no output overwrites one).
     pub sources: Vec<PathBuf>,
+    /// What was wrong in the files but recovered from (a value out of range, clamped), each
+    /// naming the file and line or element; the CLI prints them as warnings.
+    pub warnings: Vec<String>,
 }
 
 /// The file formats `load` reads.

@@ -32,7 +32,7 @@ pub fn load(path: &Path) -> Result<Loaded> {
     match Format::from_path(path)? {
         Format::SceneFile => file::load(path),
         Format::Obj | Format::Gltf | Format::Ply | Format::PlyGz => {
-            let (mut scene, sources) = model::load_model_with_sources(path)?;
+            let model::ModelFile { mut scene, sources, warnings } = model::load_model_file(path)?;
             // The automatic camera must sit within the camera's coordinate range.
             let b = scene.bounds();
             let reach = b.min.abs().max(b.max.abs()).max_element();
@@ -47,7 +47,7 @@ pub fn load(path: &Path) -> Result<Loaded> {
                 ));
             }
             auto::complete(&mut scene);
-            Ok(Loaded { scene, settings: crate::settings::RenderSettings::default(), sources })
+            Ok(Loaded { scene, settings: crate::settings::RenderSettings::default(), sources, warnings })
         }
     }
 }

@@ -113,9 +113,9 @@ fn build(ctx: &Ctx, doc: schema::SceneDoc) -> Result<Loaded> {
     b.lights(&doc.light)?;
     b.objects(&doc.object)?;
 
-    let Builder { scene, sources, .. } = b;
+    let Builder { scene, sources, warnings, .. } = b;
     scene.validate().map_err(|e| Error::parse(FileLoc::file(ctx.path), e.to_string()))?;
-    Ok(Loaded { scene, settings, sources })
+    Ok(Loaded { scene, settings, sources, warnings })
 }
 
 /// The text being parsed (if the scene came from text), for turning byte offsets into lines
@@ -231,6 +231,8 @@ pub(crate) struct Builder<'a> {
     ctx: &'a Ctx<'a>,
     scene: Scene,
     sources: Vec<PathBuf>,
+    /// Warnings of the model files placed by the scene.
+    warnings: Vec<String>,
     /// Material ids by name, with the line that defined them.
     materials: HashMap<String, (MaterialId, Option<usize>)>,
     /// The built-in material for objects that name none, once it is needed.
@@ -247,6 +249,7 @@ impl<'a> Builder<'a> {
             ctx,
             scene: Scene::default(),
             sources: vec![ctx.path.to_path_buf()],
+            warnings: Vec::new(),
             materials: HashMap::new(),
             default_material: None,
             textures: HashMap::new(),

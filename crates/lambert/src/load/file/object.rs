@@ -281,13 +281,14 @@ impl Builder<'_> {
         let model = match self.models.get(&path) {
             Some(m) => m.clone(),
             None => {
-                let (m, sources) = crate::load::model::load_model_with_sources(&path)
+                let file = crate::load::model::load_model_file(&path)
                     .map_err(|e| ctx.error(span, Some("mesh"), label, format!("cannot load '{reference}': {e}")))?;
-                self.models.insert(path.clone(), m.clone());
-                for s in &sources {
+                self.models.insert(path.clone(), file.scene.clone());
+                for s in &file.sources {
                     self.add_source(s);
                 }
-                m
+                self.warnings.extend(file.warnings);
+                file.scene
             }
         };
         let range = self.scene.append(model, world);

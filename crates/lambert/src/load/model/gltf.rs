@@ -417,7 +417,12 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
 ///
 /// # Errors
 /// See the module docs.
-pub(crate) fn parse(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Result<Scene> {
+pub(crate) fn parse(
+    path: &Path,
+    bytes: &[u8],
+    sources: &mut Vec<PathBuf>,
+    warnings: &mut Vec<String>,
+) -> Result<Scene> {
     precheck(path, bytes)?;
     let gltf::Gltf { document: doc, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| map_gltf_error(path, e))?;
     let base = path.parent().unwrap_or(Path::new("."));
@@ -518,9 +523,29 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Re
         }
         if let Some(light) = node.light() {
             use gltf::khr_lights_punctual::Kind;
-            let color = Vec3::from(light.color());
+            // Out-of-range values are clamped, with a warning (the scene file refuses them).
+            let at = format!("{}: light {}", path.display(), light.index());
+            let mut warn = |w: String| warnings.push(format!("{at}: {w}"));
+            let given = Vec3::from(light.color());
+            let color = if given.is_finite() { given.max(Vec3::ZERO) } else { Vec3::ONE };
+            if color != given {
+                warn(format!("colour {given} is negative or not finite; using {color}"));
+            }
             let intensity = light.intensity();
-            let range = light.range().unwrap_or(f32::INFINITY);
+            let intensity = if intensity.is_finite() && intensity >= 0.0 {
+                intensity
+            } else {
+                warn(format!("intensity {intensity} is negative or not finite; using 0"));
+                0.0
+            };
+            let range = match light.range() {
+                Some(r) if r > 0.0 => r,
+                Some(r) => {
+                    warn(format!("range {r} is not positive; using no range"));
+                    f32::INFINITY
+                }
+                None => f32::INFINITY,
+            };
             let position = world_from_node.point(Vec3::ZERO);
             let direction = world_from_node.vector(-Vec3::Z).normalize_or(-Vec3::Z);
             scene.lights.push(match light.kind() {
@@ -528,16 +553,26 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Re
                 Kind::Point => {
                     Light::Point { position, color, intensity, attenuation: Attenuation::INVERSE_SQUARE, range }
                 }
-                Kind::Spot { inner_cone_angle, outer_cone_angle } => Light::Spot {
+                Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+                    let outer = outer_cone_angle.clamp(0.0, std::f32::consts::FRAC_PI_2);
+                    let inner = inner_cone_angle.clamp(0.0, outer);
+                    if (inner, outer) != (inner_cone_angle, outer_cone_angle) {
+                        warn(format!(
+                            "cone angles inner {inner_cone_angle}, outer {outer_cone_angle} need 0 ≤ inner ≤ outer ≤ π/2; \
+                             using {inner}, {outer}"
+                        ));
+                    }
+                    Light::Spot {
                     position,
                     direction,
-                    inner_angle: inner_cone_angle,
-                    outer_angle: outer_cone_angle,
+                    inner_angle: inner,
+                    outer_angle: outer,
                     color,
                     intensity,
                     attenuation: Attenuation::INVERSE_SQUARE,
                     range,
-                },
+                    }
+                }
             });
         }
         for c in node.children().collect::<Vec<_>>().into_iter().rev() {
@@ -560,9 +595,14 @@ mod tests {
 
     #[test]
     fn invalid_json_names_the_line() {
-        let e = parse(Path::new("bad.gltf"), b"{\n \"asset\": {\"version\": \"2.0\"},\n  oops\n}", &mut Vec::new())
-            .unwrap_err()
-            .to_string();
+        let e = parse(
+            Path::new("bad.gltf"),
+            b"{\n \"asset\": {\"version\": \"2.0\"},\n  oops\n}",
+            &mut Vec::new(),
+            &mut Vec::new(),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("bad.gltf:3"), "{e}");
     }
 
@@ -579,7 +619,7 @@ mod tests {
             "bufferViews":[{{"buffer":0,"byteLength":48}}],
             "buffers":[{{"byteLength":48,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#
         );
-        let s = parse(Path::new("strip.gltf"), json.as_bytes(), &mut Vec::new()).unwrap();
+        let s = parse(Path::new("strip.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap();
         assert_eq!(s.meshes[0].indices, vec![[0, 1, 2], [1, 3, 2]]);
         // Both triangles face +z.
         assert!(s.meshes[0].normals.as_ref().unwrap().iter().all(|n| n.z > 0.99));

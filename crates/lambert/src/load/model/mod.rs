@@ -66,6 +66,26 @@ pub fn load_model(path: &Path) -> Result<Scene> {
 /// # Errors
 /// As [`load_model`].
 pub fn load_model_with_sources(path: &Path) -> Result<(Scene, Vec<PathBuf>)> {
+    load_model_file(path).map(|m| (m.scene, m.sources))
+}
+
+/// A model file as loaded: the scene, every file read, and what was wrong in the files but
+/// recovered from (each warning names the file and line).
+#[derive(Clone, Debug, Default)]
+pub struct ModelFile {
+    /// The model's meshes, materials, textures, objects, cameras and lights.
+    pub scene: Scene,
+    /// Every file read: the model, `.mtl` libraries, textures, glTF buffers and images.
+    pub sources: Vec<PathBuf>,
+    /// Values outside their range that were clamped, with where they were.
+    pub warnings: Vec<String>,
+}
+
+/// [`load_model`], with the files read and the warnings.
+///
+/// # Errors
+/// As [`load_model`].
+pub fn load_model_file(path: &Path) -> Result<ModelFile> {
     let format = Format::from_path(path)?;
     if format == Format::SceneFile {
         return Err(Error::UnsupportedFormat {
@@ -81,14 +101,15 @@ pub fn load_model_with_sources(path: &Path) -> Result<(Scene, Vec<PathBuf>)> {
         return Err(Error::parse(FileLoc::file(path), "the file is empty"));
     }
     let mut sources = vec![path.to_path_buf()];
+    let mut warnings = Vec::new();
     let scene = match format {
-        Format::Obj => obj::parse(path, &String::from_utf8_lossy(&bytes), &mut sources)?,
-        Format::Gltf => parse_gltf_guarded(path, &bytes, &mut sources)?,
+        Format::Obj => obj::parse(path, &String::from_utf8_lossy(&bytes), &mut sources, &mut warnings)?,
+        Format::Gltf => parse_gltf_guarded(path, &bytes, &mut sources, &mut warnings)?,
         Format::Ply | Format::PlyGz => ply::parse(path, &bytes)?,
         Format::SceneFile => unreachable!("refused above"),
     };
     scene.validate()?;
-    Ok((scene, sources))
+    Ok(ModelFile { scene, sources, warnings })
 }
 
 /// [`gltf::parse`] behind a last-resort guard: the `gltf` crate trusts parts of its input
@@ -96,8 +117,14 @@ pub fn load_model_with_sources(path: &Path) -> Result<(Scene, Vec<PathBuf>)> {
 /// inside it becomes an error naming the file. This is a backstop, not the fix: the checks
 /// that matter are made before the crate sees the data, and every panic found is a bug to fix
 /// there (the panic message still goes to standard error through the default hook).
-fn parse_gltf_guarded(path: &Path, bytes: &[u8], sources: &mut Vec<PathBuf>) -> Result<Scene> {
-    let guarded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| gltf::parse(path, bytes, sources)));
+fn parse_gltf_guarded(
+    path: &Path,
+    bytes: &[u8],
+    sources: &mut Vec<PathBuf>,
+    warnings: &mut Vec<String>,
+) -> Result<Scene> {
+    let guarded =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| gltf::parse(path, bytes, sources, warnings)));
     guarded.unwrap_or_else(|panic| {
         let what = panic
             .downcast_ref::<&str>()

@@ -87,6 +87,9 @@ struct Group {
     map: FxMap<(u32, u32, u32), u32>,
 }
 
+/// The largest `Ns` (shininess) kept: beyond it a highlight is far below one pixel.
+const MAX_NS: f32 = 1e4;
+
 struct Parser<'a> {
     path: &'a Path,
     positions: Vec<Vec3>,
@@ -103,6 +106,8 @@ struct Parser<'a> {
     loaded_mtl: bool,
     textures: HashMap<(PathBuf, ColorSpace, bool), TextureId>,
     face: Vec<u32>,
+    /// What was wrong but recovered from (values out of range, clamped).
+    warnings: Vec<String>,
 }
 
 /// Parses an OBJ file's text, loading its material libraries and textures relative to it.
@@ -110,7 +115,7 @@ struct Parser<'a> {
 ///
 /// # Errors
 /// See the module docs; each error names the file and line.
-pub(crate) fn parse(path: &Path, text: &str, sources: &mut Vec<PathBuf>) -> Result<Scene> {
+pub(crate) fn parse(path: &Path, text: &str, sources: &mut Vec<PathBuf>, warnings: &mut Vec<String>) -> Result<Scene> {
     let mut scene = Scene::default();
     let mut p = Parser {
         path,
@@ -128,10 +133,12 @@ pub(crate) fn parse(path: &Path, text: &str, sources: &mut Vec<PathBuf>) -> Resu
         loaded_mtl: false,
         textures: HashMap::new(),
         face: Vec::with_capacity(8),
+        warnings: Vec::new(),
     };
     for (i, line) in text.lines().enumerate() {
         p.line(i + 1, line, &mut scene, sources)?;
     }
+    warnings.append(&mut p.warnings);
     p.finish(scene)
 }
 
@@ -449,6 +456,19 @@ impl<'a> Parser<'a> {
                 }
                 continue;
             };
+            let at = format!("{}:{n}", mtl.display());
+            let nonnegative = |c: Vec3, warnings: &mut Vec<String>| {
+                if c.min_element() < 0.0 {
+                    warnings.push(format!("{at}: '{keyword}' {c} is negative; clamped to 0"));
+                }
+                c.max(Vec3::ZERO)
+            };
+            let unit = |v: f32, warnings: &mut Vec<String>| {
+                if !(0.0..=1.0).contains(&v) {
+                    warnings.push(format!("{at}: '{keyword}' {v} is outside 0 ..= 1; clamped"));
+                }
+                v.clamp(0.0, 1.0)
+            };
             let color = |words: &mut std::str::SplitAsciiWhitespace| -> Result<Vec3> {
                 let vals: Vec<f32> = words
                     .map(|w| w.parse::<f32>().map_err(|_| err(n, format!("'{keyword}': '{w}' is not a number"))))
@@ -471,16 +491,29 @@ impl<'a> Parser<'a> {
             };
             match keyword {
                 "Ka" => {
-                    m.ambient = color(&mut words)?;
+                    m.ambient = nonnegative(color(&mut words)?, &mut self.warnings);
                     *ambient_given = true;
                 }
-                "Kd" => m.diffuse = color(&mut words)?,
-                "Ks" => m.specular = color(&mut words)?,
-                "Ke" => m.emission = color(&mut words)?,
-                "Ns" => m.shininess = scalar(&mut words)?,
-                "Ni" => m.ior = scalar(&mut words)?,
-                "d" => m.transparency = (1.0 - scalar(&mut words)?).clamp(0.0, 1.0),
-                "Tr" => m.transparency = scalar(&mut words)?.clamp(0.0, 1.0),
+                "Kd" => m.diffuse = nonnegative(color(&mut words)?, &mut self.warnings),
+                "Ks" => m.specular = nonnegative(color(&mut words)?, &mut self.warnings),
+                "Ke" => m.emission = nonnegative(color(&mut words)?, &mut self.warnings),
+                "Ns" => {
+                    let ns = scalar(&mut words)?;
+                    m.shininess = ns.clamp(0.0, MAX_NS);
+                    if m.shininess != ns {
+                        self.warnings
+                            .push(format!("{at}: Ns {ns} is outside 0 ..= {MAX_NS}; clamped to {}", m.shininess));
+                    }
+                }
+                "Ni" => {
+                    let ni = scalar(&mut words)?;
+                    m.ior = if ni > 0.0 { ni } else { 1.0 };
+                    if ni <= 0.0 {
+                        self.warnings.push(format!("{at}: Ni {ni} is not positive; using 1"));
+                    }
+                }
+                "d" => m.transparency = (1.0 - unit(scalar(&mut words)?, &mut self.warnings)).clamp(0.0, 1.0),
+                "Tr" => m.transparency = unit(scalar(&mut words)?, &mut self.warnings),
                 "map_Kd" | "map_Ks" | "map_Ke" | "map_Bump" | "map_bump" | "bump" | "norm" => {
                     let space = match keyword {
                         "map_Kd" | "map_Ks" | "map_Ke" => ColorSpace::Srgb,
@@ -560,7 +593,7 @@ mod tests {
     use super::*;
 
     fn load(text: &str) -> Result<Scene> {
-        parse(Path::new("t.obj"), text, &mut Vec::new())
+        parse(Path::new("t.obj"), text, &mut Vec::new(), &mut Vec::new())
     }
 
     #[test]
