@@ -529,3 +529,26 @@ fn out_of_range_mtl_and_gltf_light_values_are_clamped_with_warnings() {
     let w = f.warnings.join("\n");
     assert!(w.contains("light 0: intensity -5") && w.contains("light 1: cone angles"), "{w}");
 }
+
+#[test]
+fn gltf_images_of_one_file_are_decoded_once_and_bad_images_are_named() {
+    let dir = tmp_dir("gltf-images");
+    let png = lambert::Image::from_vec(2, 2, vec![[255u8, 0, 0]; 4]).unwrap();
+    lambert::image::io::write_png_rgb8(&dir.join("tex.png"), &png).unwrap();
+    std::fs::write(dir.join("broken.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
+    let doc = |second: &str| {
+        format!(
+            r#"{{"asset":{{"version":"2.0"}},
+            "images":[{{"uri":"tex.png"}},{{"uri":"{second}"}}],
+            "textures":[{{"source":0}},{{"source":1}},{{"source":1}}],
+            "materials":[{{"pbrMetallicRoughness":{{"baseColorTexture":{{"index":0}}}},"emissiveTexture":{{"index":1}}}},
+                         {{"pbrMetallicRoughness":{{"baseColorTexture":{{"index":2}}}}}}]}}"#
+        )
+    };
+    std::fs::write(dir.join("shared.gltf"), doc("tex.png")).unwrap();
+    let s = load_model(&dir.join("shared.gltf")).unwrap();
+    assert_eq!(s.textures.len(), 1, "three textures of one image file in one colour space: one decode");
+    std::fs::write(dir.join("broken.gltf"), doc("broken.png")).unwrap();
+    let e = load_model(&dir.join("broken.gltf")).unwrap_err().to_string();
+    assert!(e.contains("broken.gltf") && e.contains("images[1]"), "{e}");
+}

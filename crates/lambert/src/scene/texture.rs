@@ -5,7 +5,7 @@ use crate::image::Image;
 use crate::math::Vec4;
 
 /// How texture coordinates outside [0, 1] are treated.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum WrapMode {
     /// Repeat the texture (fractional part).
     #[default]

@@ -170,13 +170,24 @@ fn image_texels(data: &gltf::image::Data, space: ColorSpace) -> Vec<Vec4> {
 struct Ctx<'a> {
     path: &'a Path,
     buffers: Vec<gltf::buffer::Data>,
-    images: Vec<gltf::image::Data>,
-    textures: HashMap<(usize, ColorSpace), TextureId>,
+    /// Per glTF image, its decoded data (images with the same source share one decode).
+    images: Vec<std::sync::Arc<gltf::image::Data>>,
+    /// Per glTF image, the first image with the same source.
+    image_source: Vec<usize>,
+    /// Scene textures by (image source, colour space, wrap modes): textures that differ only
+    /// in their glTF index share one decoded image.
+    textures: HashMap<(usize, ColorSpace, WrapMode, WrapMode), TextureId>,
+    /// The glTF textures converted so far.
+    used: std::collections::HashSet<usize>,
 }
 
 impl<'a> Ctx<'a> {
     fn texture(&mut self, scene: &mut Scene, t: &gltf::Texture, space: ColorSpace) -> Result<TextureId> {
-        if let Some(&id) = self.textures.get(&(t.index(), space)) {
+        let sampler = t.sampler();
+        let (wrap_u, wrap_v) = (wrap(sampler.wrap_s()), wrap(sampler.wrap_t()));
+        let key = (self.image_source[t.source().index()], space, wrap_u, wrap_v);
+        self.used.insert(t.index());
+        if let Some(&id) = self.textures.get(&key) {
             return Ok(id);
         }
         let data = &self.images[t.source().index()];
@@ -190,10 +201,9 @@ impl<'a> Ctx<'a> {
             .or_else(|| t.source().name())
             .map(str::to_string)
             .unwrap_or_else(|| format!("{} texture {}", self.path.display(), t.index()));
-        let sampler = t.sampler();
-        scene.textures.push(Texture { name, image, wrap_u: wrap(sampler.wrap_s()), wrap_v: wrap(sampler.wrap_t()) });
+        scene.textures.push(Texture { name, image, wrap_u, wrap_v });
         let id = (scene.textures.len() - 1) as TextureId;
-        self.textures.insert((t.index(), space), id);
+        self.textures.insert(key, id);
         Ok(id)
     }
 
@@ -368,6 +378,63 @@ fn count_placements(doc: &gltf::Document, roots: &[gltf::Node]) -> u64 {
     roots.iter().fold(0u64, |total, r| total.saturating_add(bounded(r, &mut memo, 0)))
 }
 
+/// Every buffer's data, each error naming the buffer.
+fn import_buffers(
+    path: &Path,
+    doc: &gltf::Document,
+    base: &Path,
+    mut blob: Option<Vec<u8>>,
+) -> Result<Vec<gltf::buffer::Data>> {
+    doc.buffers()
+        .map(|b| {
+            let field = || FileLoc::field(path, format!("buffers[{}]", b.index()));
+            let data = gltf::buffer::Data::from_source_and_blob(b.source(), Some(base), &mut blob)
+                .map_err(|e| Error::parse(field(), format!("cannot read the buffer: {e}")))?;
+            if data.len() < b.length() {
+                return Err(Error::parse(
+                    field(),
+                    format!("holds {} bytes, fewer than its byteLength {}", data.len(), b.length()),
+                ));
+            }
+            Ok(data)
+        })
+        .collect()
+}
+
+/// Every image decoded, each error naming the image; images with the same source (URI or
+/// buffer view) are decoded once. Also returns, per image, the first image with its source.
+#[allow(clippy::type_complexity, reason = "a private helper's two parallel lists")]
+fn import_images(
+    path: &Path,
+    doc: &gltf::Document,
+    base: &Path,
+    buffers: &[gltf::buffer::Data],
+) -> Result<(Vec<std::sync::Arc<gltf::image::Data>>, Vec<usize>)> {
+    let mut first: HashMap<String, usize> = HashMap::new();
+    let (mut images, mut source) = (Vec::new(), Vec::new());
+    for im in doc.images() {
+        let key = match im.source() {
+            gltf::image::Source::Uri { uri, .. } => format!("uri {uri}"),
+            gltf::image::Source::View { view, .. } => format!("view {}", view.index()),
+        };
+        if let Some(&k) = first.get(&key) {
+            images.push(std::sync::Arc::clone(&images[k]));
+            source.push(k);
+            continue;
+        }
+        let data = gltf::image::Data::from_source(im.source(), Some(base), buffers).map_err(|e| {
+            Error::parse(
+                FileLoc::field(path, format!("images[{}]", im.index())),
+                format!("cannot decode the image: {e}"),
+            )
+        })?;
+        first.insert(key, im.index());
+        images.push(std::sync::Arc::new(data));
+        source.push(im.index());
+    }
+    Ok((images, source))
+}
+
 /// Checks what the `gltf` crate's validation and readers index or assert without checking
 /// (it panics on these): every accessor a primitive names exists, every buffer view an
 /// accessor names exists and its stride is not smaller than the accessor's element. A file
@@ -427,9 +494,9 @@ pub(crate) fn parse(
     let gltf::Gltf { document: doc, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| map_gltf_error(path, e))?;
     let base = path.parent().unwrap_or(Path::new("."));
     check_uris(path, &doc, base, sources)?;
-    let buffers = gltf::import_buffers(&doc, Some(base), blob).map_err(|e| map_gltf_error(path, e))?;
-    let images = gltf::import_images(&doc, Some(base), &buffers).map_err(|e| map_gltf_error(path, e))?;
-    let mut ctx = Ctx { path, buffers, images, textures: HashMap::new() };
+    let buffers = import_buffers(path, &doc, base, blob)?;
+    let (images, image_source) = import_images(path, &doc, base, &buffers)?;
+    let mut ctx = Ctx { path, buffers, images, image_source, textures: HashMap::new(), used: Default::default() };
     let mut scene = Scene::default();
 
     // Materials, in file order, then any textures no material slot uses.
@@ -438,7 +505,7 @@ pub(crate) fn parse(
         scene.add_material(mat);
     }
     for t in doc.textures() {
-        if !ctx.textures.keys().any(|(i, _)| *i == t.index()) {
+        if !ctx.used.contains(&t.index()) {
             ctx.texture(&mut scene, &t, ColorSpace::Linear)?;
         }
     }
