@@ -552,3 +552,20 @@ fn gltf_images_of_one_file_are_decoded_once_and_bad_images_are_named() {
     let e = load_model(&dir.join("broken.gltf")).unwrap_err().to_string();
     assert!(e.contains("broken.gltf") && e.contains("images[1]"), "{e}");
 }
+
+#[test]
+fn gltf_nodes_skipped_for_their_matrix_are_reported_unless_scaled_to_zero() {
+    let dir = tmp_dir("gltf-matrices");
+    let node = |m: &str| format!(r#"{{"matrix":{m}}}"#);
+    let zero = node("[0,0,0,0, 0,0,0,0, 0,0,0,0, 0,0,0,1]");
+    let huge = node("[1e30,0,0,0, 0,1e30,0,0, 0,0,1e30,0, 0,0,0,1]");
+    let infinite = node("[1e39,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]");
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"nodes":[{zero},{huge},{infinite}],"scenes":[{{"nodes":[0,1,2]}}],"scene":0}}"#
+    );
+    std::fs::write(dir.join("m.gltf"), json).unwrap();
+    let f = lambert::load_model_file(&dir.join("m.gltf")).unwrap();
+    let w = f.warnings.join("\n");
+    assert!(!w.contains("nodes[0]"), "scale 0 hides a node quietly: {w}");
+    assert!(w.contains("nodes[1]") && w.contains("nodes[2]"), "{w}");
+}

@@ -562,7 +562,20 @@ pub(crate) fn parse(
             ));
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
-        let Some(world_from_node) = Transform::from_matrix(world) else { continue };
+        let Some(world_from_node) = Transform::from_matrix(world) else {
+            // Scale 0 (a zero determinant) is the usual way to hide a node; anything else
+            // (infinite or huge values, a projective matrix) is worth a word.
+            let hidden = world.is_finite() && world.determinant() == 0.0;
+            if !hidden {
+                warnings.push(format!(
+                    "{}: nodes[{}]: its world matrix is not finite or not invertible; the node and its \
+                     children are skipped",
+                    path.display(),
+                    node.index()
+                ));
+            }
+            continue;
+        };
         let node_name = node.name().map(str::to_string).unwrap_or_else(|| format!("node {}", node.index()));
         if let Some(mesh) = node.mesh() {
             let parts = &mesh_parts[mesh.index()];
