@@ -92,9 +92,9 @@ impl Prepared {
         built
     }
 
-    /// The BSP tree for `settings`, built on first use (or when the settings changed).
-    pub(crate) fn bsp(&self, settings: &BspSettings, stats: &mut RenderStats) -> Arc<SceneBsp> {
-        let raster = self.raster(stats);
+    /// The BSP tree for `settings` over the rasterizer's meshes `raster` (from
+    /// [`Prepared::raster`]), built on first use (or when the settings changed).
+    pub(crate) fn bsp(&self, raster: &RasterScene, settings: &BspSettings, stats: &mut RenderStats) -> Arc<SceneBsp> {
         let mut slot = self.bsp.lock().unwrap_or_else(|e| e.into_inner());
         let built = match slot.as_ref().filter(|b| b.key == *settings) {
             Some(b) => {
@@ -103,7 +103,7 @@ impl Prepared {
                 b.value.clone()
             }
             None => {
-                let tree = Arc::new(SceneBsp::build(&raster, settings));
+                let tree = Arc::new(SceneBsp::build(raster, settings));
                 *slot = Some(Built { key: *settings, value: tree.clone() });
                 stats.set(Stat::BspBuilds, 1.0);
                 stats.set(Stat::BspBuildMs, tree.build_ms);

@@ -61,8 +61,12 @@ fn the_second_render_of_a_prepared_scene_builds_nothing() {
     let again = lambert::render_view(&prepared, &settings(48, 32), &other, &lambert::Silent).unwrap();
     assert_eq!(stat(&again, Stat::RasterMeshBuilds), 0.0);
 
-    // BSP: one tree for every view with the same BSP settings.
+    // BSP: one tree for every view with the same BSP settings; a first render that also
+    // prepares the meshes reports both builds.
     let bsp = settings(48, 32).with("visibility", "bsp").unwrap();
+    let fresh = Prepared::new(scene()).unwrap();
+    let first_bsp = lambert::render(&fresh, &bsp).unwrap();
+    assert_eq!((stat(&first_bsp, Stat::RasterMeshBuilds), stat(&first_bsp, Stat::BspBuilds)), (3.0, 1.0));
     let a = lambert::render(&prepared, &bsp).unwrap();
     let b = lambert::render_view(&prepared, &bsp, &other, &lambert::Silent).unwrap();
     assert_eq!((stat(&a, Stat::BspBuilds), stat(&b, Stat::BspBuilds)), (1.0, 0.0));

@@ -146,8 +146,10 @@ impl RenderSettings {
             return Err(Error::invalid("reversed_z", "needs depth_format = \"float32\" (fixed point gains nothing)"));
         }
         // Fields written directly skip `set`'s checks: run every key's value through it again.
+        // Setting a key to its own value changes nothing, so one scratch copy serves them all.
+        let mut scratch = self.clone();
         for k in KEYS {
-            (k.set)(&mut self.clone(), &(k.get)(self)).map_err(|reason| Error::invalid(k.name, reason))?;
+            (k.set)(&mut scratch, &(k.get)(self)).map_err(|reason| Error::invalid(k.name, reason))?;
         }
         Ok(())
     }
