@@ -12,6 +12,9 @@ pub struct InfoArgs {
     /// The scene file (.toml) or model (.obj, .gltf, .glb, .ply, .ply.gz) to describe.
     #[arg(value_name = "SCENE|MODEL")]
     pub scene: PathBuf,
+    /// A folder whose files the scene may name besides its own folder (repeatable).
+    #[arg(long = "allow-path", value_name = "DIR")]
+    pub allow_paths: Vec<PathBuf>,
 }
 
 /// Runs `lambert info`: prints the description to stdout.
@@ -19,7 +22,8 @@ pub struct InfoArgs {
 /// # Errors
 /// An unreadable or invalid scene.
 pub fn run(args: InfoArgs) -> Result<()> {
-    let loaded = crate::about_file(lambert::load(&args.scene), "loading", &args.scene)?;
+    let options = lambert::LoadOptions { allow_paths: args.allow_paths.clone() };
+    let loaded = crate::about_file(lambert::load_with(&args.scene, &options), "loading", &args.scene)?;
     let mut text = describe(&loaded.scene);
     // The render settings the scene sets (those that differ from the defaults).
     let set: Vec<(&str, lambert::Value)> = lambert::KEYS

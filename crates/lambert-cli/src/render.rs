@@ -62,6 +62,11 @@ pub struct RenderArgs {
     /// Index of the scene camera to render through (setting `camera`).
     #[arg(long)]
     pub camera: Option<usize>,
+    /// A folder whose files the scene may name besides its own folder (repeatable; `/`
+    /// allows every file). Without it, textures, models, material libraries and buffers must
+    /// lie below the scene file's folder.
+    #[arg(long = "allow-path", value_name = "DIR")]
+    pub allow_paths: Vec<PathBuf>,
     /// Print nothing but errors (no progress bar, no summary).
     #[arg(short, long)]
     pub quiet: bool,
@@ -81,7 +86,8 @@ pub fn run(args: RenderArgs) -> Result<()> {
     check_output_path(&output)?;
 
     let started = Instant::now();
-    let loaded = about_file(lambert::load(&args.scene), "loading", &args.scene)?;
+    let options = lambert::LoadOptions { allow_paths: args.allow_paths.clone() };
+    let loaded = about_file(lambert::load_with(&args.scene, &options), "loading", &args.scene)?;
     if !args.quiet {
         for w in &loaded.warnings {
             eprintln!("warning: {w}");

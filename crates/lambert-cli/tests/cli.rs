@@ -343,3 +343,28 @@ fn outputs_never_overwrite_inputs() {
     assert_error(&o, 2, &["would overwrite the input file"]);
     assert_eq!(std::fs::read(dir.path().join("tex.png")).unwrap(), before);
 }
+
+#[test]
+fn files_outside_the_scene_folder_need_allow_path() {
+    // `scene/s.toml` names `../shared/tex.png`: refused (exit 2, nothing written) until the
+    // folder is allowed with --allow-path.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("scene")).unwrap();
+    std::fs::create_dir_all(dir.path().join("shared")).unwrap();
+    write_png_rgb8(&dir.path().join("shared/tex.png"), &Image::from_vec(2, 2, vec![[9u8, 200, 9]; 4]).unwrap())
+        .unwrap();
+    let scene = "[[camera]]\neye = [0, 0, 3]\nlook_at = [0, 0, 0]\n[[material]]\nname = \"t\"\n\
+                 diffuse_texture = \"../shared/tex.png\"\n[[object]]\nshape = \"sphere\"\nmaterial = \"t\"\n";
+    std::fs::write(dir.path().join("scene/s.toml"), scene).unwrap();
+    let render = ["render", "scene/s.toml", "--width", "8", "--height", "8", "-o", "out.png"];
+    let o = lambert(dir.path(), &render);
+    assert_error(&o, 2, &["s.toml:6", "diffuse_texture", "outside the scene's folder", "--allow-path"]);
+    assert!(!dir.path().join("out.png").exists());
+    let o = lambert(dir.path(), &[&render[..], &["--allow-path", "shared"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.path().join("out.png").is_file());
+    let o = lambert(dir.path(), &["info", "scene/s.toml", "--allow-path", "shared"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = lambert(dir.path(), &[&render[..], &["--allow-path", "nowhere"]].concat());
+    assert_error(&o, 2, &["nowhere"]);
+}

@@ -65,8 +65,8 @@ pub use film::{Aov, AovImage, Film, FilmSettings, HeatScale, PixelSample, NO_ID}
 pub use geometry::{Aabb, Mesh, Ray, Shape};
 pub use image::{Image, OutputSettings};
 pub use load::auto::{complete as complete_scene, frame_bounds, DEFAULT_ASPECT};
-pub use load::model::{load_model, load_model_file, load_model_with_sources, ModelFile};
-pub use load::{load, Format, Loaded};
+pub use load::model::{load_model, load_model_file, load_model_file_with, load_model_with_sources, ModelFile};
+pub use load::{load, load_with, Format, LoadOptions, Loaded};
 pub use math::{Mat3, Mat4, Quat, Transform, Vec2, Vec3, Vec4};
 pub use names::UnknownName;
 pub use prepared::Prepared;
@@ -87,18 +87,30 @@ pub use trace::accel::AccelKind;
 pub use trace::bounds::BoundingVolumeKind;
 pub use trace::{TraceSettings, MAX_DEPTH};
 
-/// Loads a scene from the text of a scene file; `path` names it in messages and relative
-/// file references resolve against its folder.
+/// Loads a scene from the text of a scene file; `path` names it in messages, and relative
+/// file references resolve against its folder, which confines them (see [`load_with`]).
 ///
 /// # Errors
 /// As [`load`], naming `path` with the line and field.
 pub fn load_scene_str(text: &str, path: &std::path::Path) -> Result<Loaded> {
-    load::file::parse(text, path)
+    load_scene_str_with(text, path, &LoadOptions::default())
+}
+
+/// [`load_scene_str`] with options: the folders besides `path`'s whose files the scene may
+/// name.
+///
+/// # Errors
+/// As [`load_scene_str`]; [`Error::InvalidParameter`] when an allowed folder does not exist.
+pub fn load_scene_str_with(text: &str, path: &std::path::Path, options: &LoadOptions) -> Result<Loaded> {
+    let mut files = load::access::Files::new(path, options)?;
+    files.add_source(path);
+    load::file::parse(text, path, files)
 }
 
 /// Loads a scene from any serde source with the scene file's structure — a table built in
 /// code, a Python dict — through the same schema and checks as a scene file, with errors
-/// naming the field. File references resolve against `base`.
+/// naming the field. File references resolve against the folder `base`, which confines them
+/// (see [`load_with`]).
 ///
 /// ```
 /// let table: toml::Table = toml::toml! {
@@ -122,7 +134,24 @@ pub fn load_scene_from<'de, D: serde::Deserializer<'de>>(source: D, base: &std::
 where
     D::Error: std::fmt::Display,
 {
-    load::file::from_deserializer(source, base)
+    load_scene_from_with(source, base, &LoadOptions::default())
+}
+
+/// [`load_scene_from`] with options: the folders besides `base` whose files the scene may
+/// name.
+///
+/// # Errors
+/// As [`load_scene_from`]; [`Error::InvalidParameter`] when an allowed folder does not exist.
+pub fn load_scene_from_with<'de, D: serde::Deserializer<'de>>(
+    source: D,
+    base: &std::path::Path,
+    options: &LoadOptions,
+) -> Result<Loaded>
+where
+    D::Error: std::fmt::Display,
+{
+    let files = load::access::Files::new(&base.join("<scene>"), options)?;
+    load::file::from_deserializer(source, base, files)
 }
 
 /// Ray queries, for users who cast rays themselves (and for benchmarks): triangle

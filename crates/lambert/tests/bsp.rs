@@ -212,7 +212,8 @@ fn splits_grow_near_linearly_with_least_crossing() {
         assert!(lc < fp, "least-crossing ({lc}) should split less than first-polygon ({fp})");
         ratios.push(ratio);
     }
-    let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/meshes/stanford-bunny/bun_zipper_res4.ply");
+    let bunny =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/assets/meshes/stanford-bunny/bun_zipper_res4.ply");
     if bunny.exists() {
         let scene = lambert::load_model(&bunny).unwrap();
         let (ratio, _, _) = row("bunny res4", &mesh_triangles(&scene.meshes[0]));

@@ -113,7 +113,8 @@ golden!(
 fn every_scene_has_a_golden_test() {
     let mut found: Vec<String> = std::fs::read_dir(root().join("scenes"))
         .unwrap()
-        .filter_map(|e| e.ok()?.path().file_stem()?.to_str().map(String::from))
+        .filter_map(|e| Some(e.ok()?.path()).filter(|p| p.extension().is_some_and(|x| x == "toml")))
+        .filter_map(|p| p.file_stem()?.to_str().map(String::from))
         .collect();
     found.sort();
     let mut names: Vec<String> = NAMES.iter().map(|s| s.to_string()).collect();

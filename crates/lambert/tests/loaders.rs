@@ -1,5 +1,5 @@
 //! Integration tests of the model loaders (OBJ/MTL, glTF, PLY) and automatic framing, on the
-//! third-party assets in `assets/` (see assets/README.md), on malformed files in
+//! third-party assets in `scenes/assets/` (see scenes/assets/README.md), on malformed files in
 //! `tests/data/bad/`, and (the sweep) on every model in `/work/shared/assets` when present.
 
 use lambert::Aabb;
@@ -10,7 +10,7 @@ use lambert::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
 
 fn asset(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/assets").join(rel)
 }
 
 fn bad(name: &str) -> PathBuf {

@@ -666,10 +666,13 @@ fn the_documented_complete_example_loads() {
     let block = &doc[start..];
     let block = &block[block.find("```toml\n").unwrap() + 8..];
     let block = &block[..block.find("```").unwrap()];
-    // The example's texture, swapped for the test data's.
+    // The example is a scene of the scenes/ folder (it names assets/...); its texture is
+    // swapped for the test data's, in a folder the load is allowed to read.
     let texture = data_dir().join("checker2.png");
     let text = block.replace("textures/checker.png", &texture.display().to_string().replace('\\', "/"));
-    let l = parse(&text, &doc_path).unwrap_or_else(|e| panic!("{e}"));
+    let scene_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/doc_example.toml");
+    let options = lambert::LoadOptions { allow_paths: vec![data_dir()] };
+    let l = lambert::load_scene_str_with(&text, &scene_path, &options).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((l.scene.cameras.len(), l.scene.materials.len(), l.scene.lights.len()), (2, 4, 3));
     assert_eq!(l.scene.objects.len(), 4);
     assert_eq!(l.scene.textures.len(), 1);

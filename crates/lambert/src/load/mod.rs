@@ -12,11 +12,13 @@
 //! Layers: `format` (what a load returns) below `model` (model files) below `file` (scene
 //! files, which place model files), with this dispatch on top.
 
+pub(crate) mod access;
 pub(crate) mod auto;
 pub(crate) mod file;
 mod format;
 pub(crate) mod model;
 
+pub use access::LoadOptions;
 pub use format::{Format, Loaded};
 
 use crate::Result;
@@ -29,10 +31,23 @@ use std::path::Path;
 /// [`crate::Error::UnsupportedFormat`] for an unknown extension; otherwise the loader's errors, each
 /// naming the file and the line or field.
 pub fn load(path: &Path) -> Result<Loaded> {
-    match Format::from_path(path)? {
-        Format::SceneFile => file::load(path),
+    load_with(path, &LoadOptions::default())
+}
+
+/// [`load`] with options: the folders, besides the top-level file's own, whose files the
+/// scene may name (see [`access`]).
+///
+/// # Errors
+/// As [`load`]; [`crate::Error::InvalidParameter`] `allow_path` when an allowed folder does
+/// not exist.
+pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Loaded> {
+    let format = Format::from_path(path)?;
+    let mut files = access::Files::new(path, options)?;
+    files.add_source(path);
+    match format {
+        Format::SceneFile => file::load(path, files),
         Format::Obj | Format::Gltf | Format::Ply | Format::PlyGz => {
-            let model::ModelFile { mut scene, sources, warnings } = model::load_model_file(path)?;
+            let mut scene = model::load_in(path, &mut files)?;
             // The automatic camera must sit within the camera's coordinate range.
             let b = scene.bounds();
             let reach = b.min.abs().max(b.max.abs()).max_element();
@@ -47,7 +62,8 @@ pub fn load(path: &Path) -> Result<Loaded> {
                 ));
             }
             auto::complete(&mut scene);
-            Ok(Loaded { scene, settings: crate::settings::RenderSettings::default(), sources, warnings })
+            let settings = crate::settings::RenderSettings::default();
+            Ok(Loaded { scene, settings, sources: files.sources, warnings: files.warnings })
         }
     }
 }

@@ -258,7 +258,7 @@ mod tests {
         src.add_mesh(tri);
         src.textures.push(crate::scene::Texture {
             name: "t".into(),
-            image: crate::image::Image::new(1, 1, crate::math::Vec4::ONE),
+            image: std::sync::Arc::new(crate::image::Image::new(1, 1, crate::math::Vec4::ONE)),
             wrap_u: Default::default(),
             wrap_v: Default::default(),
         });

@@ -3,6 +3,7 @@
 
 use crate::image::Image;
 use crate::math::Vec4;
+use std::sync::Arc;
 
 /// How texture coordinates outside [0, 1] are treated.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -21,8 +22,9 @@ pub enum WrapMode {
 pub struct Texture {
     /// A name (usually the file it came from).
     pub name: String,
-    /// Texels, linear RGBA (sRGB colour textures are decoded to linear on load).
-    pub image: Image<Vec4>,
+    /// Texels, linear RGBA (sRGB colour textures are decoded to linear on load), shared by
+    /// every texture decoded from one file and by every copy of the scene.
+    pub image: Arc<Image<Vec4>>,
     /// Wrap mode along u.
     pub wrap_u: WrapMode,
     /// Wrap mode along v.

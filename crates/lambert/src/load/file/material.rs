@@ -7,6 +7,7 @@
 use super::schema::At;
 use super::schema::{MaterialDef, Triple, WrapDef};
 use super::Builder;
+use crate::load::model::texture::{self, ColorSpace};
 use crate::math::Vec3;
 use crate::scene::{Material, MaterialId, TextureId, TextureSlot, WrapMode};
 use crate::Result;
@@ -117,20 +118,17 @@ impl Builder<'_> {
         if let Some(id) = self.textures.get(&(path.clone(), srgb)) {
             return Ok(*id);
         }
-        let mut texture = decode_texture(&path, srgb)
+        let space = if srgb { ColorSpace::Srgb } else { ColorSpace::Linear };
+        let image = self
+            .files
+            .texture(&path, space)
             .map_err(|e| self.ctx.error(span, Some(key), label, format!("cannot load texture: {e}")))?;
+        let mut texture = texture::texture(&path, image);
         texture.wrap_u = wrap;
         texture.wrap_v = wrap;
         self.scene.textures.push(texture);
         let id = (self.scene.textures.len() - 1) as TextureId;
-        self.textures.insert((path.clone(), srgb), id);
-        self.add_source(&path);
+        self.textures.insert((path, srgb), id);
         Ok(id)
     }
-}
-
-/// Decodes an image file to a linear RGBA texture.
-fn decode_texture(path: &std::path::Path, srgb: bool) -> Result<crate::scene::Texture> {
-    use crate::load::model::texture::{load_texture_file, ColorSpace};
-    load_texture_file(path, if srgb { ColorSpace::Srgb } else { ColorSpace::Linear })
 }

@@ -38,6 +38,7 @@ mod material;
 mod object;
 mod schema;
 
+use crate::load::access::Files;
 use crate::load::Loaded;
 use crate::scene::{MaterialId, Scene, TextureId};
 use crate::settings::{RenderSettings, Value};
@@ -50,9 +51,9 @@ use std::path::{Path, PathBuf};
 ///
 /// # Errors
 /// When the file cannot be read, or as [`parse`].
-pub(crate) fn load(path: &Path) -> Result<Loaded> {
+pub(crate) fn load(path: &Path, files: Files) -> Result<Loaded> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    parse(&text, path)
+    parse(&text, path, files)
 }
 
 /// Loads a scene from the text of a scene file. `path` names the file in error messages,
@@ -66,13 +67,13 @@ pub(crate) fn load(path: &Path) -> Result<Loaded> {
 /// fields, wrong types, and semantic errors (unknown material, missing file, bad shape
 /// parameters, degenerate cameras or transforms); finally [`Scene::validate`]'s errors,
 /// wrapped with the file.
-pub(crate) fn parse(text: &str, path: &Path) -> Result<Loaded> {
+pub(crate) fn parse(text: &str, path: &Path, files: Files) -> Result<Loaded> {
     if text.trim().is_empty() {
         return Err(Error::parse(FileLoc::file(path), "the file is empty (a scene needs a [[camera]] and objects)"));
     }
     let ctx = Ctx::new(Some(text), path);
     let doc: schema::SceneDoc = toml::from_str(text).map_err(|e| ctx.toml_error(&e))?;
-    build(&ctx, doc)
+    build(&ctx, doc, files)
 }
 
 /// Loads a scene from any serde source with the scene file's structure (a table built in
@@ -82,7 +83,7 @@ pub(crate) fn parse(text: &str, path: &Path) -> Result<Loaded> {
 ///
 /// # Errors
 /// As [`parse`].
-pub(crate) fn from_deserializer<'de, D: serde::Deserializer<'de>>(d: D, base: &Path) -> Result<Loaded>
+pub(crate) fn from_deserializer<'de, D: serde::Deserializer<'de>>(d: D, base: &Path, files: Files) -> Result<Loaded>
 where
     D::Error: std::fmt::Display,
 {
@@ -90,17 +91,17 @@ where
     let ctx = Ctx::new(None, &name);
     let doc: schema::SceneDoc =
         serde::Deserialize::deserialize(d).map_err(|e| Error::parse(FileLoc::file(&name), e.to_string()))?;
-    build(&ctx, doc)
+    build(&ctx, doc, files)
 }
 
-fn build(ctx: &Ctx, doc: schema::SceneDoc) -> Result<Loaded> {
+fn build(ctx: &Ctx, doc: schema::SceneDoc, files: Files) -> Result<Loaded> {
     let mut settings = RenderSettings::default();
     for (key, value) in &doc.render {
         let fail = |e: String| Error::parse(ctx.render_key_loc(key), e);
         let value = Value::from_toml(value).map_err(fail)?;
         settings.set(key, value).map_err(|e| fail(e.to_string()))?;
     }
-    let mut b = Builder::new(ctx);
+    let mut b = Builder::new(ctx, files);
     if let Some(bg) = doc.background {
         let bg = crate::math::Vec3::from(bg.0);
         if !bg.is_finite() || bg.min_element() < 0.0 {
@@ -113,24 +114,21 @@ fn build(ctx: &Ctx, doc: schema::SceneDoc) -> Result<Loaded> {
     b.lights(&doc.light)?;
     b.objects(&doc.object)?;
 
-    let Builder { scene, sources, warnings, .. } = b;
+    let Builder { scene, files, .. } = b;
     scene.validate().map_err(|e| Error::parse(FileLoc::file(ctx.path), e.to_string()))?;
-    Ok(Loaded { scene, settings, sources, warnings })
+    Ok(Loaded { scene, settings, sources: files.sources, warnings: files.warnings })
 }
 
-/// The text being parsed (if the scene came from text), for turning byte offsets into lines
-/// and relative paths into paths.
+/// The text being parsed (if the scene came from text), for turning byte offsets into lines.
 pub(crate) struct Ctx<'a> {
     path: &'a Path,
     /// The text; `None` for scenes from other sources, whose errors have no line.
     text: Option<&'a str>,
-    base: PathBuf,
 }
 
 impl<'a> Ctx<'a> {
     fn new(text: Option<&'a str>, path: &'a Path) -> Self {
-        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Self { path, text, base }
+        Self { path, text }
     }
 
     /// The 1-based line of a byte offset (1 without text).
@@ -185,6 +183,12 @@ impl<'a> Ctx<'a> {
     /// An error about `key` (or the whole table when `None`) of the table at `span`, which
     /// messages call `label` (e.g. `object 'ball'`).
     fn error(&self, span: &Range<usize>, key: Option<&str>, label: &str, message: impl Into<String>) -> Error {
+        Error::parse(self.loc(span, key, label), message)
+    }
+
+    /// Where `key` (or the whole table when `None`) of the table at `span` is: its line and
+    /// field.
+    fn loc(&self, span: &Range<usize>, key: Option<&str>, label: &str) -> FileLoc {
         let field = match (label.is_empty(), key) {
             (true, Some(k)) => Some(k.to_string()),
             (false, Some(k)) => Some(format!("{label}.{k}")),
@@ -192,7 +196,7 @@ impl<'a> Ctx<'a> {
             (true, None) => None,
         };
         let line = self.text.map(|_| self.key_line(span, key));
-        Error::parse(FileLoc { path: self.path.to_path_buf(), line, field }, message)
+        FileLoc { path: self.path.to_path_buf(), line, field }
     }
 
     /// A toml/serde error with the line of its span and, when it can be told, the field.
@@ -213,11 +217,6 @@ impl<'a> Ctx<'a> {
         let key = head[..eq].rsplit(['{', ',']).next()?.trim().trim_matches('"');
         (!key.is_empty() && !key.contains(char::is_whitespace)).then(|| key.to_string())
     }
-
-    /// A file reference resolved against the scene file's folder.
-    fn resolve(&self, reference: &str) -> PathBuf {
-        self.base.join(reference)
-    }
 }
 
 /// The field named by serde's "unknown field `x`" message.
@@ -230,9 +229,8 @@ fn unknown_field(message: &str) -> Option<String> {
 pub(crate) struct Builder<'a> {
     ctx: &'a Ctx<'a>,
     scene: Scene,
-    sources: Vec<PathBuf>,
-    /// Warnings of the model files placed by the scene.
-    warnings: Vec<String>,
+    /// The load's file access: every file read, the warnings, the decoded textures.
+    files: Files,
     /// Material ids by name, with the line that defined them.
     materials: HashMap<String, (MaterialId, Option<usize>)>,
     /// The built-in material for objects that name none, once it is needed.
@@ -244,12 +242,11 @@ pub(crate) struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    fn new(ctx: &'a Ctx<'a>) -> Self {
+    fn new(ctx: &'a Ctx<'a>, files: Files) -> Self {
         Self {
             ctx,
             scene: Scene::default(),
-            sources: vec![ctx.path.to_path_buf()],
-            warnings: Vec::new(),
+            files,
             materials: HashMap::new(),
             default_material: None,
             textures: HashMap::new(),
@@ -257,26 +254,11 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Records a file that was read.
-    fn add_source(&mut self, path: &Path) {
-        if !self.sources.iter().any(|p| p == path) {
-            self.sources.push(path.to_path_buf());
-        }
-    }
-
-    /// Resolves a file reference and checks that the file exists.
-    fn existing_file(&self, span: &Range<usize>, key: &str, label: &str, reference: &str) -> Result<PathBuf> {
-        let path = self.ctx.resolve(reference);
-        if path.is_file() {
-            Ok(path)
-        } else {
-            Err(self.ctx.error(
-                span,
-                Some(key),
-                label,
-                format!("file '{reference}' not found (looked for {})", path.display()),
-            ))
-        }
+    /// Resolves a file reference by the access rules ([`Files::resolve`]): relative to the
+    /// scene file, confined to the scene's folder, a regular file.
+    fn existing_file(&mut self, span: &Range<usize>, key: &str, label: &str, reference: &str) -> Result<PathBuf> {
+        let at = self.ctx.loc(span, Some(key), label);
+        self.files.resolve(&at, reference)
     }
 }
 

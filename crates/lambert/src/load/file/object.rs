@@ -281,14 +281,10 @@ impl Builder<'_> {
         let model = match self.models.get(&path) {
             Some(m) => m.clone(),
             None => {
-                let file = crate::load::model::load_model_file(&path)
+                let scene = crate::load::model::load_in(&path, &mut self.files)
                     .map_err(|e| ctx.error(span, Some("mesh"), label, format!("cannot load '{reference}': {e}")))?;
-                self.models.insert(path.clone(), file.scene.clone());
-                for s in &file.sources {
-                    self.add_source(s);
-                }
-                self.warnings.extend(file.warnings);
-                file.scene
+                self.models.insert(path.clone(), scene.clone());
+                scene
             }
         };
         let range = self.scene.append(model, world);

@@ -38,15 +38,16 @@
 //! Errors name the file and the line (invalid JSON) or the JSON path (validation, missing
 //! buffer or image files, primitives without positions).
 
-use super::texture::{texels_from_u16, texels_from_u8, ColorSpace};
+use super::gltf_data::{self, Images};
+use super::texture::ColorSpace;
 use crate::camera::{Camera, Projection};
 use crate::geometry::Mesh;
-use crate::image::Image;
-use crate::math::{Mat4, Transform, Vec2, Vec3, Vec4};
+use crate::load::access::Files;
+use crate::math::{Mat4, Transform, Vec2, Vec3};
 use crate::scene::{Attenuation, Geometry, Light, Material, MaterialId, MeshId, Scene, Texture, TextureId, WrapMode};
 use crate::{Error, FileLoc, Result};
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The far plane of a camera with an infinite `zfar`, as a multiple of its near plane: 10⁵
 /// keeps about 7 bits of a 24-bit depth buffer's precision at the far end.
@@ -60,29 +61,6 @@ const MAX_NODE_DEPTH: usize = 1024;
 /// link (40 links: 2⁴⁰ placements, a "billion laughs" of instancing); the expansion is
 /// counted before anything is built.
 pub const MAX_NODE_PLACEMENTS: u64 = 1 << 22;
-
-/// Decodes percent-escapes of a relative URI; `None` if the result is not UTF-8.
-fn percent_decode(uri: &str) -> Option<String> {
-    let b = uri.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' && i + 2 < b.len() + 1 {
-            if let Some(v) = std::str::from_utf8(&b[i + 1..(i + 3).min(b.len())])
-                .ok()
-                .filter(|h| h.len() == 2)
-                .and_then(|h| u8::from_str_radix(h, 16).ok())
-            {
-                out.push(v);
-                i += 3;
-                continue;
-            }
-        }
-        out.push(b[i]);
-        i += 1;
-    }
-    String::from_utf8(out).ok()
-}
 
 fn map_gltf_error(path: &Path, e: gltf::Error) -> Error {
     match e {
@@ -103,41 +81,6 @@ fn map_gltf_error(path: &Path, e: gltf::Error) -> Error {
     }
 }
 
-/// Checks that every external buffer and image file exists, so the error names it.
-fn check_uris(path: &Path, doc: &gltf::Document, base: &Path, sources: &mut Vec<PathBuf>) -> Result<()> {
-    let mut check = |field: String, uri: &str| -> Result<()> {
-        if uri.starts_with("data:") {
-            return Ok(());
-        }
-        let rel = if let Some(p) = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:")) {
-            p.to_string()
-        } else if uri.contains(':') {
-            return Err(Error::parse(FileLoc::field(path, field), format!("unsupported URI scheme in '{uri}'")));
-        } else {
-            percent_decode(uri).ok_or_else(|| {
-                Error::parse(FileLoc::field(path, field.clone()), format!("URI '{uri}' is not valid UTF-8"))
-            })?
-        };
-        let file = base.join(rel);
-        if !file.is_file() {
-            return Err(Error::parse(FileLoc::field(path, field), format!("file '{}' not found", file.display())));
-        }
-        sources.push(file);
-        Ok(())
-    };
-    for b in doc.buffers() {
-        if let gltf::buffer::Source::Uri(uri) = b.source() {
-            check(format!("buffers[{}].uri", b.index()), uri)?;
-        }
-    }
-    for im in doc.images() {
-        if let gltf::image::Source::Uri { uri, .. } = im.source() {
-            check(format!("images[{}].uri", im.index()), uri)?;
-        }
-    }
-    Ok(())
-}
-
 fn wrap(mode: gltf::texture::WrappingMode) -> WrapMode {
     match mode {
         gltf::texture::WrappingMode::Repeat => WrapMode::Repeat,
@@ -146,34 +89,12 @@ fn wrap(mode: gltf::texture::WrappingMode) -> WrapMode {
     }
 }
 
-/// Texels of a decoded glTF image.
-fn image_texels(data: &gltf::image::Data, space: ColorSpace) -> Vec<Vec4> {
-    use gltf::image::Format as F;
-    let u16s = || data.pixels.chunks_exact(2).map(|c| u16::from_ne_bytes([c[0], c[1]])).collect::<Vec<_>>();
-    let f32s = || data.pixels.chunks_exact(4).map(|c| f32::from_ne_bytes([c[0], c[1], c[2], c[3]]));
-    match data.format {
-        F::R8 => texels_from_u8(&data.pixels, 1, space),
-        F::R8G8 => texels_from_u8(&data.pixels, 2, space),
-        F::R8G8B8 => texels_from_u8(&data.pixels, 3, space),
-        F::R8G8B8A8 => texels_from_u8(&data.pixels, 4, space),
-        F::R16 => texels_from_u16(&u16s(), 1, space),
-        F::R16G16 => texels_from_u16(&u16s(), 2, space),
-        F::R16G16B16 => texels_from_u16(&u16s(), 3, space),
-        F::R16G16B16A16 => texels_from_u16(&u16s(), 4, space),
-        F::R32G32B32FLOAT => {
-            f32s().collect::<Vec<_>>().chunks_exact(3).map(|p| Vec4::new(p[0], p[1], p[2], 1.0)).collect()
-        }
-        F::R32G32B32A32FLOAT => f32s().collect::<Vec<_>>().chunks_exact(4).map(Vec4::from_slice).collect(),
-    }
-}
-
 struct Ctx<'a> {
     path: &'a Path,
+    files: &'a mut Files,
     buffers: Vec<gltf::buffer::Data>,
-    /// Per glTF image, its decoded data (images with the same source share one decode).
-    images: Vec<std::sync::Arc<gltf::image::Data>>,
-    /// Per glTF image, the first image with the same source.
-    image_source: Vec<usize>,
+    /// The file's images, decoded once per source.
+    images: Images,
     /// Scene textures by (image source, colour space, wrap modes): textures that differ only
     /// in their glTF index share one decoded image.
     textures: HashMap<(usize, ColorSpace, WrapMode, WrapMode), TextureId>,
@@ -185,16 +106,15 @@ impl<'a> Ctx<'a> {
     fn texture(&mut self, scene: &mut Scene, t: &gltf::Texture, space: ColorSpace) -> Result<TextureId> {
         let sampler = t.sampler();
         let (wrap_u, wrap_v) = (wrap(sampler.wrap_s()), wrap(sampler.wrap_t()));
-        let key = (self.image_source[t.source().index()], space, wrap_u, wrap_v);
+        let key = (self.images.source[t.source().index()], space, wrap_u, wrap_v);
         self.used.insert(t.index());
         if let Some(&id) = self.textures.get(&key) {
             return Ok(id);
         }
-        let data = &self.images[t.source().index()];
         let field = format!("textures[{}]", t.index());
-        crate::image::check_size(data.width, data.height)
-            .map_err(|e| Error::parse(FileLoc::field(self.path, field.clone()), e.to_string()))?;
-        let image = Image::from_vec(data.width, data.height, image_texels(data, space))
+        let image = self
+            .images
+            .texels(t.source().index(), space, self.files)
             .map_err(|e| Error::parse(FileLoc::field(self.path, field), e.to_string()))?;
         let name = t
             .name()
@@ -208,14 +128,14 @@ impl<'a> Ctx<'a> {
     }
 
     /// Mean of channel `c` of a texture's image (for metallic/roughness estimates).
-    fn mean_channel(&self, t: &gltf::Texture, c: usize) -> f32 {
-        let data = &self.images[t.source().index()];
-        let texels = image_texels(data, ColorSpace::Linear);
+    fn mean_channel(&mut self, t: &gltf::Texture, c: usize) -> Result<f32> {
+        let texels = self.images.texels(t.source().index(), ColorSpace::Linear, self.files)?;
+        let texels = texels.pixels();
         if texels.is_empty() {
-            return 1.0;
+            return Ok(1.0);
         }
         let sum: f64 = texels.iter().map(|p| p[c] as f64).sum();
-        (sum / texels.len() as f64) as f32
+        Ok((sum / texels.len() as f64) as f32)
     }
 
     fn material(&mut self, scene: &mut Scene, m: &gltf::Material) -> Result<Material> {
@@ -226,8 +146,8 @@ impl<'a> Ctx<'a> {
         let (mut metallic, mut roughness) = (pbr.metallic_factor(), pbr.roughness_factor());
         if let Some(info) = pbr.metallic_roughness_texture() {
             // glTF: roughness in G, metalness in B.
-            roughness *= self.mean_channel(&info.texture(), 1);
-            metallic *= self.mean_channel(&info.texture(), 2);
+            roughness *= self.mean_channel(&info.texture(), 1)?;
+            metallic *= self.mean_channel(&info.texture(), 2)?;
         }
         let (metallic, roughness) = (metallic.clamp(0.0, 1.0), roughness.clamp(0.0, 1.0));
         let alpha = (roughness * roughness).max(1e-4);
@@ -378,63 +298,6 @@ fn count_placements(doc: &gltf::Document, roots: &[gltf::Node]) -> u64 {
     roots.iter().fold(0u64, |total, r| total.saturating_add(bounded(r, &mut memo, 0)))
 }
 
-/// Every buffer's data, each error naming the buffer.
-fn import_buffers(
-    path: &Path,
-    doc: &gltf::Document,
-    base: &Path,
-    mut blob: Option<Vec<u8>>,
-) -> Result<Vec<gltf::buffer::Data>> {
-    doc.buffers()
-        .map(|b| {
-            let field = || FileLoc::field(path, format!("buffers[{}]", b.index()));
-            let data = gltf::buffer::Data::from_source_and_blob(b.source(), Some(base), &mut blob)
-                .map_err(|e| Error::parse(field(), format!("cannot read the buffer: {e}")))?;
-            if data.len() < b.length() {
-                return Err(Error::parse(
-                    field(),
-                    format!("holds {} bytes, fewer than its byteLength {}", data.len(), b.length()),
-                ));
-            }
-            Ok(data)
-        })
-        .collect()
-}
-
-/// Every image decoded, each error naming the image; images with the same source (URI or
-/// buffer view) are decoded once. Also returns, per image, the first image with its source.
-#[allow(clippy::type_complexity, reason = "a private helper's two parallel lists")]
-fn import_images(
-    path: &Path,
-    doc: &gltf::Document,
-    base: &Path,
-    buffers: &[gltf::buffer::Data],
-) -> Result<(Vec<std::sync::Arc<gltf::image::Data>>, Vec<usize>)> {
-    let mut first: HashMap<String, usize> = HashMap::new();
-    let (mut images, mut source) = (Vec::new(), Vec::new());
-    for im in doc.images() {
-        let key = match im.source() {
-            gltf::image::Source::Uri { uri, .. } => format!("uri {uri}"),
-            gltf::image::Source::View { view, .. } => format!("view {}", view.index()),
-        };
-        if let Some(&k) = first.get(&key) {
-            images.push(std::sync::Arc::clone(&images[k]));
-            source.push(k);
-            continue;
-        }
-        let data = gltf::image::Data::from_source(im.source(), Some(base), buffers).map_err(|e| {
-            Error::parse(
-                FileLoc::field(path, format!("images[{}]", im.index())),
-                format!("cannot decode the image: {e}"),
-            )
-        })?;
-        first.insert(key, im.index());
-        images.push(std::sync::Arc::new(data));
-        source.push(im.index());
-    }
-    Ok((images, source))
-}
-
 /// Checks what the `gltf` crate's validation and readers index or assert without checking
 /// (it panics on these): every accessor a primitive names exists, every buffer view an
 /// accessor names exists and its stride is not smaller than the accessor's element. A file
@@ -479,24 +342,17 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
-/// Parses a glTF or GLB file's bytes. External files are resolved next to `path` and
-/// appended to `sources`.
+/// Parses a glTF or GLB file's bytes. External files are resolved next to `path`, through
+/// `files` (the access rules, which also record them).
 ///
 /// # Errors
 /// See the module docs.
-pub(crate) fn parse(
-    path: &Path,
-    bytes: &[u8],
-    sources: &mut Vec<PathBuf>,
-    warnings: &mut Vec<String>,
-) -> Result<Scene> {
+pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scene> {
     precheck(path, bytes)?;
     let gltf::Gltf { document: doc, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| map_gltf_error(path, e))?;
-    let base = path.parent().unwrap_or(Path::new("."));
-    check_uris(path, &doc, base, sources)?;
-    let buffers = import_buffers(path, &doc, base, blob)?;
-    let (images, image_source) = import_images(path, &doc, base, &buffers)?;
-    let mut ctx = Ctx { path, buffers, images, image_source, textures: HashMap::new(), used: Default::default() };
+    let buffers = gltf_data::buffers(path, &doc, blob, files)?;
+    let images = Images::decode(path, &doc, &buffers, files)?;
+    let mut ctx = Ctx { path, files, buffers, images, textures: HashMap::new(), used: Default::default() };
     let mut scene = Scene::default();
 
     // Materials, in file order, then any textures no material slot uses.
@@ -567,7 +423,7 @@ pub(crate) fn parse(
             // (infinite or huge values, a projective matrix) is worth a word.
             let hidden = world.is_finite() && world.determinant() == 0.0;
             if !hidden {
-                warnings.push(format!(
+                files.warnings.push(format!(
                     "{}: nodes[{}]: its world matrix is not finite or not invertible; the node and its \
                      children are skipped",
                     path.display(),
@@ -605,7 +461,7 @@ pub(crate) fn parse(
             use gltf::khr_lights_punctual::Kind;
             // Out-of-range values are clamped, with a warning (the scene file refuses them).
             let at = format!("{}: light {}", path.display(), light.index());
-            let mut warn = |w: String| warnings.push(format!("{at}: {w}"));
+            let mut warn = |w: String| files.warnings.push(format!("{at}: {w}"));
             let given = Vec3::from(light.color());
             let color = if given.is_finite() { given.max(Vec3::ZERO) } else { Vec3::ONE };
             if color != given {
@@ -667,19 +523,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn percent_decoding() {
-        assert_eq!(percent_decode("a%20b.bin").as_deref(), Some("a b.bin"));
-        assert_eq!(percent_decode("100%").as_deref(), Some("100%"));
-        assert_eq!(percent_decode("%FF"), None);
-    }
-
-    #[test]
     fn invalid_json_names_the_line() {
         let e = parse(
             Path::new("bad.gltf"),
             b"{\n \"asset\": {\"version\": \"2.0\"},\n  oops\n}",
-            &mut Vec::new(),
-            &mut Vec::new(),
+            &mut Files::new(Path::new("bad.gltf"), &Default::default()).unwrap(),
         )
         .unwrap_err()
         .to_string();
@@ -699,7 +547,8 @@ mod tests {
             "bufferViews":[{{"buffer":0,"byteLength":48}}],
             "buffers":[{{"byteLength":48,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#
         );
-        let s = parse(Path::new("strip.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap();
+        let mut files = Files::new(Path::new("strip.gltf"), &Default::default()).unwrap();
+        let s = parse(Path::new("strip.gltf"), json.as_bytes(), &mut files).unwrap();
         assert_eq!(s.meshes[0].indices, vec![[0, 1, 2], [1, 3, 2]]);
         // Both triangles face +z.
         assert!(s.meshes[0].normals.as_ref().unwrap().iter().all(|n| n.z > 0.99));

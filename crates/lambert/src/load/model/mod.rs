@@ -7,10 +7,12 @@
 //! is returned; zero-area triangles are kept.
 
 pub(crate) mod gltf;
+mod gltf_data;
 pub(crate) mod obj;
 pub(crate) mod ply;
 pub(crate) mod texture;
 
+use super::access::{Files, LoadOptions};
 use super::format::Format;
 use crate::scene::Scene;
 use crate::{Error, FileLoc, Result};
@@ -81,11 +83,28 @@ pub struct ModelFile {
     pub warnings: Vec<String>,
 }
 
-/// [`load_model`], with the files read and the warnings.
+/// [`load_model`], with the files read and the warnings. Files the model names are read
+/// only from its own folder and below (see [`crate::load::access`]).
 ///
 /// # Errors
 /// As [`load_model`].
 pub fn load_model_file(path: &Path) -> Result<ModelFile> {
+    load_model_file_with(path, &LoadOptions::default())
+}
+
+/// [`load_model_file`] with options: folders besides the model's own that it may name.
+///
+/// # Errors
+/// As [`load_model`]; [`Error::InvalidParameter`] when an allowed folder does not exist.
+pub fn load_model_file_with(path: &Path, options: &LoadOptions) -> Result<ModelFile> {
+    let mut files = Files::new(path, options)?;
+    let scene = load_in(path, &mut files)?;
+    Ok(ModelFile { scene, sources: files.sources, warnings: files.warnings })
+}
+
+/// Loads a model file within a load's [`Files`] (the top-level file's, for a model placed
+/// by a scene file).
+pub(crate) fn load_in(path: &Path, files: &mut Files) -> Result<Scene> {
     let format = Format::from_path(path)?;
     if format == Format::SceneFile {
         return Err(Error::UnsupportedFormat {
@@ -94,22 +113,21 @@ pub fn load_model_file(path: &Path) -> Result<ModelFile> {
         });
     }
     let mut bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    files.add_source(path);
     if format == Format::PlyGz {
         bytes = inflate(path, &bytes, max_inflated_bytes())?;
     }
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(Error::parse(FileLoc::file(path), "the file is empty"));
     }
-    let mut sources = vec![path.to_path_buf()];
-    let mut warnings = Vec::new();
     let scene = match format {
-        Format::Obj => obj::parse(path, &String::from_utf8_lossy(&bytes), &mut sources, &mut warnings)?,
-        Format::Gltf => parse_gltf_guarded(path, &bytes, &mut sources, &mut warnings)?,
+        Format::Obj => obj::parse(path, &String::from_utf8_lossy(&bytes), files)?,
+        Format::Gltf => parse_gltf_guarded(path, &bytes, files)?,
         Format::Ply | Format::PlyGz => ply::parse(path, &bytes)?,
         Format::SceneFile => unreachable!("refused above"),
     };
     scene.validate()?;
-    Ok(ModelFile { scene, sources, warnings })
+    Ok(scene)
 }
 
 /// [`gltf::parse`] behind a last-resort guard: the `gltf` crate trusts parts of its input
@@ -117,14 +135,8 @@ pub fn load_model_file(path: &Path) -> Result<ModelFile> {
 /// inside it becomes an error naming the file. This is a backstop, not the fix: the checks
 /// that matter are made before the crate sees the data, and every panic found is a bug to fix
 /// there (the panic message still goes to standard error through the default hook).
-fn parse_gltf_guarded(
-    path: &Path,
-    bytes: &[u8],
-    sources: &mut Vec<PathBuf>,
-    warnings: &mut Vec<String>,
-) -> Result<Scene> {
-    let guarded =
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| gltf::parse(path, bytes, sources, warnings)));
+fn parse_gltf_guarded(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scene> {
+    let guarded = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| gltf::parse(path, bytes, files)));
     guarded.unwrap_or_else(|panic| {
         let what = panic
             .downcast_ref::<&str>()

@@ -27,8 +27,9 @@
 //! file without any `mtllib` may still say `usemtl name`: those faces get a default material
 //! of that name. Faces outside any `usemtl` get [`Material::default`].
 
-use super::texture::{load_texture_file, ColorSpace};
+use super::texture::{self, ColorSpace};
 use crate::geometry::Mesh;
+use crate::load::access::Files;
 use crate::math::{Transform, Vec2, Vec3};
 use crate::scene::{Geometry, Material, MaterialId, Scene, TextureId, TextureSlot, WrapMode};
 use crate::{Error, FileLoc, Result};
@@ -110,12 +111,12 @@ struct Parser<'a> {
     warnings: Vec<String>,
 }
 
-/// Parses an OBJ file's text, loading its material libraries and textures relative to it.
-/// Every file read is appended to `sources`.
+/// Parses an OBJ file's text, loading its material libraries and textures relative to it
+/// through `files` (which records them and applies the access rules).
 ///
 /// # Errors
 /// See the module docs; each error names the file and line.
-pub(crate) fn parse(path: &Path, text: &str, sources: &mut Vec<PathBuf>, warnings: &mut Vec<String>) -> Result<Scene> {
+pub(crate) fn parse(path: &Path, text: &str, files: &mut Files) -> Result<Scene> {
     let mut scene = Scene::default();
     let mut p = Parser {
         path,
@@ -136,9 +137,9 @@ pub(crate) fn parse(path: &Path, text: &str, sources: &mut Vec<PathBuf>, warning
         warnings: Vec::new(),
     };
     for (i, line) in text.lines().enumerate() {
-        p.line(i + 1, line, &mut scene, sources)?;
+        p.line(i + 1, line, &mut scene, files)?;
     }
-    warnings.append(&mut p.warnings);
+    files.warnings.append(&mut p.warnings);
     p.finish(scene)
 }
 
@@ -155,7 +156,7 @@ impl<'a> Parser<'a> {
         Error::parse(FileLoc::line(self.path, line), msg)
     }
 
-    fn line(&mut self, n: usize, line: &str, scene: &mut Scene, sources: &mut Vec<PathBuf>) -> Result<()> {
+    fn line(&mut self, n: usize, line: &str, scene: &mut Scene, files: &mut Files) -> Result<()> {
         let line = match line.find('#') {
             Some(i) => &line[..i],
             None => line,
@@ -244,27 +245,16 @@ impl<'a> Parser<'a> {
                 if rest.is_empty() {
                     return Err(self.err(n, "'mtllib' without a file name"));
                 }
-                let dir = self.path.parent().unwrap_or(Path::new(""));
-                let whole = dir.join(rest.replace('\\', "/"));
-                let files: Vec<PathBuf> = if whole.is_file() || !rest.contains(char::is_whitespace) {
-                    vec![whole]
-                } else {
-                    rest.split_ascii_whitespace().map(|f| dir.join(f.replace('\\', "/"))).collect()
+                // One library whose name has spaces, or several names.
+                let at = FileLoc::line(self.path, n);
+                let files_named: Vec<PathBuf> = match files.resolve(&at, rest) {
+                    Ok(f) => vec![f],
+                    Err(e) if !rest.contains(char::is_whitespace) => return Err(e),
+                    Err(_) => rest.split_ascii_whitespace().map(|f| files.resolve(&at, f)).collect::<Result<_>>()?,
                 };
-                for f in files {
-                    // Only regular files: a FIFO or `/dev/stdin` would block, `/dev/zero` would
-                    // never end.
-                    if f.exists() && !f.is_file() {
-                        return Err(self.err(n, format!("material library '{}' is not a regular file", f.display())));
-                    }
-                    let text = match std::fs::read(&f) {
-                        Ok(b) => String::from_utf8_lossy(&b).into_owned(),
-                        Err(e) => {
-                            return Err(self.err(n, format!("cannot read material library '{}': {e}", f.display())))
-                        }
-                    };
-                    sources.push(f.clone());
-                    self.mtl(&f, &text, scene, sources)?;
+                for f in files_named {
+                    let text = String::from_utf8_lossy(&files.read(&f)?).into_owned();
+                    self.mtl(&f, &text, scene, files)?;
                     self.loaded_mtl = true;
                 }
             }
@@ -366,7 +356,7 @@ impl<'a> Parser<'a> {
         args: &str,
         space: ColorSpace,
         scene: &mut Scene,
-        sources: &mut Vec<PathBuf>,
+        files: &mut Files,
     ) -> Result<TextureSlot> {
         // Skip the options before the file name.
         let tokens: Vec<&str> = args.split_ascii_whitespace().collect();
@@ -395,20 +385,13 @@ impl<'a> Parser<'a> {
         if k >= tokens.len() {
             return Err(Error::parse(FileLoc::line(mtl, n), "texture statement without a file name"));
         }
-        let file = tokens[k..].join(" ").replace('\\', "/");
-        let full = mtl.parent().unwrap_or(Path::new("")).join(&file);
+        let file = tokens[k..].join(" ");
+        let full = files.resolve(&FileLoc::line(mtl, n), &file)?;
         let key = (full.clone(), space, clamp);
         if let Some(&id) = self.textures.get(&key) {
             return Ok(TextureSlot { texture: id });
         }
-        if !full.is_file() {
-            return Err(Error::parse(
-                FileLoc::line(mtl, n),
-                format!("texture file '{}' not found (referenced by {})", full.display(), self.path.display()),
-            ));
-        }
-        let mut t = load_texture_file(&full, space)?;
-        sources.push(full);
+        let mut t = texture::texture(&full, files.texture(&full, space)?);
         if clamp {
             t.wrap_u = WrapMode::Clamp;
             t.wrap_v = WrapMode::Clamp;
@@ -419,7 +402,7 @@ impl<'a> Parser<'a> {
         Ok(TextureSlot { texture: id })
     }
 
-    fn mtl(&mut self, mtl: &Path, text: &str, scene: &mut Scene, sources: &mut Vec<PathBuf>) -> Result<()> {
+    fn mtl(&mut self, mtl: &Path, text: &str, scene: &mut Scene, files: &mut Files) -> Result<()> {
         let err = |n: usize, msg: String| Error::parse(FileLoc::line(mtl, n), msg);
         let mut current: Option<(Material, bool)> = None; // (material, ambient given)
         let mut finished: Vec<Material> = Vec::new();
@@ -519,7 +502,7 @@ impl<'a> Parser<'a> {
                         "map_Kd" | "map_Ks" | "map_Ke" => ColorSpace::Srgb,
                         _ => ColorSpace::Linear,
                     };
-                    let slot = Some(self.texture(mtl, n, rest, space, scene, sources)?);
+                    let slot = Some(self.texture(mtl, n, rest, space, scene, files)?);
                     match keyword {
                         "map_Kd" => m.textures.diffuse = slot,
                         "map_Ks" => m.textures.specular = slot,
@@ -591,9 +574,10 @@ impl<'a> Parser<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::load::LoadOptions;
 
     fn load(text: &str) -> Result<Scene> {
-        parse(Path::new("t.obj"), text, &mut Vec::new(), &mut Vec::new())
+        parse(Path::new("t.obj"), text, &mut Files::new(Path::new("t.obj"), &Default::default()).unwrap())
     }
 
     #[test]
@@ -643,13 +627,19 @@ mod tests {
             ("v 1 2 3\nv 1 2 3\nf 1 2\n", ":3", "at least 3"),
             ("v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1/1 2 3\n", ":4", "out of range"),
             ("v 1 2 3\nmtllib nothere.mtl\n", ":2", "nothere.mtl"),
-            ("v 1 2 3\nmtllib /dev/zero\n", ":2", "not a regular file"),
-            ("v 1 2 3\nmtllib /dev/stdin\n", ":2", "not a regular file"),
+            ("v 1 2 3\nmtllib /dev/zero\n", ":2", "outside the scene's folder"),
+            ("v 1 2 3\nmtllib ../../../../../../../../etc/passwd\n", ":2", "outside the scene's folder"),
             ("# only a comment\n", "t.obj", "no faces"),
         ];
         for (text, place, what) in cases {
             let e = load(text).unwrap_err().to_string();
             assert!(e.contains("t.obj") && e.contains(place) && e.contains(what), "{text:?}: {e}");
+        }
+        // Allowed, devices and FIFOs are still refused: they would block or never end.
+        let mut files = Files::new(Path::new("t.obj"), &LoadOptions { allow_paths: vec!["/dev".into()] }).unwrap();
+        for device in ["/dev/zero", "/dev/stdin"] {
+            let e = parse(Path::new("t.obj"), &format!("v 1 2 3\nmtllib {device}\n"), &mut files).unwrap_err();
+            assert!(e.to_string().contains("t.obj:2") && e.to_string().contains("not a regular file"), "{e}");
         }
     }
 }

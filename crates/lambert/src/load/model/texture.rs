@@ -76,8 +76,38 @@ pub(crate) fn texels_from_u16(data: &[u16], channels: usize, space: ColorSpace) 
     }
 }
 
-/// A texture from a decoded image; `path` names it in errors and becomes its name.
-pub(crate) fn texture_from_image(path: &Path, img: image::DynamicImage, space: ColorSpace) -> Result<Texture> {
+/// Decodes a texture image (PNG, JPEG or Radiance HDR, told by its content). The header's
+/// size is checked against the image limits ([`crate::image::check_size`]: 32768 a side, 2²⁶
+/// texels) before any pixel is decoded, and the decoder may allocate at most what such an
+/// image needs, so a small file claiming a huge image costs nothing.
+///
+/// # Errors
+/// [`Error::Image`] naming `path` when the data is not an image, its size is out of range,
+/// or it is truncated or corrupt.
+pub(crate) fn decode(path: &Path, bytes: &[u8]) -> Result<image::DynamicImage> {
+    let fail = |message: String| Error::Image { path: path.into(), message };
+    let reader = || {
+        image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| fail(format!("cannot read texture: {e}")))
+    };
+    let (w, h) = reader()?.into_dimensions().map_err(|e| fail(format!("cannot decode texture: {e}")))?;
+    crate::image::check_size(w, h).map_err(|e| fail(format!("texture of {w}×{h} texels: {e}")))?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(w);
+    limits.max_image_height = Some(h);
+    // Four channels of 32-bit float per texel, plus the decoder's working rows.
+    limits.max_alloc = Some(w as u64 * h as u64 * 16 + (64 << 20));
+    let mut r = reader()?;
+    r.limits(limits);
+    r.decode().map_err(|e| fail(format!("cannot decode texture: {e}")))
+}
+
+/// The linear RGBA texels of a decoded image; `path` names it in errors.
+///
+/// # Errors
+/// [`Error::Image`] when the image is larger than the image limits.
+pub(crate) fn texels(path: &Path, img: &image::DynamicImage, space: ColorSpace) -> Result<Image<Vec4>> {
     use image::DynamicImage as D;
     let (w, h) = (img.width(), img.height());
     crate::image::check_size(w, h).map_err(|e| Error::Image { path: path.into(), message: e.to_string() })?;
@@ -93,23 +123,17 @@ pub(crate) fn texture_from_image(path: &Path, img: image::DynamicImage, space: C
         // Float images (Radiance HDR) hold linear values already.
         other => other.to_rgba32f().pixels().map(|p| Vec4::from_array(p.0)).collect(),
     };
-    Ok(Texture {
-        name: path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
-        image: Image::from_vec(w, h, texels)?,
-        wrap_u: WrapMode::Repeat,
-        wrap_v: WrapMode::Repeat,
-    })
+    Image::from_vec(w, h, texels)
 }
 
-/// Reads and decodes a texture image file.
-///
-/// # Errors
-/// [`Error::Io`] when the file cannot be read, [`Error::Image`] when it cannot be decoded.
-pub(crate) fn load_texture_file(path: &Path, space: ColorSpace) -> Result<Texture> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let img = image::load_from_memory(&bytes)
-        .map_err(|e| Error::Image { path: path.into(), message: format!("cannot decode texture: {e}") })?;
-    texture_from_image(path, img, space)
+/// A texture named after its file, repeating in u and v.
+pub(crate) fn texture(path: &Path, image: std::sync::Arc<Image<Vec4>>) -> Texture {
+    Texture {
+        name: path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        image,
+        wrap_u: WrapMode::Repeat,
+        wrap_v: WrapMode::Repeat,
+    }
 }
 
 #[cfg(test)]
@@ -127,14 +151,45 @@ mod tests {
     }
 
     #[test]
-    fn undecodable_files_name_the_file() {
-        let dir = std::env::temp_dir().join(format!("lambert-tex-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let p = dir.join("garbage.png");
-        std::fs::write(&p, b"not a png").unwrap();
-        let e = load_texture_file(&p, ColorSpace::Srgb).unwrap_err().to_string();
+    fn undecodable_and_oversized_images_name_the_file() {
+        let p = Path::new("garbage.png");
+        let e = decode(p, b"not a png").unwrap_err().to_string();
         assert!(e.contains("garbage.png"), "{e}");
-        let e = load_texture_file(&dir.join("absent.png"), ColorSpace::Srgb).unwrap_err().to_string();
-        assert!(e.contains("absent.png"), "{e}");
+        // A 57-byte PNG claiming 40000 × 40000 texels (25 GB of float RGBA) is refused from
+        // its header, before anything is allocated.
+        let e = decode(Path::new("huge.png"), &png_header(40_000, 40_000)).unwrap_err().to_string();
+        assert!(e.contains("huge.png") && e.contains("40000×40000") && e.contains("exceeds"), "{e}");
+        let e = decode(Path::new("wide.png"), &png_header(1 << 20, 1)).unwrap_err().to_string();
+        assert!(e.contains("exceeds the limit"), "{e}");
+        // A header within the limits whose data is missing is a decode error, not a panic.
+        let e = decode(Path::new("cut.png"), &png_header(64, 64)).unwrap_err().to_string();
+        assert!(e.contains("cut.png"), "{e}");
+    }
+
+    /// A PNG signature, an IHDR chunk (8-bit RGBA), an IDAT chunk holding only a zlib header,
+    /// and IEND: the header of an image whose pixels are missing.
+    fn png_header(w: u32, h: u32) -> Vec<u8> {
+        fn crc32(data: &[u8]) -> u32 {
+            let mut c = !0u32;
+            for &b in data {
+                c ^= b as u32;
+                for _ in 0..8 {
+                    c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+                }
+            }
+            !c
+        }
+        let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+        for (kind, body) in [
+            (&b"IHDR"[..], [&w.to_be_bytes()[..], &h.to_be_bytes(), &[8, 6, 0, 0, 0]].concat()),
+            (b"IDAT", vec![0x78, 0x9c]),
+            (b"IEND", vec![]),
+        ] {
+            out.extend((body.len() as u32).to_be_bytes());
+            let chunk = [kind, &body].concat();
+            out.extend(&chunk);
+            out.extend(crc32(&chunk).to_be_bytes());
+        }
+        out
     }
 }
