@@ -52,7 +52,17 @@ use std::path::{Path, PathBuf};
 /// # Errors
 /// When the file cannot be read, or as [`parse`].
 pub(crate) fn load(path: &Path, files: Files) -> Result<Loaded> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = at - bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+        Error::parse(
+            FileLoc::line(path, line),
+            format!("byte {:#04x} at column {column} is not UTF-8 text (scene files are UTF-8)", bytes[at]),
+        )
+    })?;
     parse(&text, path, files)
 }
 

@@ -298,11 +298,80 @@ fn count_placements(doc: &gltf::Document, roots: &[gltf::Node]) -> u64 {
     roots.iter().fold(0u64, |total, r| total.saturating_add(bounded(r, &mut memo, 0)))
 }
 
+/// The most elements an accessor without a buffer view may have (its elements are zeros, or a
+/// sparse accessor's substitutes, and are not in the file): 2²⁶, about 800 MB of positions.
+/// Accessors with a buffer view are bounded by the file itself.
+pub const MAX_DATALESS_ACCESSOR_ELEMENTS: u64 = 1 << 26;
+
+/// The JSON of a glTF or GLB file, after checking a GLB container's header and chunks (the
+/// `gltf` crate's message for every container fault is "could not completely read the
+/// object").
+fn json_of<'b>(path: &Path, bytes: &'b [u8]) -> Result<&'b [u8]> {
+    if !bytes.starts_with(b"glTF") {
+        return Ok(bytes);
+    }
+    let err = |what: String| Error::parse(FileLoc::file(path), format!("invalid GLB container: {what}"));
+    let word = |at: usize| bytes.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+    let (Some(version), Some(length)) = (word(4), word(8)) else {
+        return Err(err(format!("the 12-byte header is cut short ({} bytes)", bytes.len())));
+    };
+    if version != 2 {
+        return Err(err(format!("GLB version {version}; Lambert reads glTF 2.0 (GLB version 2)")));
+    }
+    if length as usize != bytes.len() {
+        return Err(err(format!(
+            "the header gives the file's length as {length} bytes, but it has {} (truncated or padded?)",
+            bytes.len()
+        )));
+    }
+    let (Some(json_len), Some(kind)) = (word(12), word(16)) else {
+        return Err(err("no chunk follows the header".into()));
+    };
+    if kind != 0x4E4F_534A {
+        return Err(err(format!("the first chunk is of type {kind:#010x}, not JSON")));
+    }
+    let end = 20usize.saturating_add(json_len as usize);
+    if end > bytes.len() {
+        return Err(err(format!(
+            "the JSON chunk declares {json_len} bytes, but only {} follow (truncated?)",
+            bytes.len() - 20
+        )));
+    }
+    if let (Some(bin_len), Some(_)) = (word(end), word(end + 4)) {
+        let remaining = bytes.len() - end - 8;
+        if bin_len as usize > remaining {
+            return Err(err(format!(
+                "the binary chunk declares {bin_len} bytes, but only {remaining} follow (truncated?)"
+            )));
+        }
+    }
+    Ok(&bytes[20..end])
+}
+
+/// Checks the `asset.version` (glTF 1.0 files have another structure, which the 2.0 reader
+/// reports as a type error deep inside).
+fn check_version(path: &Path, json: &[u8]) -> Result<()> {
+    let Ok(v) = gltf::json::deserialize::from_slice::<gltf::json::Value>(json) else { return Ok(()) };
+    let version = v.get("asset").and_then(|a| a.get("version")).and_then(|v| v.as_str());
+    match version {
+        Some(ver) if !ver.starts_with("2.") => Err(Error::parse(
+            FileLoc::field(path, "asset.version"),
+            format!(
+                "glTF {ver} is not supported: Lambert reads glTF 2.0 (convert the file, e.g. with Blender or \
+                 gltf-pipeline)"
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Checks what the `gltf` crate's validation and readers index or assert without checking
 /// (it panics on these): every accessor a primitive names exists, every buffer view an
 /// accessor names exists and its stride is not smaller than the accessor's element. A file
 /// whose JSON does not even parse is left to the real parse, which reports it with its line.
 fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
+    let json = json_of(path, bytes)?;
+    check_version(path, json)?;
     let Ok(g) = gltf::Gltf::from_slice_without_validation(bytes) else { return Ok(()) };
     let root = g.document.as_json();
     let err = |field: String, what: String| Error::parse(FileLoc::field(path, field), what);
@@ -318,24 +387,90 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
             }
         }
     }
+    let buffer_length = |b: usize| root.buffers.get(b).map(|b| b.byte_length.0);
+    for (vi, v) in root.buffer_views.iter().enumerate() {
+        let end = v.byte_offset.map_or(0, |o| o.0).saturating_add(v.byte_length.0);
+        match buffer_length(v.buffer.value()) {
+            None => {
+                return Err(err(
+                    format!("bufferViews[{vi}]"),
+                    format!("names buffer {}, but the file has {}", v.buffer.value(), root.buffers.len()),
+                ))
+            }
+            Some(len) if end > len => {
+                return Err(err(
+                    format!("bufferViews[{vi}]"),
+                    format!("ends at byte {end}, past its buffer's byteLength {len}"),
+                ))
+            }
+            Some(_) => {}
+        }
+    }
     for (ai, a) in root.accessors.iter().enumerate() {
-        let Some(v) = &a.buffer_view else { continue };
-        let Some(view) = root.buffer_views.get(v.value()) else {
-            return Err(err(
-                format!("accessors[{ai}]"),
-                format!("names buffer view {}, but the file has {views}", v.value()),
-            ));
-        };
+        let field = || format!("accessors[{ai}]");
         let (gltf::json::validation::Checked::Valid(ct), gltf::json::validation::Checked::Valid(ty)) =
             (&a.component_type, &a.type_)
         else {
             continue; // invalid types are reported by the validation
         };
-        let element = ct.0.size() * ty.multiplicity();
-        if let Some(stride) = view.byte_stride.filter(|s| s.0 < element) {
+        let element = (ct.0.size() * ty.multiplicity()) as u64;
+        let count = a.count.0;
+        if let Some(s) = &a.sparse {
+            if s.count.0 > count {
+                return Err(err(field(), format!("has {} sparse elements but only {count} elements", s.count.0)));
+            }
+            for (what, view, offset, size) in [
+                ("indices", s.indices.buffer_view.value(), s.indices.byte_offset.0, 4u64),
+                ("values", s.values.buffer_view.value(), s.values.byte_offset.0, element),
+            ] {
+                let len = root.buffer_views.get(view).map(|v| v.byte_length.0).ok_or_else(|| {
+                    err(field(), format!("sparse {what} name buffer view {view}, but the file has {views}"))
+                })?;
+                // Indices may be 1, 2 or 4 bytes; 1 byte each is the least they can take.
+                let least = if what == "indices" { 1 } else { size };
+                if offset.saturating_add(s.count.0.saturating_mul(least)) > len {
+                    return Err(err(
+                        field(),
+                        format!("{} sparse {what} do not fit in buffer view {view} ({len} bytes)", s.count.0),
+                    ));
+                }
+            }
+        }
+        let Some(v) = &a.buffer_view else {
+            if count > MAX_DATALESS_ACCESSOR_ELEMENTS {
+                return Err(err(
+                    field(),
+                    format!(
+                        "has {count} elements and no buffer view (so none of them is in the file); the limit is \
+                         {MAX_DATALESS_ACCESSOR_ELEMENTS}"
+                    ),
+                ));
+            }
+            continue;
+        };
+        let Some(view) = root.buffer_views.get(v.value()) else {
+            return Err(err(field(), format!("names buffer view {}, but the file has {views}", v.value())));
+        };
+        if let Some(stride) = view.byte_stride.filter(|s| (s.0 as u64) < element) {
             return Err(err(
                 format!("bufferViews[{}]", v.value()),
                 format!("byteStride {} is smaller than accessor {ai}'s {element}-byte elements", stride.0),
+            ));
+        }
+        // The spec: offset + stride × (count − 1) + element ≤ the view's length.
+        let stride = view.byte_stride.map_or(element, |s| s.0 as u64);
+        let need = a.byte_offset.map_or(0, |o| o.0).saturating_add(match count {
+            0 => 0,
+            n => stride.saturating_mul(n - 1).saturating_add(element),
+        });
+        if need > view.byte_length.0 {
+            return Err(err(
+                field(),
+                format!(
+                    "{count} elements of {element} bytes need {need} bytes of buffer view {}, which has {}",
+                    v.value(),
+                    view.byte_length.0
+                ),
             ));
         }
     }
@@ -369,9 +504,15 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
 
     // Meshes: (mesh id, material id) per triangle primitive.
     let mut mesh_parts: Vec<Vec<(MeshId, MaterialId)>> = Vec::new();
+    let mut skipped: Vec<String> = Vec::new(); // points and lines primitives
     for mesh in doc.meshes() {
         let mut parts = Vec::new();
         for p in mesh.primitives() {
+            use gltf::mesh::Mode;
+            if matches!(p.mode(), Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
+                skipped.push(format!("meshes[{}].primitives[{}] ({:?})", mesh.index(), p.index(), p.mode()));
+                continue;
+            }
             if let Some(m) = ctx.primitive(&mesh, &p)? {
                 let material = match p.material().index() {
                     Some(i) => i as MaterialId,
@@ -381,6 +522,17 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
             }
         }
         mesh_parts.push(parts);
+    }
+    if !skipped.is_empty() {
+        let what = format!(
+            "{} primitive(s) of points or lines, which Lambert does not draw (it renders surfaces): {}",
+            skipped.len(),
+            skipped.iter().take(4).cloned().collect::<Vec<_>>().join(", ")
+        );
+        if scene.meshes.is_empty() {
+            return Err(Error::parse(FileLoc::file(path), format!("nothing to render: the file has only {what}")));
+        }
+        ctx.files.warnings.push(format!("{}: skipped {what}", path.display()));
     }
 
     // The node hierarchy, flattened.
@@ -417,7 +569,23 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
                 "node hierarchy is too deep (a cycle?)",
             ));
         }
-        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        let mut local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        let last_row = local.row(3);
+        if last_row.is_finite() && last_row != crate::math::Vec4::W {
+            // glTF node matrices are affine (the spec: decomposable into T·R·S). A projective
+            // last row is dropped, as Blender's importer does, with a word.
+            files.warnings.push(format!(
+                "{}: nodes[{}]: its matrix is projective (last row {last_row}, not [0, 0, 0, 1]); glTF node \
+                 matrices are affine, so the last row is taken as [0, 0, 0, 1]",
+                path.display(),
+                node.index()
+            ));
+            local.x_axis.w = 0.0;
+            local.y_axis.w = 0.0;
+            local.z_axis.w = 0.0;
+            local.w_axis.w = 1.0;
+        }
+        let world = parent * local;
         let Some(world_from_node) = Transform::from_matrix(world) else {
             // Scale 0 (a zero determinant) is the usual way to hide a node; anything else
             // (infinite or huge values, a projective matrix) is worth a word.

@@ -101,7 +101,7 @@ pub(super) fn buffers(
             if data.len() < b.length() {
                 return Err(fail(format!("holds {} bytes, fewer than its byteLength {}", data.len(), b.length())));
             }
-            while data.len() % 4 != 0 {
+            while !data.len().is_multiple_of(4) {
                 data.push(0);
             }
             Ok(gltf::buffer::Data(data))

@@ -272,8 +272,17 @@ impl<'a> Parser<'a> {
             return Err(self.err(n, format!("face {what} index 0 is invalid (OBJ indices start at 1)")));
         }
         if resolved < 0 || resolved >= count as i64 {
-            return Err(self
-                .err(n, format!("face {what} index {i} out of range: {count} {what}s are defined before this line")));
+            let (keyword, plural) = match what {
+                "vertex" => ("v", "vertices"),
+                "texture coordinate" => ("vt", "texture coordinates"),
+                _ => ("vn", "normals"),
+            };
+            return Err(self.err(
+                n,
+                format!(
+                    "face {what} index {i} out of range: {count} {plural} ('{keyword}' lines) come before this line"
+                ),
+            ));
         }
         Ok(resolved as u32)
     }

@@ -397,11 +397,16 @@ fn check_counts(path: &Path, header: &Header, body_len: usize) -> Result<()> {
 
 fn read_body(path: &Path, header: &Header, body_len: usize, mut rows: impl Rows) -> Result<Scene> {
     check_counts(path, header, body_len)?;
-    let vertex_el = header
-        .elements
-        .iter()
-        .find(|e| e.name == "vertex")
-        .ok_or_else(|| Error::parse(FileLoc::file(path), "the header declares no 'vertex' element".to_string()))?;
+    let vertex_el = header.elements.iter().find(|e| e.name == "vertex").ok_or_else(|| {
+        let names: Vec<&str> = header.elements.iter().map(|e| e.name.as_str()).collect();
+        let hint = names
+            .iter()
+            .map(|n| crate::names::did_you_mean(n, ["vertex"]))
+            .find(|h| !h.is_empty())
+            .map(|h| format!(" (it declares '{}'{h})", names.join("', '")))
+            .unwrap_or_default();
+        Error::parse(FileLoc::file(path), format!("the header declares no 'vertex' element{hint}"))
+    })?;
     let roles = VertexRoles::new(vertex_el);
     for (axis, p) in ["x", "y", "z"].iter().zip(roles.pos) {
         if p.is_none() {
@@ -554,6 +559,18 @@ fn read_body(path: &Path, header: &Header, body_len: usize, mut rows: impl Rows)
             "data after the last element: the header's element counts are smaller than the body".to_string(),
         ));
     }
+    if mesh.indices.is_empty() && !mesh.positions.is_empty() {
+        let face = header.elements.iter().find(|e| e.name == "face");
+        return Err(Error::parse(
+            face.map_or_else(|| FileLoc::file(path), |f| FileLoc::line(path, f.line)),
+            format!(
+                "a point cloud ({} {}, no faces): Lambert renders surfaces; mesh the points first \
+                 (e.g. Poisson surface reconstruction in MeshLab or Open3D)",
+                mesh.positions.len(),
+                if mesh.positions.len() == 1 { "vertex" } else { "vertices" }
+            ),
+        ));
+    }
     mesh.normals = normals;
     mesh.colors = colors;
     mesh.uvs = uvs;
@@ -673,8 +690,9 @@ mod tests {
                      property float z\nelement junk 18446744073709551615\nend_header\n"
             .to_vec();
         f.extend([0u8; 12]);
-        let s = parse(p(), &f).unwrap();
-        assert_eq!(s.meshes[0].positions.len(), 1);
+        // (It reads to its one vertex, a point cloud: the error says so.)
+        let e = parse(p(), &f).unwrap_err().to_string();
+        assert!(e.contains("a point cloud (1 vertex, no faces)"), "{e}");
         // A vertex count far beyond the body: refused before reading.
         let f = b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n\
                   property float y\nproperty float z\nend_header\n\0\0\0\0";
