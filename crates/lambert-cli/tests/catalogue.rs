@@ -180,6 +180,25 @@ fn cases() -> Vec<Case> {
     );
     bomb.env = vec![("LAMBERT_MAX_INFLATED_MIB", "1")];
     c.push(bomb);
+    let mut k = case(
+        "limit-image-pixels-lowered",
+        "a 16 × 12 render with `LAMBERT_MAX_IMAGE_PIXELS=100`",
+        vec![("s.toml", sphere_scene(""))],
+        E(&["192 pixels exceeds the limit of 100", "LAMBERT_MAX_IMAGE_PIXELS"]),
+    );
+    k.env = vec![("LAMBERT_MAX_IMAGE_PIXELS", "100")];
+    c.push(k);
+    let mut k = case(
+        "limit-gltf-placements-lowered",
+        "two placements with `LAMBERT_MAX_GLTF_PLACEMENTS=1`",
+        vec![(
+            "m.gltf",
+            gltf(None, None, None, Some(r#""nodes":[{"mesh":0},{"mesh":0}],"scenes":[{"nodes":[0,1]}]"#), ""),
+        )],
+        E(&["m.gltf", "2 placements", "LAMBERT_MAX_GLTF_PLACEMENTS"]),
+    );
+    k.env = vec![("LAMBERT_MAX_GLTF_PLACEMENTS", "1")];
+    c.push(k);
     c.push(case("ply-gz-ok", "a valid `.ply.gz`", vec![("m.ply.gz", gz(format!("{PLY_HEAD}element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").as_bytes()))], R(&[])));
     // ---- glTF and GLB
     let float_indices = r#"[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},{"bufferView":0,"componentType":5126,"count":3,"type":"SCALAR"}]"#;
@@ -372,7 +391,10 @@ fn run(c: &Case) -> Option<String> {
         .args(&args)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
-        .env_remove("LAMBERT_MAX_INFLATED_MIB");
+        .env_remove("LAMBERT_MAX_INFLATED_MIB")
+        .env_remove("LAMBERT_MAX_IMAGE_PIXELS")
+        .env_remove("LAMBERT_MAX_GLTF_PLACEMENTS")
+        .env_remove("LAMBERT_MAX_GLTF_DATALESS_ELEMENTS");
     for (k, v) in &c.env {
         cmd.env(k, v);
     }

@@ -38,12 +38,12 @@ pub struct Image<T> {
     data: Vec<T>,
 }
 
-/// The most pixels an image may have (2^26, e.g. 8192 × 8192): the film of such an image
-/// takes 0.8 GB of float RGB, and up to about 5 GB more with every AOV.
-pub const MAX_PIXELS: u64 = 1 << 26;
+/// The most pixels an image may have by default (2^26, e.g. 8192 × 8192); the limit in force
+/// is [`crate::limits::IMAGE_PIXELS`], which `LAMBERT_MAX_IMAGE_PIXELS` overrides.
+pub const MAX_PIXELS: u64 = crate::limits::IMAGE_PIXELS.default;
 
 /// Checks an image size: non-zero, at most [`MAX_DIMENSION`] on each side and at most
-/// [`MAX_PIXELS`] in all.
+/// [`crate::limits::IMAGE_PIXELS`] in all.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] naming `width` or `height`.
@@ -57,10 +57,11 @@ pub fn check_size(width: u32, height: u32) -> Result<()> {
         }
     }
     let pixels = width as u64 * height as u64;
-    if pixels > MAX_PIXELS {
+    let limit = crate::limits::IMAGE_PIXELS;
+    if pixels > limit.get() {
         return Err(Error::invalid(
             "width × height",
-            format!("{width}×{height} = {pixels} pixels exceeds the limit of {MAX_PIXELS}"),
+            format!("{width}×{height} = {pixels} pixels exceeds the limit of {} ({})", limit.get(), limit.hint()),
         ));
     }
     Ok(())

@@ -56,12 +56,6 @@ pub const INFINITE_FAR_RATIO: f32 = 1e5;
 /// Deepest node nesting accepted (guards against cyclic hierarchies in invalid files).
 const MAX_NODE_DEPTH: usize = 1024;
 
-/// The most node placements a file may expand to. Nodes shared by several parents are placed
-/// once per path from a root, so a chain of nodes each naming the next twice doubles at each
-/// link (40 links: 2⁴⁰ placements, a "billion laughs" of instancing); the expansion is
-/// counted before anything is built.
-pub const MAX_NODE_PLACEMENTS: u64 = 1 << 22;
-
 fn map_gltf_error(path: &Path, e: gltf::Error) -> Error {
     match e {
         gltf::Error::Deserialize(e) => {
@@ -298,11 +292,6 @@ fn count_placements(doc: &gltf::Document, roots: &[gltf::Node]) -> u64 {
     roots.iter().fold(0u64, |total, r| total.saturating_add(bounded(r, &mut memo, 0)))
 }
 
-/// The most elements an accessor without a buffer view may have (its elements are zeros, or a
-/// sparse accessor's substitutes, and are not in the file): 2²⁶, about 800 MB of positions.
-/// Accessors with a buffer view are bounded by the file itself.
-pub const MAX_DATALESS_ACCESSOR_ELEMENTS: u64 = 1 << 26;
-
 /// The JSON of a glTF or GLB file, after checking a GLB container's header and chunks (the
 /// `gltf` crate's message for every container fault is "could not completely read the
 /// object").
@@ -437,12 +426,15 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
             }
         }
         let Some(v) = &a.buffer_view else {
-            if count > MAX_DATALESS_ACCESSOR_ELEMENTS {
+            let limit = crate::limits::GLTF_DATALESS_ELEMENTS;
+            if count > limit.get() {
                 return Err(err(
                     field(),
                     format!(
                         "has {count} elements and no buffer view (so none of them is in the file); the limit is \
-                         {MAX_DATALESS_ACCESSOR_ELEMENTS}"
+                         {} ({})",
+                        limit.get(),
+                        limit.hint()
                     ),
                 ));
             }
@@ -551,13 +543,16 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
         ));
     }
     let placements = count_placements(&doc, &roots);
-    if placements > MAX_NODE_PLACEMENTS {
+    let limit = crate::limits::GLTF_NODE_PLACEMENTS;
+    if placements > limit.get() {
         return Err(Error::parse(
             FileLoc::field(path, "nodes"),
             format!(
                 "the node hierarchy expands to {} placements (nodes shared by many parents, or a cycle), \
-                 more than the {MAX_NODE_PLACEMENTS} Lambert builds",
-                if placements == u64::MAX { "unboundedly many".to_string() } else { placements.to_string() }
+                 more than the {} Lambert builds ({})",
+                if placements == u64::MAX { "unboundedly many".to_string() } else { placements.to_string() },
+                limit.get(),
+                limit.hint()
             ),
         ));
     }

@@ -19,13 +19,6 @@ use crate::{Error, FileLoc, Result};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// The largest size a compressed model may inflate to, unless [`MAX_INFLATED_ENV`] says
-/// otherwise: 1 GiB, about 30 million triangles of binary PLY.
-pub const MAX_INFLATED_MIB: u64 = 1024;
-
-/// The environment variable that overrides [`MAX_INFLATED_MIB`] (a number of MiB).
-pub const MAX_INFLATED_ENV: &str = "LAMBERT_MAX_INFLATED_MIB";
-
 /// Inflates gzip data, refusing to grow past `limit` bytes.
 fn inflate(path: &Path, compressed: &[u8], limit: u64) -> Result<Vec<u8>> {
     let mut out = Vec::new();
@@ -36,19 +29,14 @@ fn inflate(path: &Path, compressed: &[u8], limit: u64) -> Result<Vec<u8>> {
     if out.len() as u64 > limit {
         return Err(Error::parse(
             FileLoc::file(path),
-            format!(
-                "inflates to more than {} MiB (a gzip bomb?); set {MAX_INFLATED_ENV}=<MiB> to allow more",
-                limit >> 20
-            ),
+            format!("inflates to more than {} MiB (a gzip bomb?); {}", limit >> 20, crate::limits::INFLATED_MIB.hint()),
         ));
     }
     Ok(out)
 }
 
 fn max_inflated_bytes() -> u64 {
-    let mib =
-        std::env::var(MAX_INFLATED_ENV).ok().and_then(|v| v.trim().parse::<u64>().ok()).unwrap_or(MAX_INFLATED_MIB);
-    mib.saturating_mul(1 << 20)
+    crate::limits::INFLATED_MIB.get().saturating_mul(1 << 20)
 }
 
 /// Loads a model file (`.obj`, `.gltf`, `.glb`, `.ply`, `.ply.gz`): its meshes, materials,
@@ -222,9 +210,16 @@ mod tests {
         let gz = w.finish().unwrap();
         assert!(gz.len() < 64 << 10, "compresses well");
         let e = inflate(Path::new("bomb.ply.gz"), &gz, 2 << 20).unwrap_err().to_string();
-        assert!(e.contains("bomb.ply.gz") && e.contains("more than 2 MiB") && e.contains(MAX_INFLATED_ENV), "{e}");
+        assert!(
+            e.contains("bomb.ply.gz") && e.contains("more than 2 MiB") && e.contains(crate::limits::INFLATED_MIB.env),
+            "{e}"
+        );
         assert_eq!(inflate(Path::new("ok.ply.gz"), &gz, 3 << 20).unwrap().len(), 3 << 20);
-        assert_eq!(max_inflated_bytes() >> 20, MAX_INFLATED_MIB, "the default (no override in tests)");
+        assert_eq!(
+            max_inflated_bytes() >> 20,
+            crate::limits::INFLATED_MIB.default,
+            "the default (no override in tests)"
+        );
     }
 
     #[test]
