@@ -1,11 +1,12 @@
 //! Rasterizer integration tests against analytic answers: perspective-correct
-//! interpolation, clipping, each shading mode, each light type, determinism.
+//! interpolation, clipping, each shading mode, each light type (determinism for any thread
+//! count: tests/determinism.rs).
 
 mod common;
 use common::{ids, one_object_scene, pixel_ray, scalar, settings};
 
 use lambert::shading::{illuminate, NoOcclusion, SurfaceMaterial, SurfacePoint};
-use lambert::{Aov, DepthFormat, SamplePattern};
+use lambert::Aov;
 use lambert::{Attenuation, Geometry, Light, Material, Scene};
 use lambert::{Camera, Projection};
 use lambert::{Mesh, Shape};
@@ -318,69 +319,6 @@ fn lambert_sphere_matches_the_closed_form() {
         }
     }
     assert!(checked > 4000);
-}
-
-#[test]
-fn image_is_bit_identical_for_any_thread_count() {
-    let mut s = Scene::default();
-    let a = s.add_material(Material::plastic("a", Vec3::new(0.8, 0.2, 0.2), 0.5, 30.0));
-    let b = s.add_material(Material {
-        shading: Some(ShadingMode::Gouraud),
-        ..Material::diffuse("b", Vec3::new(0.2, 0.8, 0.2))
-    });
-    for i in 0..6 {
-        let c = Vec3::new(i as f32 * 0.4 - 1.0, 0.1 * i as f32, -(i as f32) * 0.3);
-        s.add_object(
-            format!("s{i}"),
-            Geometry::Shape(Shape::Sphere { center: c, radius: 0.6 }),
-            Transform::IDENTITY,
-            if i % 2 == 0 { a } else { b },
-        );
-    }
-    s.cameras.push(
-        Camera::look_at(
-            Vec3::new(0.0, 1.0, 4.0),
-            Vec3::ZERO,
-            Vec3::Y,
-            Projection::Perspective { vfov_deg: 50.0, near: 0.1, far: 20.0 },
-        )
-        .unwrap(),
-    );
-    s.lights = all_lights().into_iter().flatten().collect();
-    let base = {
-        let mut s = settings(150, 100);
-        s.sampling.spp = 4;
-        s.sampling.pattern = SamplePattern::Stratified;
-        s.raster.depth.format = DepthFormat::Fixed24;
-        s.film.aovs = vec![Aov::Depth, Aov::ObjectId];
-        s
-    };
-    let one = common::render(&s, &{
-        let mut s = base.clone();
-        s.threads = 1;
-        s
-    })
-    .unwrap();
-    let two = common::render(&s, &{
-        let mut s = base.clone();
-        s.threads = 2;
-        s
-    })
-    .unwrap();
-    let four = common::render(&s, &{
-        let mut s = base;
-        s.threads = 4;
-        s
-    })
-    .unwrap();
-    assert!(one
-        .color
-        .pixels()
-        .iter()
-        .zip(two.color.pixels())
-        .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)));
-    assert_eq!(one.color, four.color);
-    assert_eq!(one.aovs, two.aovs);
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Ray tracer integration tests: optics through real geometry, closed-form shading,
 //! agreement with the rasterizer (colour and AOVs), shadow acne and light leaks, mirrors,
-//! nested glass, determinism, bounding volumes and accelerators.
+//! nested glass, bounding volumes and accelerators (determinism: tests/determinism.rs).
 
 mod common;
 use common::{camera, ids, matte, mesh_object, rt, scalar, vector};
@@ -499,32 +499,6 @@ fn busy_scene() -> Scene {
         intensity: 0.8,
     });
     s
-}
-
-#[test]
-fn deterministic_for_any_thread_count() {
-    let s = busy_scene();
-    let settings = {
-        let mut s = rt(64, 48);
-        s.sampling.spp = 4;
-        s.film.aovs = vec![Aov::TraversalCost, Aov::Depth];
-        s
-    };
-    let one = common::render(&s, &{
-        let mut s = settings.clone();
-        s.threads = 1;
-        s
-    })
-    .unwrap();
-    let two = common::render(&s, &{
-        let mut s = settings;
-        s.threads = 2;
-        s
-    })
-    .unwrap();
-    assert!(one.color.pixels() == two.color.pixels(), "colour differs");
-    assert!(one.aovs == two.aovs, "AOVs differ");
-    assert!(scalar(&one, Aov::TraversalCost).pixels().iter().any(|c| *c > 0.0));
 }
 
 #[test]

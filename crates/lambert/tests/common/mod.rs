@@ -92,3 +92,157 @@ pub fn one_object_scene(mesh: Mesh, material: Material, camera: Camera, lights: 
     s.lights = lights;
     s
 }
+
+/// The grid that [`test_scene_at`] snaps its coordinates to: 1/128 is the f32 spacing
+/// between 2¹⁶ and 2¹⁷, so every coordinate of the scene (below 2¹⁵ in magnitude) plus an
+/// offset of 10⁵ is exactly representable, and the translated scene is the same geometry.
+pub const SNAP: f32 = 1.0 / 128.0;
+
+/// `v` rounded to the [`SNAP`] grid.
+pub fn snap(v: Vec3) -> Vec3 {
+    (v / SNAP).round() * SNAP
+}
+
+/// A mesh with its positions snapped to the [`SNAP`] grid and its normals recomputed.
+pub fn snapped(mut m: Mesh) -> Mesh {
+    for p in &mut m.positions {
+        *p = snap(*p);
+    }
+    m.compute_normals();
+    m
+}
+
+/// A scene that exercises what both renderers do, moved by `offset` (camera, lights and
+/// geometry alike): analytic spheres, a plane, a box, a quad floor and triangle meshes
+/// (a tessellated sphere with vertex colours, a cube rotated by its transform); flat,
+/// Gouraud and Phong materials; a mirror and a glass sphere; ambient, point, spot and
+/// directional lights (so shadows from a point and from a direction). Every coordinate is on
+/// the [`SNAP`] grid, so `test_scene_at(o)` for |o| ≤ 10⁵ is exactly `test_scene_at(0)` moved.
+/// Some objects carry the offset in their coordinates, the others in their transforms.
+/// Camera 0 has a 40° vertical field of view, camera 1 (for tall images) 80°.
+pub fn test_scene_at(offset: Vec3) -> Scene {
+    use lambert::{Attenuation, ShadingMode, Shape};
+    let mut s = Scene::default();
+    let at = |p: Vec3| snap(p) + offset;
+    let moved = |p: Vec3| Transform::translate(offset) * Transform::translate(snap(p));
+    let red = s.add_material(Material::plastic("red", Vec3::new(0.8, 0.2, 0.1), 0.5, 40.0));
+    let green = s.add_material(Material {
+        shading: Some(ShadingMode::Gouraud),
+        ..Material::plastic("green", Vec3::new(0.2, 0.7, 0.2), 0.3, 20.0)
+    });
+    let blue = s.add_material(Material {
+        shading: Some(ShadingMode::Flat),
+        ..Material::diffuse("blue", Vec3::new(0.2, 0.3, 0.8))
+    });
+    let grey = s.add_material(Material::diffuse("grey", Vec3::splat(0.6)));
+    let mirror =
+        s.add_material(Material { reflectivity: 0.7, ..Material::plastic("mirror", Vec3::splat(0.1), 0.6, 80.0) });
+    let glass = s.add_material(Material {
+        transparency: 0.9,
+        ior: 1.5,
+        ..Material::plastic("glass", Vec3::splat(0.02), 0.8, 200.0)
+    });
+    let wall = s.add_material(Material { double_sided: true, ..Material::diffuse("wall", Vec3::new(0.7, 0.6, 0.5)) });
+
+    // Analytic shapes, offset in their coordinates.
+    s.add_object(
+        "mirror ball",
+        lambert::Geometry::Shape(Shape::Sphere { center: at(Vec3::new(-1.5, 0.75, -0.5)), radius: 0.75 }),
+        Transform::IDENTITY,
+        mirror,
+    );
+    s.add_object(
+        "glass ball",
+        lambert::Geometry::Shape(Shape::Sphere { center: at(Vec3::new(0.75, 0.5, 1.25)), radius: 0.5 }),
+        Transform::IDENTITY,
+        glass,
+    );
+    s.add_object(
+        "red box",
+        lambert::Geometry::Shape(Shape::Cuboid {
+            min: at(Vec3::new(0.5, 0.0, -2.0)),
+            max: at(Vec3::new(1.5, 1.0, -1.0)),
+        }),
+        Transform::IDENTITY,
+        red,
+    );
+    s.add_object(
+        "back wall",
+        lambert::Geometry::Shape(Shape::Plane { point: at(Vec3::new(0.0, 0.0, -4.0)), normal: Vec3::Z, size: 16.0 }),
+        Transform::IDENTITY,
+        wall,
+    );
+    // Triangle meshes, offset by their transforms.
+    let floor = Shape::Quad {
+        corner: Vec3::new(-6.0, 0.0, 4.0),
+        edge_u: Vec3::new(12.0, 0.0, 0.0),
+        edge_v: Vec3::new(0.0, 0.0, -8.0),
+    };
+    mesh_object(&mut s, "floor", snapped(floor.tessellate()), moved(Vec3::ZERO), grey);
+    let mut ball = snapped(Shape::Sphere { center: Vec3::ZERO, radius: 0.625 }.tessellate());
+    ball.colors = Some(ball.positions.iter().map(|p| Vec3::splat(0.6) + *p * 0.6).collect());
+    mesh_object(&mut s, "coloured ball", ball, moved(Vec3::new(-0.25, 0.625, -0.25)), green);
+    let cube = snapped(Shape::Cuboid { min: Vec3::splat(-0.375), max: Vec3::splat(0.375) }.tessellate());
+    mesh_object(&mut s, "cube", cube, moved(Vec3::new(2.25, 0.375, 0.25)), blue);
+
+    s.lights = vec![
+        Light::Ambient { color: Vec3::ONE, intensity: 0.1 },
+        Light::Point {
+            position: at(Vec3::new(-2.0, 4.0, 3.0)),
+            color: Vec3::ONE,
+            intensity: 20.0,
+            attenuation: Attenuation::INVERSE_SQUARE,
+            range: f32::INFINITY,
+        },
+        Light::Directional { direction: Vec3::new(0.5, -1.0, -0.25).normalize(), color: Vec3::ONE, intensity: 0.5 },
+        Light::Spot {
+            position: at(Vec3::new(2.0, 3.0, 2.0)),
+            direction: Vec3::new(-0.5, -1.0, -0.5).normalize(),
+            inner_angle: 0.3,
+            outer_angle: 0.5,
+            color: Vec3::new(1.0, 0.9, 0.7),
+            intensity: 8.0,
+            attenuation: Attenuation::INVERSE_SQUARE,
+            range: f32::INFINITY,
+        },
+    ];
+    let (eye, look_at) = (at(Vec3::new(0.0, 2.0, 6.5)), at(Vec3::new(0.0, 0.5, 0.0)));
+    s.cameras.push(camera(eye, look_at));
+    // Camera 1: a wide view for tall images.
+    let wide = Projection::Perspective { vfov_deg: 80.0, near: 0.1, far: 100.0 };
+    s.cameras.push(Camera::look_at(eye, look_at, Vec3::Y, wide).unwrap());
+    s.background = Vec3::new(0.05, 0.05, 0.1);
+    s
+}
+
+/// Every AOV the film knows.
+pub fn all_aovs() -> Vec<Aov> {
+    Aov::ALL.to_vec()
+}
+
+/// Panics unless `a` and `b` have bit-identical colour and AOVs (the same AOVs, each
+/// channel's f32 bits equal); `what` names the comparison.
+pub fn assert_bit_identical(a: &Film, b: &Film, what: &str) {
+    let bits = |v: &Vec3| v.to_array().map(f32::to_bits);
+    assert_eq!((a.width(), a.height()), (b.width(), b.height()), "{what}: size");
+    if let Some(i) = a.color.pixels().iter().zip(b.color.pixels()).position(|(p, q)| bits(p) != bits(q)) {
+        panic!("{what}: colour differs at pixel {i}: {} vs {}", a.color.pixels()[i], b.color.pixels()[i]);
+    }
+    assert_eq!(a.aovs.len(), b.aovs.len(), "{what}: AOV count");
+    for ((aov, x), (aov_b, y)) in a.aovs.iter().zip(&b.aovs) {
+        assert_eq!(aov, aov_b, "{what}: AOV order");
+        let first_difference = match (x, y) {
+            (AovImage::Scalar(x), AovImage::Scalar(y)) => {
+                x.pixels().iter().zip(y.pixels()).position(|(p, q)| p.to_bits() != q.to_bits())
+            }
+            (AovImage::Vector(x), AovImage::Vector(y)) => {
+                x.pixels().iter().zip(y.pixels()).position(|(p, q)| bits(p) != bits(q))
+            }
+            (AovImage::Id(x), AovImage::Id(y)) => x.pixels().iter().zip(y.pixels()).position(|(p, q)| p != q),
+            _ => panic!("{what}: {aov:?} changed kind"),
+        };
+        if let Some(i) = first_difference {
+            panic!("{what}: {aov:?} differs at pixel {i}");
+        }
+    }
+}
