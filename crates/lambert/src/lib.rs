@@ -142,7 +142,8 @@ pub mod raycast {
 /// keys and the detector of views it cannot draw.
 pub mod visibility {
     pub use crate::raster::visibility::bsp::{
-        polygon_area, BspSettings, BspStats, BspTree, Fragment, PartitionChoice, MAX_CANDIDATES,
+        polygon_area, BspSettings, BspStats, BspTree, Fragment, FragmentLimit, PartitionChoice, DEFAULT_MAX_GROWTH,
+        MAX_CANDIDATES, MAX_GROWTH,
     };
     pub use crate::raster::visibility::bsp2d::{random_segments, read_segments, Bsp2dTree, Segment};
     pub use crate::raster::visibility::painter::{

@@ -25,7 +25,7 @@ pub struct Prepared {
     scene: Arc<Scene>,
     raster: OnceLock<Arc<RasterScene>>,
     trace: Mutex<Option<Built<(crate::trace::accel::AccelKind, crate::trace::bounds::BoundingVolumeKind), TraceScene>>>,
-    bsp: Mutex<Option<Built<BspSettings, SceneBsp>>>,
+    bsp: Mutex<Option<Built<(BspSettings, u32), SceneBsp>>>,
 }
 
 /// A structure built for a key of settings.
@@ -93,24 +93,35 @@ impl Prepared {
     }
 
     /// The BSP tree for `settings` over the rasterizer's meshes `raster` (from
-    /// [`Prepared::raster`]), built on first use (or when the settings changed).
-    pub(crate) fn bsp(&self, raster: &RasterScene, settings: &BspSettings, stats: &mut RenderStats) -> Arc<SceneBsp> {
+    /// [`Prepared::raster`]), built on first use (or when the settings or the growth limit
+    /// `max_growth` changed).
+    ///
+    /// # Errors
+    /// A tree that would hold more than `max_growth` fragments per triangle.
+    pub(crate) fn bsp(
+        &self,
+        raster: &RasterScene,
+        settings: &BspSettings,
+        max_growth: u32,
+        stats: &mut RenderStats,
+    ) -> Result<Arc<SceneBsp>> {
+        let key = (*settings, max_growth);
         let mut slot = self.bsp.lock().unwrap_or_else(|e| e.into_inner());
-        let built = match slot.as_ref().filter(|b| b.key == *settings) {
+        let built = match slot.as_ref().filter(|b| b.key == key) {
             Some(b) => {
                 stats.set(Stat::BspBuilds, 0.0);
                 stats.set(Stat::BspBuildMs, 0.0);
                 b.value.clone()
             }
             None => {
-                let tree = Arc::new(SceneBsp::build(raster, settings));
-                *slot = Some(Built { key: *settings, value: tree.clone() });
+                let tree = Arc::new(SceneBsp::build(raster, settings, max_growth)?);
+                *slot = Some(Built { key, value: tree.clone() });
                 stats.set(Stat::BspBuilds, 1.0);
                 stats.set(Stat::BspBuildMs, tree.build_ms);
                 tree
             }
         };
-        built
+        Ok(built)
     }
 
     /// The painter's-algorithm diagnosis of the view through `camera` at `aspect` (width

@@ -55,7 +55,7 @@ pub fn render_view(
             Renderer::Raster => {
                 let meshes = scene.raster(&mut stats);
                 let bsp = match &settings.raster.visibility {
-                    Visibility::Bsp(b) => Some(scene.bsp(&meshes, b, &mut stats)),
+                    Visibility::Bsp(b) => Some(scene.bsp(&meshes, b, settings.raster.bsp_max_growth, &mut stats)?),
                     Visibility::ZBuffer | Visibility::Painter(_) => None,
                 };
                 crate::raster::render(&meshes, &frame, &settings.raster, bsp.as_deref())?

@@ -1,7 +1,10 @@
 //! BSP trees (3D and 2D) and the painter's overlap detector: splits preserve area (length),
 //! the back-to-front order agrees with ray casts from many random viewpoints, splits grow
 //! near-linearly with least-crossing, the SVG is well-formed, and the detector finds cyclic
-//! overlap and interpenetration and nothing in a scene of separated convex objects.
+//! overlap and interpenetration and nothing in a scene of separated convex objects; the
+//! tree's growth on mutually crossing triangles stops at `bsp_max_growth`.
+
+mod common;
 
 use lambert::visibility::{
     detect_overlaps, detect_overlaps_for, polygon_area, random_segments, Bsp2dTree, BspSettings, BspTree, Fragment,
@@ -486,4 +489,65 @@ fn big_overlapping_triangles_are_each_paired_once_with_a_coarser_grid() {
     assert_eq!(r.pairs_tested, n * (n - 1) / 2, "{r}");
     assert!(r.is_orderable() && r.undecidable_pairs.is_empty(), "{r}");
     assert!(t0.elapsed().as_secs_f64() < 20.0, "took {:?}", t0.elapsed());
+}
+
+/// `n` large triangles through the origin with random orientations: every pair crosses, so
+/// each partition plane splits nearly every other triangle, at every level.
+fn crossing_triangles(n: usize, seed: u64) -> Vec<[Vec3; 3]> {
+    let mut rng = Rng::new(&[seed]);
+    let mut unit = || {
+        let v = Vec3::new(rng.next_f32() - 0.5, rng.next_f32() - 0.5, rng.next_f32() - 0.5);
+        v.normalize_or(Vec3::Z)
+    };
+    (0..n)
+        .map(|_| {
+            let (a, b) = (unit(), unit());
+            let c = -(a + b).normalize_or(Vec3::X);
+            [a * 4.0, b * 4.0, c * 4.0]
+        })
+        .collect()
+}
+
+#[test]
+fn fragment_growth_of_mutually_crossing_triangles_is_bounded() {
+    // Unbounded, 4,000 of these made about 4 million nodes (2.1 GB). Bounded, the build
+    // stops at 16 fragments per triangle.
+    let tris = crossing_triangles(4000, 3);
+    let e =
+        BspTree::build_bounded(&tris, &BspSettings::default(), lambert::visibility::DEFAULT_MAX_GROWTH).unwrap_err();
+    assert_eq!((e.triangles, e.limit), (4000, 64_000), "{e}");
+    // A small set of them fits a generous limit, and the tree is then the unbounded one.
+    let few = crossing_triangles(40, 3);
+    let bounded = BspTree::build_bounded(&few, &BspSettings::default(), 1000).unwrap();
+    let unbounded = BspTree::build(&few, &BspSettings::default());
+    assert_eq!(bounded.fragments(), unbounded.fragments());
+    assert!(bounded.stats().fragments > 2 * few.len(), "they do cross: {:?}", bounded.stats());
+    assert!(BspTree::build_bounded(&few, &BspSettings::default(), 1).is_err());
+
+    // Rendering them: an error naming the setting; the z-buffer renders them.
+    let mut mesh = lambert::Mesh {
+        name: "crossing".into(),
+        positions: tris.iter().flatten().copied().collect(),
+        indices: (0..tris.len() as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
+        ..Default::default()
+    };
+    mesh.compute_normals();
+    let material = lambert::Material::diffuse("m", Vec3::ONE);
+    let camera = lambert::Camera::look_at(
+        Vec3::new(0.0, 0.0, 12.0),
+        Vec3::ZERO,
+        Vec3::Y,
+        lambert::Projection::Perspective { vfov_deg: 45.0, near: 0.1, far: 100.0 },
+    )
+    .unwrap();
+    let light = lambert::Light::Directional { direction: -Vec3::Z, color: Vec3::ONE, intensity: 1.0 };
+    let scene = lambert::Prepared::new(common::one_object_scene(mesh, material, camera, vec![light])).unwrap();
+    let s = common::settings(32, 32).with("visibility", "bsp").unwrap();
+    let e = lambert::render(&scene, &s).unwrap_err().to_string();
+    assert!(e.contains("bsp_max_growth") && e.contains("4000 triangles") && e.contains("zbuffer"), "{e}");
+    let z = lambert::render(&scene, &s.clone().with("visibility", "zbuffer").unwrap()).unwrap();
+    assert!(z.color.pixels().iter().filter(|c| c.max_element() > 0.0).count() > 200);
+    // A raised limit is a new build (the failed one was not kept), which again stops.
+    let e = lambert::render(&scene, &s.with("bsp_max_growth", 20).unwrap()).unwrap_err().to_string();
+    assert!(e.contains("more than 80000 fragments"), "{e}");
 }

@@ -60,8 +60,8 @@ use visibility::Visibility;
 use zbuffer::DepthSettings;
 
 /// The rasterizer's settings (keys `cull_backfaces`, the z-buffer's, `visibility` and the
-/// visibility methods').
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// visibility methods', `bsp_max_growth`).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RasterSettings {
     /// Drop back-facing triangles (as OpenGL's `GL_CULL_FACE`).
     pub cull_backfaces: bool,
@@ -69,6 +69,22 @@ pub struct RasterSettings {
     pub depth: DepthSettings,
     /// The hidden-surface method.
     pub visibility: Visibility,
+    /// BSP visibility: the most fragments the tree may hold per usable input triangle
+    /// (default [`visibility::bsp::DEFAULT_MAX_GROWTH`]); a scene whose tree would grow
+    /// past it is an error naming this setting (key `bsp_max_growth`), never gigabytes of
+    /// splits.
+    pub bsp_max_growth: u32,
+}
+
+impl Default for RasterSettings {
+    fn default() -> Self {
+        Self {
+            cull_backfaces: false,
+            depth: DepthSettings::default(),
+            visibility: Visibility::default(),
+            bsp_max_growth: visibility::bsp::DEFAULT_MAX_GROWTH,
+        }
+    }
 }
 
 /// Renders one frame of a prepared scene; `bsp` is the scene's tree, required when the

@@ -39,12 +39,24 @@ pub struct SceneBsp {
 }
 
 impl SceneBsp {
-    /// Builds the tree with the settings' partition choice, candidates and seed.
-    pub(crate) fn build(prepared: &RasterScene, settings: &BspSettings) -> Self {
+    /// Builds the tree with the settings' partition choice, candidates and seed, holding at
+    /// most `max_growth` fragments per triangle.
+    ///
+    /// # Errors
+    /// A tree that would grow past the limit, naming `bsp_max_growth`.
+    pub(crate) fn build(prepared: &RasterScene, settings: &BspSettings, max_growth: u32) -> Result<Self> {
         let t0 = std::time::Instant::now();
         let (tris, sources) = world_triangles(prepared);
-        let tree = visibility::bsp::BspTree::build(&tris, settings);
-        Self { tree, sources, build_ms: t0.elapsed().as_secs_f64() * 1e3 }
+        let tree = visibility::bsp::BspTree::build_bounded(&tris, settings, max_growth).map_err(|e| {
+            Error::invalid(
+                "bsp_max_growth",
+                format!(
+                    "{e}; raise bsp_max_growth (at most {}) or use visibility = \"zbuffer\"",
+                    visibility::bsp::MAX_GROWTH
+                ),
+            )
+        })?;
+        Ok(Self { tree, sources, build_ms: t0.elapsed().as_secs_f64() * 1e3 })
     }
 }
 

@@ -6,7 +6,7 @@ use super::RenderSettings;
 use crate::film::Aov;
 use crate::image::tonemap::ToneMap;
 use crate::names::did_you_mean;
-use crate::raster::visibility::bsp::{PartitionChoice, MAX_CANDIDATES};
+use crate::raster::visibility::bsp::{PartitionChoice, MAX_CANDIDATES, MAX_GROWTH};
 use crate::raster::visibility::painter::PainterKey;
 use crate::raster::visibility::VisibilityKind;
 use crate::raster::zbuffer::DepthFormat;
@@ -259,6 +259,16 @@ pub const KEYS: &[Key] = &[
             Ok(())
         },
         get: |s| s.bsp().candidates.into(),
+    },
+    Key {
+        name: "bsp_max_growth",
+        values: int(1, MAX_GROWTH as i64),
+        help: "BSP tree: most fragments per triangle (splitting past it is an error naming this key)",
+        set: |s, v| {
+            s.raster.bsp_max_growth = to_u32(v.int(1, MAX_GROWTH as i64)?);
+            Ok(())
+        },
+        get: |s| s.raster.bsp_max_growth.into(),
     },
     Key {
         name: "exposure",

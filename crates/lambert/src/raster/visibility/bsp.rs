@@ -28,6 +28,16 @@
 //! splits stay near-linear in the triangle count (see the tests and the `visibility` bench).
 //! [`PartitionChoice::FirstPolygon`] takes the node's first polygon, the textbook baseline.
 //!
+//! ## Bounded growth
+//! Every split adds a fragment, and triangles that all cross one another split each other
+//! again at every level: 4,000 mutually crossing triangles made about 4 million nodes
+//! (2.1 GB) before the bound. [`BspTree::build_bounded`] stops as soon as the fragments
+//! (stored and still to place) exceed `max_growth` × the usable input triangles, and says
+//! so ([`FragmentLimit`]); the renderer's limit is the setting `bsp_max_growth`
+//! ([`DEFAULT_MAX_GROWTH`]). Closed meshes with the least-crossing choice need fewer than 3
+//! fragments per triangle (see the `bsp` tests), so the default only stops pathological
+//! inputs.
+//!
 //! ## Traversal
 //! [`BspTree::back_to_front`] is the notes' traversal: at each node, if the viewer is in front
 //! of the plane (n·eye + m > 0), draw the back subtree, then the node's polygons, then the
@@ -61,6 +71,39 @@ pub const BALANCE_WEIGHT: f32 = 0.125;
 /// estimate's relative error is about 1/√4096 ≈ 1.6 %, plenty to rank a handful of candidates,
 /// and it keeps the top levels of a 300k-triangle build from costing `candidates` full passes.
 pub const COUNT_SAMPLE: usize = 4096;
+
+/// The default of the setting `bsp_max_growth`: a BSP tree may hold at most this many
+/// fragments per usable input triangle. Least-crossing trees over closed meshes need fewer
+/// than 3 (the bunny, the icospheres of the `bsp` tests), first-polygon trees a few times
+/// that; 16 leaves a wide margin while bounding a hostile input's tree to about 16 × its
+/// triangles × ~250 bytes.
+pub const DEFAULT_MAX_GROWTH: u32 = 16;
+
+/// The most `bsp_max_growth` accepts (a limit of a million fragments per triangle is no
+/// limit in practice).
+pub const MAX_GROWTH: u32 = 1_000_000;
+
+/// Why [`BspTree::build_bounded`] stopped: the tree would hold more than `limit` fragments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FragmentLimit {
+    /// The usable (non-degenerate) input triangles.
+    pub triangles: usize,
+    /// The limit that was exceeded: `max_growth` × `triangles`.
+    pub limit: usize,
+    /// The growth factor the limit came from.
+    pub max_growth: u32,
+}
+
+impl std::fmt::Display for FragmentLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the BSP tree of {} triangles needs more than {} fragments ({} per triangle: its triangles cross \
+             one another and split again at every level)",
+            self.triangles, self.limit, self.max_growth
+        )
+    }
+}
 
 /// No child.
 const NONE: u32 = u32::MAX;
@@ -117,7 +160,8 @@ crate::names::named_enum! {
 }
 
 /// Settings of [`BspTree::build`] (keys `bsp_partition`, `bsp_candidates`; the seed of the
-/// candidate selection is the render's `seed`).
+/// candidate selection is the render's `seed`; the renderer's bound on the tree's growth is
+/// [`crate::RasterSettings::bsp_max_growth`], key `bsp_max_growth`).
 ///
 /// | field | type | default | meaning |
 /// |---|---|---|---|
@@ -248,7 +292,27 @@ enum Slot {
 impl BspTree {
     /// Builds the tree over world-space triangles (index = [`Fragment::source`]); degenerate
     /// (zero-area or non-finite) triangles are skipped and counted in [`BspStats::skipped`].
+    ///
+    /// The tree's size is not bounded: mutually crossing triangles can make it quadratic or
+    /// worse in the input. [`BspTree::build_bounded`] stops at a limit.
     pub fn build(triangles: &[[Vec3; 3]], settings: &BspSettings) -> BspTree {
+        match Self::build_bounded(triangles, settings, u32::MAX) {
+            Ok(tree) => tree,
+            // u32::MAX × the triangles is beyond what memory can hold.
+            Err(e) => unreachable!("{e}"),
+        }
+    }
+
+    /// [`BspTree::build`], stopping as soon as the fragments (stored in the tree and still to
+    /// be placed) exceed `max_growth` × the usable input triangles (see the module docs).
+    ///
+    /// # Errors
+    /// The limit, when the tree would exceed it.
+    pub fn build_bounded(
+        triangles: &[[Vec3; 3]],
+        settings: &BspSettings,
+        max_growth: u32,
+    ) -> Result<BspTree, FragmentLimit> {
         // Scene scale for the tolerances: the bounding box of the finite triangles.
         let finite = |t: &[Vec3; 3]| t.iter().all(|p| p.is_finite());
         let (lo, hi) = triangles
@@ -279,8 +343,12 @@ impl BspTree {
         let mut tree = BspTree { nodes: Vec::new(), fragments: Vec::new(), stats: BspStats::default(), epsilon: eps };
         tree.stats.skipped = skipped;
         if work.is_empty() {
-            return tree;
+            return Ok(tree);
         }
+        // Fragments in the tree or still to place, against the limit.
+        let limit =
+            FragmentLimit { triangles: work.len(), limit: work.len().saturating_mul(max_growth as usize), max_growth };
+        let mut live = work.len();
         let mut stack: Vec<(Vec<Fragment>, Slot, usize)> = vec![(work, Slot::Root, 1)];
         while let Some((frags, slot, depth)) = stack.pop() {
             let index = tree.nodes.len() as u32;
@@ -296,6 +364,10 @@ impl BspTree {
                     Side::Crossing => {
                         tree.stats.splits += 1;
                         let (a, b) = split(&f, n, m, eps);
+                        live = live + usize::from(a.is_some()) + usize::from(b.is_some()) - 1;
+                        if live > limit.limit {
+                            return Err(limit);
+                        }
                         front.extend(a);
                         back.extend(b);
                     }
@@ -318,7 +390,7 @@ impl BspTree {
         }
         tree.stats.nodes = tree.nodes.len();
         tree.stats.fragments = tree.fragments.len();
-        tree
+        Ok(tree)
     }
 
     /// The tree's size: nodes, depth, splits, fragments, skipped triangles.
@@ -508,6 +580,20 @@ mod tests {
         let tree = BspTree::build(&t, &BspSettings::default());
         assert_eq!(tree.stats().nodes, 1);
         assert_eq!(tree.stats().fragments, 3);
+    }
+
+    #[test]
+    fn growth_stops_at_the_limit_and_not_before() {
+        let t = [
+            tri([-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]),
+            tri([0.0, -1.0, -1.0], [0.0, -1.0, 1.0], [0.0, 1.0, 0.0]),
+        ];
+        let s = BspSettings { choice: PartitionChoice::FirstPolygon, ..Default::default() };
+        // Three fragments from two triangles: growth 1 is exceeded, growth 2 is not.
+        let e = BspTree::build_bounded(&t, &s, 1).unwrap_err();
+        assert_eq!(e, FragmentLimit { triangles: 2, limit: 2, max_growth: 1 });
+        assert!(e.to_string().contains("more than 2 fragments"), "{e}");
+        assert_eq!(BspTree::build_bounded(&t, &s, 2).unwrap().stats().fragments, 3);
     }
 
     #[test]
