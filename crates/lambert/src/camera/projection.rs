@@ -105,6 +105,9 @@ impl Projection {
                 if near >= far {
                     return Err(Error::invalid("camera.far", format!("far {far} is not > near {near}")));
                 }
+                if !(far - near).is_finite() {
+                    return Err(Error::invalid("camera.far", format!("far − near ({far} − {near}) overflows")));
+                }
                 return Ok(());
             }
         };
@@ -189,12 +192,20 @@ impl Projection {
 }
 
 /// The perspective frustum matrix (see the module docs).
+///
+/// The depth entries −(f+n)/(f−n) and −2fn/(f−n) are computed as written unless f + n or
+/// 2fn overflow f32 (a far plane near 3·10³⁸), and then in the equivalent forms
+/// −(1 + n/f)/(1 − n/f) and −2n·(f/(f−n)), which stay finite for every valid n < f.
 pub fn frustum_matrix(l: f32, r: f32, b: f32, t: f32, n: f32, f: f32) -> Mat4 {
+    let c = -(f + n) / (f - n);
+    let c = if c.is_finite() { c } else { -(1.0 + n / f) / (1.0 - n / f) };
+    let d = -2.0 * f * n / (f - n);
+    let d = if d.is_finite() { d } else { -2.0 * n * (f / (f - n)) };
     Mat4::from_cols(
         Vec4::new(2.0 * n / (r - l), 0.0, 0.0, 0.0),
         Vec4::new(0.0, 2.0 * n / (t - b), 0.0, 0.0),
-        Vec4::new((r + l) / (r - l), (t + b) / (t - b), -(f + n) / (f - n), -1.0),
-        Vec4::new(0.0, 0.0, -2.0 * f * n / (f - n), 0.0),
+        Vec4::new((r + l) / (r - l), (t + b) / (t - b), c, -1.0),
+        Vec4::new(0.0, 0.0, d, 0.0),
     )
 }
 
@@ -272,6 +283,20 @@ mod tests {
         let p = m * Vec4::new(4.0, -2.0, -5.0, 1.0);
         assert!(p.truncate().abs_diff_eq(Vec3::new(1.0, -1.0, 1.0), 1e-6));
         assert_eq!(p.w, 1.0);
+    }
+
+    #[test]
+    fn a_far_plane_near_f32_max_gives_a_finite_matrix() {
+        let m = Projection::Perspective { vfov_deg: 45.0, near: 0.1, far: 3e38 }.matrix(1.0);
+        assert!(m.to_cols_array().iter().all(|v| v.is_finite()), "{m}");
+        let c = m * Vec4::new(0.0, 0.0, -5.0, 1.0);
+        // z_ndc = 1 − 2n/d for f ≫ d.
+        assert!((c.z / c.w - (1.0 - 0.2 / 5.0)).abs() < 1e-6, "{c}");
+        // Ordinary planes keep the formula as written (bit for bit).
+        let (n, f) = (0.1f32, 1000.0f32);
+        let m = Projection::Perspective { vfov_deg: 45.0, near: n, far: f }.matrix(1.0);
+        assert_eq!(m.w_axis.z, -2.0 * f * n / (f - n));
+        assert!(Projection::Orthographic { half_height: 1.0, near: -3e38, far: 3e38 }.validate().is_err());
     }
 
     #[test]

@@ -92,7 +92,8 @@ impl Default for RasterSettings {
 /// notes, "BSP Tree works best for moving viewpoints: just change traversal order of tree").
 ///
 /// # Errors
-/// When BSP visibility is asked for without a tree.
+/// When BSP visibility is asked for without a tree, or the camera's near and far planes are
+/// too far apart for the z-buffer ([`zbuffer::check_planes`]).
 pub(crate) fn render(
     prepared: &RasterScene,
     frame: &Frame,
@@ -107,6 +108,7 @@ pub(crate) fn render(
     let mut laps = Laps::start();
     let vp = crate::camera::Viewport::new(film_settings.width, film_settings.height);
     let (near, far) = camera.projection.near_far();
+    zbuffer::check_planes(near, far, camera.projection.is_perspective(), depth, scene_depth(scene, camera))?;
     let window = if depth.reversed_z {
         WindowMap::new(vp).with_reversed_z(near, far, camera.projection.is_perspective())
     } else {
@@ -286,6 +288,25 @@ pub(crate) fn render(
     film.stats = stats;
     film.log = log;
     Ok(film)
+}
+
+/// The eye depths d = −z_eye (nearest, farthest) of the corners of the scene's bounding box,
+/// for [`zbuffer::check_planes`]; (0, 0) for an empty scene.
+fn scene_depth(scene: &crate::scene::Scene, camera: &crate::camera::Camera) -> (f32, f32) {
+    let b = scene.bounds();
+    if b.is_empty() {
+        return (0.0, 0.0);
+    }
+    let v = camera.camera_from_world().matrix();
+    (0..8).fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), k| {
+        let c = Vec3::new(
+            if k & 1 == 0 { b.min.x } else { b.max.x },
+            if k & 2 == 0 { b.min.y } else { b.max.y },
+            if k & 4 == 0 { b.min.z } else { b.max.z },
+        );
+        let d = -v.transform_point3(c).z;
+        (lo.min(d), hi.max(d))
+    })
 }
 
 /// Where a tile's resolved pixels go: its band of the film.

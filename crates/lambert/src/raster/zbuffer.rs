@@ -48,6 +48,63 @@ pub struct DepthSettings {
     pub reversed_z: bool,
 }
 
+/// The smallest step of the stored depth just below 1, in both formats: float32's spacing
+/// in [½, 1) is 2⁻²⁴, fixed24's step 1/(2²⁴ − 1).
+pub const STEP_BELOW_ONE: f32 = 1.0 / 16_777_216.0;
+
+/// The fraction of the frustum just before the far plane where depths may collapse onto the
+/// far plane without complaint: every z-buffer loses a sliver there (OpenGL too); 1 % of the
+/// far distance is far more than the defaults (near 0.1, far 1000) lose (0.06 %).
+pub const FAR_SLACK: f32 = 0.01;
+
+/// Checks that the z-buffer can draw a scene whose geometry lies between eye depths
+/// `scene_depth` = (nearest, farthest) (d = −z_eye) through a camera with planes `near`,
+/// `far`.
+///
+/// Without reversed-z a perspective camera stores z_w with 1 − z_w = n(f − d)/(d(f − n)),
+/// which is below one depth step ([`STEP_BELOW_ONE`]) for every d beyond
+/// d* = f / (1 + 2⁻²⁴ (f − n)/n): such points store 1.0, the cleared far-plane value, and
+/// the strict depth test drops them. With near = 10⁻⁷ and far = 100, d* ≈ 1.65 and a scene
+/// 5 units away renders black, while the ray tracer draws it. The check fails when scene
+/// geometry lies beyond d* and before the last [`FAR_SLACK`] of the frustum. Reversed-z
+/// (z_r ≈ n/d, a float far from 1) and orthographic cameras (z_w linear in d) have no such
+/// limit, nor does a far plane as large as 3·10³⁸ with an ordinary near plane
+/// (d* ≈ 2²⁴·n).
+///
+/// # Errors
+/// Names `camera.near` (raising it is the remedy; lowering far barely moves d*), with the
+/// distance beyond which the scene vanishes, the near plane that would draw it, and
+/// reversed-z.
+pub fn check_planes(
+    near: f32,
+    far: f32,
+    perspective: bool,
+    settings: &DepthSettings,
+    scene_depth: (f32, f32),
+) -> crate::Result<()> {
+    if !perspective || settings.reversed_z {
+        return Ok(());
+    }
+    // In f64, so that (f − n)/n cannot overflow.
+    let (n, f, step) = (near as f64, far as f64, STEP_BELOW_ONE as f64);
+    let (lo, hi) = ((scene_depth.0 as f64).max(n), (scene_depth.1 as f64).min(f * (1.0 - FAR_SLACK as f64)));
+    // d* = f / (1 + 2⁻²⁴ (f − n)/n).
+    let vanish = f / (1.0 + step * ((f - n) / n));
+    if !(hi > lo && hi > vanish) {
+        return Ok(());
+    }
+    // The near plane whose d* is `hi`: n = f / (1 + 2²⁴ (f/hi − 1)).
+    let needed = f / (1.0 + (f / hi - 1.0) / step);
+    Err(crate::Error::invalid(
+        "camera.near",
+        format!(
+            "near {near} with far {far} leaves the z-buffer no depth step beyond {vanish:.4e} from the camera, \
+             where the scene reaches {hi:.4e}: it would be dropped as if on the far plane (1 - z_w below 2^-24); \
+             use near >= {needed:.4e} or reversed_z = true (depth_format = \"float32\")"
+        ),
+    ))
+}
+
 /// The largest 24-bit depth.
 pub const FIXED24_MAX: u32 = (1 << 24) - 1;
 
@@ -158,6 +215,34 @@ mod tests {
         // Far away (z_r near 0) reversed floats still tell 1e-9 apart; z_w near 1 cannot.
         assert_ne!(depth_key_reversed(2e-9), depth_key_reversed(3e-9));
         assert_eq!(depth_key(DepthFormat::Float32, 1.0 - 2e-9), depth_key(DepthFormat::Float32, 1.0 - 3e-9));
+    }
+
+    #[test]
+    fn planes_the_zbuffer_cannot_draw_name_the_field() {
+        let d = DepthSettings::default();
+        let scene = (4.0, 12.0);
+        check_planes(0.1, 1000.0, true, &d, scene).unwrap();
+        // A far plane near f32::MAX with an ordinary near plane draws the scene.
+        check_planes(0.1, 3e38, true, &d, scene).unwrap();
+        // The scene 4..12 away, with everything beyond 1.65 lost.
+        let e = check_planes(1e-7, 100.0, true, &d, scene).unwrap_err().to_string();
+        assert!(e.contains("camera.near") && e.contains("beyond 1.65") && e.contains("reversed_z"), "{e}");
+        // The near plane it suggests works, and a scene nearer than d* is fine.
+        let needed: f32 = e.split("near >= ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+        check_planes(needed * 1.01, 100.0, true, &d, scene).unwrap();
+        check_planes(1e-7, 100.0, true, &d, (0.5, 1.5)).unwrap();
+        // Only the last 1 % before the far plane may collapse.
+        check_planes(0.01, 1000.0, true, &d, (1.0, 5000.0)).unwrap();
+        assert!(check_planes(1e-3, 1000.0, true, &d, (1.0, 5000.0)).is_err());
+        // Reversed-z and orthographic cameras have no such limit.
+        check_planes(1e-7, 3e38, true, &DepthSettings { reversed_z: true, ..d }, scene).unwrap();
+        check_planes(1e-7, 3e38, false, &d, scene).unwrap();
+        // d* is where the stored depth reaches 1: a point at 0.9 d* stays below it.
+        let (n, f) = (1e-7f32, 100.0f32);
+        let vanish = f / (1.0 + STEP_BELOW_ONE * ((f - n) / n)); // no overflow for these planes
+        let z = |dist: f32| (crate::camera::projection::ndc_depth(dist, n, f) + 1.0) * 0.5;
+        assert!(depth_key(DepthFormat::Float32, z(0.9 * vanish)) < clear_key(DepthFormat::Float32));
+        assert_eq!(depth_key(DepthFormat::Float32, z(1.2 * vanish)), clear_key(DepthFormat::Float32));
     }
 
     #[test]
