@@ -114,7 +114,8 @@ pub(crate) fn render(
     } else {
         WindowMap::new(vp)
     };
-    let clip_from_world = camera.clip_from_world(vp.aspect());
+    let clip_from_world =
+        camera.clip_from_camera(vp.aspect()).as_dmat4() * camera.world_from_camera.matrix().as_dmat4().inverse();
     let viewer =
         Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
     let vctx =

@@ -116,8 +116,10 @@ pub struct Draw<'a> {
 
 /// Everything the vertex stage needs besides the object.
 pub struct VertexContext<'a> {
-    /// Clip from world.
-    pub clip_from_world: Mat4,
+    /// Clip from world, in f64: composed with each object's transform in double precision,
+    /// so that a scene far from the origin (the camera's and the objects' translations both
+    /// about 10⁵) does not lose the f32 precision of their difference (see `process`).
+    pub clip_from_world: glam::DMat4,
     /// Window mapping.
     pub window: WindowMap,
     /// The viewer.
@@ -144,7 +146,9 @@ pub struct VertexOutput {
 pub fn process(ctx: &VertexContext, mesh: &Mesh, world_from_object: &crate::math::Transform) -> VertexOutput {
     let m = world_from_object.matrix();
     let nm = world_from_object.normal_matrix();
-    let clip_from_object = ctx.clip_from_world * m;
+    // P V M in f64: V's translation (−R·eye) and M's cancel when camera and object are both
+    // far from the origin; in f32 their rounding errors (|eye| · 2⁻²⁴) would move every vertex.
+    let clip_from_object = (ctx.clip_from_world * m.as_dmat4()).as_mat4();
     let normals = mesh.normals.as_deref();
     let n = mesh.positions.len();
     let mut screen = vec![ScreenVertex::default(); n];
