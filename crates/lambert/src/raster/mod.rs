@@ -60,8 +60,8 @@ use visibility::Visibility;
 use zbuffer::DepthSettings;
 
 /// The rasterizer's settings (keys `cull_backfaces`, the z-buffer's, `visibility` and the
-/// visibility methods').
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// visibility methods', `bsp_max_growth`).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RasterSettings {
     /// Drop back-facing triangles (as OpenGL's `GL_CULL_FACE`).
     pub cull_backfaces: bool,
@@ -69,6 +69,22 @@ pub struct RasterSettings {
     pub depth: DepthSettings,
     /// The hidden-surface method.
     pub visibility: Visibility,
+    /// BSP visibility: the most fragments the tree may hold per usable input triangle
+    /// (default [`visibility::bsp::DEFAULT_MAX_GROWTH`]); a scene whose tree would grow
+    /// past it is an error naming this setting (key `bsp_max_growth`), never gigabytes of
+    /// splits.
+    pub bsp_max_growth: u32,
+}
+
+impl Default for RasterSettings {
+    fn default() -> Self {
+        Self {
+            cull_backfaces: false,
+            depth: DepthSettings::default(),
+            visibility: Visibility::default(),
+            bsp_max_growth: visibility::bsp::DEFAULT_MAX_GROWTH,
+        }
+    }
 }
 
 /// Renders one frame of a prepared scene; `bsp` is the scene's tree, required when the
@@ -76,7 +92,8 @@ pub struct RasterSettings {
 /// notes, "BSP Tree works best for moving viewpoints: just change traversal order of tree").
 ///
 /// # Errors
-/// When BSP visibility is asked for without a tree.
+/// When BSP visibility is asked for without a tree, or the camera's near and far planes are
+/// too far apart for the z-buffer ([`zbuffer::check_planes`]).
 pub(crate) fn render(
     prepared: &RasterScene,
     frame: &Frame,
@@ -91,12 +108,14 @@ pub(crate) fn render(
     let mut laps = Laps::start();
     let vp = crate::camera::Viewport::new(film_settings.width, film_settings.height);
     let (near, far) = camera.projection.near_far();
+    zbuffer::check_planes(near, far, camera.projection.is_perspective(), depth, scene_depth(scene, camera))?;
     let window = if depth.reversed_z {
         WindowMap::new(vp).with_reversed_z(near, far, camera.projection.is_perspective())
     } else {
         WindowMap::new(vp)
     };
-    let clip_from_world = camera.clip_from_world(vp.aspect());
+    let clip_from_world =
+        camera.clip_from_camera(vp.aspect()).as_dmat4() * camera.world_from_camera.matrix().as_dmat4().inverse();
     let viewer =
         Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
     let vctx =
@@ -270,6 +289,25 @@ pub(crate) fn render(
     film.stats = stats;
     film.log = log;
     Ok(film)
+}
+
+/// The eye depths d = −z_eye (nearest, farthest) of the corners of the scene's bounding box,
+/// for [`zbuffer::check_planes`]; (0, 0) for an empty scene.
+fn scene_depth(scene: &crate::scene::Scene, camera: &crate::camera::Camera) -> (f32, f32) {
+    let b = scene.bounds();
+    if b.is_empty() {
+        return (0.0, 0.0);
+    }
+    let v = camera.camera_from_world().matrix();
+    (0..8).fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), k| {
+        let c = Vec3::new(
+            if k & 1 == 0 { b.min.x } else { b.max.x },
+            if k & 2 == 0 { b.min.y } else { b.max.y },
+            if k & 4 == 0 { b.min.z } else { b.max.z },
+        );
+        let d = -v.transform_point3(c).z;
+        (lo.min(d), hi.max(d))
+    })
 }
 
 /// Where a tile's resolved pixels go: its band of the film.
