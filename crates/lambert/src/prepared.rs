@@ -23,6 +23,11 @@ use std::sync::{Arc, Mutex, OnceLock};
 /// A validated scene and the structures built from it, shared by every render of it.
 pub struct Prepared {
     scene: Arc<Scene>,
+    /// Where the renderers' origin lies in the scene ([`crate::scene::render_origin`]).
+    origin: crate::math::Vec3,
+    /// The scene the renderers see: `scene` itself, or moved by `-origin` when it lies far
+    /// from the origin (so f32 is as precise there as at home).
+    render: Arc<Scene>,
     raster: OnceLock<Arc<RasterScene>>,
     trace: Mutex<Option<Built<(crate::trace::accel::AccelKind, crate::trace::bounds::BoundingVolumeKind), TraceScene>>>,
     bsp: Mutex<Option<Built<(BspSettings, u32), SceneBsp>>>,
@@ -49,7 +54,18 @@ impl Prepared {
     /// [`Scene::validate`]'s errors.
     pub fn shared(scene: Arc<Scene>) -> Result<Self> {
         scene.validate()?;
-        Ok(Self { scene, raster: OnceLock::new(), trace: Mutex::new(None), bsp: Mutex::new(None) })
+        let origin = crate::scene::render_origin(&scene);
+        let render = if origin == crate::math::Vec3::ZERO { scene.clone() } else { Arc::new(scene.recentred(origin)) };
+        Ok(Self { scene, origin, render, raster: OnceLock::new(), trace: Mutex::new(None), bsp: Mutex::new(None) })
+    }
+
+    /// `camera` as the renderers see it: moved with the scene ([`Prepared::shared`] moves a
+    /// scene far from the origin next to it).
+    pub(crate) fn view(&self, camera: &Camera) -> Camera {
+        if self.origin == crate::math::Vec3::ZERO {
+            return camera.clone();
+        }
+        Camera { world_from_camera: crate::scene::moved(camera.world_from_camera, -self.origin), ..camera.clone() }
     }
 
     /// The scene.
@@ -61,7 +77,7 @@ impl Prepared {
     pub(crate) fn raster(&self, stats: &mut RenderStats) -> Arc<RasterScene> {
         let mut made = 0;
         let r = self.raster.get_or_init(|| {
-            let r = RasterScene::build(self.scene.clone());
+            let r = RasterScene::build(self.render.clone());
             made = r.meshes_made();
             Arc::new(r)
         });
@@ -81,7 +97,7 @@ impl Prepared {
                 b.value.clone()
             }
             None => {
-                let ts = Arc::new(TraceScene::build(self.scene.clone(), key.0, key.1));
+                let ts = Arc::new(TraceScene::build(self.render.clone(), key.0, key.1));
                 *slot = Some(Built { key, value: ts.clone() });
                 stats.set(Stat::AccelBuilds, 1.0);
                 ts
@@ -128,7 +144,7 @@ impl Prepared {
     /// over height): which triangles cannot be ordered by depth (cyclic overlap,
     /// interpenetration).
     pub fn painter_report(&self, camera: &Camera, aspect: f32) -> OverlapReport {
-        crate::raster::painter_report(&self.raster(&mut RenderStats::default()), camera, aspect)
+        crate::raster::painter_report(&self.raster(&mut RenderStats::default()), &self.view(camera), aspect)
     }
 }
 

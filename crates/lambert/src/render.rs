@@ -41,6 +41,8 @@ pub fn render_view(
 ) -> Result<Film> {
     settings.validate()?;
     camera.projection.validate()?;
+    let view = scene.view(camera);
+    let camera = &view;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(settings.threads)
         .build()

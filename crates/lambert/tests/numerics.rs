@@ -63,13 +63,19 @@ fn assert_same_picture(near: &Film, far: &Film, what: &str) {
 
 /// Renders the test scene at the origin and moved by 10⁵ with each of `cases` and compares
 /// them (see [`assert_same_picture`]); object ids must match on 99.5 % of the pixels.
-fn translated_case(cases: &[(&str, RenderSettings)]) {
+fn translated_case(cases: &[(&str, RenderSettings)], exact: bool) {
     let (near, far) = (test_scene_at(Vec3::ZERO), test_scene_at(Vec3::splat(FAR)));
     for (name, s) in cases {
         let s = common::with_aovs(s, &[Aov::ObjectId]);
         let a = common::render(&near, &s).unwrap();
         let b = common::render(&far, &s).unwrap();
         assert_same_picture(&a, &b, name);
+        // Stronger for the ray tracer: the prepared scene renders far scenes moved next to the
+        // origin (by a power-of-two multiple, so exactly), and the camera's eye is exact, so a
+        // scene on a fine grid traces bit for bit as at home. (The rasterizer's viewing matrix
+        // is re-inverted after the move, so it agrees to rounding only.)
+        let bits = |f: &Film| f.color.pixels().iter().flat_map(|c| c.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        assert!(!exact || bits(&a) == bits(&b), "{name}: the translated scene's image is not bit-identical");
         let same_ids =
             ids(&a, Aov::ObjectId).pixels().iter().zip(ids(&b, Aov::ObjectId).pixels()).filter(|(p, q)| p == q);
         assert!(same_ids.count() as f64 >= 0.995 * (128.0 * 96.0), "{name}: object ids moved");
@@ -77,12 +83,11 @@ fn translated_case(cases: &[(&str, RenderSettings)]) {
 }
 
 #[test]
-#[ignore = "fails: 81 % of pixels within 2/255 and 71 speckles (lit 0.33 -> ambient-only 0.07): secondary-ray \
-            origins move ORIGIN_OFFSET_REL x |p| = 2 units off the surface at 1e5, into or past nearby \
-            geometry; fix: offset by the position's rounding error (a few ulps of |p|) plus a term of the \
-            object's size, as pbrt's error bounds do (issue 9)"]
 fn a_traced_scene_translated_by_1e5_renders_as_at_the_origin() {
-    translated_case(&[("raytrace bvh", rt(128, 96)), ("raytrace grid", rt(128, 96).with("accel", "grid").unwrap())]);
+    translated_case(
+        &[("raytrace bvh", rt(128, 96)), ("raytrace grid", rt(128, 96).with("accel", "grid").unwrap())],
+        true,
+    );
     // The scene's shadows are really there (so the comparison is about shadows too): the ray
     // tracer's image is darker than the unshadowed rasterizer's on many pixels.
     let scene = test_scene_at(Vec3::ZERO);
@@ -99,13 +104,14 @@ fn a_traced_scene_translated_by_1e5_renders_as_at_the_origin() {
 }
 
 #[test]
-#[ignore = "fails: 94 % of pixels within 2/255 (no speckles); the rasterizer shades with world positions \
-            interpolated in f32 at 1e5 (about 1/128 absolute error); fix: camera-relative positions (issue 9)"]
 fn a_rasterized_scene_translated_by_1e5_renders_as_at_the_origin() {
-    translated_case(&[
-        ("raster zbuffer", settings(128, 96)),
-        ("raster reversed_z", settings(128, 96).with("reversed_z", true).unwrap()),
-    ]);
+    translated_case(
+        &[
+            ("raster zbuffer", settings(128, 96)),
+            ("raster reversed_z", settings(128, 96).with("reversed_z", true).unwrap()),
+        ],
+        false,
+    );
 }
 
 /// Degenerate triangles of every kind in one mesh, over a backdrop, lit by a point and a
@@ -213,7 +219,6 @@ fn degenerate_triangles_give_no_nan_in_any_renderer_or_aov() {
 }
 
 #[test]
-#[ignore = "hangs (over 60 s at 64x48): the uniform grid over a scene whose bounds reach 1e30 (issue 9)"]
 fn degenerate_triangles_give_no_nan_with_the_grid() {
     degenerate_case(&[AccelKind::Grid]);
 }

@@ -10,7 +10,7 @@
 //! The notes print the third row of V with +l̂ components; with R_v's third row −l̂ᵀ the
 //! product has −l̂ components there and +l̂·eye in the last column, which is what we build.
 
-use crate::math::{Mat4, Transform, Vec3, Vec4};
+use crate::math::{Mat3, Mat4, Transform, Vec3, Vec4};
 use crate::{Error, Result};
 
 /// Below this, |l̂ × up| means `up` is (nearly) parallel to the view direction:
@@ -57,9 +57,13 @@ pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Result<Transform> {
         }
     }
     let rv = view_rotation(target - eye, up)?;
-    let v = rv * Mat4::from_translation(-eye);
-    Transform::from_matrix(v)
-        .ok_or_else(|| Error::invalid("camera.eye", format!("{eye}: the view matrix is not invertible in f32")))
+    // V = R_v · T(−eye), and its inverse T(eye) · R_vᵀ exactly (so the camera's eye is the
+    // given point, however far from the origin).
+    let v = Transform::rigid(Mat3::from_mat4(rv), eye);
+    if !v.matrix().is_finite() || !v.inverse_matrix().is_finite() {
+        return Err(Error::invalid("camera.eye", format!("{eye}: the view matrix is not finite in f32")));
+    }
+    Ok(v)
 }
 
 #[cfg(test)]

@@ -240,6 +240,19 @@ fn sphere_mesh(center: Vec3, radius: f32, segments: u32, rings: u32) -> Mesh {
     m
 }
 
+impl Shape {
+    /// The shape moved by `by` (its position parameters shifted; directions and sizes kept).
+    pub(crate) fn translated(self, by: Vec3) -> Shape {
+        match self {
+            Shape::Sphere { center, radius } => Shape::Sphere { center: center + by, radius },
+            Shape::Plane { point, normal, size } => Shape::Plane { point: point + by, normal, size },
+            Shape::Cuboid { min, max } => Shape::Cuboid { min: min + by, max: max + by },
+            Shape::Disk { center, normal, radius } => Shape::Disk { center: center + by, normal, radius },
+            Shape::Quad { corner, edge_u, edge_v } => Shape::Quad { corner: corner + by, edge_u, edge_v },
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,6 +23,15 @@ impl Transform {
     /// The identity.
     pub const IDENTITY: Self = Self { m: Mat4::IDENTITY, inv: Mat4::IDENTITY };
 
+    /// A rigid motion R·T(−p) (a rotation after moving `p` to the origin: a viewing
+    /// transform), with its inverse T(p)·Rᵀ formed exactly rather than by inverting the
+    /// matrix: far from the origin a numeric inverse would put `p` back only to within a few
+    /// of its ulps (0.01 at 10⁵). `rotation` must be orthonormal.
+    pub fn rigid(rotation: Mat3, p: Vec3) -> Self {
+        let r = Mat4::from_mat3(rotation);
+        Self { m: r * Mat4::from_translation(-p), inv: Mat4::from_translation(p) * r.transpose() }
+    }
+
     /// A transform from a matrix; `None` if the matrix is singular or not finite.
     pub fn from_matrix(m: Mat4) -> Option<Self> {
         let det = m.determinant();

@@ -114,8 +114,9 @@ pub(crate) fn render(
     } else {
         WindowMap::new(vp)
     };
+    // P · V in f64 (V as the viewing transform computed it: R·T(−eye)).
     let clip_from_world =
-        camera.clip_from_camera(vp.aspect()).as_dmat4() * camera.world_from_camera.matrix().as_dmat4().inverse();
+        camera.clip_from_camera(vp.aspect()).as_dmat4() * camera.world_from_camera.inverse_matrix().as_dmat4();
     let viewer =
         Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
     let vctx =

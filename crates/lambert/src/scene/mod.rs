@@ -237,6 +237,62 @@ impl Scene {
     }
 }
 
+/// Where a scene far from the origin is moved for rendering ([`Scene::recentred`]): the
+/// centre of its bounds, snapped to a multiple of a power of two near its extent, when that
+/// centre lies more than four extents from the origin; `Vec3::ZERO` otherwise (most scenes,
+/// which render exactly as given).
+pub(crate) fn render_origin(scene: &Scene) -> Vec3 {
+    let b = scene.bounds();
+    if b.is_empty() || !b.min.is_finite() || !b.max.is_finite() {
+        return Vec3::ZERO;
+    }
+    let (center, extent) = (b.center(), b.extent().max_element());
+    let far = center.abs().max_element();
+    if far <= 4.0 * extent || !far.is_finite() {
+        return Vec3::ZERO;
+    }
+    // A power-of-two step: the snapped centre and the coordinates near it subtract exactly
+    // (Sterbenz), so a scene moved by a multiple of the step renders bit for bit as at home.
+    let step = (extent.max(f32::MIN_POSITIVE)).log2().ceil().exp2();
+    (center / step).round() * step
+}
+
+impl Scene {
+    /// The scene moved by `-origin`, so that f32 arithmetic near its geometry is as precise as
+    /// near the origin. Every position moves (object transforms, shape parameters of objects
+    /// placed by the identity, light positions, cameras); directions and sizes do not, and
+    /// neither does any image: depth, distance and normals are invariant under translation.
+    pub(crate) fn recentred(&self, origin: Vec3) -> Scene {
+        let mut s = self.clone();
+        let by = |t: Transform| moved(t, -origin);
+        for o in &mut s.objects {
+            match &mut o.geometry {
+                Geometry::Shape(shape) if o.world_from_object == Transform::IDENTITY => {
+                    *shape = shape.translated(-origin);
+                }
+                _ => o.world_from_object = by(o.world_from_object),
+            }
+        }
+        for l in &mut s.lights {
+            match l {
+                Light::Point { position, .. } | Light::Spot { position, .. } => *position -= origin,
+                Light::Ambient { .. } | Light::Directional { .. } => {}
+            }
+        }
+        for c in &mut s.cameras {
+            c.world_from_camera = by(c.world_from_camera);
+        }
+        s
+    }
+}
+
+/// `t` followed by a translation by `by`, its inverse computed afresh from the moved matrix
+/// (composing the old inverse would cancel large terms and lose the precision moving gains).
+pub(crate) fn moved(t: Transform, by: Vec3) -> Transform {
+    let m = crate::math::Mat4::from_translation(by) * t.matrix();
+    Transform::from_matrix(m).unwrap_or(Transform::translate(by) * t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

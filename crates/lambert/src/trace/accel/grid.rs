@@ -168,10 +168,12 @@ impl Grid {
         stats: &mut TraversalStats,
         mut visit: impl FnMut(&[u32], f32) -> bool,
     ) {
-        if self.items.is_empty() {
+        let (o, d) = (ray.origin, ray.dir);
+        // A ray from a non-finite point (a hit on a triangle near f32's range) or along a
+        // non-finite direction crosses no cell it could be walked through.
+        if self.items.is_empty() || !o.is_finite() || !d.is_finite() {
             return;
         }
-        let (o, d) = (ray.origin, ray.dir);
         // Clip to the grid box.
         let (mut t0, mut t1) = (tmin, tmax);
         for a in 0..3 {
@@ -222,7 +224,9 @@ impl Grid {
             } else {
                 2
             };
-            if next[a] > t1 {
+            // Past the end, or no axis left to step along (every boundary at infinity: the
+            // walk could never leave the cell).
+            if next[a] > t1 || next[a].is_nan() || step[a] == 0 {
                 break;
             }
             let nc = cell[a] as i32 + step[a];
