@@ -32,7 +32,7 @@ impl Limit {
         std::env::var(self.env).ok().and_then(|v| v.trim().parse().ok()).unwrap_or(self.default)
     }
 
-    /// "set VAR=<unit> to allow more", for error messages.
+    /// `set VAR=<unit> to allow more`, for error messages.
     pub fn hint(&self) -> String {
         format!("set {}=<{}> to allow more", self.env, self.unit)
     }

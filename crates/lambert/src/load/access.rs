@@ -33,6 +33,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// How a load may reach the file system beyond the top-level file.
+///
+/// Every file a scene names (models, textures, `mtllib` libraries, glTF buffers and images)
+/// resolves relative to the file naming it; `file://` URIs and percent-escapes are decoded,
+/// `..` and symbolic links resolved, network URIs refused. The result must be a regular file
+/// below the top-level file's folder or below one of [`LoadOptions::allow_paths`]; otherwise
+/// the load fails with an error naming the file, the line or field, and where the reference
+/// led (`docs/reliability.md`, "Safe file access").
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct LoadOptions {
     /// Folders, besides the top-level file's own folder, whose files (and everything below

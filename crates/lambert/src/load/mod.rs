@@ -35,7 +35,7 @@ pub fn load(path: &Path) -> Result<Loaded> {
 }
 
 /// [`load`] with options: the folders, besides the top-level file's own, whose files the
-/// scene may name (see [`access`]).
+/// scene may name (see [`LoadOptions`]).
 ///
 /// # Errors
 /// As [`load`]; [`crate::Error::InvalidParameter`] `allow_path` when an allowed folder does

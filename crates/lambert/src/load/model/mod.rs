@@ -72,7 +72,7 @@ pub struct ModelFile {
 }
 
 /// [`load_model`], with the files read and the warnings. Files the model names are read
-/// only from its own folder and below (see [`crate::load::access`]).
+/// only from its own folder and below (see [`LoadOptions`]).
 ///
 /// # Errors
 /// As [`load_model`].
