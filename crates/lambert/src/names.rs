@@ -121,7 +121,16 @@ impl From<UnknownName> for crate::Error {
 /// is near enough to be a typo (at most a third of the longer word's letters differ), else
 /// an empty string.
 pub fn did_you_mean<'a>(given: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
-    let best = candidates.into_iter().map(|c| (edit_distance(given, c), c)).min_by_key(|&(d, _)| d);
+    // The distance is at least the difference in length, so a candidate whose length differs
+    // by more than a third of the longer word's can never be near enough: skip it before the
+    // quadratic distance (a 16 KB garbage key would otherwise cost milliseconds per name).
+    let n = given.chars().count();
+    let near_in_length = |c: &&str| {
+        let m = c.chars().count();
+        n.abs_diff(m) * 3 <= n.max(m)
+    };
+    let best =
+        candidates.into_iter().filter(near_in_length).map(|c| (edit_distance(given, c), c)).min_by_key(|&(d, _)| d);
     match best {
         Some((d, c)) if d > 0 && d * 3 <= given.chars().count().max(c.chars().count()) => {
             format!("; did you mean '{c}'?")
