@@ -156,6 +156,14 @@ fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header> {
                 let count = count
                     .parse::<usize>()
                     .map_err(|_| err(line_no, format!("element '{name}' has a bad count '{count}'")))?;
+                // The elements the loader reads are found by name: a second one would be read
+                // with the first one's properties.
+                if let Some(first) = elements.iter().find(|e| e.name == name && (name == "vertex" || name == "face")) {
+                    return Err(err(
+                        line_no,
+                        format!("element '{name}' is declared twice (first on line {})", first.line),
+                    ));
+                }
                 elements.push(Element { name: name.into(), count, props: Vec::new(), line: line_no });
             }
             "property" => {
@@ -683,5 +691,18 @@ mod tests {
         let f = b"ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n\
                   property float z\nend_header\n0 0 0\n";
         assert!(parse(p(), f).unwrap_err().to_string().contains("ends after 1 of the 1000000 rows"));
+    }
+
+    #[test]
+    fn a_second_vertex_or_face_element_is_an_error_naming_both_lines() {
+        // Found by fuzzing (issue 9): the second 'vertex' element was read with the first
+        // one's property roles and indexed past its row.
+        let f = b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+                  property float u\nelement vertex 1\nproperty float x\nend_header\n0 0 0 0\n0\n";
+        let e = parse(p(), f).unwrap_err().to_string();
+        assert!(e.contains(":8") && e.contains("element 'vertex' is declared twice (first on line 3)"), "{e}");
+        let f = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+                  element face 0\nproperty list uchar int vertex_indices\nelement face 0\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+        assert!(parse(p(), f).unwrap_err().to_string().contains("element 'face' is declared twice"));
     }
 }
