@@ -455,6 +455,43 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
             }
         }
     }
+    // The reader reads the attributes Lambert uses as the types the spec gives them, and
+    // asserts (POSITION, NORMAL) or reaches `unreachable!` (TEXCOORD_0, COLOR_0) on others.
+    for (mi, m) in root.meshes.iter().enumerate() {
+        for (pi, p) in m.primitives.iter().enumerate() {
+            for (semantic, a) in &p.attributes {
+                use gltf::json::accessor::{ComponentType as C, Type as T};
+                use gltf::json::mesh::Semantic as S;
+                use gltf::json::validation::Checked::Valid;
+                let ai = a.value();
+                let a = &root.accessors[ai];
+                let (Valid(semantic), Valid(ct), Valid(ty)) = (semantic, &a.component_type, &a.type_) else {
+                    continue; // invalid names and types are reported by the validation
+                };
+                let (ct, ty) = (ct.0, *ty);
+                let small = matches!(ct, C::U8 | C::U16 | C::F32);
+                let (ok, name, must) = match semantic {
+                    S::Positions => (ct == C::F32 && ty == T::Vec3, "POSITION", "FLOAT VEC3"),
+                    S::Normals => (ct == C::F32 && ty == T::Vec3, "NORMAL", "FLOAT VEC3"),
+                    S::TexCoords(0) => {
+                        (small && ty == T::Vec2, "TEXCOORD_0", "FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC2")
+                    }
+                    S::Colors(0) => (
+                        small && matches!(ty, T::Vec3 | T::Vec4),
+                        "COLOR_0",
+                        "FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC3 or VEC4",
+                    ),
+                    _ => (true, "", ""), // not read
+                };
+                if !ok {
+                    return Err(err(
+                        format!("meshes[{mi}].primitives[{pi}].attributes.{name}"),
+                        format!("accessor {ai} is {ct:?} {ty:?}; {name} must be {must}"),
+                    ));
+                }
+            }
+        }
+    }
     for (ai, a) in root.accessors.iter().enumerate() {
         let Some(v) = &a.buffer_view else { continue };
         let Some(view) = root.buffer_views.get(v.value()) else {
@@ -704,6 +741,54 @@ mod tests {
         // Both triangles face +z.
         assert!(s.meshes[0].normals.as_ref().unwrap().iter().all(|n| n.z > 0.99));
         assert_eq!(s.materials, vec![Material::default()]);
+    }
+
+    #[test]
+    fn attributes_of_the_wrong_type_are_errors_naming_the_attribute() {
+        // Found by fuzzing (issue 9): the reader asserts that POSITION is FLOAT VEC3 and
+        // reaches `unreachable!` for a TEXCOORD_0 or COLOR_0 of another type.
+        let bytes = vec![0u8; 64];
+        let b64 = base64_encode(&bytes);
+        let doc = |attribute: &str, component: u32, ty: &str| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+                "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"{attribute}":1}}}}]}}],
+                "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0]}},
+                             {{"bufferView":0,"componentType":{component},"count":3,"type":"{ty}"}}],
+                "bufferViews":[{{"buffer":0,"byteLength":64}}],
+                "buffers":[{{"byteLength":64,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#
+            )
+        };
+        let cases = [
+            ("NORMAL", 5126, "VEC4", "NORMAL must be FLOAT VEC3"),
+            ("NORMAL", 5122, "VEC3", "NORMAL must be FLOAT VEC3"),
+            ("TEXCOORD_0", 5120, "VEC2", "TEXCOORD_0 must be FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC2"),
+            ("TEXCOORD_0", 5126, "VEC3", "TEXCOORD_0 must be"),
+            ("COLOR_0", 5125, "VEC3", "COLOR_0 must be"),
+            ("COLOR_0", 5126, "VEC2", "COLOR_0 must be"),
+        ];
+        for (attribute, component, ty, expected) in cases {
+            let json = doc(attribute, component, ty);
+            let e = parse(Path::new("t.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap_err();
+            let e = e.to_string();
+            assert!(e.contains(&format!("meshes[0].primitives[0].attributes.{attribute}")), "{e}");
+            assert!(e.contains("accessor 1 is") && e.contains(expected), "{e}");
+        }
+        // A POSITION of four components.
+        let json =
+            doc("NORMAL", 5126, "VEC3").replace(r#""type":"VEC3","min":[0,0,0],"max":[0,0,0]"#, r#""type":"VEC4""#);
+        let e = parse(Path::new("t.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap_err();
+        assert!(e.to_string().contains("POSITION must be FLOAT VEC3"), "{e}");
+        // The spec's types load.
+        for (attribute, component, ty) in
+            [("NORMAL", 5126, "VEC3"), ("TEXCOORD_0", 5123, "VEC2"), ("COLOR_0", 5121, "VEC4")]
+        {
+            let json = doc(attribute, component, ty).replace(
+                r#"{"bufferView":0,"componentType":5121"#,
+                r#"{"bufferView":0,"normalized":true,"componentType":5121"#,
+            );
+            parse(Path::new("t.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap();
+        }
     }
 
     fn base64_encode(data: &[u8]) -> String {
