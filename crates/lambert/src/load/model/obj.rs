@@ -439,7 +439,9 @@ impl<'a> Parser<'a> {
             };
             let mut words = line.split_ascii_whitespace();
             let Some(keyword) = words.next() else { continue };
-            let rest = line.trim_start()[keyword.len()..].trim();
+            // `keyword` ends at ASCII whitespace: skip only that before it (a line starting
+            // with other whitespace, a vertical tab or U+00A0, has it inside its keyword).
+            let rest = line.trim_start_matches(|c: char| c.is_ascii_whitespace())[keyword.len()..].trim();
             if keyword == "newmtl" {
                 finish(current.take(), &mut finished);
                 if rest.is_empty() {
@@ -651,5 +653,25 @@ mod tests {
             let e = load(text).unwrap_err().to_string();
             assert!(e.contains("t.obj") && e.contains(place) && e.contains(what), "{text:?}: {e}");
         }
+    }
+
+    #[test]
+    fn mtl_lines_starting_with_unicode_whitespace_are_not_keywords() {
+        // Found by fuzzing (issue 9): the keyword ends at ASCII whitespace but the rest of the
+        // line was cut after any whitespace (a vertical tab), slicing past the end of the line.
+        let dir = std::env::temp_dir().join(format!("lambert-obj-unicode-ws-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mtl = "newmtl red\nKd 1 0 0\n\u{b}\n\u{a0}\n\u{3000}Kd 0 1 0\n\u{85} x\n";
+        std::fs::write(dir.join("m.mtl"), mtl).unwrap();
+        std::fs::write(dir.join("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n").unwrap();
+        let s = parse(
+            &dir.join("m.obj"),
+            &std::fs::read_to_string(dir.join("m.obj")).unwrap(),
+            &mut Vec::new(),
+            &mut Vec::new(),
+        )
+        .unwrap();
+        assert_eq!(s.materials[0].diffuse, Vec3::new(1.0, 0.0, 0.0), "unknown statements are skipped");
+        std::fs::remove_dir_all(dir).unwrap();
     }
 }
