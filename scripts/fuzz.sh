@@ -55,6 +55,10 @@ for t in "${TARGETS[@]}"; do
         -dict="dict/$t.dict" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
         -timeout=10 -max_len="$(max_len "$t")" -print_final_stats=1) >"$log" 2>&1 || true
     elapsed=$((SECONDS - start))
+    # The harness's per-process folders (lambert-fuzz-<pid>) of processes that have ended.
+    for d in "${TMPDIR:-/tmp}"/lambert-fuzz-*; do
+        if [ -d "$d" ] && ! kill -0 "${d##*-}" 2>/dev/null; then rm -rf "$d"; fi
+    done
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
     rss=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo '?')
     crashes=$(grep -c 'Test unit written to .*/crash-' "$log" || true)
