@@ -440,9 +440,39 @@ fn import_images(
 /// accessor names exists and its stride is not smaller than the accessor's element. A file
 /// whose JSON does not even parse is left to the real parse, which reports it with its line.
 fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
+    // The GLB reader subtracts the 12-byte header from the header's total length unchecked.
+    if let Some(length) = bytes.strip_prefix(b"glTF").and_then(|b| b.get(4..8)) {
+        let length = u32::from_le_bytes(length.try_into().expect("four bytes"));
+        if length < 12 {
+            return Err(Error::parse(
+                FileLoc::file(path),
+                format!(
+                    "invalid GLB container: its header gives a length of {length} bytes, less than the header's 12"
+                ),
+            ));
+        }
+    }
     let Ok(g) = gltf::Gltf::from_slice_without_validation(bytes) else { return Ok(()) };
     let root = g.document.as_json();
     let err = |field: String, what: String| Error::parse(FileLoc::field(path, field), what);
+    // `Image::source` unwraps the URI of an image without a buffer view, and the MIME type
+    // of one with a buffer view (the spec requires it there).
+    for (ii, im) in root.images.iter().enumerate() {
+        let field = || format!("images[{ii}]");
+        match (&im.buffer_view, &im.uri) {
+            (Some(v), _) if v.value() >= root.buffer_views.len() => {
+                return Err(err(
+                    field(),
+                    format!("names buffer view {}, but the file has {}", v.value(), root.buffer_views.len()),
+                ));
+            }
+            (Some(_), _) if im.mime_type.is_none() => {
+                return Err(err(field(), "has a bufferView but no mimeType (the spec requires one)".into()));
+            }
+            (None, None) => return Err(err(field(), "has neither a uri nor a bufferView".into())),
+            _ => {}
+        }
+    }
     let (accessors, views) = (root.accessors.len(), root.buffer_views.len());
     for (mi, m) in root.meshes.iter().enumerate() {
         for (pi, p) in m.primitives.iter().enumerate() {
@@ -788,6 +818,35 @@ mod tests {
                 r#"{"bufferView":0,"normalized":true,"componentType":5121"#,
             );
             parse(Path::new("t.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap();
+        }
+    }
+
+    #[test]
+    fn images_without_a_source_or_mime_type_and_short_glb_headers_are_errors() {
+        // Found by fuzzing (issue 9): `Image::source` unwrapped a missing uri or mimeType, and
+        // the GLB reader subtracted its 12-byte header from a smaller length.
+        let doc = |image: &str| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"byteLength":4,"uri":"data:application/octet-stream;base64,AAAAAA=="}}],
+                "bufferViews":[{{"buffer":0,"byteLength":4}}],"images":[{image}]}}"#
+            )
+        };
+        let cases = [
+            (r#"{"bufferView":0}"#, "images[0]", "no mimeType"),
+            (r#"{"name":"none"}"#, "images[0]", "neither a uri nor a bufferView"),
+            (r#"{"bufferView":3,"mimeType":"image/png"}"#, "images[0]", "names buffer view 3, but the file has 1"),
+        ];
+        for (image, field, what) in cases {
+            let e = parse(Path::new("i.gltf"), doc(image).as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap_err();
+            let e = e.to_string();
+            assert!(e.contains(&format!("i.gltf ({field})")) && e.contains(what), "{image}: {e}");
+        }
+        for length in [0u32, 11] {
+            let mut glb = b"glTF\x02\0\0\0".to_vec();
+            glb.extend(length.to_le_bytes());
+            glb.extend([0u8; 16]);
+            let e = parse(Path::new("s.glb"), &glb, &mut Vec::new(), &mut Vec::new()).unwrap_err().to_string();
+            assert!(e.contains("s.glb") && e.contains(&format!("length of {length} bytes")), "{e}");
         }
     }
 
