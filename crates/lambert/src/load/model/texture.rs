@@ -107,9 +107,22 @@ pub(crate) fn texture_from_image(path: &Path, img: image::DynamicImage, space: C
 /// [`Error::Io`] when the file cannot be read, [`Error::Image`] when it cannot be decoded.
 pub(crate) fn load_texture_file(path: &Path, space: ColorSpace) -> Result<Texture> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let img = image::load_from_memory(&bytes)
-        .map_err(|e| Error::Image { path: path.into(), message: format!("cannot decode texture: {e}") })?;
-    texture_from_image(path, img, space)
+    texture_from_image(path, decode_image(path, &bytes)?, space)
+}
+
+/// Decodes the bytes of an image file (format by content), refusing before decoding an
+/// image whose header declares more pixels than [`crate::image::check_size`] allows: a few
+/// hundred bytes of JPEG can declare 3848 × 32264 pixels, seconds of decoding and gigabytes.
+///
+/// # Errors
+/// [`Error::Image`] naming `path`.
+pub(crate) fn decode_image(path: &Path, bytes: &[u8]) -> Result<image::DynamicImage> {
+    let bad =
+        |e: &dyn std::fmt::Display| Error::Image { path: path.into(), message: format!("cannot decode texture: {e}") };
+    let reader = || image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format().map_err(|e| bad(&e));
+    let (w, h) = reader()?.into_dimensions().map_err(|e| bad(&e))?;
+    crate::image::check_size(w, h).map_err(|e| bad(&e))?;
+    reader()?.decode().map_err(|e| bad(&e))
 }
 
 #[cfg(test)]
@@ -136,5 +149,19 @@ mod tests {
         assert!(e.contains("garbage.png"), "{e}");
         let e = load_texture_file(&dir.join("absent.png"), ColorSpace::Srgb).unwrap_err().to_string();
         assert!(e.contains("absent.png"), "{e}");
+    }
+
+    #[test]
+    fn images_declaring_too_many_pixels_are_refused_before_decoding() {
+        // Found by fuzzing (issue 9): 576 bytes of progressive JPEG declaring 3848 × 32264
+        // pixels took seconds to decode before the size was checked.
+        let jpeg = std::fs::read(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions/texture/jpeg_declaring_124m_pixels"),
+        )
+        .unwrap();
+        let clock = std::time::Instant::now();
+        let e = decode_image(Path::new("huge.jpg"), &jpeg).unwrap_err().to_string();
+        assert!(e.contains("huge.jpg") && e.contains("3848") && e.contains("exceeds"), "{e}");
+        assert!(clock.elapsed().as_secs_f64() < 0.5, "refused from the header, not after decoding");
     }
 }
