@@ -522,6 +522,44 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
             }
         }
     }
+    // The reader computes `offset + stride × (count − 1) + element` unchecked: a count of 0
+    // underflows, a huge one overflows. Every accessor and sparse part must have a count of
+    // at least 1 (as the spec requires) and fit in its buffer view.
+    for (ai, a) in root.accessors.iter().enumerate() {
+        use gltf::json::validation::Checked::Valid;
+        let field = || format!("accessors[{ai}]");
+        let fits = |view: usize, offset: u64, count: u64, element: u128, what: &str| -> Result<()> {
+            if count == 0 {
+                return Err(err(field(), format!("{what}: count 0 (the spec requires at least 1)")));
+            }
+            let Some(v) = root.buffer_views.get(view) else { return Ok(()) }; // reported below
+            let stride = v.byte_stride.map_or(element, |s| s.0 as u128);
+            let end = offset as u128 + stride * (count as u128 - 1) + element;
+            if end > v.byte_length.0 as u128 {
+                return Err(err(
+                    field(),
+                    format!(
+                        "{what} needs bytes {offset}..{end} of buffer view {view}, whose byteLength is {}",
+                        v.byte_length.0
+                    ),
+                ));
+            }
+            Ok(())
+        };
+        let (Valid(ct), Valid(ty)) = (&a.component_type, &a.type_) else { continue };
+        let element = (ct.0.size() * ty.multiplicity()) as u128;
+        match &a.buffer_view {
+            Some(v) => fits(v.value(), a.byte_offset.map_or(0, |o| o.0), a.count.0, element, "the accessor")?,
+            None => fits(usize::MAX, 0, a.count.0, element, "the accessor")?,
+        }
+        if let Some(sparse) = &a.sparse {
+            let (i, v) = (&sparse.indices, &sparse.values);
+            if let Valid(it) = &i.component_type {
+                fits(i.buffer_view.value(), i.byte_offset.0, sparse.count.0, it.0.size() as u128, "sparse.indices")?;
+            }
+            fits(v.buffer_view.value(), v.byte_offset.0, sparse.count.0, element, "sparse.values")?;
+        }
+    }
     for (ai, a) in root.accessors.iter().enumerate() {
         let Some(v) = &a.buffer_view else { continue };
         let Some(view) = root.buffer_views.get(v.value()) else {
@@ -848,6 +886,43 @@ mod tests {
             let e = parse(Path::new("s.glb"), &glb, &mut Vec::new(), &mut Vec::new()).unwrap_err().to_string();
             assert!(e.contains("s.glb") && e.contains(&format!("length of {length} bytes")), "{e}");
         }
+    }
+
+    #[test]
+    fn accessors_of_count_zero_or_beyond_their_view_are_errors() {
+        // Found by fuzzing (issue 9): the reader computes offset + stride × (count − 1) +
+        // element unchecked (count 0 underflows; a huge count overflows).
+        let b64 = base64_encode(&[0u8; 36]);
+        let doc = |accessor: &str| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+                "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}}}}]}}],
+                "accessors":[{{"bufferView":0,"componentType":5126,"type":"VEC3","min":[0,0,0],"max":[0,0,0],{accessor}}}],
+                "bufferViews":[{{"buffer":0,"byteLength":36}},{{"buffer":0,"byteLength":8}}],
+                "buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#
+            )
+        };
+        let sparse = |count: u64| {
+            format!(
+                r#""count":3,"sparse":{{"count":{count},"indices":{{"bufferView":1,"componentType":5121}},
+                "values":{{"bufferView":1}}}}"#
+            )
+        };
+        let cases = [
+            (r#""count":0"#.to_string(), "the accessor: count 0"),
+            (r#""count":4"#.to_string(), "the accessor needs bytes 0..48 of buffer view 0, whose byteLength is 36"),
+            (r#""count":3,"byteOffset":4"#.to_string(), "needs bytes 4..40"),
+            (r#""count":18446744073709551615"#.to_string(), "needs bytes 0..221360928884514619380"),
+            (sparse(0), "sparse.indices: count 0"),
+            (sparse(1), "sparse.values needs bytes 0..12 of buffer view 1, whose byteLength is 8"),
+        ];
+        for (accessor, expected) in cases {
+            let json = doc(&accessor);
+            let e = parse(Path::new("a.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap_err();
+            let e = e.to_string();
+            assert!(e.contains("a.gltf (accessors[0])") && e.contains(expected), "{accessor}: {e}");
+        }
+        parse(Path::new("a.gltf"), doc(r#""count":3"#).as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap();
     }
 
     fn base64_encode(data: &[u8]) -> String {
