@@ -522,6 +522,23 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
             }
         }
     }
+    // Readers slice a buffer view's bytes out of its buffer unchecked: every view must lie
+    // within its buffer's byteLength (and `import_buffers` checks the data holds that much).
+    for (vi, v) in root.buffer_views.iter().enumerate() {
+        let Some(b) = root.buffers.get(v.buffer.value()) else { continue }; // reported by the validation
+        let (start, length) = (v.byte_offset.map_or(0, |o| o.0) as u128, v.byte_length.0 as u128);
+        if start + length > b.byte_length.0 as u128 {
+            return Err(err(
+                format!("bufferViews[{vi}]"),
+                format!(
+                    "needs bytes {start}..{} of buffer {}, whose byteLength is {}",
+                    start + length,
+                    v.buffer.value(),
+                    b.byte_length.0
+                ),
+            ));
+        }
+    }
     // The reader computes `offset + stride × (count − 1) + element` unchecked: a count of 0
     // underflows, a huge one overflows. Every accessor and sparse part must have a count of
     // at least 1 (as the spec requires) and fit in its buffer view.
@@ -923,6 +940,15 @@ mod tests {
             assert!(e.contains("a.gltf (accessors[0])") && e.contains(expected), "{accessor}: {e}");
         }
         parse(Path::new("a.gltf"), doc(r#""count":3"#).as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap();
+        // Found by fuzzing: an image's buffer view beyond its buffer was sliced unchecked.
+        let json = doc(r#""count":3"#)
+            .replace(r#"{"buffer":0,"byteLength":8}"#, r#"{"buffer":0,"byteOffset":30,"byteLength":8}"#);
+        let e = parse(Path::new("a.gltf"), json.as_bytes(), &mut Vec::new(), &mut Vec::new()).unwrap_err().to_string();
+        assert!(
+            e.contains("a.gltf (bufferViews[1])")
+                && e.contains("needs bytes 30..38 of buffer 0, whose byteLength is 36"),
+            "{e}"
+        );
     }
 
     fn base64_encode(data: &[u8]) -> String {
