@@ -364,6 +364,24 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
     let Ok(g) = gltf::Gltf::from_slice_without_validation(bytes) else { return Ok(()) };
     let root = g.document.as_json();
     let err = |field: String, what: String| Error::parse(FileLoc::field(path, field), what);
+    // `Image::source` unwraps the URI of an image without a buffer view, and the MIME type
+    // of one with a buffer view (the spec requires it there).
+    for (ii, im) in root.images.iter().enumerate() {
+        let field = || format!("images[{ii}]");
+        match (&im.buffer_view, &im.uri) {
+            (Some(v), _) if v.value() >= root.buffer_views.len() => {
+                return Err(err(
+                    field(),
+                    format!("names buffer view {}, but the file has {}", v.value(), root.buffer_views.len()),
+                ));
+            }
+            (Some(_), _) if im.mime_type.is_none() => {
+                return Err(err(field(), "has a bufferView but no mimeType (the spec requires one)".into()));
+            }
+            (None, None) => return Err(err(field(), "has neither a uri nor a bufferView".into())),
+            _ => {}
+        }
+    }
     let (accessors, views) = (root.accessors.len(), root.buffer_views.len());
     for (mi, m) in root.meshes.iter().enumerate() {
         for (pi, p) in m.primitives.iter().enumerate() {
@@ -395,6 +413,81 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
             Some(_) => {}
         }
     }
+    // The reader reads the attributes Lambert uses as the types the spec gives them, and
+    // asserts (POSITION, NORMAL) or reaches `unreachable!` (TEXCOORD_0, COLOR_0) on others.
+    for (mi, m) in root.meshes.iter().enumerate() {
+        for (pi, p) in m.primitives.iter().enumerate() {
+            for (semantic, a) in &p.attributes {
+                use gltf::json::accessor::{ComponentType as C, Type as T};
+                use gltf::json::mesh::Semantic as S;
+                use gltf::json::validation::Checked::Valid;
+                let ai = a.value();
+                let a = &root.accessors[ai];
+                let (Valid(semantic), Valid(ct), Valid(ty)) = (semantic, &a.component_type, &a.type_) else {
+                    continue; // invalid names and types are reported by the validation
+                };
+                let (ct, ty) = (ct.0, *ty);
+                let small = matches!(ct, C::U8 | C::U16 | C::F32);
+                let (ok, name, must) = match semantic {
+                    S::Positions => (ct == C::F32 && ty == T::Vec3, "POSITION", "FLOAT VEC3"),
+                    S::Normals => (ct == C::F32 && ty == T::Vec3, "NORMAL", "FLOAT VEC3"),
+                    S::TexCoords(0) => {
+                        (small && ty == T::Vec2, "TEXCOORD_0", "FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC2")
+                    }
+                    S::Colors(0) => (
+                        small && matches!(ty, T::Vec3 | T::Vec4),
+                        "COLOR_0",
+                        "FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC3 or VEC4",
+                    ),
+                    _ => (true, "", ""), // not read
+                };
+                if !ok {
+                    return Err(err(
+                        format!("meshes[{mi}].primitives[{pi}].attributes.{name}"),
+                        format!("accessor {ai} is {ct:?} {ty:?}; {name} must be {must}"),
+                    ));
+                }
+            }
+        }
+    }
+    // The reader computes `offset + stride × (count − 1) + element` unchecked: a count of 0
+    // underflows, a huge one overflows. Every accessor and sparse part must have a count of
+    // at least 1 (as the spec requires) and fit in its buffer view.
+    for (ai, a) in root.accessors.iter().enumerate() {
+        use gltf::json::validation::Checked::Valid;
+        let field = || format!("accessors[{ai}]");
+        let fits = |view: usize, offset: u64, count: u64, element: u128, what: &str| -> Result<()> {
+            if count == 0 {
+                return Err(err(field(), format!("{what}: count 0 (the spec requires at least 1)")));
+            }
+            let Some(v) = root.buffer_views.get(view) else { return Ok(()) }; // reported below
+            let stride = v.byte_stride.map_or(element, |s| s.0 as u128);
+            let end = offset as u128 + stride * (count as u128 - 1) + element;
+            if end > v.byte_length.0 as u128 {
+                return Err(err(
+                    field(),
+                    format!(
+                        "{what} needs bytes {offset}..{end} of buffer view {view}, whose byteLength is {}",
+                        v.byte_length.0
+                    ),
+                ));
+            }
+            Ok(())
+        };
+        let (Valid(ct), Valid(ty)) = (&a.component_type, &a.type_) else { continue };
+        let element = (ct.0.size() * ty.multiplicity()) as u128;
+        match &a.buffer_view {
+            Some(v) => fits(v.value(), a.byte_offset.map_or(0, |o| o.0), a.count.0, element, "the accessor")?,
+            None => fits(usize::MAX, 0, a.count.0, element, "the accessor")?,
+        }
+        if let Some(sparse) = &a.sparse {
+            let (i, v) = (&sparse.indices, &sparse.values);
+            if let Valid(it) = &i.component_type {
+                fits(i.buffer_view.value(), i.byte_offset.0, sparse.count.0, it.0.size() as u128, "sparse.indices")?;
+            }
+            fits(v.buffer_view.value(), v.byte_offset.0, sparse.count.0, element, "sparse.values")?;
+        }
+    }
     for (ai, a) in root.accessors.iter().enumerate() {
         let field = || format!("accessors[{ai}]");
         let (gltf::json::validation::Checked::Valid(ct), gltf::json::validation::Checked::Valid(ty)) =
@@ -407,22 +500,6 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
         if let Some(s) = &a.sparse {
             if s.count.0 > count {
                 return Err(err(field(), format!("has {} sparse elements but only {count} elements", s.count.0)));
-            }
-            for (what, view, offset, size) in [
-                ("indices", s.indices.buffer_view.value(), s.indices.byte_offset.0, 4u64),
-                ("values", s.values.buffer_view.value(), s.values.byte_offset.0, element),
-            ] {
-                let len = root.buffer_views.get(view).map(|v| v.byte_length.0).ok_or_else(|| {
-                    err(field(), format!("sparse {what} name buffer view {view}, but the file has {views}"))
-                })?;
-                // Indices may be 1, 2 or 4 bytes; 1 byte each is the least they can take.
-                let least = if what == "indices" { 1 } else { size };
-                if offset.saturating_add(s.count.0.saturating_mul(least)) > len {
-                    return Err(err(
-                        field(),
-                        format!("{} sparse {what} do not fit in buffer view {view} ({len} bytes)", s.count.0),
-                    ));
-                }
             }
         }
         let Some(v) = &a.buffer_view else {
@@ -447,22 +524,6 @@ fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
             return Err(err(
                 format!("bufferViews[{}]", v.value()),
                 format!("byteStride {} is smaller than accessor {ai}'s {element}-byte elements", stride.0),
-            ));
-        }
-        // The spec: offset + stride × (count − 1) + element ≤ the view's length.
-        let stride = view.byte_stride.map_or(element, |s| s.0 as u64);
-        let need = a.byte_offset.map_or(0, |o| o.0).saturating_add(match count {
-            0 => 0,
-            n => stride.saturating_mul(n - 1).saturating_add(element),
-        });
-        if need > view.byte_length.0 {
-            return Err(err(
-                field(),
-                format!(
-                    "{count} elements of {element} bytes need {need} bytes of buffer view {}, which has {}",
-                    v.value(),
-                    view.byte_length.0
-                ),
             ));
         }
     }
@@ -716,6 +777,167 @@ mod tests {
         // Both triangles face +z.
         assert!(s.meshes[0].normals.as_ref().unwrap().iter().all(|n| n.z > 0.99));
         assert_eq!(s.materials, vec![Material::default()]);
+    }
+
+    #[test]
+    fn attributes_of_the_wrong_type_are_errors_naming_the_attribute() {
+        // Found by fuzzing (issue 9): the reader asserts that POSITION is FLOAT VEC3 and
+        // reaches `unreachable!` for a TEXCOORD_0 or COLOR_0 of another type.
+        let bytes = vec![0u8; 64];
+        let b64 = base64_encode(&bytes);
+        let doc = |attribute: &str, component: u32, ty: &str| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+                "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"{attribute}":1}}}}]}}],
+                "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[0,0,0]}},
+                             {{"bufferView":0,"componentType":{component},"count":3,"type":"{ty}"}}],
+                "bufferViews":[{{"buffer":0,"byteLength":64}}],
+                "buffers":[{{"byteLength":64,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#
+            )
+        };
+        let cases = [
+            ("NORMAL", 5126, "VEC4", "NORMAL must be FLOAT VEC3"),
+            ("NORMAL", 5122, "VEC3", "NORMAL must be FLOAT VEC3"),
+            ("TEXCOORD_0", 5120, "VEC2", "TEXCOORD_0 must be FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC2"),
+            ("TEXCOORD_0", 5126, "VEC3", "TEXCOORD_0 must be"),
+            ("COLOR_0", 5125, "VEC3", "COLOR_0 must be"),
+            ("COLOR_0", 5126, "VEC2", "COLOR_0 must be"),
+        ];
+        for (attribute, component, ty, expected) in cases {
+            let json = doc(attribute, component, ty);
+            let e = parse(
+                Path::new("t.gltf"),
+                json.as_bytes(),
+                &mut Files::new(Path::new("t.gltf"), &Default::default()).unwrap(),
+            )
+            .unwrap_err();
+            let e = e.to_string();
+            assert!(e.contains(&format!("meshes[0].primitives[0].attributes.{attribute}")), "{e}");
+            assert!(e.contains("accessor 1 is") && e.contains(expected), "{e}");
+        }
+        // A POSITION of four components.
+        let json =
+            doc("NORMAL", 5126, "VEC3").replace(r#""type":"VEC3","min":[0,0,0],"max":[0,0,0]"#, r#""type":"VEC4""#);
+        let e = parse(
+            Path::new("t.gltf"),
+            json.as_bytes(),
+            &mut Files::new(Path::new("t.gltf"), &Default::default()).unwrap(),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("POSITION must be FLOAT VEC3"), "{e}");
+        // The spec's types load.
+        for (attribute, component, ty) in
+            [("NORMAL", 5126, "VEC3"), ("TEXCOORD_0", 5123, "VEC2"), ("COLOR_0", 5121, "VEC4")]
+        {
+            let json = doc(attribute, component, ty).replace(
+                r#"{"bufferView":0,"componentType":5121"#,
+                r#"{"bufferView":0,"normalized":true,"componentType":5121"#,
+            );
+            parse(
+                Path::new("t.gltf"),
+                json.as_bytes(),
+                &mut Files::new(Path::new("t.gltf"), &Default::default()).unwrap(),
+            )
+            .unwrap();
+        }
+    }
+
+    #[test]
+    fn images_without_a_source_or_mime_type_and_short_glb_headers_are_errors() {
+        // Found by fuzzing (issue 9): `Image::source` unwrapped a missing uri or mimeType, and
+        // the GLB reader subtracted its 12-byte header from a smaller length.
+        let doc = |image: &str| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"byteLength":4,"uri":"data:application/octet-stream;base64,AAAAAA=="}}],
+                "bufferViews":[{{"buffer":0,"byteLength":4}}],"images":[{image}]}}"#
+            )
+        };
+        let cases = [
+            (r#"{"bufferView":0}"#, "images[0]", "no mimeType"),
+            (r#"{"name":"none"}"#, "images[0]", "neither a uri nor a bufferView"),
+            (r#"{"bufferView":3,"mimeType":"image/png"}"#, "images[0]", "names buffer view 3, but the file has 1"),
+        ];
+        for (image, field, what) in cases {
+            let e = parse(
+                Path::new("i.gltf"),
+                doc(image).as_bytes(),
+                &mut Files::new(Path::new("i.gltf"), &Default::default()).unwrap(),
+            )
+            .unwrap_err();
+            let e = e.to_string();
+            assert!(e.contains(&format!("i.gltf ({field})")) && e.contains(what), "{image}: {e}");
+        }
+        for length in [0u32, 11] {
+            let mut glb = b"glTF\x02\0\0\0".to_vec();
+            glb.extend(length.to_le_bytes());
+            glb.extend([0u8; 16]);
+            let e = parse(Path::new("s.glb"), &glb, &mut Files::new(Path::new("s.glb"), &Default::default()).unwrap())
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("s.glb") && e.contains(&format!("file's length as {length} bytes")), "{e}");
+        }
+    }
+
+    #[test]
+    fn accessors_of_count_zero_or_beyond_their_view_are_errors() {
+        // Found by fuzzing (issue 9): the reader computes offset + stride × (count − 1) +
+        // element unchecked (count 0 underflows; a huge count overflows).
+        let b64 = base64_encode(&[0u8; 36]);
+        let doc = |accessor: &str| {
+            format!(
+                r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+                "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}}}}]}}],
+                "accessors":[{{"bufferView":0,"componentType":5126,"type":"VEC3","min":[0,0,0],"max":[0,0,0],{accessor}}}],
+                "bufferViews":[{{"buffer":0,"byteLength":36}},{{"buffer":0,"byteLength":8}}],
+                "buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#
+            )
+        };
+        let sparse = |count: u64| {
+            format!(
+                r#""count":3,"sparse":{{"count":{count},"indices":{{"bufferView":1,"componentType":5121}},
+                "values":{{"bufferView":1}}}}"#
+            )
+        };
+        let cases = [
+            (r#""count":0"#.to_string(), "the accessor: count 0"),
+            (r#""count":4"#.to_string(), "the accessor needs bytes 0..48 of buffer view 0, whose byteLength is 36"),
+            (r#""count":3,"byteOffset":4"#.to_string(), "needs bytes 4..40"),
+            (r#""count":18446744073709551615"#.to_string(), "needs bytes 0..221360928884514619380"),
+            (sparse(0), "sparse.indices: count 0"),
+            (sparse(1), "sparse.values needs bytes 0..12 of buffer view 1, whose byteLength is 8"),
+        ];
+        for (accessor, expected) in cases {
+            let json = doc(&accessor);
+            let e = parse(
+                Path::new("a.gltf"),
+                json.as_bytes(),
+                &mut Files::new(Path::new("a.gltf"), &Default::default()).unwrap(),
+            )
+            .unwrap_err();
+            let e = e.to_string();
+            assert!(e.contains("a.gltf (accessors[0])") && e.contains(expected), "{accessor}: {e}");
+        }
+        parse(
+            Path::new("a.gltf"),
+            doc(r#""count":3"#).as_bytes(),
+            &mut Files::new(Path::new("a.gltf"), &Default::default()).unwrap(),
+        )
+        .unwrap();
+        // Found by fuzzing: an image's buffer view beyond its buffer was sliced unchecked.
+        let json = doc(r#""count":3"#)
+            .replace(r#"{"buffer":0,"byteLength":8}"#, r#"{"buffer":0,"byteOffset":30,"byteLength":8}"#);
+        let e = parse(
+            Path::new("a.gltf"),
+            json.as_bytes(),
+            &mut Files::new(Path::new("a.gltf"), &Default::default()).unwrap(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("a.gltf (bufferViews[1])")
+                && e.contains("ends at byte 38, past its buffer's byteLength 36"),
+            "{e}"
+        );
     }
 
     fn base64_encode(data: &[u8]) -> String {

@@ -192,4 +192,16 @@ mod tests {
         }
         out
     }
+
+    #[test]
+    fn images_declaring_too_many_pixels_are_refused_before_decoding() {
+        // Found by fuzzing (issue 9): 576 bytes of progressive JPEG declaring 3848 × 32264
+        // pixels took seconds to decode before the size was checked.
+        let jpeg = std::fs::read(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions/texture/jpeg_declaring_124m_pixels"),
+        )
+        .unwrap();
+        let e = decode(Path::new("huge.jpg"), &jpeg).unwrap_err().to_string();
+        assert!(e.contains("huge.jpg") && e.contains("3848") && e.contains("exceeds"), "{e}");
+    }
 }
