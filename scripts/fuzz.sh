@@ -3,6 +3,7 @@
 # a time, and prints a summary. Needs the nightly toolchain and cargo-fuzz
 # (`cargo install cargo-fuzz`).
 #   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]     (default: 600 s, every target)
+#   FUZZ_RUNS=10000000 bash scripts/fuzz.sh 3600               (stop each target at 10 M executions)
 # Each target runs with a memory limit (RSS and single allocations 2 GiB), a per-input timeout
 # (10 s) and a length limit; it starts from its committed seeds (fuzz/seeds/<target>) and its
 # working corpus (fuzz/corpus/<target>, gitignored, kept between runs). Crashes, timeouts and
@@ -53,7 +54,7 @@ for t in "${TARGETS[@]}"; do
     start=$SECONDS
     (cd fuzz && "$LOGS/bin/$t" -artifact_prefix="artifacts/$t/" "corpus/$t" "seeds/$t" \
         -dict="dict/$t.dict" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
-        -timeout=10 -max_len="$(max_len "$t")" -print_final_stats=1) >"$log" 2>&1 || true
+        -timeout=10 -max_len="$(max_len "$t")" ${FUZZ_RUNS:+-runs="$FUZZ_RUNS"} -print_final_stats=1) >"$log" 2>&1 || true
     elapsed=$((SECONDS - start))
     # The harness's per-process folders (lambert-fuzz-<pid>) of processes that have ended.
     for d in "${TMPDIR:-/tmp}"/lambert-fuzz-*; do

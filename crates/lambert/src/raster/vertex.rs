@@ -40,7 +40,12 @@ impl WindowMap {
     pub fn to_screen(self, c: Vec4) -> ScreenVertex {
         let inv_w = 1.0 / c.w;
         let (x, y, z) = (c.x * inv_w, c.y * inv_w, c.z * inv_w);
-        let (fx, fy) = ((x + 1.0) * self.half_w, (1.0 - y) * self.half_h);
+        // After clipping, x and y lie in the viewport. Clamping to it, with a pixel to spare,
+        // changes no clipped vertex (their excursions are rounding, far below a pixel); it
+        // bounds what a degenerate w (a vertex on a denormal near plane, where x/w overflows)
+        // could blow up, so the fixed-point setup stays within i32 and its products in i64.
+        let fx = ((x + 1.0) * self.half_w).clamp(-1.0, 2.0 * self.half_w + 1.0);
+        let fy = ((1.0 - y) * self.half_h).clamp(-1.0, 2.0 * self.half_h + 1.0);
         let z = match self.reversed {
             None => (z + 1.0) * 0.5,
             Some((a, b, true)) => a * inv_w - b,

@@ -934,8 +934,7 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(
-            e.contains("a.gltf (bufferViews[1])")
-                && e.contains("ends at byte 38, past its buffer's byteLength 36"),
+            e.contains("a.gltf (bufferViews[1])") && e.contains("ends at byte 38, past its buffer's byteLength 36"),
             "{e}"
         );
     }
