@@ -7,6 +7,7 @@
 //! is returned; zero-area triangles are kept.
 
 pub(crate) mod gltf;
+mod gltf_check;
 mod gltf_data;
 pub(crate) mod obj;
 pub(crate) mod ply;
