@@ -41,6 +41,12 @@ max_len() {
 BIN="fuzz/target/$(rustc +nightly -vV | sed -n 's/^host: //p')/release"
 mkdir -p "$LOGS/bin"
 for t in "${TARGETS[@]}"; do cp "$BIN/$t" "$LOGS/bin/$t"; done
+# Decoded images are limited to 4 Mpixel (64 MiB of float texels) instead of the default
+# 64 Mpixel: a few hundred bytes of JPEG or PNG can declare the default's 1 GiB, which is
+# allowed and correct, but libFuzzer counts the process's peak RSS across millions of inputs,
+# and one such decode per minute dominates the run. The limit's check itself is exercised
+# all the same (every larger header is refused before decoding).
+export LAMBERT_MAX_IMAGE_PIXELS=${LAMBERT_MAX_IMAGE_PIXELS:-4194304}
 # The harness writes each input to files in the temporary directory: keep them in memory.
 if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 

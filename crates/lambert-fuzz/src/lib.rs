@@ -181,7 +181,7 @@ vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl textured\nf 1/1 2/2 3/3 4/4\n";
 const TEXTURED_MTL: &[u8] = b"newmtl textured\nKd 1 1 1\nKs 0.5 0.5 0.5\nmap_Kd tex.png\nmap_Bump tex.png\n";
 
 /// A texture image: the input is `tex.png` (decoded by content, so JPEG and Radiance HDR
-/// payloads are exercised too), used by a fixed OBJ + MTL pair.
+/// payloads are exercised too), used by a fixed OBJ + MTL pair, which is loaded.
 pub fn texture(data: &[u8]) {
     let d = dir("texture");
     static MODEL: OnceLock<()> = OnceLock::new();
@@ -190,7 +190,11 @@ pub fn texture(data: &[u8]) {
         write(&d.join("tex.mtl"), TEXTURED_MTL);
     });
     write(&d.join("tex.png"), data);
-    load_and_render(&d.join("tex.obj"));
+    // Load only: no renderer samples textures yet (issue 10 adds the lookups), so a render
+    // would exercise nothing the other targets do not, at two thirds of this target's time.
+    if let Err(e) = lambert::load(&d.join("tex.obj")) {
+        check_error(&e);
+    }
 }
 
 /// Settings as the command line's `--set` gives them: each line of the (lossily UTF-8)
