@@ -35,9 +35,11 @@ max_len() {
 
 # The code is safe Rust (unsafe_code = deny) with pure-Rust dependencies: AddressSanitizer
 # would find nothing more and halves the speed, so the targets are built without it
-# (-s none), in release with debug assertions and overflow checks (cargo fuzz's default).
+# (-s none), optimized (-O), with debug assertions and overflow checks set by the profile in
+# fuzz/Cargo.toml (on for every crate but zune-jpeg, whose release arithmetic wraps; see
+# there).
 # The binaries are copied before running, so edits and rebuilds during a run change nothing.
-(cd fuzz && cargo +nightly fuzz build -s none)
+(cd fuzz && cargo +nightly fuzz build -O -s none)
 BIN="fuzz/target/$(rustc +nightly -vV | sed -n 's/^host: //p')/release"
 mkdir -p "$LOGS/bin"
 for t in "${TARGETS[@]}"; do cp "$BIN/$t" "$LOGS/bin/$t"; done
