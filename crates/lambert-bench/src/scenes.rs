@@ -242,7 +242,8 @@ pub fn bench_camera() -> Camera {
 pub fn bench_settings() -> RenderSettings {
     let mut s = RenderSettings::default();
     (s.film.width, s.film.height) = (BENCH_WIDTH, BENCH_HEIGHT);
-    s.shading = lambert::ShadingSettings { mode: ShadingMode::Phong, specular: SpecularModel::Blinn };
+    s.shading =
+        lambert::ShadingSettings { mode: ShadingMode::Phong, specular: SpecularModel::Blinn, ..Default::default() };
     s.raster.cull_backfaces = false;
     s
 }

@@ -132,7 +132,17 @@ pub fn describe(scene: &Scene) -> String {
     if !scene.textures.is_empty() {
         let _ = writeln!(t, "textures:");
         for (i, tex) in scene.textures.iter().enumerate() {
-            let _ = writeln!(t, "  {i} '{}': {}×{}", tex.name, tex.image.width(), tex.image.height());
+            let tx = &tex.texels;
+            let _ = writeln!(
+                t,
+                "  {i} '{}': {}×{} {} ({} bytes per texel{})",
+                tex.name,
+                tx.width(),
+                tx.height(),
+                tx.data().format_name(),
+                tx.data().bytes_per_texel(),
+                if tx.is_srgb() { ", sRGB" } else { "" }
+            );
         }
     }
     if !scene.lights.is_empty() {

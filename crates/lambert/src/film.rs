@@ -37,6 +37,10 @@ named_enum! {
         /// pixel's primary rays, summed over its samples (a heat map of traversal cost); 0 for
         /// the rasterizer.
         TraversalCost = "traversal_cost",
+        /// The MIP level of the pixel's first colour texture (diffuse, specular, emission):
+        /// the notes' λ = log₂ m, 0 where the texture is magnified; −∞ where no texture is
+        /// seen (black in the heat map written next to a PNG).
+        MipLevel = "mip_level",
     }
 }
 
@@ -45,7 +49,7 @@ impl Aov {
     /// output, and whether that map is on a log scale.
     pub fn heat_map(self) -> Option<HeatScale> {
         match self {
-            Aov::Overdraw | Aov::TraversalCost => Some(HeatScale::Linear),
+            Aov::Overdraw | Aov::TraversalCost | Aov::MipLevel => Some(HeatScale::Linear),
             Aov::DepthPrecision => Some(HeatScale::Log),
             Aov::Depth
             | Aov::ZEye
@@ -139,6 +143,8 @@ pub struct PixelSample {
     pub depth_precision: f32,
     /// Accelerator node visits plus primitive tests (ray tracer); 0 for the rasterizer.
     pub traversal_cost: f32,
+    /// MIP level of the first colour texture (−∞ for none).
+    pub mip_level: f32,
 }
 
 impl PixelSample {
@@ -158,6 +164,7 @@ impl PixelSample {
             overdraw: 0.0,
             depth_precision: f32::INFINITY,
             traversal_cost: 0.0,
+            mip_level: f32::NEG_INFINITY,
         }
     }
 }
@@ -207,6 +214,7 @@ impl Film {
                         Aov::Overdraw => AovImage::Scalar(im.map(|s| s.overdraw)),
                         Aov::DepthPrecision => AovImage::Scalar(im.map(|s| s.depth_precision)),
                         Aov::TraversalCost => AovImage::Scalar(im.map(|s| s.traversal_cost)),
+                        Aov::MipLevel => AovImage::Scalar(im.map(|s| s.mip_level)),
                     };
                     (a, img)
                 })

@@ -6,7 +6,7 @@ use crate::camera::Camera;
 use crate::film::FilmSettings;
 use crate::progress::Progress;
 use crate::sampling::SamplingSettings;
-use crate::shading::ShadingSettings;
+use crate::shading::{ShadingSettings, Texturing};
 
 /// What every renderer needs to know about the frame it renders.
 #[derive(Clone, Copy)]
@@ -19,6 +19,8 @@ pub(crate) struct Frame<'a> {
     pub sampling: &'a SamplingSettings,
     /// Default shading mode and specular model.
     pub shading: &'a ShadingSettings,
+    /// The scene's textures and the filter setting.
+    pub texturing: Texturing<'a>,
     /// Where progress goes.
     pub progress: &'a dyn Progress,
 }

@@ -58,6 +58,7 @@ mod scene;
 mod settings;
 pub mod shading;
 mod stats;
+pub mod texture;
 mod trace;
 
 pub use camera::{Camera, Intrinsics, PoseConvention, Projection};

@@ -1,7 +1,7 @@
 //! The prepared scene: a scene plus everything the renderers build from it once and reuse
 //! for every later render, camera and setting that does not change it — the ray tracer's
 //! acceleration structures, the rasterizer's tessellations and normals, the BSP tree (and,
-//! later, MIP pyramids and shadow maps).
+//! the textures' MIP pyramids and summed-area tables; later, shadow maps).
 //!
 //! A [`Prepared`] owns its scene behind an [`Arc`], so it can be kept (in a Python object,
 //! across the frames of an animation) without borrowing anything. Each structure is built on
@@ -15,6 +15,7 @@ use crate::raster::visibility::painter::OverlapReport;
 use crate::raster::visibility::BspSettings;
 use crate::raster::{RasterScene, SceneBsp};
 use crate::scene::Scene;
+use crate::shading::SceneTextures;
 use crate::stats::{RenderStats, Stat};
 use crate::trace::{TraceScene, TraceSettings};
 use crate::Result;
@@ -31,6 +32,9 @@ pub struct Prepared {
     raster: OnceLock<Arc<RasterScene>>,
     trace: Mutex<Option<Built<(crate::trace::accel::AccelKind, crate::trace::bounds::BoundingVolumeKind), TraceScene>>>,
     bsp: Mutex<Option<Built<(BspSettings, u32), SceneBsp>>>,
+    /// The textures with their MIP pyramids and summed-area tables (built when a render's
+    /// filter first needs them).
+    textures: SceneTextures,
 }
 
 /// A structure built for a key of settings.
@@ -56,7 +60,16 @@ impl Prepared {
         scene.validate()?;
         let origin = crate::scene::render_origin(&scene);
         let render = if origin == crate::math::Vec3::ZERO { scene.clone() } else { Arc::new(scene.recentred(origin)) };
-        Ok(Self { scene, origin, render, raster: OnceLock::new(), trace: Mutex::new(None), bsp: Mutex::new(None) })
+        let textures = SceneTextures::new(&render.textures);
+        Ok(Self {
+            scene,
+            origin,
+            render,
+            raster: OnceLock::new(),
+            trace: Mutex::new(None),
+            bsp: Mutex::new(None),
+            textures,
+        })
     }
 
     /// `camera` as the renderers see it: moved with the scene ([`Prepared::shared`] moves a
@@ -71,6 +84,16 @@ impl Prepared {
     /// The scene.
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    /// The textures, with what `filter` needs built (the count goes to
+    /// [`Stat::TextureBuilds`], the bytes to [`Stat::TextureBytes`]).
+    pub(crate) fn textures(&self, filter: crate::texture::TextureFilter, stats: &mut RenderStats) -> &SceneTextures {
+        let built = self.textures.prepare(filter);
+        stats.set(Stat::TextureBuilds, built as f64);
+        let (own, extra) = self.textures.memory_bytes();
+        stats.set(Stat::TextureBytes, (own + extra) as f64);
+        &self.textures
     }
 
     /// The rasterizer's meshes, built on first use.

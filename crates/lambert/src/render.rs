@@ -7,6 +7,7 @@ use crate::prepared::Prepared;
 use crate::progress::{Progress, Silent};
 use crate::raster::visibility::Visibility;
 use crate::settings::{RenderSettings, Renderer};
+use crate::shading::Texturing;
 use crate::stats::RenderStats;
 use crate::trace::integrator::whitted::Whitted;
 use crate::Result;
@@ -47,12 +48,22 @@ pub fn render_view(
         .num_threads(settings.threads)
         .build()
         .map_err(|e| crate::Error::invalid("threads", e.to_string()))?;
-    let frame =
-        Frame { camera, film: &settings.film, sampling: &settings.sampling, shading: &settings.shading, progress };
     pool.install(|| {
         // What this render built (nothing, when the prepared scene already had it), then
         // what the renderer measured.
         let mut stats = RenderStats::default();
+        let texturing = Texturing {
+            textures: scene.textures(settings.shading.texture_filter, &mut stats),
+            filter: settings.shading.texture_filter,
+        };
+        let frame = Frame {
+            camera,
+            film: &settings.film,
+            sampling: &settings.sampling,
+            shading: &settings.shading,
+            texturing,
+            progress,
+        };
         let mut film = match settings.renderer {
             Renderer::Raster => {
                 let meshes = scene.raster(&mut stats);
@@ -64,7 +75,7 @@ pub fn render_view(
             }
             Renderer::Raytrace => {
                 let ts = scene.trace(&settings.trace, &mut stats);
-                let whitted = Whitted { scene: &ts, shading: settings.shading, settings: settings.trace };
+                let whitted = Whitted { scene: &ts, shading: settings.shading, settings: settings.trace, texturing };
                 crate::trace::render::render(&ts, &frame, &whitted)
             }
         };

@@ -44,6 +44,11 @@ named_enum! {
         /// Rasterizer: meshes tessellated or given normals for this render (0 when the
         /// prepared scene had them).
         RasterMeshBuilds = "raster meshes prepared",
+        /// Both renderers: MIP pyramids and summed-area tables built for this render (0 when
+        /// the prepared scene had what the texture filter needs).
+        TextureBuilds = "texture filter structures built",
+        /// Both renderers: bytes of texels, MIP levels and summed-area tables.
+        TextureBytes = "texture bytes",
         /// Ray tracer: acceleration structures built for this render (0 when the prepared
         /// scene had them).
         AccelBuilds = "acceleration structures built",

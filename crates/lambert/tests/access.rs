@@ -189,7 +189,7 @@ fn gltf_uris_are_confined_decoded_or_refused() {
     let image_uri = format!("data:image/png;base64,{}", base64(&png));
     let l = load(&gltf(&t, &triangle_uri(), Some(&image_uri))).unwrap();
     assert_eq!(l.scene.textures.len(), 1);
-    assert_eq!((l.scene.textures[0].image.width(), l.scene.textures[0].image.height()), (4, 4));
+    assert_eq!((l.scene.textures[0].texels.width(), l.scene.textures[0].texels.height()), (4, 4));
     // A broken data: URI names the image.
     let e = err(&gltf(&t, &triangle_uri(), Some("data:image/png;base64,!!!!")));
     assert!(e.contains("images[0]") && e.contains("base64"), "{e}");
@@ -221,6 +221,6 @@ fn a_texture_named_many_times_across_files_is_decoded_once() {
     let textures = &l.scene.textures;
     assert!(textures.len() >= 3, "{}", textures.len());
     // Every texture shares the texels of one decode.
-    assert!(textures.iter().all(|x| Arc::ptr_eq(&x.image, &textures[0].image)), "{} textures", textures.len());
+    assert!(textures.iter().all(|x| Arc::ptr_eq(&x.texels, &textures[0].texels)), "{} textures", textures.len());
     assert_eq!(l.sources.iter().filter(|s| s.ends_with("checker.png")).count(), 1, "{:?}", l.sources);
 }

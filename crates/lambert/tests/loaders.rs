@@ -129,11 +129,13 @@ fn obj_textures_from_mtl_and_clear_texture_errors() {
     let d = m.textures.diffuse.expect("diffuse texture").texture as usize;
     let b = m.textures.bump.expect("bump texture").texture as usize;
     assert_ne!(d, b, "sRGB and linear decodes of one file are separate textures");
-    assert_eq!(s.textures[d].image.width(), 1024);
-    // The colour texture was decoded from sRGB: darker than the linear-data copy.
-    let (td, tb) = (s.textures[d].image.pixels(), s.textures[b].image.pixels());
+    assert_eq!(s.textures[d].texels.width(), 1024);
+    // The colour texture is read as sRGB: darker than the linear-data copy, same codes.
+    let (td, tb) = (s.textures[d].texels.to_linear(), s.textures[b].texels.to_linear());
     let mean = |t: &[lambert::Vec4]| t.iter().map(|p| p.x).sum::<f32>() / t.len() as f32;
-    assert!(mean(td) < mean(tb));
+    assert!(mean(&td) < mean(&tb));
+    assert_eq!(s.textures[d].texels.data(), s.textures[b].texels.data());
+    assert!(s.textures[d].texels.is_srgb() && !s.textures[b].texels.is_srgb());
     assert!(loaded.sources.iter().any(|p| p.ends_with("quad.mtl")));
     assert!(loaded.sources.iter().any(|p| p.ends_with("spot.png")));
     assert_eq!(s.meshes[0].uvs.as_ref().unwrap()[2], Vec2::new(1.0, 1.0));
@@ -339,7 +341,7 @@ fn gltf_uvs_are_flipped_to_bottom_left_origin() {
     }
     assert_eq!(checked, 4);
     let t = &s.textures[0];
-    assert!(t.image.width() > 0);
+    assert!(t.texels.width() > 0);
 }
 
 #[test]
@@ -348,7 +350,7 @@ fn gltf_suzanne_textures_and_materials() {
     assert_eq!((vertex_count(&s), s.triangle_count()), (11808, 3936));
     let m = &s.materials[0];
     let d = m.textures.diffuse.expect("baseColorTexture").texture as usize;
-    assert_eq!(s.textures[d].image.width(), 1024);
+    assert_eq!(s.textures[d].texels.width(), 1024);
     // Both images are decoded (the metallicRoughness one stays linear and unused by slots).
     assert_eq!(s.textures.len(), 2);
     assert!(m.diffuse.max_element() > 0.0, "not fully metallic on average");

@@ -195,9 +195,9 @@ material = "all"
     let lin = &l.scene.textures[n.texture as usize];
     assert_eq!(srgb.wrap_u, lambert::WrapMode::Clamp);
     // Texel (0, 0) is sRGB code 188: linear ≈ 0.503 as colour, 188/255 as data.
-    let c = srgb.image.pixels()[0];
+    let c = srgb.texels.fetch(0, 0);
     assert!((c.x - 0.503).abs() < 0.005, "{c}");
-    assert!((lin.image.pixels()[0].x - 188.0 / 255.0).abs() < 1e-3);
+    assert!((lin.texels.fetch(0, 0).x - 188.0 / 255.0).abs() < 1e-3);
     assert!(l.sources.contains(&data_dir().join("checker2.png")));
     // The object uses the named material, and no built-in default was added.
     assert_eq!(l.scene.objects[0].material, 0);

@@ -24,9 +24,8 @@
 //! collects the loaders' warnings, and decodes each texture image once per load, however many
 //! materials, models and scene files name it ([`Files::texture`]).
 
-use crate::image::Image;
 use crate::load::model::texture::{self, ColorSpace};
-use crate::math::Vec4;
+use crate::texture::Texels;
 use crate::{Error, FileLoc, Result};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -62,7 +61,7 @@ pub(crate) struct Files {
     /// Decoded image files by canonical path.
     images: HashMap<PathBuf, Arc<image::DynamicImage>>,
     /// Texels by canonical file and colour space.
-    textures: HashMap<(PathBuf, ColorSpace), Arc<Image<Vec4>>>,
+    textures: HashMap<(PathBuf, ColorSpace), Arc<Texels>>,
 }
 
 impl Files {
@@ -183,7 +182,7 @@ impl Files {
     ///
     /// # Errors
     /// As [`Files::image`].
-    pub(crate) fn texture(&mut self, path: &Path, space: ColorSpace) -> Result<Arc<Image<Vec4>>> {
+    pub(crate) fn texture(&mut self, path: &Path, space: ColorSpace) -> Result<Arc<Texels>> {
         let key = (path.to_path_buf(), space);
         if let Some(t) = self.textures.get(&key) {
             return Ok(Arc::clone(t));

@@ -7,5 +7,5 @@
 pub mod transform;
 pub mod vector;
 
-pub use glam::{Mat3, Mat4, Quat, UVec2, Vec2, Vec3, Vec3A, Vec4};
+pub use glam::{Affine2, Mat2, Mat3, Mat4, Quat, UVec2, Vec2, Vec3, Vec3A, Vec4};
 pub use transform::Transform;

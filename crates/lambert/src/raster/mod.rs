@@ -74,11 +74,17 @@ pub struct RasterSettings {
     /// past it is an error naming this setting (key `bsp_max_growth`), never gigabytes of
     /// splits.
     pub bsp_max_growth: u32,
+    /// Interpolate attributes perspective-correctly (the notes' "map values in screen space
+    /// to values in eye space"); `false` interpolates them linearly in screen space, the
+    /// affine texture mapping whose distortion the notes describe (key
+    /// `perspective_correct`).
+    pub perspective_correct: bool,
 }
 
 impl Default for RasterSettings {
     fn default() -> Self {
         Self {
+            perspective_correct: true,
             cull_backfaces: false,
             depth: DepthSettings::default(),
             visibility: Visibility::default(),
@@ -194,6 +200,8 @@ pub(crate) fn render(
         format: depth.format,
         reversed: depth.reversed_z,
         near_far_perspective: (near, far, camera.projection.is_perspective()),
+        texturing: frame.texturing,
+        perspective_correct: settings.perspective_correct,
     };
 
     let count_writes = film_settings.aovs.contains(&Aov::Overdraw);

@@ -6,17 +6,30 @@
 //! space to values in eye space and interpolate"). For clipped triangles the result is
 //! composed with each clipped vertex's barycentrics in the original triangle.
 //!
+//! With `perspective_correct = false` the screen-space λᵢ are used as they are: the affine
+//! interpolation whose distortion the notes describe.
+//!
+//! Texture coordinates and their screen-space derivatives (the pixel's footprint, for MIP
+//! level selection) come from the same planes: with qᵢ = λᵢ/wᵢ and Q = Σqᵢ, an attribute is
+//! a = Σqᵢaᵢ/Q, so ∂a/∂x = Σ(∂qᵢ/∂x)(aᵢ − a)/Q, where ∂qᵢ/∂x = (1/wᵢ)∂λᵢ/∂x and the λ
+//! gradients are the edge-equation coefficients divided by twice the triangle's area.
+//!
 //! Then, by shading mode: flat takes the triangle's one colour, Gouraud interpolates the
-//! vertex colours, Phong interpolates the normal and evaluates the illumination here.
+//! vertex colours, Phong interpolates the normal and evaluates the illumination here. Flat
+//! and Gouraud colours are modulated by the diffuse texture (as OpenGL's `GL_MODULATE`);
+//! Phong applies every texture of the material to its reflectances.
 
 use super::bin::Item;
 use super::setup::CLIPPED_FLAG;
 use super::tile::{SampleBuffer, BACK_FLAG, EMPTY};
 use super::vertex::{Draw, Viewer};
 use super::zbuffer::{key_depth, DepthFormat};
-use crate::math::{Mat4, Vec3};
+use crate::math::{Mat4, Vec2, Vec3};
 use crate::scene::Light;
-use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
+use crate::shading::{
+    illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint, TexPoint, Texturing,
+};
+use crate::texture::Footprint;
 
 /// Everything shading needs.
 pub struct ShadeContext<'a> {
@@ -41,6 +54,10 @@ pub struct ShadeContext<'a> {
     /// The camera's near and far planes and whether it is a perspective one, for the depth
     /// precision AOV.
     pub near_far_perspective: (f32, f32, bool),
+    /// The scene's textures and the filter.
+    pub texturing: Texturing<'a>,
+    /// Perspective-correct interpolation (else affine in screen space).
+    pub perspective_correct: bool,
 }
 
 pub use crate::film::PixelSample as Sample;
@@ -55,6 +72,13 @@ struct Fragment<'d> {
     /// Perspective-correct barycentrics in the original triangle.
     b: Vec3,
     back: bool,
+    /// The rasterized triangle (the original, or the clipped piece): window x, y and the
+    /// 1/w used to interpolate (1 when affine), per vertex.
+    screen: [Vec3; 3],
+    /// Screen-space barycentrics of the sample in the rasterized triangle.
+    lambda: Vec3,
+    /// For a clipped piece, its vertices' barycentrics in the original triangle.
+    corners: Option<[Vec3; 3]>,
 }
 
 impl<'a> ShadeContext<'a> {
@@ -66,27 +90,64 @@ impl<'a> ShadeContext<'a> {
         let back = r & BACK_FLAG != 0;
         let r = r & !BACK_FLAG;
         let (l1, l2) = (buf.l1[i], buf.l2[i]);
-        let l0 = 1.0 - l1 - l2;
+        let lambda = Vec3::new(1.0 - l1 - l2, l1, l2);
+        let corner = |v: &super::setup::ScreenVertex| {
+            Vec3::new(v.fx, v.fy, if self.perspective_correct { v.inv_w } else { 1.0 })
+        };
         if r & CLIPPED_FLAG != 0 {
             let c = &item.clipped[(r & !CLIPPED_FLAG) as usize];
-            let q = Vec3::new(l0 * c.v[0].inv_w, l1 * c.v[1].inv_w, l2 * c.v[2].inv_w);
+            let screen = c.v.each_ref().map(corner);
+            let q = lambda * Vec3::new(screen[0].z, screen[1].z, screen[2].z);
             let q = q / (q.x + q.y + q.z);
             let b = c.bary[0] * q.x + c.bary[1] * q.y + c.bary[2] * q.z;
             let (d, prim) = item.source(c.parent);
             let draw = &self.draws[d as usize];
             let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
-            Fragment { draw, item, local: c.parent, prim, idx, b, back }
+            Fragment { draw, item, local: c.parent, prim, idx, b, back, screen, lambda, corners: Some(c.bary) }
         } else {
             let (d, prim) = item.source(r);
             let draw = &self.draws[d as usize];
             let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
-            let q = Vec3::new(
-                l0 * draw.screen[idx[0]].inv_w,
-                l1 * draw.screen[idx[1]].inv_w,
-                l2 * draw.screen[idx[2]].inv_w,
-            );
-            Fragment { draw, item, local: r, prim, idx, b: q / (q.x + q.y + q.z), back }
+            let screen = idx.map(|k| corner(&draw.screen[k]));
+            let q = lambda * Vec3::new(screen[0].z, screen[1].z, screen[2].z);
+            Fragment { draw, item, local: r, prim, idx, b: q / (q.x + q.y + q.z), back, screen, lambda, corners: None }
         }
+    }
+
+    /// The fragment's texture coordinates and their screen-space derivatives, from the
+    /// rasterized triangle's planes (see the module docs).
+    #[inline]
+    fn tex_point(&self, f: &Fragment) -> TexPoint {
+        let Some(uvs) = f.draw.mesh.uvs.as_deref() else { return TexPoint::default() };
+        let orig = f.idx.map(|k| uvs[k]);
+        let at = |b: Vec3| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z;
+        // The attribute at each vertex of the rasterized triangle.
+        let a = match f.corners {
+            Some(c) => c.map(at),
+            None => orig,
+        };
+        let [p0, p1, p2] = f.screen;
+        let area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
+        let q = f.lambda * Vec3::new(p0.z, p1.z, p2.z);
+        let sum = q.x + q.y + q.z;
+        let uv = (a[0] * q.x + a[1] * q.y + a[2] * q.z) / sum;
+        if area == 0.0 || sum == 0.0 || !uv.is_finite() {
+            return TexPoint { uv: if uv.is_finite() { uv } else { Vec2::ZERO }, footprint: Footprint::default() };
+        }
+        // ∂λ/∂x and ∂λ/∂y of vertices 1 and 2; vertex 0's are minus their sum.
+        let dl1 = Vec2::new(p2.y - p0.y, -(p2.x - p0.x)) / area;
+        let dl2 = Vec2::new(-(p1.y - p0.y), p1.x - p0.x) / area;
+        let dl = [-dl1 - dl2, dl1, dl2];
+        let (mut dx, mut dy) = (Vec2::ZERO, Vec2::ZERO);
+        for k in 0..3 {
+            let w = f.screen[k].z / sum;
+            let d = a[k] - uv;
+            dx += d * (dl[k].x * w);
+            dy += d * (dl[k].y * w);
+        }
+        let footprint =
+            if dx.is_finite() && dy.is_finite() { Footprint { duvdx: dx, duvdy: dy } } else { Footprint::default() };
+        TexPoint { uv, footprint }
     }
 
     /// The colour and shading normal of a fragment, by the draw's shading mode.
@@ -105,7 +166,7 @@ impl<'a> ShadeContext<'a> {
                 if !draw.front_ccw {
                     n = -n;
                 }
-                (f.item.flat[f.local as usize][side], if flip { -n } else { n })
+                (self.modulated(f, f.item.flat[f.local as usize][side]), if flip { -n } else { n })
             }
             ShadingMode::Gouraud => {
                 let c = match draw.gouraud.as_deref() {
@@ -113,7 +174,7 @@ impl<'a> ShadeContext<'a> {
                     None => Vec3::ZERO,
                 };
                 let n = normal_lerp();
-                (c, if flip { -n } else { n })
+                (self.modulated(f, c), if flip { -n } else { n })
             }
             ShadingMode::Phong => {
                 let mut n = normal_lerp();
@@ -124,12 +185,27 @@ impl<'a> ShadeContext<'a> {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
                     None => Vec3::ONE,
                 };
-                let sm = SurfaceMaterial::new(draw.material, vc);
+                let sm = if Texturing::reads(draw.material) {
+                    self.texturing.surface(draw.material, vc, &self.tex_point(f))
+                } else {
+                    SurfaceMaterial::new(draw.material, vc)
+                };
                 let sp = SurfacePoint { position: p, normal: n, to_eye: self.viewer.to_eye(p) };
                 (illuminate(&sp, &sm, self.lights, self.specular, &NoOcclusion), n)
             }
         };
         (color, normal, p)
+    }
+
+    /// A flat or Gouraud colour times the material's diffuse texture at the fragment.
+    #[inline]
+    fn modulated(&self, f: &Fragment, c: Vec3) -> Vec3 {
+        match &f.draw.material.textures.diffuse {
+            Some(slot) => {
+                c * self.texturing.textures.lookup(slot, &self.tex_point(f), self.texturing.filter).truncate()
+            }
+            None => c,
+        }
     }
 
     /// The colour of sample `i` of `buf`.
@@ -179,6 +255,13 @@ impl<'a> ShadeContext<'a> {
         } else {
             key_depth(self.format, buf.depth[i])
         };
+        let (albedo, mip_level) = if Texturing::reads(draw.material) {
+            let at = self.tex_point(&f);
+            let sm = self.texturing.surface(draw.material, vc, &at);
+            (sm.diffuse, self.texturing.lod(draw.material, &at).map_or(f32::NEG_INFINITY, |l| l.max(0.0)))
+        } else {
+            (draw.material.diffuse * vc, f32::NEG_INFINITY)
+        };
         Sample {
             color,
             depth,
@@ -188,11 +271,12 @@ impl<'a> ShadeContext<'a> {
             distance: p_eye.length(),
             n_world: normal,
             n_camera: self.camera_from_world.transform_vector3(normal).normalize_or(Vec3::ZERO),
-            albedo: draw.material.diffuse * vc,
+            albedo,
             object: draw.object,
             material: draw.material_id,
             primitive: f.prim,
             traversal_cost: 0.0,
+            mip_level,
         }
     }
 }

@@ -21,16 +21,26 @@ named_enum! {
 /// Index of a texture in [`crate::scene::Scene::textures`].
 pub type TextureId = u32;
 
-/// A texture slot: which texture, and which uv set (only set 0 exists today).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A texture slot: which texture, and the affine map applied to the surface's (u, v) before
+/// the lookup (KHR_texture_transform, MTL `-o`/`-s`): uv' = A·uv + b.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TextureSlot {
     /// The texture.
     pub texture: TextureId,
+    /// The texture-coordinate transform (identity by default).
+    pub transform: crate::math::Affine2,
+}
+
+impl TextureSlot {
+    /// The slot of `texture` with untransformed coordinates.
+    pub fn new(texture: TextureId) -> Self {
+        Self { texture, transform: crate::math::Affine2::IDENTITY }
+    }
 }
 
 /// The textures a material may reference. Loaders fill these; the texturing pipeline
 /// samples them.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TextureSlots {
     /// Multiplies the diffuse (and ambient) colour.
     pub diffuse: Option<TextureSlot>,

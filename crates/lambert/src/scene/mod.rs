@@ -314,13 +314,16 @@ mod tests {
         src.add_mesh(tri);
         src.textures.push(crate::scene::Texture {
             name: "t".into(),
-            image: std::sync::Arc::new(crate::image::Image::new(1, 1, crate::math::Vec4::ONE)),
+            texels: std::sync::Arc::new(
+                crate::texture::Texels::from_linear(1, 1, &[crate::math::Vec4::ONE]).expect("one texel"),
+            ),
             wrap_u: Default::default(),
             wrap_v: Default::default(),
+            filter: None,
         });
         dst.textures.push(src.textures[0].clone());
         let mut m = Material::default();
-        m.textures.diffuse = Some(TextureSlot { texture: 0 });
+        m.textures.diffuse = Some(TextureSlot::new(0));
         src.add_material(m);
         src.add_object("b", Geometry::Mesh(0), Transform::translate(Vec3::X), 0);
         src.lights.push(Light::Point {
@@ -336,7 +339,7 @@ mod tests {
         assert_eq!(o.geometry, Geometry::Mesh(1));
         assert_eq!(o.material, 1);
         assert_eq!(o.world_from_object.point(Vec3::ZERO), Vec3::new(1.0, 1.0, 0.0));
-        assert_eq!(dst.materials[1].textures.diffuse, Some(TextureSlot { texture: 1 }));
+        assert_eq!(dst.materials[1].textures.diffuse, Some(TextureSlot::new(1)));
         assert!(matches!(dst.lights[0], Light::Point { position, .. } if position == Vec3::Y));
         dst.validate().unwrap();
     }

@@ -1,32 +1,23 @@
-//! Textures as the scene keeps them: decoded images in linear float RGBA, with the wrap
-//! mode the file asked for. Filtering and mapping live in the texturing pipeline.
+//! Textures as the scene keeps them: texels in the precision of their file, with the wrap
+//! modes and filter the file asked for. Filtering and mapping live in [`crate::texture`].
 
-use crate::image::Image;
-use crate::math::Vec4;
+pub use crate::texture::WrapMode;
+use crate::texture::{Texels, TextureFilter};
 use std::sync::Arc;
-
-/// How texture coordinates outside [0, 1] are treated.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum WrapMode {
-    /// Repeat the texture (fractional part).
-    #[default]
-    Repeat,
-    /// Clamp to the edge texels.
-    Clamp,
-    /// Repeat, mirroring every other copy.
-    Mirror,
-}
 
 /// A texture image.
 #[derive(Clone, Debug)]
 pub struct Texture {
     /// A name (usually the file it came from).
     pub name: String,
-    /// Texels, linear RGBA (sRGB colour textures are decoded to linear on load), shared by
-    /// every texture decoded from one file and by every copy of the scene.
-    pub image: Arc<Image<Vec4>>,
+    /// Texels (8-bit colour textures hold sRGB codes, decoded at lookup), shared by every
+    /// texture decoded from one file and by every copy of the scene.
+    pub texels: Arc<Texels>,
     /// Wrap mode along u.
     pub wrap_u: WrapMode,
     /// Wrap mode along v.
     pub wrap_v: WrapMode,
+    /// The filter the file asks for (a glTF sampler), used when the render setting
+    /// `texture_filter` is `auto`; never [`TextureFilter::Auto`].
+    pub filter: Option<TextureFilter>,
 }

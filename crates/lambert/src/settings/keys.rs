@@ -13,6 +13,7 @@ use crate::raster::zbuffer::DepthFormat;
 use crate::sampling::{SamplePattern, MAX_SPP};
 use crate::settings::Renderer;
 use crate::shading::{ShadingMode, SpecularModel};
+use crate::texture::TextureFilter;
 use crate::trace::accel::AccelKind;
 use crate::trace::bounds::BoundingVolumeKind;
 use crate::trace::MAX_DEPTH;
@@ -159,6 +160,26 @@ pub const KEYS: &[Key] = &[
             Ok(())
         },
         get: |s| s.shading.specular.name().into(),
+    },
+    Key {
+        name: "texture_filter",
+        values: Values::Names(TextureFilter::NAMES),
+        help: "texture filtering: auto (the file's sampler, else trilinear), nearest, bilinear, mip (the notes' level), trilinear, sat (summed-area table), anisotropic",
+        set: |s, v| {
+            s.shading.texture_filter = v.name()?;
+            Ok(())
+        },
+        get: |s| s.shading.texture_filter.name().into(),
+    },
+    Key {
+        name: "perspective_correct",
+        values: Values::Bool,
+        help: "rasterizer: perspective-correct interpolation of texture coordinates and attributes (false shows the affine distortion of the notes)",
+        set: |s, v| {
+            s.raster.perspective_correct = v.bool()?;
+            Ok(())
+        },
+        get: |s| s.raster.perspective_correct.into(),
     },
     Key {
         name: "cull_backfaces",

@@ -3,16 +3,19 @@
 //!
 //! - [`illumination`]: I_total = I_ambient + I_diffuse + I_specular over all lights, with
 //!   Phong or Blinn specular.
+//! - [`textured`]: a material's textures looked up and filtered at a surface point.
 //! - [`ShadingMode`]: where the rasterizer evaluates it (flat, Gouraud, Phong; chosen per
 //!   material, so it is defined with the material model).
 
 pub mod illumination;
 pub mod optics;
+pub mod textured;
 
 /// The shading method is chosen per material (the scene model's), with a default in
 /// [`ShadingSettings`]; the rasterizer's stages evaluate it.
 pub use crate::scene::material::ShadingMode;
 pub use illumination::{illuminate, NoOcclusion, Occluder, SurfaceMaterial, SurfacePoint};
+pub use textured::{SceneTextures, TexPoint, Texturing};
 
 use crate::names::named_enum;
 
@@ -28,11 +31,14 @@ named_enum! {
     }
 }
 
-/// How surfaces are lit, for both renderers (keys `shading`, `specular`).
+/// How surfaces are lit and textured, for both renderers (keys `shading`, `specular`,
+/// `texture_filter`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ShadingSettings {
     /// Default shading mode (materials may override it).
     pub mode: ShadingMode,
     /// Specular model.
     pub specular: SpecularModel,
+    /// Texture filter.
+    pub texture_filter: crate::texture::TextureFilter,
 }

@@ -32,7 +32,9 @@ use crate::frame::Frame;
 use crate::geometry::Ray;
 use crate::math::{Mat4, Vec3};
 use crate::sampling::{sample_offsets, SamplePattern};
+use crate::shading::{TexPoint, Texturing};
 use crate::stats::{RenderStats, Stat};
+use crate::texture::Footprint;
 use rayon::prelude::*;
 use std::borrow::Cow;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -83,11 +85,14 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                     let mut idx = [0usize; PACKET];
                     let mut spans = Spans::uniform(0.0, 0.0);
                     let mut tile_rays = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
+                    let mut positions = [[0.0f32; 2]; PACKET];
                     let mut n = 0;
                     for (p, (&(x, y), o)) in pixels.iter().zip(&offsets).enumerate() {
                         if let Some(o) = o.get(s) {
-                            let (ray, tmin, tmax) = rays.ray(x as f32 + o[0], y as f32 + o[1]);
+                            let at = [x as f32 + o[0], y as f32 + o[1]];
+                            let (ray, tmin, tmax) = rays.ray(at[0], at[1]);
                             (tile_rays[n], spans.tmin[n], spans.tmax[n], idx[n]) = (ray, tmin, tmax, p);
+                            positions[n] = at;
                             n += 1;
                         }
                     }
@@ -106,11 +111,13 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                             (hit, primary.cost() as f32)
                         };
                         let (x, y) = pixels[p];
+                        let [px, py] = positions[k];
                         let mut ctx = SampleContext {
                             pixel: [x as u32, y as u32],
                             sample: s as u32,
                             seed: sampling.seed,
                             stats: &mut band_stats,
+                            neighbours: [rays.ray(px + 1.0, py).0, rays.ray(px, py + 1.0).0],
                         };
                         let smp = primary_sample(integrator, frame, &view, ray, hit, cost, &mut ctx);
                         acc[p].add(smp, s == central[p]);
@@ -231,6 +238,13 @@ fn primary_sample<I: Integrator>(
     };
     let color = integrator.radiance(ray, &hit, ctx);
     let material = &integrator.scene().materials[hit.material as usize];
+    let (albedo, mip_level) = if Texturing::reads(material) {
+        let at = tex_point(&hit, &ctx.neighbours);
+        let sm = frame.texturing.surface(material, hit.vertex_color, &at);
+        (sm.diffuse, frame.texturing.lod(material, &at).map_or(f32::NEG_INFINITY, |l| l.max(0.0)))
+    } else {
+        (material.diffuse * hit.vertex_color, f32::NEG_INFINITY)
+    };
     let n = hit.lit_normal(material, frame.shading.mode, ray.dir);
     let clip = view.clip_from_world * hit.point.extend(1.0);
     let p_eye = view.camera_from_world.transform_point3(hit.point);
@@ -241,12 +255,21 @@ fn primary_sample<I: Integrator>(
         distance: p_eye.length(),
         n_world: n,
         n_camera: view.camera_from_world.transform_vector3(n).normalize_or(Vec3::ZERO),
-        albedo: material.diffuse * hit.vertex_color,
+        albedo,
         object: hit.object,
         material: hit.material,
         primitive: hit.primitive,
         overdraw: 1.0,
         depth_precision: f32::INFINITY,
         traversal_cost: cost,
+        mip_level,
     }
+}
+
+/// A hit's texture position, its footprint from the neighbouring rays `neighbours` (ray
+/// differentials, [`Hit::differentials`]).
+#[inline]
+pub(crate) fn tex_point(hit: &Hit, neighbours: &[Ray; 2]) -> TexPoint {
+    let d = hit.differentials(&neighbours[0], &neighbours[1]);
+    TexPoint { uv: hit.uv, footprint: Footprint { duvdx: d.duvdx, duvdy: d.duvdy } }
 }

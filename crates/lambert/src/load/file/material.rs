@@ -3,13 +3,17 @@
 //!
 //! Colour textures (`diffuse_texture`, `specular_texture`, `emission_texture`) are decoded
 //! from sRGB to linear; data textures (`normal_texture`, `bump_texture`) stay as stored.
+//! A texture is a file or a procedural pattern (`{ pattern = "checker", ... }`); the
+//! material's `texture_scale`, `texture_offset` and `texture_rotation` map (u, v) for all
+//! its textures, and `texture_filter` overrides the render's `auto` filter for them.
 
 use super::schema::At;
-use super::schema::{MaterialDef, Triple, WrapDef};
-use super::Builder;
+use super::schema::{MaterialDef, ProceduralDef, TextureDef, Triple, WrapDef};
+use super::{finite3, Builder};
 use crate::load::model::texture::{self, ColorSpace};
-use crate::math::Vec3;
-use crate::scene::{Material, MaterialId, TextureId, TextureSlot, WrapMode};
+use crate::math::{Affine2, Vec2, Vec3};
+use crate::scene::{Material, MaterialId, Texture, TextureId, TextureSlot, WrapMode};
+use crate::texture::{Procedural, TextureFilter};
 use crate::Result;
 use std::ops::Range;
 
@@ -79,10 +83,33 @@ impl Builder<'_> {
                 WrapDef::Clamp => WrapMode::Clamp,
                 WrapDef::Mirror => WrapMode::Mirror,
             };
-            let slot = |b: &mut Self, key: &str, file: &Option<String>, srgb: bool| -> Result<Option<TextureSlot>> {
-                let Some(file) = file else { return Ok(None) };
-                let texture = b.texture(&span, key, &label, file, srgb, wrap)?;
-                Ok(Some(TextureSlot { texture }))
+            let finite2 = |key: &str, v: Option<[f32; 2]>, default: f32| -> Result<Vec2> {
+                let v = v.map_or(Vec2::splat(default), Vec2::from);
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(ctx.error(&span, Some(key), &label, format!("{v} is not finite")))
+                }
+            };
+            let scale = finite2("texture_scale", m.texture_scale, 1.0)?;
+            let offset = finite2("texture_offset", m.texture_offset, 0.0)?;
+            let rotation = m.texture_rotation.unwrap_or(0.0);
+            if !rotation.is_finite() {
+                return Err(ctx.error(&span, Some("texture_rotation"), &label, "must be finite (degrees)"));
+            }
+            if m.texture_filter == Some(TextureFilter::Auto) {
+                return Err(ctx.error(&span, Some("texture_filter"), &label, "a material names a filter, not auto"));
+            }
+            // uv' = offset + R(rotation) · (scale ⊙ uv).
+            let transform = Affine2::from_scale_angle_translation(scale, rotation.to_radians(), offset);
+            let filter = m.texture_filter;
+            let slot = |b: &mut Self, key: &str, def: &Option<TextureDef>, srgb: bool| -> Result<Option<TextureSlot>> {
+                let texture = match def {
+                    None => return Ok(None),
+                    Some(TextureDef::File(file)) => b.texture(&span, key, &label, file, srgb, wrap, filter)?,
+                    Some(TextureDef::Procedural(p)) => b.procedural(&span, key, &label, p, wrap, filter)?,
+                };
+                Ok(Some(TextureSlot { texture, transform }))
             };
             mat.textures.diffuse = slot(self, "diffuse_texture", &m.diffuse_texture, true)?;
             mat.textures.specular = slot(self, "specular_texture", &m.specular_texture, true)?;
@@ -113,9 +140,10 @@ impl Builder<'_> {
         reference: &str,
         srgb: bool,
         wrap: WrapMode,
+        filter: Option<TextureFilter>,
     ) -> Result<TextureId> {
         let path = self.existing_file(span, key, label, reference)?;
-        if let Some(id) = self.textures.get(&(path.clone(), srgb)) {
+        if let Some(id) = self.textures.get(&(path.clone(), srgb, wrap, filter)) {
             return Ok(*id);
         }
         let space = if srgb { ColorSpace::Srgb } else { ColorSpace::Linear };
@@ -126,9 +154,37 @@ impl Builder<'_> {
         let mut texture = texture::texture(&path, image);
         texture.wrap_u = wrap;
         texture.wrap_v = wrap;
+        texture.filter = filter;
         self.scene.textures.push(texture);
         let id = (self.scene.textures.len() - 1) as TextureId;
-        self.textures.insert((path, srgb), id);
+        self.textures.insert((path, srgb, wrap, filter), id);
         Ok(id)
+    }
+
+    /// Bakes a procedural texture.
+    fn procedural(
+        &mut self,
+        span: &Range<usize>,
+        key: &str,
+        label: &str,
+        def: &ProceduralDef,
+        wrap: WrapMode,
+        filter: Option<TextureFilter>,
+    ) -> Result<TextureId> {
+        let mut p = Procedural::new(def.pattern);
+        p.size = def.size.unwrap_or(p.size);
+        p.cells = def.cells.unwrap_or(p.cells);
+        if let Some([a, b]) = def.colors {
+            p.colors = [finite3(&self.ctx, span, key, label, a.0)?, finite3(&self.ctx, span, key, label, b.0)?];
+        }
+        let texels = p.bake().map_err(|e| self.ctx.error(span, Some(key), label, e.to_string()))?;
+        self.scene.textures.push(Texture {
+            name: format!("{} {}² ({} cells)", p.pattern, p.size, p.cells),
+            texels: std::sync::Arc::new(texels),
+            wrap_u: wrap,
+            wrap_v: wrap,
+            filter,
+        });
+        Ok((self.scene.textures.len() - 1) as TextureId)
     }
 }

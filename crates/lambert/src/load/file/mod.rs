@@ -246,7 +246,7 @@ pub(crate) struct Builder<'a> {
     /// The built-in material for objects that name none, once it is needed.
     default_material: Option<MaterialId>,
     /// Decoded textures by file and colour space.
-    textures: HashMap<(PathBuf, bool), TextureId>,
+    textures: HashMap<(PathBuf, bool, crate::scene::WrapMode, Option<crate::texture::TextureFilter>), TextureId>,
     /// Model files already loaded, by resolved path.
     models: HashMap<PathBuf, Scene>,
 }

@@ -220,6 +220,25 @@ pub(super) enum WrapDef {
     Mirror,
 }
 
+/// A texture of a material: a file, or a procedural pattern
+/// (`{ pattern = "checker", size = 256, cells = 8, colors = [[0.9, 0.9, 0.9], [0.1, 0.1, 0.1]] }`).
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum TextureDef {
+    File(String),
+    Procedural(ProceduralDef),
+}
+
+/// A procedural texture.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct ProceduralDef {
+    pub pattern: crate::texture::Pattern,
+    pub size: Option<u32>,
+    pub cells: Option<u32>,
+    pub colors: Option<[Triple; 2]>,
+}
+
 /// `[[material]]`.
 #[derive(Debug, Default, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -238,12 +257,16 @@ pub(super) struct MaterialDef {
     pub double_sided: Option<bool>,
     pub depth_bias_factor: Option<f32>,
     pub depth_bias_units: Option<f32>,
-    pub diffuse_texture: Option<String>,
-    pub specular_texture: Option<String>,
-    pub normal_texture: Option<String>,
-    pub bump_texture: Option<String>,
-    pub emission_texture: Option<String>,
+    pub diffuse_texture: Option<TextureDef>,
+    pub specular_texture: Option<TextureDef>,
+    pub normal_texture: Option<TextureDef>,
+    pub bump_texture: Option<TextureDef>,
+    pub emission_texture: Option<TextureDef>,
     pub texture_wrap: Option<WrapDef>,
+    pub texture_scale: Option<[f32; 2]>,
+    pub texture_offset: Option<[f32; 2]>,
+    pub texture_rotation: Option<f32>,
+    pub texture_filter: Option<crate::texture::TextureFilter>,
 }
 
 /// `type = ...` of a light.

@@ -115,7 +115,7 @@ impl<'a> Ctx<'a> {
             .or_else(|| t.source().name())
             .map(str::to_string)
             .unwrap_or_else(|| format!("{} texture {}", self.path.display(), t.index()));
-        scene.textures.push(Texture { name, image, wrap_u, wrap_v });
+        scene.textures.push(Texture { name, texels: image, wrap_u, wrap_v, filter: None });
         let id = (scene.textures.len() - 1) as TextureId;
         self.textures.insert(key, id);
         Ok(id)
@@ -124,7 +124,7 @@ impl<'a> Ctx<'a> {
     /// Mean of channel `c` of a texture's image (for metallic/roughness estimates).
     fn mean_channel(&mut self, t: &gltf::Texture, c: usize) -> Result<f32> {
         let texels = self.images.texels(t.source().index(), ColorSpace::Linear, self.files)?;
-        let texels = texels.pixels();
+        let texels = texels.to_linear();
         if texels.is_empty() {
             return Ok(1.0);
         }
@@ -163,16 +163,13 @@ impl<'a> Ctx<'a> {
             ..Material::default()
         };
         if let Some(info) = pbr.base_color_texture() {
-            out.textures.diffuse =
-                Some(TextureSlot { texture: self.texture(scene, &info.texture(), ColorSpace::Srgb)? });
+            out.textures.diffuse = Some(TextureSlot::new(self.texture(scene, &info.texture(), ColorSpace::Srgb)?));
         }
         if let Some(info) = m.emissive_texture() {
-            out.textures.emission =
-                Some(TextureSlot { texture: self.texture(scene, &info.texture(), ColorSpace::Srgb)? });
+            out.textures.emission = Some(TextureSlot::new(self.texture(scene, &info.texture(), ColorSpace::Srgb)?));
         }
         if let Some(info) = m.normal_texture() {
-            out.textures.normal =
-                Some(TextureSlot { texture: self.texture(scene, &info.texture(), ColorSpace::Linear)? });
+            out.textures.normal = Some(TextureSlot::new(self.texture(scene, &info.texture(), ColorSpace::Linear)?));
         }
         Ok(out)
     }

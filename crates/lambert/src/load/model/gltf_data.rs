@@ -10,9 +10,8 @@
 //! several glTF files of one scene is decoded once for the whole load ([`Files::image`]).
 
 use super::texture::{self, ColorSpace};
-use crate::image::Image;
 use crate::load::access::{percent_decode, percent_decode_bytes, Files};
-use crate::math::Vec4;
+use crate::texture::Texels;
 use crate::{Error, FileLoc, Result};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -118,7 +117,7 @@ pub(super) struct Images {
     /// Per first-of-source image, the decoded image.
     decoded: Vec<Option<Arc<image::DynamicImage>>>,
     /// Texels of embedded images by (image, colour space).
-    texels: HashMap<(usize, ColorSpace), Arc<Image<Vec4>>>,
+    texels: HashMap<(usize, ColorSpace), Arc<Texels>>,
 }
 
 impl Images {
@@ -178,7 +177,7 @@ impl Images {
     }
 
     /// The texels of glTF image `image` in colour space `space`.
-    pub(super) fn texels(&mut self, image: usize, space: ColorSpace, files: &mut Files) -> Result<Arc<Image<Vec4>>> {
+    pub(super) fn texels(&mut self, image: usize, space: ColorSpace, files: &mut Files) -> Result<Arc<Texels>> {
         let s = self.source[image];
         if let Some(file) = &self.file[s] {
             return files.texture(file, space);

@@ -398,7 +398,7 @@ impl<'a> Parser<'a> {
         let full = files.resolve(&FileLoc::line(mtl, n), &file)?;
         let key = (full.clone(), space, clamp);
         if let Some(&id) = self.textures.get(&key) {
-            return Ok(TextureSlot { texture: id });
+            return Ok(TextureSlot::new(id));
         }
         let mut t = texture::texture(&full, files.texture(&full, space)?);
         if clamp {
@@ -408,7 +408,7 @@ impl<'a> Parser<'a> {
         scene.textures.push(t);
         let id = (scene.textures.len() - 1) as TextureId;
         self.textures.insert(key, id);
-        Ok(TextureSlot { texture: id })
+        Ok(TextureSlot::new(id))
     }
 
     fn mtl(&mut self, mtl: &Path, text: &str, scene: &mut Scene, files: &mut Files) -> Result<()> {

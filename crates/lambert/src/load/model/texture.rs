@@ -1,14 +1,15 @@
-//! Decoding texture images (PNG, JPEG, Radiance HDR) into [`Texture`]s: linear float RGBA.
+//! Decoding texture images (PNG, JPEG, Radiance HDR) into [`Texture`]s, in their own
+//! precision ([`Texels`]).
 //!
 //! Colour textures (diffuse/base colour, specular colour, emission) are stored sRGB-encoded in
-//! 8- and 16-bit files, and are decoded to linear with the sRGB transfer function
-//! c_lin = c/12.92 for c ≤ 0.04045, else ((c + 0.055)/1.055)^2.4. Data textures (normal maps,
-//! bump/height maps) and float images stay as stored. Alpha is always linear.
+//! 8- and 16-bit files; their values are linear through the sRGB transfer function
+//! c_lin = c/12.92 for c ≤ 0.04045, else ((c + 0.055)/1.055)^2.4 (8-bit codes at lookup,
+//! 16-bit ones on load). Data textures (normal maps, bump/height maps) and float images stay
+//! as stored. Alpha is always linear.
 
 use crate::image::tonemap::srgb_decode;
-use crate::image::Image;
-use crate::math::Vec4;
 use crate::scene::{Texture, WrapMode};
+use crate::texture::{TexelData, Texels};
 use crate::{Error, Result};
 use std::path::Path;
 
@@ -21,45 +22,9 @@ pub(crate) enum ColorSpace {
     Linear,
 }
 
-/// The 256 linear values of the 8-bit sRGB codes (or the identity ramp for linear data).
-fn lut8(space: ColorSpace) -> [f32; 256] {
-    let mut lut = [0.0; 256];
-    for (i, v) in lut.iter_mut().enumerate() {
-        let c = i as f32 / 255.0;
-        *v = match space {
-            ColorSpace::Srgb => srgb_decode(c),
-            ColorSpace::Linear => c,
-        };
-    }
-    lut
-}
-
-/// Texels from interleaved 8-bit channels (1 = grey, 2 = grey + alpha, 3 = RGB, 4 = RGBA).
-pub(crate) fn texels_from_u8(data: &[u8], channels: usize, space: ColorSpace) -> Vec<Vec4> {
-    let lut = lut8(space);
-    let a = |v: u8| v as f32 / 255.0;
-    match channels {
-        1 => data.iter().map(|&g| Vec4::new(lut[g as usize], lut[g as usize], lut[g as usize], 1.0)).collect(),
-        2 => data
-            .chunks_exact(2)
-            .map(|p| {
-                let g = lut[p[0] as usize];
-                Vec4::new(g, g, g, a(p[1]))
-            })
-            .collect(),
-        3 => data
-            .chunks_exact(3)
-            .map(|p| Vec4::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize], 1.0))
-            .collect(),
-        _ => data
-            .chunks_exact(4)
-            .map(|p| Vec4::new(lut[p[0] as usize], lut[p[1] as usize], lut[p[2] as usize], a(p[3])))
-            .collect(),
-    }
-}
-
-/// Texels from interleaved 16-bit channels (see [`texels_from_u8`]).
-pub(crate) fn texels_from_u16(data: &[u16], channels: usize, space: ColorSpace) -> Vec<Vec4> {
+/// Linear float texels from interleaved 16-bit channels (1 = grey, 2 = grey + alpha, 3 =
+/// RGB, 4 = RGBA), decoded from sRGB when `space` says so.
+fn linear_from_u16(data: &[u16], channels: usize, space: ColorSpace) -> Vec<[f32; 4]> {
     let c = |v: u16| {
         let x = v as f32 / 65535.0;
         match space {
@@ -69,10 +34,10 @@ pub(crate) fn texels_from_u16(data: &[u16], channels: usize, space: ColorSpace) 
     };
     let a = |v: u16| v as f32 / 65535.0;
     match channels {
-        1 => data.iter().map(|&g| Vec4::new(c(g), c(g), c(g), 1.0)).collect(),
-        2 => data.chunks_exact(2).map(|p| Vec4::new(c(p[0]), c(p[0]), c(p[0]), a(p[1]))).collect(),
-        3 => data.chunks_exact(3).map(|p| Vec4::new(c(p[0]), c(p[1]), c(p[2]), 1.0)).collect(),
-        _ => data.chunks_exact(4).map(|p| Vec4::new(c(p[0]), c(p[1]), c(p[2]), a(p[3]))).collect(),
+        1 => data.iter().map(|&g| [c(g), c(g), c(g), 1.0]).collect(),
+        2 => data.chunks_exact(2).map(|p| [c(p[0]), c(p[0]), c(p[0]), a(p[1])]).collect(),
+        3 => data.chunks_exact(3).map(|p| [c(p[0]), c(p[1]), c(p[2]), 1.0]).collect(),
+        _ => data.chunks_exact(4).map(|p| [c(p[0]), c(p[1]), c(p[2]), a(p[3])]).collect(),
     }
 }
 
@@ -103,36 +68,44 @@ pub(crate) fn decode(path: &Path, bytes: &[u8]) -> Result<image::DynamicImage> {
     r.decode().map_err(|e| fail(format!("cannot decode texture: {e}")))
 }
 
-/// The linear RGBA texels of a decoded image; `path` names it in errors.
+/// The texels of a decoded image in the precision it has: 8-bit images keep their codes
+/// (sRGB colour decoded at lookup when `space` is [`ColorSpace::Srgb`]), float images
+/// (Radiance HDR) stay float, 16-bit images become linear float. `path` names it in errors.
 ///
 /// # Errors
 /// [`Error::Image`] when the image is larger than the image limits.
-pub(crate) fn texels(path: &Path, img: &image::DynamicImage, space: ColorSpace) -> Result<Image<Vec4>> {
+pub(crate) fn texels(path: &Path, img: &image::DynamicImage, space: ColorSpace) -> Result<Texels> {
     use image::DynamicImage as D;
     let (w, h) = (img.width(), img.height());
     crate::image::check_size(w, h).map_err(|e| Error::Image { path: path.into(), message: e.to_string() })?;
-    let texels = match img {
-        D::ImageLuma8(b) => texels_from_u8(b.as_raw(), 1, space),
-        D::ImageLumaA8(b) => texels_from_u8(b.as_raw(), 2, space),
-        D::ImageRgb8(b) => texels_from_u8(b.as_raw(), 3, space),
-        D::ImageRgba8(b) => texels_from_u8(b.as_raw(), 4, space),
-        D::ImageLuma16(b) => texels_from_u16(b.as_raw(), 1, space),
-        D::ImageLumaA16(b) => texels_from_u16(b.as_raw(), 2, space),
-        D::ImageRgb16(b) => texels_from_u16(b.as_raw(), 3, space),
-        D::ImageRgba16(b) => texels_from_u16(b.as_raw(), 4, space),
+    let srgb = space == ColorSpace::Srgb;
+    let pairs = |raw: &[u8], n: usize| raw.chunks_exact(n).map(|p| std::array::from_fn(|i| p[i])).collect();
+    let data = match img {
+        D::ImageLuma8(b) => TexelData::L8(b.as_raw().clone()),
+        D::ImageLumaA8(b) => TexelData::La8(pairs(b.as_raw(), 2)),
+        D::ImageRgb8(b) => TexelData::Rgb8(b.as_raw().chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect()),
+        D::ImageRgba8(b) => TexelData::Rgba8(b.as_raw().chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]]).collect()),
+        D::ImageLuma16(b) => TexelData::Rgba32F(linear_from_u16(b.as_raw(), 1, space)),
+        D::ImageLumaA16(b) => TexelData::Rgba32F(linear_from_u16(b.as_raw(), 2, space)),
+        D::ImageRgb16(b) => TexelData::Rgba32F(linear_from_u16(b.as_raw(), 3, space)),
+        D::ImageRgba16(b) => TexelData::Rgba32F(linear_from_u16(b.as_raw(), 4, space)),
         // Float images (Radiance HDR) hold linear values already.
-        other => other.to_rgba32f().pixels().map(|p| Vec4::from_array(p.0)).collect(),
+        D::ImageRgb32F(b) => TexelData::Rgb32F(b.as_raw().chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect()),
+        other => TexelData::Rgba32F(other.to_rgba32f().pixels().map(|p| p.0).collect()),
     };
-    Image::from_vec(w, h, texels)
+    // 16-bit and float storage is linear already; only 8-bit codes are decoded at lookup.
+    let srgb = srgb && matches!(data, TexelData::L8(_) | TexelData::La8(_) | TexelData::Rgb8(_) | TexelData::Rgba8(_));
+    Texels::new(w, h, srgb, data).map_err(|e| Error::Image { path: path.into(), message: e.to_string() })
 }
 
 /// A texture named after its file, repeating in u and v.
-pub(crate) fn texture(path: &Path, image: std::sync::Arc<Image<Vec4>>) -> Texture {
+pub(crate) fn texture(path: &Path, texels: std::sync::Arc<Texels>) -> Texture {
     Texture {
         name: path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
-        image,
+        texels,
         wrap_u: WrapMode::Repeat,
         wrap_v: WrapMode::Repeat,
+        filter: None,
     }
 }
 
@@ -141,13 +114,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn srgb_codes_decode_to_linear_and_data_stays() {
-        let t = texels_from_u8(&[0, 128, 255, 255], 4, ColorSpace::Srgb);
-        assert_eq!(t[0].x, 0.0);
-        assert!((t[0].y - 0.2158605).abs() < 1e-5, "{}", t[0].y);
-        assert_eq!(t[0].z, 1.0);
-        let t = texels_from_u8(&[128, 64], 2, ColorSpace::Linear);
-        assert!((t[0].x - 128.0 / 255.0).abs() < 1e-6 && (t[0].w - 64.0 / 255.0).abs() < 1e-6);
+    fn eight_bit_images_keep_their_codes_and_sixteen_bit_ones_become_linear_float() {
+        let img = image::DynamicImage::ImageRgba8(image::RgbaImage::from_raw(1, 1, vec![0, 128, 255, 255]).unwrap());
+        let t = texels(Path::new("a.png"), &img, ColorSpace::Srgb).unwrap();
+        assert_eq!(t.data(), &TexelData::Rgba8(vec![[0, 128, 255, 255]]));
+        assert!((t.fetch(0, 0).y - 0.2158605).abs() < 1e-5);
+        assert_eq!(t.memory_bytes(), 4);
+        let grey = image::DynamicImage::ImageLumaA8(image::GrayAlphaImage::from_raw(1, 1, vec![128, 64]).unwrap());
+        let t = texels(Path::new("b.png"), &grey, ColorSpace::Linear).unwrap();
+        assert!((t.fetch(0, 0).x - 128.0 / 255.0).abs() < 1e-6 && (t.fetch(0, 0).w - 64.0 / 255.0).abs() < 1e-6);
+        let wide = image::DynamicImage::ImageLuma16(image::ImageBuffer::from_raw(1, 1, vec![65535u16]).unwrap());
+        let t = texels(Path::new("c.png"), &wide, ColorSpace::Srgb).unwrap();
+        assert!(!t.is_srgb() && t.fetch(0, 0).x == 1.0);
     }
 
     #[test]

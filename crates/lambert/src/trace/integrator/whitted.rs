@@ -37,6 +37,13 @@
 //! materials flip the normals of back faces, as in the rasterizer. The ray tracer ignores
 //! `cull_backfaces` (rays see both sides).
 //!
+//! Textures: every hit looks its material's textures up with the footprint of its ray
+//! differentials (Igehy): the primary ray's neighbours through the next pixel in x and y,
+//! and for reflected and refracted rays the neighbours reflected or refracted about the same
+//! normal from where they met the surface's tangent plane (pbrt's propagation without the
+//! normal's own derivatives, so exact for flat mirrors and an underestimate of the spread on
+//! curved ones).
+//!
 //! The frame loop (tiles, samples, primary packets, film) is [`crate::trace::render`];
 //! shadow, reflection and refraction rays are traced one by one.
 
@@ -45,8 +52,9 @@ use crate::geometry::Ray;
 use crate::math::Vec3;
 use crate::scene::{Material, Scene};
 use crate::shading::optics::{fresnel_dielectric, reflect, refract};
-use crate::shading::{illuminate, Occluder, ShadingSettings, SurfaceMaterial, SurfacePoint};
+use crate::shading::{illuminate, Occluder, ShadingSettings, SurfaceMaterial, SurfacePoint, Texturing};
 use crate::trace::hit::Hit;
+use crate::trace::render::tex_point;
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::trace::TraceSettings;
 use std::cell::Cell;
@@ -125,10 +133,14 @@ struct Branch {
     weight: f32,
     /// The media the ray is inside.
     media: Media,
+    /// The ray's differential neighbours (through the next pixel in x and y).
+    neighbours: [Ray; 2],
 }
 
 impl Branch {
-    const PRIMARY: Branch = Branch { depth: 0, weight: 1.0, media: Media::EMPTY };
+    fn primary(neighbours: [Ray; 2]) -> Branch {
+        Branch { depth: 0, weight: 1.0, media: Media::EMPTY, neighbours }
+    }
 }
 
 /// What is left of one primary ray's budget.
@@ -144,6 +156,8 @@ pub struct Whitted<'a> {
     pub shading: ShadingSettings,
     /// Most bounces and Fresnel weighting.
     pub settings: TraceSettings,
+    /// The scene's textures and the filter.
+    pub texturing: Texturing<'a>,
 }
 
 /// Shadow rays as the shading module's [`Occluder`].
@@ -188,7 +202,7 @@ impl Integrator for Whitted<'_> {
 
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3 {
         let mut tree = RayTree { rays_left: MAX_TREE_RAYS };
-        self.shade(hit, ray, Branch::PRIMARY, &mut tree, ctx.stats)
+        self.shade(hit, ray, Branch::primary(ctx.neighbours), &mut tree, ctx.stats)
     }
 }
 
@@ -217,9 +231,13 @@ impl Whitted<'_> {
 
     /// The radiance leaving `hit` towards the origin of `ray`.
     fn shade(&self, hit: &Hit, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
-        let Branch { depth, weight, media } = branch;
+        let Branch { depth, weight, media, neighbours } = branch;
         let (n, material) = self.normal(hit, ray.dir);
-        let sm = SurfaceMaterial::new(material, hit.vertex_color);
+        let sm = if Texturing::reads(material) {
+            self.texturing.surface(material, hit.vertex_color, &tex_point(hit, &neighbours))
+        } else {
+            SurfaceMaterial::new(material, hit.vertex_color)
+        };
         let sp = SurfacePoint { position: hit.point, normal: n, to_eye: -ray.dir };
         let cell = Cell::new(*stats);
         let mut color = illuminate(
@@ -240,6 +258,9 @@ impl Whitted<'_> {
         let ng = if back { -hit.geometric_normal } else { hit.geometric_normal };
         let ns = if hit.shading_normal.dot(ray.dir) < 0.0 { hit.shading_normal } else { -hit.shading_normal };
         let nf = if ns.dot(ng) > 0.0 { ns } else { ng };
+        // Where the neighbour rays meet the tangent plane, for their children.
+        let d = hit.differentials(&neighbours[0], &neighbours[1]);
+        let from = [hit.point + d.dpdx, hit.point + d.dpdy];
         let mut reflect_weight = kr;
         if kt > 0.0 {
             let (n1, n2, inside) = if back {
@@ -256,7 +277,16 @@ impl Whitted<'_> {
                     let trans_weight = kt * (1.0 - f);
                     if trans_weight > 0.0 && Self::spawn(weight * trans_weight, tree) {
                         let r = Ray::new(hit.offset_origin(t_dir), t_dir);
-                        let child = Branch { depth: depth + 1, weight: weight * trans_weight, media: inside };
+                        let bent = |k: usize| {
+                            let dir = refract(neighbours[k].dir, nf, n1, n2).map_or(t_dir, |t| t.normalize_or(t_dir));
+                            Ray::new(from[k], dir)
+                        };
+                        let child = Branch {
+                            depth: depth + 1,
+                            weight: weight * trans_weight,
+                            media: inside,
+                            neighbours: [bent(0), bent(1)],
+                        };
                         color += trans_weight * self.trace(&r, child, tree, stats);
                     }
                 }
@@ -266,7 +296,13 @@ impl Whitted<'_> {
         if reflect_weight > 0.0 && Self::spawn(weight * reflect_weight, tree) {
             let r_dir = reflect(ray.dir, nf).normalize_or(-ray.dir);
             let r = Ray::new(hit.offset_origin(r_dir), r_dir);
-            let child = Branch { depth: depth + 1, weight: weight * reflect_weight, media };
+            let mirrored = |k: usize| Ray::new(from[k], reflect(neighbours[k].dir, nf).normalize_or(r_dir));
+            let child = Branch {
+                depth: depth + 1,
+                weight: weight * reflect_weight,
+                media,
+                neighbours: [mirrored(0), mirrored(1)],
+            };
             color += reflect_weight * self.trace(&r, child, tree, stats);
         }
         color
