@@ -9,12 +9,17 @@
 //! rasterizer projects to that centre. The ray's t range covers the view volume between the
 //! near and far planes (the rasterizer clips there too).
 //!
-//! Ray differentials: the rays at (x + 1, y) and (x, y + 1) are the neighbours that
-//! [`crate::trace::hit::Hit::differentials`] takes.
+//! Ray differentials ([`CameraRays::differential`]): the exact derivatives of a primary
+//! ray's origin and unit direction with respect to the window position, which
+//! [`crate::trace::hit::Hit::differentials`] turns into texture footprints. x_e changes by
+//! (r − l)/W per pixel and y_e by −(t − b)/H; a perspective ray's direction D = M·(x_e, y_e,
+//! −n) changes by M·(∂x_e/∂x, 0, 0), and its unit direction d̂ = D/‖D‖ by
+//! (∂D − d̂(d̂·∂D))/‖D‖; an orthographic ray's origin moves by as much and its direction stays.
 
 use crate::camera::Camera;
 use crate::geometry::Ray;
 use crate::math::{Mat4, Vec3};
+use crate::trace::hit::RayDifferential;
 
 /// Generates primary rays for an image.
 #[derive(Clone, Copy, Debug)]
@@ -63,6 +68,28 @@ impl CameraRays {
             let len = d.length();
             let origin = self.world_from_camera.transform_point3(Vec3::new(xe, ye, 0.0));
             (Ray::new(origin, d / len), self.near * len, self.far * len)
+        }
+    }
+
+    /// The derivatives of [`CameraRays::ray`]'s origin and unit direction at window position
+    /// (x, y) with respect to x and y.
+    #[inline]
+    pub fn differential(&self, x: f32, y: f32) -> RayDifferential {
+        let [l, r, b, t] = self.bounds;
+        let dxe = self.world_from_camera.transform_vector3(Vec3::new((r - l) / self.width, 0.0, 0.0));
+        let dye = self.world_from_camera.transform_vector3(Vec3::new(0.0, -(t - b) / self.height, 0.0));
+        if self.perspective {
+            let x_ndc = 2.0 * x / self.width - 1.0;
+            let y_ndc = 1.0 - 2.0 * y / self.height;
+            let xe = ((r - l) * x_ndc + r + l) * 0.5;
+            let ye = ((t - b) * y_ndc + t + b) * 0.5;
+            let d = self.world_from_camera.transform_vector3(Vec3::new(xe, ye, -self.near));
+            let len = d.length();
+            let unit = d / len;
+            let normalized = |dd: Vec3| (dd - unit * unit.dot(dd)) / len;
+            RayDifferential { dodx: Vec3::ZERO, dddx: normalized(dxe), dody: Vec3::ZERO, dddy: normalized(dye) }
+        } else {
+            RayDifferential { dodx: dxe, dddx: Vec3::ZERO, dody: dye, dddy: Vec3::ZERO }
         }
     }
 }

@@ -87,28 +87,33 @@ impl Hit {
         self.point + n * self.offset()
     }
 
-    /// Ray differentials (Igehy 1999, as pbrt): where the neighbouring rays `rx`, `ry` (the
-    /// rays of the next pixel in x and in y) meet the hit's tangent plane n·p = n·p_hit,
-    /// giving ∂p/∂x and ∂p/∂y, and from them (∂u/∂x, ∂v/∂x) and (∂u/∂y, ∂v/∂y) by solving
-    /// ∂p/∂x = ∂p/∂u ∂u/∂x + ∂p/∂v ∂v/∂x in the two coordinates where the normal is smallest.
-    /// Zero where a neighbour ray is parallel to the plane or the parameterisation is
-    /// degenerate.
-    pub fn differentials(&self, rx: &Ray, ry: &Ray) -> Differentials {
+    /// Ray differentials (Igehy 1999, as pbrt): how the hit point moves on the hit's tangent
+    /// plane n·p = n·p_hit when the pixel position moves, for the ray `ray` whose origin and
+    /// direction change with the pixel by `rd`, and from that (∂u/∂x, ∂v/∂x) and
+    /// (∂u/∂y, ∂v/∂y) by solving ∂p/∂x = ∂p/∂u ∂u/∂x + ∂p/∂v ∂v/∂x in the two coordinates
+    /// where the normal is smallest.
+    ///
+    /// With t = (n·p_hit − n·o)/(n·d): ∂t/∂x = −n·(∂o/∂x + t ∂d/∂x)/(n·d) and
+    /// ∂p/∂x = ∂o/∂x + t ∂d/∂x + (∂t/∂x) d, the exact derivative (not a finite difference
+    /// over a pixel), so it equals the rasterizer's plane-equation derivatives. Zero where the
+    /// ray is parallel to the plane or the parameterisation is degenerate.
+    pub fn differentials(&self, ray: &Ray, rd: &RayDifferential) -> Differentials {
         let n = self.geometric_normal;
-        let d = n.dot(self.point);
-        let on_plane = |r: &Ray| {
-            let den = n.dot(r.dir);
-            if den == 0.0 {
-                return Vec3::ZERO;
-            }
-            let t = (d - n.dot(r.origin)) / den;
-            if t.is_finite() {
-                r.at(t) - self.point
+        let den = n.dot(ray.dir);
+        if den == 0.0 || !den.is_finite() {
+            return Differentials::default();
+        }
+        let t = n.dot(self.point - ray.origin) / den;
+        let moved = |dodx: Vec3, dddx: Vec3| {
+            let a = dodx + dddx * t;
+            let dp = a - ray.dir * (n.dot(a) / den);
+            if dp.is_finite() {
+                dp
             } else {
                 Vec3::ZERO
             }
         };
-        let (dpdx, dpdy) = (on_plane(rx), on_plane(ry));
+        let (dpdx, dpdy) = (moved(rd.dodx, rd.dddx), moved(rd.dody, rd.dddy));
         let a = n.abs();
         let (i, j) = if a.x > a.y && a.x > a.z {
             (1, 2)
@@ -132,6 +137,20 @@ impl Hit {
         };
         Differentials { dpdx, dpdy, duvdx: solve(dpdx), duvdy: solve(dpdy) }
     }
+}
+
+/// How a ray changes with the pixel position: the derivatives of its origin and direction
+/// with respect to window x and y (one pixel step; y points down).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RayDifferential {
+    /// ∂o/∂x.
+    pub dodx: Vec3,
+    /// ∂d/∂x.
+    pub dddx: Vec3,
+    /// ∂o/∂y.
+    pub dody: Vec3,
+    /// ∂d/∂y.
+    pub dddy: Vec3,
 }
 
 /// Screen-space derivatives at a hit, for texture filtering.
@@ -169,14 +188,19 @@ mod tests {
             material: 0,
             scale: 2.0,
         };
-        let rx = Ray::new(Vec3::ZERO, Vec3::new(0.01, 0.0, -1.0));
-        let ry = Ray::new(Vec3::ZERO, Vec3::new(0.0, 0.01, -1.0));
-        let d = hit.differentials(&rx, &ry);
+        // the ray through the point turns by 0.01 per pixel: the point moves 0.02.
+        let ray = Ray::new(Vec3::ZERO, -Vec3::Z);
+        let rd =
+            RayDifferential { dddx: Vec3::new(0.01, 0.0, 0.0), dddy: Vec3::new(0.0, 0.01, 0.0), ..Default::default() };
+        let d = hit.differentials(&ray, &rd);
         assert!((d.dpdx - Vec3::new(0.02, 0.0, 0.0)).length() < 1e-6);
         assert!((d.duvdx - Vec2::new(0.005, 0.0)).length() < 1e-6);
         assert!((d.duvdy - Vec2::new(0.0, 0.005)).length() < 1e-6);
-        // A parallel neighbour gives zero, not NaN.
-        let flat = hit.differentials(&Ray::new(Vec3::ZERO, Vec3::X), &ry);
+        // A moving origin (an orthographic camera) moves the point by as much.
+        let shift = RayDifferential { dodx: Vec3::new(0.1, 0.0, 0.0), ..Default::default() };
+        assert!((hit.differentials(&ray, &shift).dpdx - Vec3::new(0.1, 0.0, 0.0)).length() < 1e-6);
+        // A ray parallel to the plane gives zero, not NaN.
+        let flat = hit.differentials(&Ray::new(Vec3::ZERO, Vec3::X), &rd);
         assert_eq!(flat.dpdx, Vec3::ZERO);
     }
 

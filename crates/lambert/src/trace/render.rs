@@ -24,7 +24,7 @@
 
 use super::accel::packet::{Spans, SIZE as PACKET, TILE};
 use super::camera::CameraRays;
-use super::hit::Hit;
+use super::hit::{Hit, RayDifferential};
 use super::integrator::{Integrator, SampleContext};
 use super::scene::{TraceScene, TraceStats};
 use crate::film::{Aov, Film, PixelSample};
@@ -117,7 +117,7 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                             sample: s as u32,
                             seed: sampling.seed,
                             stats: &mut band_stats,
-                            neighbours: [rays.ray(px + 1.0, py).0, rays.ray(px, py + 1.0).0],
+                            differential: rays.differential(px, py),
                         };
                         let smp = primary_sample(integrator, frame, &view, ray, hit, cost, &mut ctx);
                         acc[p].add(smp, s == central[p]);
@@ -239,7 +239,7 @@ fn primary_sample<I: Integrator>(
     let color = integrator.radiance(ray, &hit, ctx);
     let material = &integrator.scene().materials[hit.material as usize];
     let (albedo, mip_level) = if Texturing::reads(material) {
-        let at = tex_point(&hit, &ctx.neighbours);
+        let at = tex_point(&hit, ray, &ctx.differential);
         let sm = frame.texturing.surface(material, hit.vertex_color, &at);
         (sm.diffuse, frame.texturing.lod(material, &at).map_or(f32::NEG_INFINITY, |l| l.max(0.0)))
     } else {
@@ -266,10 +266,10 @@ fn primary_sample<I: Integrator>(
     }
 }
 
-/// A hit's texture position, its footprint from the neighbouring rays `neighbours` (ray
-/// differentials, [`Hit::differentials`]).
+/// A hit's texture position, its footprint from the ray differential `rd` of `ray`
+/// ([`Hit::differentials`]).
 #[inline]
-pub(crate) fn tex_point(hit: &Hit, neighbours: &[Ray; 2]) -> TexPoint {
-    let d = hit.differentials(&neighbours[0], &neighbours[1]);
+pub(crate) fn tex_point(hit: &Hit, ray: &Ray, rd: &RayDifferential) -> TexPoint {
+    let d = hit.differentials(ray, rd);
     TexPoint { uv: hit.uv, footprint: Footprint { duvdx: d.duvdx, duvdy: d.duvdy } }
 }

@@ -29,9 +29,8 @@ pub struct SampleContext<'a> {
     pub seed: u64,
     /// Traversal counters of this thread.
     pub stats: &'a mut TraceStats,
-    /// The rays through the next pixel in x and in y from this sample's position (ray
-    /// differentials, for texture footprints).
-    pub neighbours: [Ray; 2],
+    /// How the primary ray changes with the pixel position (for texture footprints).
+    pub differential: super::hit::RayDifferential,
 }
 
 /// A light-transport algorithm of the ray tracer.

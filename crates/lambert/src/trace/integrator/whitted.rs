@@ -38,11 +38,11 @@
 //! `cull_backfaces` (rays see both sides).
 //!
 //! Textures: every hit looks its material's textures up with the footprint of its ray
-//! differentials (Igehy): the primary ray's neighbours through the next pixel in x and y,
-//! and for reflected and refracted rays the neighbours reflected or refracted about the same
-//! normal from where they met the surface's tangent plane (pbrt's propagation without the
-//! normal's own derivatives, so exact for flat mirrors and an underestimate of the spread on
-//! curved ones).
+//! differential (Igehy): the primary ray's from the camera, and for a reflected or refracted
+//! ray the origin moving with the hit point and the direction reflected (∂r = ∂d −
+//! 2(∂d·n)n) or refracted (a finite difference of the refraction) about the same normal —
+//! pbrt's propagation without the normal's own derivatives, so exact for flat mirrors and
+//! an underestimate of the spread on curved ones.
 //!
 //! The frame loop (tiles, samples, primary packets, film) is [`crate::trace::render`];
 //! shadow, reflection and refraction rays are traced one by one.
@@ -53,7 +53,7 @@ use crate::math::Vec3;
 use crate::scene::{Material, Scene};
 use crate::shading::optics::{fresnel_dielectric, reflect, refract};
 use crate::shading::{illuminate, Occluder, ShadingSettings, SurfaceMaterial, SurfacePoint, Texturing};
-use crate::trace::hit::Hit;
+use crate::trace::hit::{Hit, RayDifferential};
 use crate::trace::render::tex_point;
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::trace::TraceSettings;
@@ -133,13 +133,26 @@ struct Branch {
     weight: f32,
     /// The media the ray is inside.
     media: Media,
-    /// The ray's differential neighbours (through the next pixel in x and y).
-    neighbours: [Ray; 2],
+    /// How the ray changes with the pixel position.
+    differential: RayDifferential,
 }
 
 impl Branch {
-    fn primary(neighbours: [Ray; 2]) -> Branch {
-        Branch { depth: 0, weight: 1.0, media: Media::EMPTY, neighbours }
+    fn primary(differential: RayDifferential) -> Branch {
+        Branch { depth: 0, weight: 1.0, media: Media::EMPTY, differential }
+    }
+}
+
+/// The derivative of `f(d)` along `dd`, by a central difference of relative step 10⁻³.
+fn directional(f: impl Fn(Vec3) -> Option<Vec3>, d: Vec3, dd: Vec3) -> Vec3 {
+    let len = dd.length();
+    if !(len > 0.0 && len.is_finite()) {
+        return Vec3::ZERO;
+    }
+    let h = 1e-3 / len;
+    match (f(d + dd * h), f(d - dd * h)) {
+        (Some(a), Some(b)) => (a - b) / (2.0 * h),
+        _ => Vec3::ZERO,
     }
 }
 
@@ -202,7 +215,7 @@ impl Integrator for Whitted<'_> {
 
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3 {
         let mut tree = RayTree { rays_left: MAX_TREE_RAYS };
-        self.shade(hit, ray, Branch::primary(ctx.neighbours), &mut tree, ctx.stats)
+        self.shade(hit, ray, Branch::primary(ctx.differential), &mut tree, ctx.stats)
     }
 }
 
@@ -231,10 +244,10 @@ impl Whitted<'_> {
 
     /// The radiance leaving `hit` towards the origin of `ray`.
     fn shade(&self, hit: &Hit, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
-        let Branch { depth, weight, media, neighbours } = branch;
+        let Branch { depth, weight, media, differential } = branch;
         let (n, material) = self.normal(hit, ray.dir);
         let sm = if Texturing::reads(material) {
-            self.texturing.surface(material, hit.vertex_color, &tex_point(hit, &neighbours))
+            self.texturing.surface(material, hit.vertex_color, &tex_point(hit, ray, &differential))
         } else {
             SurfaceMaterial::new(material, hit.vertex_color)
         };
@@ -258,9 +271,8 @@ impl Whitted<'_> {
         let ng = if back { -hit.geometric_normal } else { hit.geometric_normal };
         let ns = if hit.shading_normal.dot(ray.dir) < 0.0 { hit.shading_normal } else { -hit.shading_normal };
         let nf = if ns.dot(ng) > 0.0 { ns } else { ng };
-        // Where the neighbour rays meet the tangent plane, for their children.
-        let d = hit.differentials(&neighbours[0], &neighbours[1]);
-        let from = [hit.point + d.dpdx, hit.point + d.dpdy];
+        // How the hit point moves with the pixel: the children's origins move with it.
+        let moves = hit.differentials(ray, &differential);
         let mut reflect_weight = kr;
         if kt > 0.0 {
             let (n1, n2, inside) = if back {
@@ -277,16 +289,15 @@ impl Whitted<'_> {
                     let trans_weight = kt * (1.0 - f);
                     if trans_weight > 0.0 && Self::spawn(weight * trans_weight, tree) {
                         let r = Ray::new(hit.offset_origin(t_dir), t_dir);
-                        let bent = |k: usize| {
-                            let dir = refract(neighbours[k].dir, nf, n1, n2).map_or(t_dir, |t| t.normalize_or(t_dir));
-                            Ray::new(from[k], dir)
+                        let bend = |d: Vec3| refract(d, nf, n1, n2).map(|t| t.normalize_or(t_dir));
+                        let differential = RayDifferential {
+                            dodx: moves.dpdx,
+                            dddx: directional(bend, ray.dir, differential.dddx),
+                            dody: moves.dpdy,
+                            dddy: directional(bend, ray.dir, differential.dddy),
                         };
-                        let child = Branch {
-                            depth: depth + 1,
-                            weight: weight * trans_weight,
-                            media: inside,
-                            neighbours: [bent(0), bent(1)],
-                        };
+                        let child =
+                            Branch { depth: depth + 1, weight: weight * trans_weight, media: inside, differential };
                         color += trans_weight * self.trace(&r, child, tree, stats);
                     }
                 }
@@ -296,13 +307,14 @@ impl Whitted<'_> {
         if reflect_weight > 0.0 && Self::spawn(weight * reflect_weight, tree) {
             let r_dir = reflect(ray.dir, nf).normalize_or(-ray.dir);
             let r = Ray::new(hit.offset_origin(r_dir), r_dir);
-            let mirrored = |k: usize| Ray::new(from[k], reflect(neighbours[k].dir, nf).normalize_or(r_dir));
-            let child = Branch {
-                depth: depth + 1,
-                weight: weight * reflect_weight,
-                media,
-                neighbours: [mirrored(0), mirrored(1)],
+            let mirrored = |dd: Vec3| dd - nf * (2.0 * dd.dot(nf));
+            let differential = RayDifferential {
+                dodx: moves.dpdx,
+                dddx: mirrored(differential.dddx),
+                dody: moves.dpdy,
+                dddy: mirrored(differential.dddy),
             };
+            let child = Branch { depth: depth + 1, weight: weight * reflect_weight, media, differential };
             color += reflect_weight * self.trace(&r, child, tree, stats);
         }
         color

@@ -1,0 +1,214 @@
+//! Texturing in both renderers (issue 10): filters against a supersampled reference on the
+//! notes' receding checkerboard, the same MIP level from the rasterizer's plane equations
+//! and the ray tracer's ray differentials, perspective-correct against affine interpolation,
+//! and textured images that agree between the pipelines.
+
+mod common;
+
+use lambert::{Aov, Film, Image, Loaded, Prepared, RenderSettings, Renderer, Vec3};
+use std::path::Path;
+
+/// A textured plane receding from a camera 1 above it: 8×8-cell checker texture repeated
+/// 16 × 64 times over an 8 × 32 quad, lit by ambient light 1 (so colour = texture).
+const RECEDING: &str = r#"
+background = [0.3, 0.4, 0.6]
+[[camera]]
+eye = [0, 1, 0]
+look_at = [0, 0.6, -10]
+fov_deg = 60
+[[material]]
+name = "checker"
+diffuse = 1
+texture_scale = [16, 64]
+diffuse_texture = { pattern = "checker", size = 256, cells = 8 }
+[[light]]
+type = "ambient"
+color = 1
+[[object]]
+material = "checker"
+shape = "quad"
+corner = [-4, 0, 1]
+edge_u = [8, 0, 0]
+edge_v = [0, 0, -32]
+"#;
+
+fn load(text: &str) -> Loaded {
+    lambert::load_scene_str(text, Path::new("textures-test.toml")).expect("test scene loads")
+}
+
+fn render(loaded: &Loaded, settings: &RenderSettings) -> Film {
+    lambert::render(&Prepared::new(loaded.scene.clone()).unwrap(), settings).unwrap()
+}
+
+fn settings(w: u32, h: u32, renderer: Renderer, set: &[(&str, &str)]) -> RenderSettings {
+    let mut s = RenderSettings { renderer, ..common::settings(w, h) };
+    for (k, v) in set {
+        s.set_assignment(&format!("{k}={v}")).unwrap();
+    }
+    s
+}
+
+/// `img` box-filtered down by `k` in each direction.
+fn downsample(img: &Image<Vec3>, k: u32) -> Image<Vec3> {
+    let (w, h) = (img.width() / k, img.height() / k);
+    let mut out = Image::new(w, h, Vec3::ZERO);
+    for y in 0..h {
+        for x in 0..w {
+            let mut s = Vec3::ZERO;
+            for j in 0..k {
+                for i in 0..k {
+                    s += *img.get(x * k + i, y * k + j);
+                }
+            }
+            *out.get_mut(x, y) = s / (k * k) as f32;
+        }
+    }
+    out
+}
+
+/// RMSE of `a` against `b` over the pixels where `mask` holds.
+fn rmse(a: &Image<Vec3>, b: &Image<Vec3>, mask: &dyn Fn(u32, u32) -> bool) -> f64 {
+    let (mut s, mut n) = (0.0f64, 0u64);
+    for y in 0..a.height() {
+        for x in 0..a.width() {
+            if mask(x, y) {
+                let d = *a.get(x, y) - *b.get(x, y);
+                s += d.length_squared() as f64 / 3.0;
+                n += 1;
+            }
+        }
+    }
+    (s / n.max(1) as f64).sqrt()
+}
+
+#[test]
+fn receding_checkerboard_error_falls_from_nearest_to_trilinear_to_sat_and_anisotropic() {
+    let scene = load(RECEDING);
+    let (w, h) = (160, 100);
+    // The reference: 256 point samples per pixel (4 × 4 sub-pixels of 16 samples each) of
+    // the unfiltered texture.
+    let fine =
+        render(&scene, &settings(w * 4, h * 4, Renderer::Raster, &[("spp", "16"), ("texture_filter", "nearest")]));
+    let reference = downsample(&fine.color, 4);
+    let plane = |_x: u32, y: u32| y > h / 2 + 2; // below the horizon, away from it
+    let mut errors = Vec::new();
+    for filter in ["nearest", "mip", "trilinear", "sat", "anisotropic"] {
+        let film = render(&scene, &settings(w, h, Renderer::Raster, &[("texture_filter", filter)]));
+        let e = rmse(&film.color, &reference, &plane);
+        eprintln!("{filter:>12}: RMSE {e:.4} against the 256-sample reference");
+        errors.push((filter, e));
+    }
+    let e = |name: &str| errors.iter().find(|(f, _)| *f == name).unwrap().1;
+    // Point sampling aliases; the MIP map removes most of it (the notes' ⌊λ⌋ level is
+    // sharper than trilinear's blend, and on this plane no worse); the summed-area table's
+    // box is less blurry across the plane than the isotropic levels, and anisotropic probes
+    // follow the footprint best.
+    assert!(e("nearest") > 2.0 * e("mip") && e("nearest") > 2.0 * e("trilinear"), "{errors:?}");
+    assert!(e("trilinear") > e("sat"), "{errors:?}");
+    assert!(e("sat") > 2.0 * e("anisotropic"), "{errors:?}");
+}
+
+#[test]
+fn both_renderers_pick_the_same_mip_level() {
+    let scene = load(RECEDING);
+    let (w, h) = (160, 100);
+    let level = |r: Renderer| {
+        let film = render(&scene, &common::with_aovs(&settings(w, h, r, &[]), &[Aov::MipLevel]));
+        common::scalar(&film, Aov::MipLevel).clone()
+    };
+    let (raster, traced) = (level(Renderer::Raster), level(Renderer::Raytrace));
+    let (mut both, mut close, mut same_level, mut boundary) = (0, 0, 0, 0);
+    for (a, b) in raster.pixels().iter().zip(traced.pixels()) {
+        assert_eq!(a.is_finite(), b.is_finite(), "the same pixels see the texture");
+        if !a.is_finite() {
+            continue;
+        }
+        both += 1;
+        if (a - b).abs() < 0.02 {
+            close += 1;
+        }
+        if a.floor() == b.floor() {
+            same_level += 1;
+        } else if (a - a.round()).abs() < 0.02 {
+            boundary += 1;
+        }
+    }
+    assert!(both > 5000, "{both} textured pixels");
+    // Both are exact derivatives (plane equations; ray differentials on the tangent plane),
+    // computed in f32 by different routes: equal to within 0.02 of a level, and the same MIP
+    // level except where λ is within that of an integer.
+    assert!(close as f64 >= 0.999 * both as f64, "{close} of {both} within 0.02");
+    assert_eq!(same_level + boundary, both, "{same_level} same, {boundary} at a boundary, of {both}");
+    let max = raster.pixels().iter().copied().filter(|v| v.is_finite()).fold(0.0f32, f32::max);
+    assert!(max > 4.0, "the far plane minifies by 2⁴ and more ({max})");
+}
+
+#[test]
+fn affine_interpolation_distorts_a_receding_plane_and_nothing_facing_the_camera() {
+    let receding = load(RECEDING);
+    let (w, h) = (160, 100);
+    let correct = render(&receding, &settings(w, h, Renderer::Raster, &[]));
+    let affine = render(&receding, &settings(w, h, Renderer::Raster, &[("perspective_correct", "false")]));
+    let plane = |_x: u32, y: u32| y > h / 2 + 2;
+    let e = rmse(&correct.color, &affine.color, &plane);
+    assert!(e > 0.1, "affine texture mapping bends the checkerboard (RMSE {e})");
+    // The ray tracer agrees with the perspective-correct image, not the affine one.
+    let traced = render(&receding, &settings(w, h, Renderer::Raytrace, &[]));
+    let near = |_x: u32, y: u32| y > h * 3 / 4; // the near half, where texels are large
+    assert!(rmse(&correct.color, &traced.color, &near) < 0.02);
+    assert!(rmse(&affine.color, &traced.color, &near) > 0.1);
+
+    // A quad facing the camera has one w everywhere: both interpolations are the same.
+    let facing =
+        load(&RECEDING.replace(
+            "eye = [0, 1, 0]\nlook_at = [0, 0.6, -10]",
+            "eye = [0, 3, 0]\nlook_at = [0, 0, 0]\nup = [0, 0, -1]",
+        ));
+    let a = render(&facing, &settings(w, h, Renderer::Raster, &[]));
+    let b = render(&facing, &settings(w, h, Renderer::Raster, &[("perspective_correct", "false")]));
+    let all = |_x: u32, _y: u32| true;
+    assert!(rmse(&a.color, &b.color, &all) < 1e-3);
+}
+
+#[test]
+fn a_textured_quad_renders_alike_in_both_pipelines() {
+    // The UV test pattern on a quad seen at an angle, under a directional light.
+    let text = r#"
+[[camera]]
+eye = [0.6, 0.8, 2.2]
+look_at = [0, 0, 0]
+fov_deg = 45
+[[material]]
+name = "uv"
+diffuse = 1
+specular = 0.3
+shininess = 20
+diffuse_texture = { pattern = "uv_test", size = 128, cells = 8 }
+[[light]]
+type = "directional"
+direction = [-0.2, -0.4, -1]
+[[light]]
+type = "ambient"
+color = 0.2
+[[object]]
+material = "uv"
+shape = "quad"
+corner = [-1, -1, 0]
+edge_u = [2, 0, 0]
+edge_v = [0, 2, 0]
+"#;
+    let scene = load(text);
+    let (w, h) = (128, 96);
+    let a = render(&scene, &settings(w, h, Renderer::Raster, &[("spp", "4")]));
+    let b = render(&scene, &settings(w, h, Renderer::Raytrace, &[("spp", "4")]));
+    let all = |_x: u32, _y: u32| true;
+    let e = rmse(&a.color, &b.color, &all);
+    assert!(e < 0.01, "raster and ray tracer differ by RMSE {e}");
+    // The texture shows: red rises to the right, green upwards.
+    let (left, right) = (a.color.get(30, 48), a.color.get(98, 48));
+    assert!(right.x > left.x + 0.2, "{left} {right}");
+    let (bottom, top) = (a.color.get(64, 80), a.color.get(64, 16));
+    assert!(top.y > bottom.y + 0.2, "{bottom} {top}");
+    // Statistics say what the filter needed: the pyramid was built for trilinear.
+    assert_eq!(a.stats.get(lambert::Stat::TextureBuilds), Some(1.0));
+}
