@@ -29,12 +29,16 @@ pub struct TextureSlot {
     pub texture: TextureId,
     /// The texture-coordinate transform (identity by default).
     pub transform: crate::math::Affine2,
+    /// How strongly the texture acts, for the slots where that has a meaning: the bump
+    /// map's height scale (MTL `-bm`), the normal map's scale (glTF `normalTexture.scale`),
+    /// the occlusion's strength. 1 by default; colour slots ignore it.
+    pub strength: f32,
 }
 
 impl TextureSlot {
-    /// The slot of `texture` with untransformed coordinates.
+    /// The slot of `texture` with untransformed coordinates and strength 1.
     pub fn new(texture: TextureId) -> Self {
-        Self { texture, transform: crate::math::Affine2::IDENTITY }
+        Self { texture, transform: crate::math::Affine2::IDENTITY, strength: 1.0 }
     }
 }
 

@@ -109,7 +109,7 @@ impl Builder<'_> {
                     Some(TextureDef::File(file)) => b.texture(&span, key, &label, file, srgb, wrap, filter)?,
                     Some(TextureDef::Procedural(p)) => b.procedural(&span, key, &label, p, wrap, filter)?,
                 };
-                Ok(Some(TextureSlot { texture, transform }))
+                Ok(Some(TextureSlot { transform, ..TextureSlot::new(texture) }))
             };
             mat.textures.diffuse = slot(self, "diffuse_texture", &m.diffuse_texture, true)?;
             mat.textures.specular = slot(self, "specular_texture", &m.specular_texture, true)?;
