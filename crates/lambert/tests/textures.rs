@@ -212,3 +212,55 @@ edge_v = [0, 2, 0]
     // Statistics say what the filter needed: the pyramid was built for trilinear.
     assert_eq!(a.stats.get(lambert::Stat::TextureBuilds), Some(1.0));
 }
+
+/// A sphere (radius 1, seen from the +z side, a little above) with the UV test pattern
+/// through the generated mapping `mapping`, lit by ambient light 1 (colour = texture).
+fn mapped_sphere(mapping: &str) -> String {
+    format!(
+        r#"
+[[camera]]
+eye = [0.0, 0.8, 3.2]
+look_at = [0, 0, 0]
+fov_deg = 45
+[[material]]
+name = "mapped"
+diffuse = 1
+mapping = "{mapping}"
+mapping_size = [2, 2]
+diffuse_texture = {{ pattern = "uv_test", size = 256, cells = 8 }}
+[[light]]
+type = "ambient"
+color = 1
+[[object]]
+material = "mapped"
+shape = "sphere"
+radius = 1
+rotate = [30, 0, 1, 0]
+"#
+    )
+}
+
+#[test]
+fn generated_mappings_agree_between_the_renderers() {
+    let (w, h) = (128, 128);
+    for mapping in ["planar", "cylindrical", "spherical", "cube"] {
+        let scene = load(&mapped_sphere(mapping));
+        let film = |r: Renderer| render(&scene, &common::with_aovs(&settings(w, h, r, &[]), &[Aov::ObjectId]));
+        let (a, b) = (film(Renderer::Raster), film(Renderer::Raytrace));
+        let (ia, ib) = (common::ids(&a, Aov::ObjectId), common::ids(&b, Aov::ObjectId));
+        // Interior pixels: every neighbour sees the sphere in both images (the tessellated
+        // silhouette differs from the analytic one by a pixel).
+        let inside = |x: u32, y: u32| {
+            x > 0 && y > 0 && x + 1 < w && y + 1 < h && {
+                (0..3).all(|j| (0..3).all(|i| *ia.get(x + i - 1, y + j - 1) == 0 && *ib.get(x + i - 1, y + j - 1) == 0))
+            }
+        };
+        let e = rmse(&a.color, &b.color, &inside);
+        let n = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).filter(|&(x, y)| inside(x, y)).count();
+        eprintln!("{mapping:>12}: RMSE {e:.4} over {n} interior pixels");
+        assert!(n > 5000, "{mapping}: {n}");
+        // The tessellation moves points by up to ~1 % of the radius: texels near the
+        // pattern's cell edges differ, the rest agrees.
+        assert!(e < 0.02, "{mapping}: raster and ray tracer differ by RMSE {e}");
+    }
+}

@@ -62,6 +62,65 @@ pub struct ShadeContext<'a> {
 
 pub use crate::film::PixelSample as Sample;
 
+/// What [`interpolate`] interpolates: texture coordinates and positions.
+trait Attribute:
+    Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<f32, Output = Self>
+{
+    const ZERO: Self;
+    fn finite(self) -> bool;
+}
+
+impl Attribute for Vec2 {
+    const ZERO: Self = Vec2::ZERO;
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl Attribute for Vec3 {
+    const ZERO: Self = Vec3::ZERO;
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+}
+
+/// A vertex attribute (`orig`, at the original triangle's vertices) at the fragment, and its
+/// derivatives with respect to window x and y, from the rasterized triangle's planes (see
+/// the module docs); zero derivatives for a degenerate triangle, zero for non-finite values.
+#[inline]
+fn interpolate<T: Attribute>(f: &Fragment, orig: [T; 3]) -> (T, T, T) {
+    let at = |b: Vec3| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z;
+    // The attribute at each vertex of the rasterized triangle.
+    let a = match f.corners {
+        Some(c) => c.map(at),
+        None => orig,
+    };
+    let [p0, p1, p2] = f.screen;
+    let area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
+    let q = f.lambda * Vec3::new(p0.z, p1.z, p2.z);
+    let sum = q.x + q.y + q.z;
+    let v = (a[0] * q.x + a[1] * q.y + a[2] * q.z) * (1.0 / sum);
+    if area == 0.0 || sum == 0.0 || !v.finite() {
+        return (if v.finite() { v } else { T::ZERO }, T::ZERO, T::ZERO);
+    }
+    // ∂λ/∂x and ∂λ/∂y of vertices 1 and 2; vertex 0's are minus their sum.
+    let dl1 = Vec2::new(p2.y - p0.y, -(p2.x - p0.x)) / area;
+    let dl2 = Vec2::new(-(p1.y - p0.y), p1.x - p0.x) / area;
+    let dl = [-dl1 - dl2, dl1, dl2];
+    let (mut dx, mut dy) = (T::ZERO, T::ZERO);
+    for k in 0..3 {
+        let w = f.screen[k].z / sum;
+        let d = a[k] - v;
+        dx = dx + d * (dl[k].x * w);
+        dy = dy + d * (dl[k].y * w);
+    }
+    if dx.finite() && dy.finite() {
+        (v, dx, dy)
+    } else {
+        (v, T::ZERO, T::ZERO)
+    }
+}
+
 /// A visible sample, located in its original triangle.
 struct Fragment<'d> {
     draw: &'d Draw<'d>,
@@ -118,36 +177,17 @@ impl<'a> ShadeContext<'a> {
     /// rasterized triangle's planes (see the module docs).
     #[inline]
     fn tex_point(&self, f: &Fragment) -> TexPoint {
+        let mapping = &f.draw.material.mapping;
+        if mapping.generates() {
+            // The mapping of the object-space point, through its derivatives.
+            let positions = &f.draw.mesh.positions;
+            let (p, dpdx, dpdy) = interpolate(f, f.idx.map(|k| positions[k]));
+            let (uv, footprint) = mapping.at(p, dpdx, dpdy);
+            return TexPoint { uv, footprint };
+        }
         let Some(uvs) = f.draw.mesh.uvs.as_deref() else { return TexPoint::default() };
-        let orig = f.idx.map(|k| uvs[k]);
-        let at = |b: Vec3| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z;
-        // The attribute at each vertex of the rasterized triangle.
-        let a = match f.corners {
-            Some(c) => c.map(at),
-            None => orig,
-        };
-        let [p0, p1, p2] = f.screen;
-        let area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
-        let q = f.lambda * Vec3::new(p0.z, p1.z, p2.z);
-        let sum = q.x + q.y + q.z;
-        let uv = (a[0] * q.x + a[1] * q.y + a[2] * q.z) / sum;
-        if area == 0.0 || sum == 0.0 || !uv.is_finite() {
-            return TexPoint { uv: if uv.is_finite() { uv } else { Vec2::ZERO }, footprint: Footprint::default() };
-        }
-        // ∂λ/∂x and ∂λ/∂y of vertices 1 and 2; vertex 0's are minus their sum.
-        let dl1 = Vec2::new(p2.y - p0.y, -(p2.x - p0.x)) / area;
-        let dl2 = Vec2::new(-(p1.y - p0.y), p1.x - p0.x) / area;
-        let dl = [-dl1 - dl2, dl1, dl2];
-        let (mut dx, mut dy) = (Vec2::ZERO, Vec2::ZERO);
-        for k in 0..3 {
-            let w = f.screen[k].z / sum;
-            let d = a[k] - uv;
-            dx += d * (dl[k].x * w);
-            dy += d * (dl[k].y * w);
-        }
-        let footprint =
-            if dx.is_finite() && dy.is_finite() { Footprint { duvdx: dx, duvdy: dy } } else { Footprint::default() };
-        TexPoint { uv, footprint }
+        let (uv, duvdx, duvdy) = interpolate(f, f.idx.map(|k| uvs[k]));
+        TexPoint { uv, footprint: Footprint { duvdx, duvdy } }
     }
 
     /// The colour and shading normal of a fragment, by the draw's shading mode.

@@ -71,6 +71,7 @@ pub struct TextureSlots {
 /// | `transparency` | 0 | transmitted weight (ray tracer) |
 /// | `ior` | 1.5 | index of refraction |
 /// | `glossiness` | 0 | blur of reflections (distributed ray tracing) |
+/// | `mapping` | uv | texture coordinates: the mesh's, or generated (planar, cylindrical, spherical, cube) |
 /// | `shading` | the render setting | flat, gouraud or phong for this material |
 /// | `double_sided` | true | shade back faces with the flipped normal |
 /// | `depth_bias_factor`, `depth_bias_units` | 0 | polygon offset of this material, added to the render setting's (negative pulls towards the viewer: decals) |
@@ -98,6 +99,9 @@ pub struct Material {
     pub glossiness: f32,
     /// Texture slots.
     pub textures: TextureSlots,
+    /// How the textures' coordinates are made: the mesh's own, or generated from the
+    /// object-space point (planar, cylindrical, spherical, cube).
+    pub mapping: crate::texture::Mapping,
     /// A per-material shading mode that overrides the render setting.
     pub shading: Option<ShadingMode>,
     /// Whether back faces are shaded with the flipped normal (else with the normal as it is,
@@ -131,6 +135,7 @@ impl Material {
             ior: 1.5,
             glossiness: 0.0,
             textures: TextureSlots::default(),
+            mapping: crate::texture::Mapping::UV,
             shading: None,
             double_sided: true,
             depth_bias_factor: 0.0,

@@ -9,9 +9,11 @@
 //! - [`filter`]: nearest, bilinear, MIP level selection, trilinear, summed-area box,
 //!   anisotropic; the pixel [`Footprint`].
 //! - [`mip`]: the pyramid. [`sat`]: the summed-area table.
+//! - [`mapping`]: texture-coordinate generation (planar, cylindrical, spherical, cube).
 //! - [`procedural`]: checkerboard, grid and UV test pattern.
 
 pub mod filter;
+pub mod mapping;
 pub mod mip;
 pub mod procedural;
 pub mod sat;
@@ -19,6 +21,7 @@ pub mod texels;
 pub mod wrap;
 
 pub use filter::{Footprint, TextureFilter};
+pub use mapping::{Axis, Mapping, MappingKind};
 pub use procedural::{Pattern, Procedural};
 pub use texels::{TexelData, Texels};
 pub use wrap::WrapMode;

@@ -32,6 +32,7 @@ use crate::frame::Frame;
 use crate::geometry::Ray;
 use crate::math::{Mat4, Vec3};
 use crate::sampling::{sample_offsets, SamplePattern};
+use crate::scene::Scene;
 use crate::shading::{TexPoint, Texturing};
 use crate::stats::{RenderStats, Stat};
 use crate::texture::Footprint;
@@ -239,7 +240,7 @@ fn primary_sample<I: Integrator>(
     let color = integrator.radiance(ray, &hit, ctx);
     let material = &integrator.scene().materials[hit.material as usize];
     let (albedo, mip_level) = if Texturing::reads(material) {
-        let at = tex_point(&hit, ray, &ctx.differential);
+        let at = tex_point(integrator.scene(), &hit, ray, &ctx.differential);
         let sm = frame.texturing.surface(material, hit.vertex_color, &at);
         (sm.diffuse, frame.texturing.lod(material, &at).map_or(f32::NEG_INFINITY, |l| l.max(0.0)))
     } else {
@@ -266,10 +267,19 @@ fn primary_sample<I: Integrator>(
     }
 }
 
-/// A hit's texture position, its footprint from the ray differential `rd` of `ray`
-/// ([`Hit::differentials`]).
+/// A hit's texture position: the mesh's or shape's (u, v), or the material's generated
+/// mapping of the object-space hit point, and its footprint from the ray differential `rd`
+/// of `ray` ([`Hit::differentials`]).
 #[inline]
-pub(crate) fn tex_point(hit: &Hit, ray: &Ray, rd: &RayDifferential) -> TexPoint {
+pub(crate) fn tex_point(scene: &Scene, hit: &Hit, ray: &Ray, rd: &RayDifferential) -> TexPoint {
     let d = hit.differentials(ray, rd);
+    let mapping = &scene.materials[hit.material as usize].mapping;
+    if mapping.generates() {
+        let t = &scene.objects[hit.object as usize].world_from_object;
+        let m = t.inverse_matrix();
+        let (uv, footprint) =
+            mapping.at(m.transform_point3(hit.point), m.transform_vector3(d.dpdx), m.transform_vector3(d.dpdy));
+        return TexPoint { uv, footprint };
+    }
     TexPoint { uv: hit.uv, footprint: Footprint { duvdx: d.duvdx, duvdy: d.duvdy } }
 }

@@ -70,6 +70,7 @@ impl Builder<'_> {
                 ior: scalar("ior", m.ior, base.ior, 0.0, f32::INFINITY)?,
                 glossiness: scalar("glossiness", m.glossiness, base.glossiness, 0.0, 1.0)?,
                 textures: Default::default(),
+                mapping: crate::texture::Mapping::UV,
                 shading: m.shading,
                 double_sided: m.double_sided.unwrap_or(base.double_sided),
                 depth_bias_factor: m.depth_bias_factor.unwrap_or(base.depth_bias_factor),
@@ -90,6 +91,15 @@ impl Builder<'_> {
                 } else {
                     Err(ctx.error(&span, Some(key), &label, format!("{v} is not finite")))
                 }
+            };
+            let size = finite2("mapping_size", m.mapping_size, 1.0)?;
+            if size.min_element() <= 0.0 {
+                return Err(ctx.error(&span, Some("mapping_size"), &label, format!("{size} must be positive")));
+            }
+            mat.mapping = crate::texture::Mapping {
+                kind: m.mapping.unwrap_or_default(),
+                axis: m.mapping_axis.unwrap_or_default(),
+                size,
             };
             let scale = finite2("texture_scale", m.texture_scale, 1.0)?;
             let offset = finite2("texture_offset", m.texture_offset, 0.0)?;

@@ -267,6 +267,9 @@ pub(super) struct MaterialDef {
     pub texture_offset: Option<[f32; 2]>,
     pub texture_rotation: Option<f32>,
     pub texture_filter: Option<crate::texture::TextureFilter>,
+    pub mapping: Option<crate::texture::MappingKind>,
+    pub mapping_axis: Option<crate::texture::Axis>,
+    pub mapping_size: Option<[f32; 2]>,
 }
 
 /// `type = ...` of a light.

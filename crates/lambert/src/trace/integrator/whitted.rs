@@ -247,7 +247,7 @@ impl Whitted<'_> {
         let Branch { depth, weight, media, differential } = branch;
         let (n, material) = self.normal(hit, ray.dir);
         let sm = if Texturing::reads(material) {
-            self.texturing.surface(material, hit.vertex_color, &tex_point(hit, ray, &differential))
+            self.texturing.surface(material, hit.vertex_color, &tex_point(self.scene.scene(), hit, ray, &differential))
         } else {
             SurfaceMaterial::new(material, hit.vertex_color)
         };
