@@ -264,3 +264,70 @@ fn generated_mappings_agree_between_the_renderers() {
         assert!(e < 0.02, "{mapping}: raster and ray tracer differ by RMSE {e}");
     }
 }
+
+/// A 2 × 2 quad in the plane z = 0 facing a camera on +z (∂p/∂u = 2x̂, ∂p/∂v = 2ŷ), with
+/// the material lines `material`.
+fn flat_quad(material: &str) -> String {
+    format!(
+        r#"
+[[camera]]
+eye = [0, 0, 3]
+look_at = [0, 0, 0]
+fov_deg = 40
+[[material]]
+name = "m"
+diffuse = 1
+texture_wrap = "clamp"
+{material}
+[[light]]
+type = "directional"
+direction = [0, 0, -1]
+[[object]]
+material = "m"
+shape = "quad"
+corner = [-1, -1, 0]
+edge_u = [2, 0, 0]
+edge_v = [0, 2, 0]
+"#
+    )
+}
+
+/// Every centre-region pixel's world normal, in both renderers, is `want`.
+fn assert_normals(scene: &str, want: Vec3) {
+    let scene = load(scene);
+    let (w, h) = (64, 64);
+    for r in [Renderer::Raster, Renderer::Raytrace] {
+        let film = render(&scene, &common::with_aovs(&settings(w, h, r, &[]), &[Aov::NormalWorld]));
+        let n = common::vector(&film, Aov::NormalWorld);
+        let mut checked = 0;
+        for y in 16..48 {
+            for x in 16..48 {
+                let got = *n.get(x, y);
+                assert!((got - want).length() < 2e-3, "{r} at ({x}, {y}): {got} instead of {want}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 32 * 32);
+    }
+}
+
+#[test]
+fn bump_mapping_tilts_the_normal_by_the_height_maps_derivatives() {
+    // Height B = u (the UV test pattern's red channel; bilinear filtering keeps a ramp
+    // exact): p' = p + B n̂ gives ∂p'/∂u = 2x̂ + ẑ, ∂p'/∂v = 2ŷ, n' ∝ (−2, 0, 4).
+    let want = Vec3::new(-2.0, 0.0, 4.0).normalize();
+    assert_normals(&flat_quad(r#"bump_texture = { pattern = "uv_test", size = 256 }"#), want);
+}
+
+#[test]
+fn normal_maps_rotate_the_normal_into_the_tangent_frame() {
+    // A constant tangent-space normal n_t = (0.6, 0, 0.8), colour (n_t + 1)/2; T = x̂, B = ŷ.
+    let colour = |n: Vec3| {
+        let c = (n + Vec3::ONE) * 0.5;
+        format!("[[{}, {}, {}], [{}, {}, {}]]", c.x, c.y, c.z, c.x, c.y, c.z)
+    };
+    for n_t in [Vec3::new(0.6, 0.0, 0.8), Vec3::new(0.0, -0.6, 0.8)] {
+        let m = format!(r#"normal_texture = {{ pattern = "checker", size = 8, cells = 2, colors = {} }}"#, colour(n_t));
+        assert_normals(&flat_quad(&m), n_t);
+    }
+}

@@ -23,6 +23,23 @@ pub struct Mesh {
     pub indices: Vec<[u32; 3]>,
 }
 
+/// ∂p/∂u and ∂p/∂v of a triangle whose edges are e1 = p₁ − p₀, e2 = p₂ − p₀ and whose
+/// texture-coordinate edges are d1 = uv₁ − uv₀, d2 = uv₂ − uv₀: the solution of
+/// e1 = ∂p/∂u d1.u + ∂p/∂v d1.v, e2 likewise (the tangent frame of bump and normal
+/// mapping, and the ray differentials' parameterisation); the edges themselves when the
+/// texture coordinates are degenerate.
+#[inline]
+pub fn uv_tangents(e1: Vec3, e2: Vec3, d1: Vec2, d2: Vec2) -> (Vec3, Vec3) {
+    let det = d1.x * d2.y - d1.y * d2.x;
+    if det.abs() > 1e-20 {
+        let (du, dv) = ((e1 * d2.y - e2 * d1.y) / det, (e2 * d1.x - e1 * d2.x) / det);
+        if du.is_finite() && dv.is_finite() {
+            return (du, dv);
+        }
+    }
+    (e1, e2)
+}
+
 impl Mesh {
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {

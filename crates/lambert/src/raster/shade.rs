@@ -185,9 +185,29 @@ impl<'a> ShadeContext<'a> {
             let (uv, footprint) = mapping.at(p, dpdx, dpdy);
             return TexPoint { uv, footprint };
         }
-        let Some(uvs) = f.draw.mesh.uvs.as_deref() else { return TexPoint::default() };
-        let (uv, duvdx, duvdy) = interpolate(f, f.idx.map(|k| uvs[k]));
+        let (uv, duvdx, duvdy) = interpolate(f, self.corner_uvs(f));
         TexPoint { uv, footprint: Footprint { duvdx, duvdy } }
+    }
+
+    /// The texture coordinates of the fragment's triangle's vertices: the mesh's, or (as the
+    /// ray tracer's hits on meshes without them) the barycentric corners (0, 0), (1, 0),
+    /// (0, 1).
+    #[inline]
+    fn corner_uvs(&self, f: &Fragment) -> [Vec2; 3] {
+        match f.draw.mesh.uvs.as_deref() {
+            Some(uvs) => f.idx.map(|k| uvs[k]),
+            None => [Vec2::ZERO, Vec2::X, Vec2::Y],
+        }
+    }
+
+    /// The normal `n` after the material's bump and normal maps, with the triangle's world
+    /// tangents (see [`crate::shading::textured`]).
+    #[inline]
+    fn perturbed(&self, f: &Fragment, n: Vec3) -> Vec3 {
+        let p = f.idx.map(|k| f.draw.attr[k].world);
+        let uv = self.corner_uvs(f);
+        let (dpdu, dpdv) = crate::geometry::mesh::uv_tangents(p[1] - p[0], p[2] - p[0], uv[1] - uv[0], uv[2] - uv[0]);
+        self.texturing.normal(f.draw.material, n, dpdu, dpdv, &self.tex_point(f))
     }
 
     /// The colour and shading normal of a fragment, by the draw's shading mode.
@@ -220,6 +240,9 @@ impl<'a> ShadeContext<'a> {
                 let mut n = normal_lerp();
                 if flip {
                     n = -n;
+                }
+                if Texturing::perturbs(draw.material) {
+                    n = self.perturbed(f, n);
                 }
                 let vc = match draw.mesh.colors.as_deref() {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,

@@ -7,6 +7,21 @@
 //! specular colour, the emission texture the emission (glTF: the emissive factor times the
 //! emissive texture). Each slot's texture transform maps (u, v) (and the footprint) before
 //! the lookup.
+//!
+//! Bump and normal maps perturb the shading normal ([`Texturing::normal`]), from the surface's
+//! tangents ∂p/∂u, ∂p/∂v:
+//!
+//! - Bump mapping (notes: "The texture map is treated as a single-valued height function …
+//!   just its partial derivatives"; Blinn 1978): for p' = p + B(u, v) n̂,
+//!   n' = ∂p'/∂u × ∂p'/∂v ≈ ∂p/∂u × ∂p/∂v + B_u (n̂ × ∂p/∂v) + B_v (∂p/∂u × n̂), with B the
+//!   height map's red channel times the slot's strength (MTL `-bm`), B_u and B_v central
+//!   differences over the pixel's footprint (at least half a texel).
+//! - Normal maps (tangent space, glTF `normalTexture`, MTL `norm`): n_t = 2c − 1 with its x
+//!   and y scaled by the strength (glTF `scale`), n' = T n_t.x + B n_t.y + N n_t.z, where
+//!   T is ∂p/∂u made orthogonal to the normal N and B = w (N × T) with w = ±1 the frame's
+//!   handedness (the sign of (N × T)·∂p/∂v), glTF's convention. The tangents are the
+//!   triangle's own (from its texture coordinates, as MikkTSpace computes them per
+//!   triangle before averaging them per vertex); meshes' stored tangents are not read.
 
 use super::illumination::SurfaceMaterial;
 use crate::math::{Vec2, Vec3, Vec4};
@@ -148,12 +163,67 @@ impl Texturing<'_> {
         sm
     }
 
+    /// The shading normal `n` (unit, facing the viewer) after the material's bump and normal
+    /// maps, for a surface of tangents `dpdu`, `dpdv` at `at`; `n` itself when the material
+    /// has neither (or the tangents are degenerate).
+    #[inline]
+    pub fn normal(&self, material: &Material, n: Vec3, dpdu: Vec3, dpdv: Vec3, at: &TexPoint) -> Vec3 {
+        let slots = &material.textures;
+        let mut n = n;
+        if let Some(s) = &slots.normal {
+            let t = (dpdu - n * n.dot(dpdu)).normalize_or_zero();
+            if t != Vec3::ZERO {
+                let c = self.textures.lookup(s, at, self.filter);
+                let m = Vec3::new((2.0 * c.x - 1.0) * s.strength, (2.0 * c.y - 1.0) * s.strength, 2.0 * c.z - 1.0);
+                let w = if n.cross(t).dot(dpdv) < 0.0 { -1.0 } else { 1.0 };
+                let b = n.cross(t) * w;
+                n = (t * m.x + b * m.y + n * m.z).normalize_or(n);
+            }
+        }
+        if let Some(s) = &slots.bump {
+            let cross = dpdu.cross(dpdv);
+            if cross.length_squared() > 0.0 {
+                let (bu, bv) = self.height_gradient(s, at);
+                let sign = if cross.dot(n) < 0.0 { -1.0 } else { 1.0 };
+                let perturbed = cross + (n.cross(dpdv) * bu + dpdu.cross(n) * bv) * s.strength;
+                n = (perturbed * sign).normalize_or(n);
+            }
+        }
+        n
+    }
+
+    /// (∂B/∂u, ∂B/∂v) of the height map in slot `s` at `at`, by central differences over
+    /// the footprint (at least half a texel), in the slot's (untransformed) coordinates.
+    fn height_gradient(&self, s: &TextureSlot, at: &TexPoint) -> (f32, f32) {
+        let texels = &self.textures.entries[s.texture as usize].texture.texels;
+        let fp = at.footprint;
+        // Steps in the surface's (u, v) that move half a texel in the texture after the
+        // slot's transform, or the footprint if larger.
+        let m = s.transform.matrix2;
+        let texel = Vec2::new(
+            0.5 / (m.x_axis.length() * texels.width() as f32).max(1e-12),
+            0.5 / (m.y_axis.length() * texels.height() as f32).max(1e-12),
+        );
+        let du = (0.5 * (fp.duvdx.x.abs() + fp.duvdy.x.abs())).max(texel.x);
+        let dv = (0.5 * (fp.duvdx.y.abs() + fp.duvdy.y.abs())).max(texel.y);
+        let h = |d: Vec2| self.textures.lookup(s, &TexPoint { uv: at.uv + d, ..*at }, self.filter).x;
+        let bu = (h(Vec2::new(du, 0.0)) - h(Vec2::new(-du, 0.0))) / (2.0 * du);
+        let bv = (h(Vec2::new(0.0, dv)) - h(Vec2::new(0.0, -dv))) / (2.0 * dv);
+        (if bu.is_finite() { bu } else { 0.0 }, if bv.is_finite() { bv } else { 0.0 })
+    }
+
+    /// Whether `material` perturbs its normals (bump or normal map).
+    #[inline]
+    pub fn perturbs(material: &Material) -> bool {
+        material.textures.normal.is_some() || material.textures.bump.is_some()
+    }
+
     /// Whether `material` reads any texture at all (so a renderer may skip computing the
     /// footprint).
     #[inline]
     pub fn reads(material: &Material) -> bool {
         let s = &material.textures;
-        s.diffuse.is_some() || s.specular.is_some() || s.emission.is_some()
+        s.diffuse.is_some() || s.specular.is_some() || s.emission.is_some() || Self::perturbs(material)
     }
 
     /// λ of the material's first colour texture at `at` (diffuse, specular, emission), or

@@ -239,6 +239,7 @@ fn primary_sample<I: Integrator>(
     };
     let color = integrator.radiance(ray, &hit, ctx);
     let material = &integrator.scene().materials[hit.material as usize];
+    let n = lit_normal(integrator.scene(), &frame.texturing, frame.shading.mode, &hit, ray, &ctx.differential);
     let (albedo, mip_level) = if Texturing::reads(material) {
         let at = tex_point(integrator.scene(), &hit, ray, &ctx.differential);
         let sm = frame.texturing.surface(material, hit.vertex_color, &at);
@@ -246,7 +247,6 @@ fn primary_sample<I: Integrator>(
     } else {
         (material.diffuse * hit.vertex_color, f32::NEG_INFINITY)
     };
-    let n = hit.lit_normal(material, frame.shading.mode, ray.dir);
     let clip = view.clip_from_world * hit.point.extend(1.0);
     let p_eye = view.camera_from_world.transform_point3(hit.point);
     PixelSample {
@@ -264,6 +264,26 @@ fn primary_sample<I: Integrator>(
         depth_precision: f32::INFINITY,
         traversal_cost: cost,
         mip_level,
+    }
+}
+
+/// The shading normal at `hit` seen along `ray`, as both renderers light it
+/// ([`Hit::lit_normal`]), then perturbed by the material's bump and normal maps.
+#[inline]
+pub(crate) fn lit_normal(
+    scene: &Scene,
+    texturing: &Texturing,
+    mode: crate::shading::ShadingMode,
+    hit: &Hit,
+    ray: &Ray,
+    rd: &RayDifferential,
+) -> Vec3 {
+    let material = &scene.materials[hit.material as usize];
+    let n = hit.lit_normal(material, mode, ray.dir);
+    if Texturing::perturbs(material) {
+        texturing.normal(material, n, hit.dpdu, hit.dpdv, &tex_point(scene, hit, ray, rd))
+    } else {
+        n
     }
 }
 

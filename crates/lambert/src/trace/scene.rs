@@ -466,12 +466,7 @@ impl TraceScene {
                 let (uv, dpdu, dpdv) = match mesh.uvs.as_deref() {
                     Some(uvs) => {
                         let (d1, d2) = (uvs[idx[1]] - uvs[idx[0]], uvs[idx[2]] - uvs[idx[0]]);
-                        let det = d1.x * d2.y - d1.y * d2.x;
-                        let (du, dv) = if det.abs() > 1e-20 {
-                            ((e1 * d2.y - e2 * d1.y) / det, (e2 * d1.x - e1 * d2.x) / det)
-                        } else {
-                            (e1, e2)
-                        };
+                        let (du, dv) = crate::geometry::mesh::uv_tangents(e1, e2, d1, d2);
                         (lerp2(uvs), du, dv)
                     }
                     None => (Vec2::new(th.b1, th.b2), e1, e2),

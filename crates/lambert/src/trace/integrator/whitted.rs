@@ -50,11 +50,11 @@
 use super::{Integrator, SampleContext};
 use crate::geometry::Ray;
 use crate::math::Vec3;
-use crate::scene::{Material, Scene};
+use crate::scene::Scene;
 use crate::shading::optics::{fresnel_dielectric, reflect, refract};
 use crate::shading::{illuminate, Occluder, ShadingSettings, SurfaceMaterial, SurfacePoint, Texturing};
 use crate::trace::hit::{Hit, RayDifferential};
-use crate::trace::render::tex_point;
+use crate::trace::render::{lit_normal, tex_point};
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::trace::TraceSettings;
 use std::cell::Cell;
@@ -220,13 +220,6 @@ impl Integrator for Whitted<'_> {
 }
 
 impl Whitted<'_> {
-    /// The shading normal at a hit seen along `dir`, as the rasterizer uses it (flat: the
-    /// face normal; double-sided back faces flipped), and the material.
-    fn normal(&self, hit: &Hit, dir: Vec3) -> (Vec3, &Material) {
-        let material = &self.scene.scene().materials[hit.material as usize];
-        (hit.lit_normal(material, self.shading.mode, dir), material)
-    }
-
     /// The radiance arriving along the secondary ray `ray` of `branch`.
     fn trace(&self, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
         tree.rays_left -= 1;
@@ -245,7 +238,8 @@ impl Whitted<'_> {
     /// The radiance leaving `hit` towards the origin of `ray`.
     fn shade(&self, hit: &Hit, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
         let Branch { depth, weight, media, differential } = branch;
-        let (n, material) = self.normal(hit, ray.dir);
+        let material = &self.scene.scene().materials[hit.material as usize];
+        let n = lit_normal(self.scene.scene(), &self.texturing, self.shading.mode, hit, ray, &differential);
         let sm = if Texturing::reads(material) {
             self.texturing.surface(material, hit.vertex_color, &tex_point(self.scene.scene(), hit, ray, &differential))
         } else {
@@ -269,7 +263,9 @@ impl Whitted<'_> {
         // the geometric side).
         let back = hit.is_back_face(ray.dir);
         let ng = if back { -hit.geometric_normal } else { hit.geometric_normal };
-        let ns = if hit.shading_normal.dot(ray.dir) < 0.0 { hit.shading_normal } else { -hit.shading_normal };
+        // (The bump- or normal-mapped normal, when the material has one, so mirrors show it.)
+        let shading_normal = if Texturing::perturbs(material) { n } else { hit.shading_normal };
+        let ns = if shading_normal.dot(ray.dir) < 0.0 { shading_normal } else { -shading_normal };
         let nf = if ns.dot(ng) > 0.0 { ns } else { ng };
         // How the hit point moves with the pixel: the children's origins move with it.
         let moves = hit.differentials(ray, &differential);
