@@ -2,7 +2,8 @@
 //! bytes into the files a user would have and calling the public entry points a user hits
 //! ([`lambert::load`], [`lambert::RenderSettings::set_assignment`]). After a successful load
 //! the scene is prepared and rendered cheaply (a tiny film, one sample, one thread, few
-//! bounces) with the rasterizer and the ray tracer, so hostile geometry reaches both.
+//! bounces) with the rasterizer and the ray tracer, so hostile geometry reaches both: every
+//! input when replayed ([`render_every_input`]), one in [`RENDER_ONE_IN`] when fuzzing.
 //!
 //! Any `Err` is fine. A panic, a hang or a huge allocation is a finding. The `fuzz/` crate
 //! at the repository root calls these functions from libFuzzer; `tests/replay.rs` replays
@@ -65,10 +66,35 @@ fn log() -> bool {
     *LOG.get_or_init(|| std::env::var_os("LAMBERT_FUZZ_LOG").is_some_and(|v| v == "1"))
 }
 
-/// Loads `path` as a user would; on success, prepares and renders it cheaply.
-fn load_and_render(path: &Path) {
+/// One input in [`RENDER_ONE_IN`] is rendered after a successful load, chosen by a hash of
+/// the input (so a replay renders the same ones): the loaders are what every input
+/// exercises, and a render costs several loads. Coverage guidance keeps the inputs whose
+/// renders reach new code.
+pub const RENDER_ONE_IN: u64 = 4;
+
+static RENDER_ALL: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Renders every successfully loaded input from now on (the replay test: each regression
+/// input must reach the code that failed on it).
+pub fn render_every_input() {
+    RENDER_ALL.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether `data` is one of the inputs that are rendered (FNV-1a of the bytes).
+fn renders(data: &[u8]) -> bool {
+    if RENDER_ALL.load(std::sync::atomic::Ordering::Relaxed) {
+        return true;
+    }
+    let h = data.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
+    h % RENDER_ONE_IN == 0
+}
+
+/// Loads `path` as a user would; on success, and for one input in [`RENDER_ONE_IN`],
+/// prepares and renders it cheaply.
+fn load_and_render(path: &Path, data: &[u8]) {
     match lambert::load(path) {
-        Ok(loaded) => render_cheaply(loaded),
+        Ok(loaded) if renders(data) => render_cheaply(loaded),
+        Ok(_) => {}
         Err(e) => check_error(&e),
     }
 }
@@ -126,14 +152,14 @@ pub fn obj(data: &[u8]) {
     }
     let path = d.join("scene.obj");
     write(&path, obj);
-    load_and_render(&path);
+    load_and_render(&path, data);
 }
 
 /// PLY, ASCII or binary (the header says which): the input is `model.ply`.
 pub fn ply(data: &[u8]) {
     let path = dir("ply").join("model.ply");
     write(&path, data);
-    load_and_render(&path);
+    load_and_render(&path, data);
 }
 
 /// Gzip-compressed PLY (gzip and the inflated-size limit, then the PLY parser): the input
@@ -141,21 +167,21 @@ pub fn ply(data: &[u8]) {
 pub fn ply_gz(data: &[u8]) {
     let path = dir("ply_gz").join("model.ply.gz");
     write(&path, data);
-    load_and_render(&path);
+    load_and_render(&path, data);
 }
 
 /// glTF JSON: the input is `model.gltf`; buffers and images come as `data:` URIs inside it.
 pub fn gltf(data: &[u8]) {
     let path = dir("gltf").join("model.gltf");
     write(&path, data);
-    load_and_render(&path);
+    load_and_render(&path, data);
 }
 
 /// Binary glTF: the input is `model.glb` (JSON chunk plus BIN chunk).
 pub fn glb(data: &[u8]) {
     let path = dir("glb").join("model.glb");
     write(&path, data);
-    load_and_render(&path);
+    load_and_render(&path, data);
 }
 
 /// The one-triangle OBJ beside the scene file, so `mesh = "tri.obj"` objects load.
@@ -171,7 +197,7 @@ pub fn scene(data: &[u8]) {
     });
     let path = d.join("scene.toml");
     write(&path, data);
-    load_and_render(&path);
+    load_and_render(&path, data);
 }
 
 /// The fixed model of the `texture` target: a textured quad whose material uses `tex.png`
@@ -181,7 +207,8 @@ vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl textured\nf 1/1 2/2 3/3 4/4\n";
 const TEXTURED_MTL: &[u8] = b"newmtl textured\nKd 1 1 1\nKs 0.5 0.5 0.5\nmap_Kd tex.png\nmap_Bump tex.png\n";
 
 /// A texture image: the input is `tex.png` (decoded by content, so JPEG and Radiance HDR
-/// payloads are exercised too), used by a fixed OBJ + MTL pair, which is loaded.
+/// payloads are exercised too), used by a fixed OBJ + MTL pair: decoded, and (one in
+/// [`RENDER_ONE_IN`]) filtered by both renderers.
 pub fn texture(data: &[u8]) {
     let d = dir("texture");
     static MODEL: OnceLock<()> = OnceLock::new();
@@ -190,11 +217,7 @@ pub fn texture(data: &[u8]) {
         write(&d.join("tex.mtl"), TEXTURED_MTL);
     });
     write(&d.join("tex.png"), data);
-    // Load only: no renderer samples textures yet (issue 10 adds the lookups), so a render
-    // would exercise nothing the other targets do not, at two thirds of this target's time.
-    if let Err(e) = lambert::load(&d.join("tex.obj")) {
-        check_error(&e);
-    }
+    load_and_render(&d.join("tex.obj"), data);
 }
 
 /// Settings as the command line's `--set` gives them: each line of the (lossily UTF-8)

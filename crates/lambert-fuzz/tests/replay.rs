@@ -18,6 +18,7 @@ fn inputs(kind: &str, target: &str) -> Vec<PathBuf> {
 }
 
 fn replay(target: &str) {
+    lambert_fuzz::render_every_input();
     let (_, run) = lambert_fuzz::TARGETS.iter().find(|(name, _)| *name == target).expect("a target of the harness");
     let seeds = inputs("seeds", target);
     let regressions = inputs("regressions", target);

@@ -121,20 +121,28 @@ impl From<UnknownName> for crate::Error {
 /// is near enough to be a typo (at most a third of the longer word's letters differ), else
 /// an empty string.
 pub fn did_you_mean<'a>(given: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
-    // The distance is at least the difference in length, so a candidate whose length differs
-    // by more than a third of the longer word's can never be near enough: skip it before the
-    // quadratic distance (a 16 KB garbage key would otherwise cost milliseconds per name).
+    // A suggestion must be within a third of the longer word's length; the distance is at
+    // least the difference in length, so most candidates are skipped before the quadratic
+    // distance, and the distance itself stops as soon as it cannot beat the best so far (a
+    // 16 KB garbage key, or a fuzzer's hundred unknown keys, would otherwise cost
+    // milliseconds).
     let n = given.chars().count();
-    let near_in_length = |c: &&str| {
+    let mut best: Option<(usize, &str)> = None;
+    for c in candidates {
         let m = c.chars().count();
-        n.abs_diff(m) * 3 <= n.max(m)
-    };
-    let best =
-        candidates.into_iter().filter(near_in_length).map(|c| (edit_distance(given, c), c)).min_by_key(|&(d, _)| d);
-    match best {
-        Some((d, c)) if d > 0 && d * 3 <= given.chars().count().max(c.chars().count()) => {
-            format!("; did you mean '{c}'?")
+        let allowed = n.max(m) / 3;
+        let limit = best.map_or(allowed, |(d, _)| allowed.min(d.saturating_sub(1)));
+        if n.abs_diff(m) > limit {
+            continue;
         }
+        if let Some(d) = edit_distance_within(given, c, limit) {
+            if best.is_none_or(|(b, _)| d < b) {
+                best = Some((d, c));
+            }
+        }
+    }
+    match best {
+        Some((d, c)) if d > 0 => format!("; did you mean '{c}'?"),
         _ => String::new(),
     }
 }
@@ -142,22 +150,39 @@ pub fn did_you_mean<'a>(given: &str, candidates: impl IntoIterator<Item = &'a st
 /// The Levenshtein distance between two strings (insertions, deletions, substitutions),
 /// counting a swap of two neighbouring letters as one edit.
 pub fn edit_distance(a: &str, b: &str) -> usize {
+    edit_distance_within(a, b, usize::MAX).unwrap_or(usize::MAX)
+}
+
+/// [`edit_distance`] if it is at most `limit`, else `None` (found as soon as a whole row of
+/// the dynamic programme exceeds `limit`).
+pub fn edit_distance_within(a: &str, b: &str, limit: usize) -> Option<usize> {
     let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
     // Rows of the dynamic programme: two back (for swaps), previous, current.
     let mut prev2 = vec![0; b.len() + 1];
     let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
     for i in 1..=a.len() {
-        let mut cur = vec![i; b.len() + 1];
+        cur[0] = i;
+        let mut row_min = i;
         for j in 1..=b.len() {
             let cost = usize::from(a[i - 1] != b[j - 1]);
             cur[j] = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
                 cur[j] = cur[j].min(prev2[j - 2] + 1);
             }
+            row_min = row_min.min(cur[j]);
         }
-        prev2 = std::mem::replace(&mut prev, cur);
+        // Every later cell descends from this row (a swap reads two rows back, but only
+        // adds to a cell at least as large as its row's minimum minus one step back):
+        // once the minimum of two consecutive rows exceeds the limit, so does the result.
+        if row_min > limit && prev.iter().min().is_some_and(|&m| m > limit) {
+            return None;
+        }
+        std::mem::swap(&mut prev2, &mut prev);
+        std::mem::swap(&mut prev, &mut cur);
     }
-    prev[b.len()]
+    let d = prev[b.len()];
+    (d <= limit).then_some(d)
 }
 
 #[cfg(test)]
@@ -190,6 +215,37 @@ mod tests {
         assert!(!e.contains("did you mean"), "{e}");
         let v: Fruit = toml::from_str::<toml::Table>("f = \"blood-orange\"").unwrap()["f"].clone().try_into().unwrap();
         assert_eq!(v, Fruit::BloodOrange);
+    }
+
+    /// The optimal-string-alignment distance, written plainly (the reference).
+    fn reference_distance(a: &str, b: &str) -> usize {
+        let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+        let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+        for (i, row) in d.iter_mut().enumerate() {
+            row[0] = i;
+        }
+        for j in 0..=b.len() {
+            d[0][j] = j;
+        }
+        for i in 1..=a.len() {
+            for j in 1..=b.len() {
+                let cost = usize::from(a[i - 1] != b[j - 1]);
+                d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+                if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                    d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
+                }
+            }
+        }
+        d[a.len()][b.len()]
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn bounded_distances_stop_early_and_agree(a in "[abc_]{0,12}", b in "[abc_]{0,12}", limit in 0usize..14) {
+            let d = reference_distance(&a, &b);
+            proptest::prop_assert_eq!(edit_distance(&a, &b), d);
+            proptest::prop_assert_eq!(edit_distance_within(&a, &b, limit), (d <= limit).then_some(d));
+        }
     }
 
     #[test]

@@ -44,10 +44,7 @@ pub fn render_view(
     camera.projection.validate()?;
     let view = scene.view(camera);
     let camera = &view;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(settings.threads)
-        .build()
-        .map_err(|e| crate::Error::invalid("threads", e.to_string()))?;
+    let pool = thread_pool(settings.threads)?;
     pool.install(|| {
         // What this render built (nothing, when the prepared scene already had it), then
         // what the renderer measured.
@@ -83,4 +80,28 @@ pub fn render_view(
         film.stats = stats;
         Ok(film)
     })
+}
+
+/// The worker pool of `threads` threads (0: one per core), created on first use and kept for
+/// every later render with that count: creating threads costs more than rendering a
+/// thumbnail, and dataset generation renders thousands of them.
+fn thread_pool(threads: usize) -> Result<std::sync::Arc<rayon::ThreadPool>> {
+    use std::collections::HashMap;
+    use std::sync::{Arc, Mutex, OnceLock};
+    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
+    let mut pools = POOLS.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(p) = pools.get(&threads) {
+        return Ok(Arc::clone(p));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| crate::Error::invalid("threads", e.to_string()))?;
+    let pool = Arc::new(pool);
+    // A program cycling through many thread counts keeps at most eight pools' threads.
+    if pools.len() >= 8 {
+        pools.clear();
+    }
+    pools.insert(threads, Arc::clone(&pool));
+    Ok(pool)
 }
