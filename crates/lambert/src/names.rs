@@ -149,6 +149,7 @@ pub fn did_you_mean<'a>(given: &str, candidates: impl IntoIterator<Item = &'a st
 
 /// The Levenshtein distance between two strings (insertions, deletions, substitutions),
 /// counting a swap of two neighbouring letters as one edit.
+#[cfg(test)]
 pub fn edit_distance(a: &str, b: &str) -> usize {
     edit_distance_within(a, b, usize::MAX).unwrap_or(usize::MAX)
 }

@@ -331,3 +331,87 @@ fn normal_maps_rotate_the_normal_into_the_tangent_frame() {
         assert_normals(&flat_quad(&m), n_t);
     }
 }
+
+/// A mirror sphere in front of a camera, inside a checkerboard environment of 64 × 32
+/// cells (fine enough to alias), with `lines` added to the scene.
+fn mirror_in_environment(lines: &str) -> String {
+    format!(
+        r#"
+[[camera]]
+eye = [0, 0, 3]
+look_at = [0, 0, 0]
+fov_deg = 50
+[environment]
+map = {{ pattern = "checker", size = 1024, cells = 64 }}
+rotation = 20
+[[material]]
+name = "mirror"
+diffuse = 0
+specular = 0
+reflectivity = 1
+[[object]]
+material = "mirror"
+shape = "sphere"
+radius = 1
+{lines}
+"#
+    )
+}
+
+#[test]
+fn environment_maps_are_the_background_and_the_mirrors_of_both_renderers() {
+    let scene = load(&mirror_in_environment(""));
+    let (w, h) = (96, 96);
+    let film = |r: Renderer, set: &[(&str, &str)]| {
+        render(&scene, &common::with_aovs(&settings(w, h, r, set), &[Aov::ObjectId]))
+    };
+    let (a, b) = (film(Renderer::Raster, &[]), film(Renderer::Raytrace, &[]));
+    let ids = common::ids(&a, Aov::ObjectId);
+    let tb = common::ids(&b, Aov::ObjectId);
+    let (mut sky, mut mirror) = (Vec::new(), Vec::new());
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let all = |v: u32| {
+                (0..3)
+                    .all(|j| (0..3).all(|i| *ids.get(x + i - 1, y + j - 1) == v && *tb.get(x + i - 1, y + j - 1) == v))
+            };
+            if all(lambert::NO_ID) {
+                sky.push((x, y));
+            } else if all(0) {
+                mirror.push((x, y));
+            }
+        }
+    }
+    assert!(sky.len() > 2000 && mirror.len() > 2000, "{} {}", sky.len(), mirror.len());
+    let err = |px: &[(u32, u32)]| {
+        let s: f64 =
+            px.iter().map(|&(x, y)| (*a.color.get(x, y) - *b.color.get(x, y)).length_squared() as f64 / 3.0).sum();
+        (s / px.len() as f64).sqrt()
+    };
+    // The background is the same lookup in both; the mirror's reflected footprints come
+    // from interpolated normals (raster) and the sphere's curvature (ray tracer).
+    let (es, em) = (err(&sky), err(&mirror));
+    eprintln!("environment: RMSE {es:.4} on the background, {em:.4} on the mirror");
+    assert!(es < 0.01, "background differs by RMSE {es}");
+    assert!(em < 0.06, "mirror differs by RMSE {em}");
+    // The map shows: both checker colours appear in the sky and in the mirror.
+    for px in [&sky, &mirror] {
+        let lum: Vec<f32> = px.iter().map(|&(x, y)| a.color.get(x, y).x).collect();
+        assert!(lum.iter().any(|&l| l > 0.6) && lum.iter().any(|&l| l < 0.3), "no checkerboard");
+    }
+
+    // Filtered lookups do not sparkle: against 64 samples per pixel of the unfiltered map,
+    // the filtered single sample errs far less than the unfiltered one, on the mirror.
+    let reference = film(Renderer::Raytrace, &[("spp", "64"), ("texture_filter", "nearest")]);
+    let e = |f: &Film| {
+        let s: f64 = mirror
+            .iter()
+            .map(|&(x, y)| (*f.color.get(x, y) - *reference.color.get(x, y)).length_squared() as f64 / 3.0)
+            .sum();
+        (s / mirror.len() as f64).sqrt()
+    };
+    let nearest = film(Renderer::Raytrace, &[("texture_filter", "nearest")]);
+    let (e_near, e_tri_trace, e_tri_raster) = (e(&nearest), e(&b), e(&a));
+    eprintln!("mirror against the reference: nearest {e_near:.4}, trilinear {e_tri_trace:.4} (ray tracer), {e_tri_raster:.4} (raster)");
+    assert!(e_near > 1.5 * e_tri_trace && e_near > 1.5 * e_tri_raster);
+}

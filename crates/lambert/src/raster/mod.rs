@@ -202,6 +202,11 @@ pub(crate) fn render(
         near_far_perspective: (near, far, camera.projection.is_perspective()),
         texturing: frame.texturing,
         perspective_correct: settings.perspective_correct,
+        environment: scene.environment.map(|env| shade::EnvView {
+            env,
+            world_from_clip: clip_from_world.inverse().as_mat4(),
+            size: (film_settings.width as f32, film_settings.height as f32),
+        }),
     };
 
     let count_writes = film_settings.aovs.contains(&Aov::Overdraw);
@@ -251,6 +256,7 @@ pub(crate) fn render(
                     count_writes,
                 };
                 buf.reset(w, h, spp, depth.format, depth.reversed_z, count_writes);
+                buf.origin = (x0, y0);
                 for (ii, item) in items.iter().enumerate() {
                     let refs = &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize];
                     if item.prims.is_empty() {

@@ -58,6 +58,31 @@ pub struct ShadeContext<'a> {
     pub texturing: Texturing<'a>,
     /// Perspective-correct interpolation (else affine in screen space).
     pub perspective_correct: bool,
+    /// The environment map, when the scene has one.
+    pub environment: Option<EnvView>,
+}
+
+/// The environment map as the rasterizer sees it: behind every uncovered sample, and in
+/// reflective materials (the notes' environment mapping).
+#[derive(Clone, Copy, Debug)]
+pub struct EnvView {
+    /// The map.
+    pub env: crate::scene::Environment,
+    /// World from clip space (the inverse of the render's P · V).
+    pub world_from_clip: Mat4,
+    /// The film's width and height in pixels.
+    pub size: (f32, f32),
+}
+
+impl EnvView {
+    /// The unit world direction of the view ray through window position (x, y).
+    #[inline]
+    fn direction(&self, x: f32, y: f32) -> Vec3 {
+        let ndc = Vec2::new(2.0 * x / self.size.0 - 1.0, 1.0 - 2.0 * y / self.size.1);
+        let near = self.world_from_clip.project_point3(ndc.extend(-1.0));
+        let far = self.world_from_clip.project_point3(ndc.extend(1.0));
+        (far - near).normalize_or(-Vec3::Z)
+    }
 }
 
 pub use crate::film::PixelSample as Sample;
@@ -254,10 +279,36 @@ impl<'a> ShadeContext<'a> {
                     SurfaceMaterial::new(draw.material, vc)
                 };
                 let sp = SurfacePoint { position: p, normal: n, to_eye: self.viewer.to_eye(p) };
-                (illuminate(&sp, &sm, self.lights, self.specular, &NoOcclusion), n)
+                let mut c = illuminate(&sp, &sm, self.lights, self.specular, &NoOcclusion);
+                if let (Some(view), true) = (&self.environment, draw.material.reflectivity > 0.0) {
+                    c += self.reflection(f, view, p, n, flip) * draw.material.reflectivity;
+                }
+                (c, n)
             }
         };
         (color, normal, p)
+    }
+
+    /// The environment seen in the mirror direction at a fragment (notes: "Environmental
+    /// Mapping": the normal, the eye ray's reflection about it, the map indexed by the
+    /// reflection). The notes' caveat holds: every reflected ray is taken to start from one
+    /// point, so the map shows no parallax and no other object. The lookup's footprint is
+    /// the reflection's change per pixel, from the interpolated position and normal
+    /// (∂r = ∂d − 2[(∂d·n + d·∂n) n + (d·n) ∂n]), so curved mirrors pick coarser levels and
+    /// do not sparkle.
+    fn reflection(&self, f: &Fragment, view: &EnvView, p: Vec3, n: Vec3, flip: bool) -> Vec3 {
+        let d = -self.viewer.to_eye(p);
+        let (_, dpdx, dpdy) = interpolate(f, f.idx.map(|k| f.draw.attr[k].world));
+        let (big_n, dndx, dndy) = interpolate(f, f.idx.map(|k| f.draw.attr[k].normal));
+        let len_n = big_n.length().max(1e-12);
+        let sign = if flip { -1.0 } else { 1.0 };
+        let unit_dn = |dn: Vec3| (dn - n * n.dot(dn * sign)) * (sign / len_n);
+        let dist = (p - self.viewer.eye).length().max(1e-12);
+        let dd = |dp: Vec3| if self.viewer.perspective { (dp - d * d.dot(dp)) / dist } else { Vec3::ZERO };
+        let r = d - n * (2.0 * d.dot(n));
+        let dr = |dd: Vec3, dn: Vec3| dd - (n * (dd.dot(n) + d.dot(dn)) + dn * d.dot(n)) * 2.0;
+        let (drx, dry) = (dr(dd(dpdx), unit_dn(dndx)), dr(dd(dpdy), unit_dn(dndy)));
+        self.texturing.environment(&view.env, r, drx, dry)
     }
 
     /// A flat or Gouraud colour times the material's diffuse texture at the fragment.
@@ -271,11 +322,27 @@ impl<'a> ShadeContext<'a> {
         }
     }
 
+    /// What an uncovered sample of `buf` sees: the environment map through the sample's
+    /// pixel (its centre, with the pixel's footprint), else the background colour.
+    #[inline]
+    fn background_at(&self, buf: &SampleBuffer, i: usize) -> Vec3 {
+        let Some(view) = &self.environment else { return self.background };
+        let pix = i / buf.spp as usize;
+        let x = buf.origin.0 as f32 + (pix % buf.width as usize) as f32 + 0.5;
+        let y = buf.origin.1 as f32 + (pix / buf.width as usize) as f32 + 0.5;
+        let d = view.direction(x, y);
+        let (dx, dy) = (
+            view.direction(x + 0.5, y) - view.direction(x - 0.5, y),
+            view.direction(x, y + 0.5) - view.direction(x, y - 0.5),
+        );
+        self.texturing.environment(&view.env, d, dx, dy)
+    }
+
     /// The colour of sample `i` of `buf`.
     #[inline]
     pub fn shade_color(&self, buf: &SampleBuffer, i: usize) -> Vec3 {
         if buf.item[i] == EMPTY {
-            return self.background;
+            return self.background_at(buf, i);
         }
         let f = self.locate(buf, i);
         self.color(&f).0
@@ -303,7 +370,7 @@ impl<'a> ShadeContext<'a> {
     pub fn shade(&self, buf: &SampleBuffer, i: usize) -> Sample {
         let overdraw = buf.writes.get(i).map_or(0.0, |&w| w as f32);
         if buf.item[i] == EMPTY {
-            return Sample { overdraw, ..Sample::background(self.background) };
+            return Sample { overdraw, ..Sample::background(self.background_at(buf, i)) };
         }
         let f = self.locate(buf, i);
         let (color, normal, p) = self.color(&f);

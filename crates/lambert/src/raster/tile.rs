@@ -23,6 +23,9 @@ pub const EMPTY: u32 = u32::MAX;
 
 /// The per-sample buffers of one tile.
 pub struct SampleBuffer {
+    /// The tile's top-left pixel in the image (for what depends on where a sample is: the
+    /// environment map behind it).
+    pub origin: (u32, u32),
     /// Tile width in pixels.
     pub width: u32,
     /// Tile height in pixels.
@@ -47,6 +50,7 @@ impl SampleBuffer {
     /// A cleared buffer.
     pub fn new(width: u32, height: u32, spp: u32, format: DepthFormat) -> Self {
         let mut b = Self {
+            origin: (0, 0),
             width: 0,
             height: 0,
             spp: 0,

@@ -62,8 +62,32 @@ pub struct Scene {
     pub cameras: Vec<Camera>,
     /// The objects to render.
     pub objects: Vec<Object>,
-    /// Linear RGB colour where nothing is hit.
+    /// Linear RGB colour where nothing is hit (when there is no environment map).
     pub background: Vec3,
+    /// The environment map: what rays that leave the scene see (the background of both
+    /// renderers), and what the rasterizer's reflective materials reflect.
+    pub environment: Option<Environment>,
+}
+
+/// An environment map's images.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EnvironmentMap {
+    /// One equirectangular (latitude/longitude) image.
+    Equirect(TextureId),
+    /// Six cube faces: +x, −x, +y, −y, +z, −z (OpenGL's order and orientation).
+    Cube([TextureId; 6]),
+}
+
+/// The light arriving from far away, by direction ([`crate::texture::environment`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Environment {
+    /// The images.
+    pub map: EnvironmentMap,
+    /// Multiplies the map's values.
+    pub intensity: f32,
+    /// Rotation of the map about the world's y axis, radians (a positive angle turns the
+    /// map counter-clockwise seen from above).
+    pub rotation: f32,
 }
 
 impl Scene {
@@ -232,6 +256,18 @@ impl Scene {
         }
         for c in &self.cameras {
             c.projection.validate()?;
+        }
+        if let Some(env) = &self.environment {
+            let ids: &[TextureId] = match &env.map {
+                EnvironmentMap::Equirect(t) => std::slice::from_ref(t),
+                EnvironmentMap::Cube(faces) => faces,
+            };
+            if let Some(t) = ids.iter().find(|&&t| t as usize >= self.textures.len()) {
+                return Err(Error::invalid("environment", format!("texture {t} does not exist")));
+            }
+            if !(env.intensity.is_finite() && env.intensity >= 0.0 && env.rotation.is_finite()) {
+                return Err(Error::invalid("environment", "intensity must be finite and ≥ 0, rotation finite"));
+            }
         }
         Ok(())
     }

@@ -25,7 +25,7 @@
 
 use super::illumination::SurfaceMaterial;
 use crate::math::{Vec2, Vec3, Vec4};
-use crate::scene::{Material, Texture, TextureSlot};
+use crate::scene::{Environment, EnvironmentMap, Material, Texture, TextureSlot};
 use crate::texture::filter::Source;
 use crate::texture::mip::MipChain;
 use crate::texture::sat::SummedAreaTable;
@@ -210,6 +210,23 @@ impl Texturing<'_> {
         let bu = (h(Vec2::new(du, 0.0)) - h(Vec2::new(-du, 0.0))) / (2.0 * du);
         let bv = (h(Vec2::new(0.0, dv)) - h(Vec2::new(0.0, -dv))) / (2.0 * dv);
         (if bu.is_finite() { bu } else { 0.0 }, if bv.is_finite() { bv } else { 0.0 })
+    }
+
+    /// The environment's radiance from direction `dir` (any length), whose change per pixel
+    /// is `dddx`, `dddy` (the lookup's footprint; zero for none).
+    #[inline]
+    pub fn environment(&self, env: &Environment, dir: Vec3, dddx: Vec3, dddy: Vec3) -> Vec3 {
+        // The map turns by +rotation about y: look up the direction turned back.
+        let turn = crate::math::Quat::from_rotation_y(-env.rotation);
+        let (d, dx, dy) = (turn * dir, turn * dddx, turn * dddy);
+        let cube = matches!(env.map, EnvironmentMap::Cube(_));
+        let l = crate::texture::environment::lookup(d, dx, dy, cube);
+        let id = match env.map {
+            EnvironmentMap::Equirect(t) => t,
+            EnvironmentMap::Cube(faces) => faces[l.face],
+        };
+        let at = TexPoint { uv: l.uv, footprint: l.footprint };
+        self.textures.lookup(&TextureSlot::new(id), &at, self.filter).truncate() * env.intensity
     }
 
     /// Whether `material` perturbs its normals (bump or normal map).

@@ -9,9 +9,11 @@
 //! - [`filter`]: nearest, bilinear, MIP level selection, trilinear, summed-area box,
 //!   anisotropic; the pixel [`Footprint`].
 //! - [`mip`]: the pyramid. [`sat`]: the summed-area table.
+//! - [`environment`]: directions to equirectangular and cube-map coordinates.
 //! - [`mapping`]: texture-coordinate generation (planar, cylindrical, spherical, cube).
 //! - [`procedural`]: checkerboard, grid and UV test pattern.
 
+pub mod environment;
 pub mod filter;
 pub mod mapping;
 pub mod mip;

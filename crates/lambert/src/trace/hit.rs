@@ -34,6 +34,11 @@ pub struct Hit {
     pub dpdu: Vec3,
     /// ∂p/∂v, world space.
     pub dpdv: Vec3,
+    /// ∂n/∂u of the shading normal (before normalizing), world space: zero on flat
+    /// surfaces; what bends a curved mirror's reflected ray differentials.
+    pub dndu: Vec3,
+    /// ∂n/∂v.
+    pub dndv: Vec3,
     /// Vertex colour at the hit (`Vec3::ONE` when the mesh has none).
     pub vertex_color: Vec3,
     /// Index of the object (the instance) in the scene.
@@ -135,7 +140,10 @@ impl Hit {
                 Vec2::ZERO
             }
         };
-        Differentials { dpdx, dpdy, duvdx: solve(dpdx), duvdy: solve(dpdy) }
+        let (duvdx, duvdy) = (solve(dpdx), solve(dpdy));
+        let dndx = self.dndu * duvdx.x + self.dndv * duvdx.y;
+        let dndy = self.dndu * duvdy.x + self.dndv * duvdy.y;
+        Differentials { dpdx, dpdy, duvdx, duvdy, dndx, dndy }
     }
 }
 
@@ -164,6 +172,10 @@ pub struct Differentials {
     pub duvdx: Vec2,
     /// (∂u/∂y, ∂v/∂y).
     pub duvdy: Vec2,
+    /// ∂n/∂x of the (unnormalized) shading normal.
+    pub dndx: Vec3,
+    /// ∂n/∂y.
+    pub dndy: Vec3,
 }
 
 #[cfg(test)]
@@ -182,6 +194,8 @@ mod tests {
             uv: Vec2::new(0.5, 0.5),
             dpdu: Vec3::X * 4.0,
             dpdv: Vec3::Y * 4.0,
+            dndu: Vec3::ZERO,
+            dndv: Vec3::ZERO,
             vertex_color: Vec3::ONE,
             object: 0,
             primitive: 0,
@@ -214,6 +228,8 @@ mod tests {
             uv: Vec2::ZERO,
             dpdu: Vec3::X,
             dpdv: Vec3::Z,
+            dndu: Vec3::ZERO,
+            dndv: Vec3::ZERO,
             vertex_color: Vec3::ONE,
             object: 0,
             primitive: 0,

@@ -235,7 +235,10 @@ fn primary_sample<I: Integrator>(
     ctx: &mut SampleContext,
 ) -> PixelSample {
     let Some(hit) = hit else {
-        return PixelSample { traversal_cost: cost, ..PixelSample::background(integrator.background(ray)) };
+        return PixelSample {
+            traversal_cost: cost,
+            ..PixelSample::background(integrator.background(ray, &ctx.differential))
+        };
     };
     let color = integrator.radiance(ray, &hit, ctx);
     let material = &integrator.scene().materials[hit.material as usize];

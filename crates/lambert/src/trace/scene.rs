@@ -431,6 +431,13 @@ impl TraceScene {
         match h {
             LocalHit::Shape(s) => {
                 let gn = world_normal(s.normal, Vec3::Z);
+                // Only the sphere curves: n = (p − c)/r, so ∂n/∂u = (∂p/∂u)/r.
+                let (dndu, dndv) = match obj.geometry {
+                    ObjectGeometry::Shape(Shape::Sphere { radius, .. }) if radius > 0.0 => {
+                        (obj.normal_matrix * (s.dpdu / radius), obj.normal_matrix * (s.dpdv / radius))
+                    }
+                    _ => (Vec3::ZERO, Vec3::ZERO),
+                };
                 Hit {
                     t: s.t,
                     point: m.transform_point3(s.point),
@@ -439,6 +446,8 @@ impl TraceScene {
                     uv: s.uv,
                     dpdu: m.transform_vector3(s.dpdu),
                     dpdv: m.transform_vector3(s.dpdv),
+                    dndu,
+                    dndv,
                     vertex_color: Vec3::ONE,
                     object: o,
                     primitive: s.face,
@@ -463,13 +472,16 @@ impl TraceScene {
                 let vn = idx.map(|k| world_normal(normals[k], Vec3::Z));
                 let sn = (vn[0] * b.x + vn[1] * b.y + vn[2] * b.z).normalize_or(Vec3::Z);
                 let lerp2 = |a: &[Vec2]| a[idx[0]] * b.x + a[idx[1]] * b.y + a[idx[2]] * b.z;
-                let (uv, dpdu, dpdv) = match mesh.uvs.as_deref() {
+                let (uv, dpdu, dpdv, dndu, dndv) = match mesh.uvs.as_deref() {
                     Some(uvs) => {
                         let (d1, d2) = (uvs[idx[1]] - uvs[idx[0]], uvs[idx[2]] - uvs[idx[0]]);
                         let (du, dv) = crate::geometry::mesh::uv_tangents(e1, e2, d1, d2);
-                        (lerp2(uvs), du, dv)
+                        // The interpolated normal is linear over the triangle too (before
+                        // normalizing): the same solve gives its derivatives (world space).
+                        let (nu, nv) = crate::geometry::mesh::uv_tangents(vn[1] - vn[0], vn[2] - vn[0], d1, d2);
+                        (lerp2(uvs), du, dv, nu, nv)
                     }
-                    None => (Vec2::new(th.b1, th.b2), e1, e2),
+                    None => (Vec2::new(th.b1, th.b2), e1, e2, vn[1] - vn[0], vn[2] - vn[0]),
                 };
                 let vertex_color = match mesh.colors.as_deref() {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
@@ -483,6 +495,8 @@ impl TraceScene {
                     uv,
                     dpdu: m.transform_vector3(dpdu),
                     dpdv: m.transform_vector3(dpdv),
+                    dndu,
+                    dndv,
                     vertex_color,
                     object: o,
                     primitive: th.prim,

@@ -8,11 +8,11 @@
 //! its textures, and `texture_filter` overrides the render's `auto` filter for them.
 
 use super::schema::At;
-use super::schema::{MaterialDef, ProceduralDef, TextureDef, Triple, WrapDef};
+use super::schema::{EnvironmentDef, MaterialDef, ProceduralDef, TextureDef, Triple, WrapDef};
 use super::{finite3, Builder};
 use crate::load::model::texture::{self, ColorSpace};
 use crate::math::{Affine2, Vec2, Vec3};
-use crate::scene::{Material, MaterialId, Texture, TextureId, TextureSlot, WrapMode};
+use crate::scene::{Environment, EnvironmentMap, Material, MaterialId, Texture, TextureId, TextureSlot, WrapMode};
 use crate::texture::{Procedural, TextureFilter};
 use crate::Result;
 use std::ops::Range;
@@ -169,6 +169,59 @@ impl Builder<'_> {
         let id = (self.scene.textures.len() - 1) as TextureId;
         self.textures.insert((path, srgb, wrap, filter), id);
         Ok(id)
+    }
+
+    /// The `[environment]` table: an equirectangular `map` (repeating around, clamped at the
+    /// poles) or six cube `faces` (+x, −x, +y, −y, +z, −z; clamped), colour images (8-bit
+    /// ones sRGB-decoded), times `intensity`, turned by `rotation` degrees about y.
+    pub(super) fn environment(&mut self, def: &At<EnvironmentDef>) -> Result<()> {
+        let (span, label) = (def.span(), "[environment]".to_string());
+        let ctx = self.ctx;
+        let def = def.get_ref();
+        let intensity = def.intensity.unwrap_or(1.0);
+        if !(intensity.is_finite() && intensity >= 0.0) {
+            return Err(ctx.error(&span, Some("intensity"), &label, format!("{intensity} must be finite and ≥ 0")));
+        }
+        let rotation = def.rotation.unwrap_or(0.0);
+        if !rotation.is_finite() {
+            return Err(ctx.error(&span, Some("rotation"), &label, "must be finite (degrees)"));
+        }
+        let one = |b: &mut Self, key: &str, t: &TextureDef, u: WrapMode, v: WrapMode| -> Result<TextureId> {
+            let id = match t {
+                TextureDef::File(file) => b.texture(&span, key, &label, file, true, u, None)?,
+                TextureDef::Procedural(p) => b.procedural(&span, key, &label, p, u, None)?,
+            };
+            let tex = &mut b.scene.textures[id as usize];
+            (tex.wrap_u, tex.wrap_v) = (u, v);
+            Ok(id)
+        };
+        let map = match (&def.map, &def.faces) {
+            (Some(m), None) => EnvironmentMap::Equirect(one(self, "map", m, WrapMode::Repeat, WrapMode::Clamp)?),
+            (None, Some(faces)) if faces.len() == 6 => {
+                let mut ids = [0; 6];
+                for (id, f) in ids.iter_mut().zip(faces) {
+                    *id = one(self, "faces", f, WrapMode::Clamp, WrapMode::Clamp)?;
+                }
+                EnvironmentMap::Cube(ids)
+            }
+            (None, Some(faces)) => {
+                let n = faces.len();
+                return Err(ctx.error(
+                    &span,
+                    Some("faces"),
+                    &label,
+                    format!("{n} faces; a cube has 6 (+x, −x, +y, −y, +z, −z)"),
+                ));
+            }
+            (Some(_), Some(_)) => {
+                return Err(ctx.error(&span, Some("faces"), &label, "give `map` or `faces`, not both"))
+            }
+            (None, None) => {
+                return Err(ctx.error(&span, None, &label, "needs `map` (equirectangular) or `faces` (a cube)"))
+            }
+        };
+        self.scene.environment = Some(Environment { map, intensity, rotation: rotation.to_radians() });
+        Ok(())
     }
 
     /// Bakes a procedural texture.

@@ -123,6 +123,9 @@ fn build(ctx: &Ctx, doc: schema::SceneDoc, files: Files) -> Result<Loaded> {
     b.cameras(&doc.camera)?;
     b.lights(&doc.light)?;
     b.objects(&doc.object)?;
+    if let Some(env) = &doc.environment {
+        b.environment(env)?;
+    }
 
     let Builder { scene, files, .. } = b;
     scene.validate().map_err(|e| Error::parse(FileLoc::file(ctx.path), e.to_string()))?;

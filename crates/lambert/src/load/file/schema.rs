@@ -153,6 +153,18 @@ pub(super) struct SceneDoc {
     pub light: Vec<At<LightDef>>,
     /// `[[object]]`.
     pub object: Vec<At<ObjectDef>>,
+    /// `[environment]`.
+    pub environment: Option<At<EnvironmentDef>>,
+}
+
+/// `[environment]`: an equirectangular `map` or six cube `faces`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub(super) struct EnvironmentDef {
+    pub map: Option<TextureDef>,
+    pub faces: Option<Vec<TextureDef>>,
+    pub intensity: Option<f32>,
+    pub rotation: Option<f32>,
 }
 
 /// `projection = ...`.

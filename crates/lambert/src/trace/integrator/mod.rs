@@ -42,8 +42,7 @@ pub trait Integrator: Sync {
     /// `hit`.
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3;
 
-    /// The radiance of a ray that leaves the scene.
-    fn background(&self, _ray: &Ray) -> Vec3 {
-        self.scene().background
-    }
+    /// The radiance of a ray that leaves the scene, whose change per pixel is `rd`: the
+    /// environment map's (filtered over the ray's footprint), else the background colour.
+    fn background(&self, ray: &Ray, rd: &super::hit::RayDifferential) -> Vec3;
 }

@@ -213,6 +213,13 @@ impl Integrator for Whitted<'_> {
         self.scene.scene()
     }
 
+    fn background(&self, ray: &Ray, rd: &RayDifferential) -> Vec3 {
+        match &self.scene.scene().environment {
+            Some(env) => self.texturing.environment(env, ray.dir, rd.dddx, rd.dddy),
+            None => self.scene.scene().background,
+        }
+    }
+
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3 {
         let mut tree = RayTree { rays_left: MAX_TREE_RAYS };
         self.shade(hit, ray, Branch::primary(ctx.differential), &mut tree, ctx.stats)
@@ -225,7 +232,7 @@ impl Whitted<'_> {
         tree.rays_left -= 1;
         match self.scene.intersect(ray, 0.0, f32::INFINITY, stats) {
             Some(hit) => self.shade(&hit, ray, branch, tree, stats),
-            None => self.scene.scene().background,
+            None => self.background(ray, &branch.differential),
         }
     }
 
@@ -303,12 +310,18 @@ impl Whitted<'_> {
         if reflect_weight > 0.0 && Self::spawn(weight * reflect_weight, tree) {
             let r_dir = reflect(ray.dir, nf).normalize_or(-ray.dir);
             let r = Ray::new(hit.offset_origin(r_dir), r_dir);
-            let mirrored = |dd: Vec3| dd - nf * (2.0 * dd.dot(nf));
+            // r = d − 2(d·n)n ⇒ ∂r = ∂d − 2[(∂d·n + d·∂n) n + (d·n) ∂n] (pbrt's rule; ∂n from
+            // the surface's curvature, turned to the side the normal faces).
+            let side = if nf.dot(hit.shading_normal) < 0.0 { -1.0 } else { 1.0 };
+            let mirrored = |dd: Vec3, dn: Vec3| {
+                let dn = dn * side;
+                dd - (nf * (dd.dot(nf) + ray.dir.dot(dn)) + dn * ray.dir.dot(nf)) * 2.0
+            };
             let differential = RayDifferential {
                 dodx: moves.dpdx,
-                dddx: mirrored(differential.dddx),
+                dddx: mirrored(differential.dddx, moves.dndx),
                 dody: moves.dpdy,
-                dddy: mirrored(differential.dddy),
+                dddy: mirrored(differential.dddy, moves.dndy),
             };
             let child = Branch { depth: depth + 1, weight: weight * reflect_weight, media, differential };
             color += reflect_weight * self.trace(&r, child, tree, stats);
