@@ -58,7 +58,7 @@ pub fn cube_uv(d: Vec3) -> (usize, Vec2) {
     } else {
         (5, a.z, -d.x, -d.y)
     };
-    if !(m > 0.0) {
+    if m.is_nan() || m <= 0.0 {
         return (5, Vec2::splat(0.5));
     }
     let (s, t) = ((sc / m + 1.0) * 0.5, (tc / m + 1.0) * 0.5);

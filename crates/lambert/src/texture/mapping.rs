@@ -163,7 +163,7 @@ fn cube(p: Vec3, dpdx: Vec3, dpdy: Vec3) -> (Vec2, Footprint) {
         (5, -Vec3::X, Vec3::Y, -Vec3::Z)
     };
     let m = p.dot(major);
-    if !(m > 0.0) {
+    if m.is_nan() || m <= 0.0 {
         return (Vec2::ZERO, Footprint::default());
     }
     // Face coordinates s = (right·p/m + 1)/2, t = (up·p/m + 1)/2, and their derivatives

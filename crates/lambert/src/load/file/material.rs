@@ -116,7 +116,7 @@ impl Builder<'_> {
             let slot = |b: &mut Self, key: &str, def: &Option<TextureDef>, srgb: bool| -> Result<Option<TextureSlot>> {
                 let texture = match def {
                     None => return Ok(None),
-                    Some(TextureDef::File(file)) => b.texture(&span, key, &label, file, srgb, wrap, filter)?,
+                    Some(TextureDef::File(file)) => b.texture(&span, key, &label, file, srgb, (wrap, filter))?,
                     Some(TextureDef::Procedural(p)) => b.procedural(&span, key, &label, p, wrap, filter)?,
                 };
                 Ok(Some(TextureSlot { transform, ..TextureSlot::new(texture) }))
@@ -149,8 +149,7 @@ impl Builder<'_> {
         label: &str,
         reference: &str,
         srgb: bool,
-        wrap: WrapMode,
-        filter: Option<TextureFilter>,
+        (wrap, filter): (WrapMode, Option<TextureFilter>),
     ) -> Result<TextureId> {
         let path = self.existing_file(span, key, label, reference)?;
         if let Some(id) = self.textures.get(&(path.clone(), srgb, wrap, filter)) {
@@ -188,7 +187,7 @@ impl Builder<'_> {
         }
         let one = |b: &mut Self, key: &str, t: &TextureDef, u: WrapMode, v: WrapMode| -> Result<TextureId> {
             let id = match t {
-                TextureDef::File(file) => b.texture(&span, key, &label, file, true, u, None)?,
+                TextureDef::File(file) => b.texture(&span, key, &label, file, true, (u, None))?,
                 TextureDef::Procedural(p) => b.procedural(&span, key, &label, p, u, None)?,
             };
             let tex = &mut b.scene.textures[id as usize];
@@ -238,7 +237,7 @@ impl Builder<'_> {
         p.size = def.size.unwrap_or(p.size);
         p.cells = def.cells.unwrap_or(p.cells);
         if let Some([a, b]) = def.colors {
-            p.colors = [finite3(&self.ctx, span, key, label, a.0)?, finite3(&self.ctx, span, key, label, b.0)?];
+            p.colors = [finite3(self.ctx, span, key, label, a.0)?, finite3(self.ctx, span, key, label, b.0)?];
         }
         let texels = p.bake().map_err(|e| self.ctx.error(span, Some(key), label, e.to_string()))?;
         self.scene.textures.push(Texture {
