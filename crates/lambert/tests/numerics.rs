@@ -200,8 +200,10 @@ fn assert_finite(film: &Film, what: &str) {
     for (aov, im) in &film.aovs {
         let bad = match im {
             AovImage::Scalar(im) => im.pixels().iter().zip(&background).position(|(v, &bg)| {
+                // −∞ is the documented "no texture" of the MIP level.
                 let inf_allowed = bg && matches!(aov, Aov::ZEye | Aov::Distance | Aov::DepthPrecision)
-                    || (*aov == Aov::DepthPrecision && what.starts_with("raytrace"));
+                    || (*aov == Aov::DepthPrecision && what.starts_with("raytrace"))
+                    || (*aov == Aov::MipLevel && *v == f32::NEG_INFINITY);
                 v.is_nan() || (v.is_infinite() && !inf_allowed)
             }),
             AovImage::Vector(im) => im.pixels().iter().position(|v| !v.is_finite()),

@@ -189,8 +189,14 @@ material = "all"
     // Textures: one file, decoded twice (sRGB colour and linear data), shared by slots.
     let (d, n, s) = (m.textures.diffuse.unwrap(), m.textures.normal.unwrap(), p.textures.specular.unwrap());
     assert_ne!(d.texture, n.texture);
-    assert_eq!(d.texture, s.texture);
-    assert_eq!(l.scene.textures.len(), 2);
+    // The second material's specular texture repeats (its default) while the first one's
+    // textures clamp: two textures of one decode (before issue 10 they shared one texture,
+    // and the repeat was lost).
+    assert_ne!(d.texture, s.texture);
+    assert_eq!(l.scene.textures.len(), 3);
+    let (td, ts) = (&l.scene.textures[d.texture as usize], &l.scene.textures[s.texture as usize]);
+    assert!(std::sync::Arc::ptr_eq(&td.texels, &ts.texels), "one decode");
+    assert_eq!((td.wrap_u, ts.wrap_u), (lambert::WrapMode::Clamp, lambert::WrapMode::Repeat));
     let srgb = &l.scene.textures[d.texture as usize];
     let lin = &l.scene.textures[n.texture as usize];
     assert_eq!(srgb.wrap_u, lambert::WrapMode::Clamp);
