@@ -141,6 +141,33 @@ fn obj_textures_from_mtl_and_clear_texture_errors() {
     assert_eq!(s.meshes[0].uvs.as_ref().unwrap()[2], Vec2::new(1.0, 1.0));
 }
 
+#[test]
+fn mtl_texture_options_set_the_slots_and_bad_ones_warn() {
+    let dir = tmp_dir("mtl-options");
+    std::fs::copy(asset("meshes/spot/spot_texture.png"), dir.join("spot tex.png")).unwrap();
+    std::fs::write(
+        dir.join("m.mtl"),
+        "newmtl a\nmap_Kd -blendu on -s 2 4 1 -o 0.5 0.25 -mm 0 1 -clamp on spot tex.png\n\
+         bump -bm 0.3 -imfchan l spot tex.png\nmap_Ks -s abc spot tex.png\nnorm -bm spot tex.png\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n").unwrap();
+    let l = load_path(&dir.join("m.obj")).unwrap();
+    let (s, m) = (&l.scene, &l.scene.materials[0]);
+    let d = m.textures.diffuse.unwrap();
+    assert_eq!(d.transform.transform_point2(Vec2::new(1.0, 1.0)), Vec2::new(2.5, 4.25), "uv' = s ⊙ uv + o");
+    assert_eq!(s.textures[d.texture as usize].wrap_u, lambert::WrapMode::Clamp);
+    let b = m.textures.bump.unwrap();
+    assert_eq!((b.strength, b.transform), (0.3, lambert::math::Affine2::IDENTITY));
+    assert_eq!(s.textures[b.texture as usize].wrap_u, lambert::WrapMode::Repeat);
+    assert_eq!(m.textures.specular.unwrap().transform, lambert::math::Affine2::IDENTITY);
+    assert_eq!(m.textures.normal.unwrap().strength, 1.0);
+    let w = l.warnings.join("\n");
+    assert!(w.contains("m.mtl:4: texture option '-s' needs a number, found 'abc'"), "{w}");
+    assert!(w.contains("m.mtl:5: texture option '-bm' needs a number; the option is ignored"), "{w}");
+    assert_eq!(l.warnings.len(), 2, "{w}");
+}
+
 // ---------------------------------------------------------------- PLY
 
 #[test]

@@ -12,12 +12,8 @@
 //! - One mesh and one object per (`o`/`g` name, `usemtl` material) pair; each mesh has one
 //!   vertex per distinct (v, vt, vn) triple. Normals are computed when the file gives none
 //!   (area-weighted); given normals are normalized.
-//! - `mtllib`: every material of the library becomes a scene material, used or not.
-//!   MTL: `Ka` (ambient; defaults to `Kd`), `Kd`, `Ks`, `Ns` (shininess), `Ke` (emission),
-//!   `d` (transparency = 1 − d) or `Tr` (transparency), `Ni` (ior), `map_Kd` (diffuse texture,
-//!   sRGB), `map_Ks` (specular, sRGB), `map_Ke` (emission, sRGB), `map_Bump`/`bump` (bump,
-//!   linear), `norm` (normal map, linear). Texture options (`-s`, `-o`, `-bm`, ...) are
-//!   skipped; `-clamp on` selects [`WrapMode::Clamp`].
+//! - `mtllib`: every material of the library becomes a scene material, used or not. The
+//!   MTL statements and texture options read are listed in [`super::mtl`].
 //!
 //! Errors always name the file and the line: a malformed statement (`v 1 2`, `f 1 2 x`), a
 //! non-finite number, an index out of range or zero, a face with fewer than 3 vertices, a
@@ -27,11 +23,11 @@
 //! file without any `mtllib` may still say `usemtl name`: those faces get a default material
 //! of that name. Faces outside any `usemtl` get [`Material::default`].
 
-use super::texture::{self, ColorSpace};
+use super::mtl::{Library, TextureCache};
 use crate::geometry::Mesh;
 use crate::load::access::Files;
 use crate::math::{Transform, Vec2, Vec3};
-use crate::scene::{Geometry, Material, MaterialId, Scene, TextureId, TextureSlot, WrapMode};
+use crate::scene::{Geometry, Material, MaterialId, Scene};
 use crate::{Error, FileLoc, Result};
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -88,9 +84,6 @@ struct Group {
     map: FxMap<(u32, u32, u32), u32>,
 }
 
-/// The largest `Ns` (shininess) kept: beyond it a highlight is far below one pixel.
-const MAX_NS: f32 = 1e4;
-
 struct Parser<'a> {
     path: &'a Path,
     positions: Vec<Vec3>,
@@ -105,7 +98,7 @@ struct Parser<'a> {
     material: Option<MaterialId>,
     material_of: HashMap<String, MaterialId>,
     loaded_mtl: bool,
-    textures: HashMap<(PathBuf, ColorSpace, bool), TextureId>,
+    textures: TextureCache,
     face: Vec<u32>,
     /// What was wrong but recovered from (values out of range, clamped).
     warnings: Vec<String>,
@@ -254,7 +247,13 @@ impl<'a> Parser<'a> {
                 };
                 for f in files_named {
                     let text = String::from_utf8_lossy(&files.read(&f)?).into_owned();
-                    self.mtl(&f, &text, scene, files)?;
+                    let mut library =
+                        Library { path: &f, scene, files, textures: &mut self.textures, warnings: &mut self.warnings };
+                    for m in library.parse(&text)? {
+                        let name = m.name.clone();
+                        let id = scene.add_material(m);
+                        self.material_of.insert(name, id);
+                    }
                     self.loaded_mtl = true;
                 }
             }
@@ -355,182 +354,6 @@ impl<'a> Parser<'a> {
             group.indices.push([face[0], face[i], face[i + 1]]);
         }
         self.face = face;
-        Ok(())
-    }
-
-    fn texture(
-        &mut self,
-        mtl: &Path,
-        n: usize,
-        args: &str,
-        space: ColorSpace,
-        scene: &mut Scene,
-        files: &mut Files,
-    ) -> Result<TextureSlot> {
-        // Skip the options before the file name.
-        let tokens: Vec<&str> = args.split_ascii_whitespace().collect();
-        let mut k = 0;
-        let mut clamp = false;
-        while k < tokens.len() && tokens[k].starts_with('-') {
-            let option = tokens[k];
-            if option == "-clamp" {
-                clamp = tokens.get(k + 1) == Some(&"on");
-            }
-            k += 1;
-            match option {
-                // Options with up to three numeric arguments.
-                "-mm" | "-o" | "-s" | "-t" => {
-                    let mut taken = 0;
-                    while taken < 3 && k + 1 < tokens.len() && tokens[k].parse::<f32>().is_ok() {
-                        k += 1;
-                        taken += 1;
-                    }
-                }
-                // Every other option has one argument.
-                _ if k + 1 < tokens.len() => k += 1,
-                _ => {}
-            }
-        }
-        if k >= tokens.len() {
-            return Err(Error::parse(FileLoc::line(mtl, n), "texture statement without a file name"));
-        }
-        let file = tokens[k..].join(" ");
-        let full = files.resolve(&FileLoc::line(mtl, n), &file)?;
-        let key = (full.clone(), space, clamp);
-        if let Some(&id) = self.textures.get(&key) {
-            return Ok(TextureSlot::new(id));
-        }
-        let mut t = texture::texture(&full, files.texture(&full, space)?);
-        if clamp {
-            t.wrap_u = WrapMode::Clamp;
-            t.wrap_v = WrapMode::Clamp;
-        }
-        scene.textures.push(t);
-        let id = (scene.textures.len() - 1) as TextureId;
-        self.textures.insert(key, id);
-        Ok(TextureSlot::new(id))
-    }
-
-    fn mtl(&mut self, mtl: &Path, text: &str, scene: &mut Scene, files: &mut Files) -> Result<()> {
-        let err = |n: usize, msg: String| Error::parse(FileLoc::line(mtl, n), msg);
-        let mut current: Option<(Material, bool)> = None; // (material, ambient given)
-        let mut finished: Vec<Material> = Vec::new();
-        let finish = |cur: Option<(Material, bool)>, out: &mut Vec<Material>| {
-            if let Some((mut m, ambient_given)) = cur {
-                if !ambient_given {
-                    m.ambient = m.diffuse;
-                }
-                out.push(m);
-            }
-        };
-        for (i, line) in text.lines().enumerate() {
-            let n = i + 1;
-            let line = match line.find('#') {
-                Some(i) => &line[..i],
-                None => line,
-            };
-            let mut words = line.split_ascii_whitespace();
-            let Some(keyword) = words.next() else { continue };
-            // `keyword` ends at ASCII whitespace: skip only that before it (a line starting
-            // with other whitespace, a vertical tab or U+00A0, has it inside its keyword).
-            let rest = line.trim_start_matches(|c: char| c.is_ascii_whitespace())[keyword.len()..].trim();
-            if keyword == "newmtl" {
-                finish(current.take(), &mut finished);
-                if rest.is_empty() {
-                    return Err(err(n, "'newmtl' without a name".into()));
-                }
-                current = Some((Material { name: rest.into(), ..Material::default() }, false));
-                continue;
-            }
-            let Some((m, ambient_given)) = current.as_mut() else {
-                if matches!(keyword, "Ka" | "Kd" | "Ks" | "Ke" | "Ns" | "Ni" | "d" | "Tr")
-                    || keyword.starts_with("map_")
-                {
-                    return Err(err(n, format!("'{keyword}' before any 'newmtl'")));
-                }
-                continue;
-            };
-            let at = format!("{}:{n}", mtl.display());
-            let nonnegative = |c: Vec3, warnings: &mut Vec<String>| {
-                if c.min_element() < 0.0 {
-                    warnings.push(format!("{at}: '{keyword}' {c} is negative; clamped to 0"));
-                }
-                c.max(Vec3::ZERO)
-            };
-            let unit = |v: f32, warnings: &mut Vec<String>| {
-                if !(0.0..=1.0).contains(&v) {
-                    warnings.push(format!("{at}: '{keyword}' {v} is outside 0 ..= 1; clamped"));
-                }
-                v.clamp(0.0, 1.0)
-            };
-            let color = |words: &mut std::str::SplitAsciiWhitespace| -> Result<Vec3> {
-                let vals: Vec<f32> = words
-                    .map(|w| w.parse::<f32>().map_err(|_| err(n, format!("'{keyword}': '{w}' is not a number"))))
-                    .collect::<Result<_>>()?;
-                let c = match vals.len() {
-                    1 => Vec3::splat(vals[0]),
-                    3 => Vec3::new(vals[0], vals[1], vals[2]),
-                    k => return Err(err(n, format!("'{keyword}' needs r g b, found {k} values"))),
-                };
-                if !c.is_finite() {
-                    return Err(err(n, format!("'{keyword}' is not finite")));
-                }
-                Ok(c)
-            };
-            let scalar = |words: &mut std::str::SplitAsciiWhitespace| -> Result<f32> {
-                match words.next().map(str::parse::<f32>) {
-                    Some(Ok(v)) if v.is_finite() => Ok(v),
-                    _ => Err(err(n, format!("'{keyword}' needs a number"))),
-                }
-            };
-            match keyword {
-                "Ka" => {
-                    m.ambient = nonnegative(color(&mut words)?, &mut self.warnings);
-                    *ambient_given = true;
-                }
-                "Kd" => m.diffuse = nonnegative(color(&mut words)?, &mut self.warnings),
-                "Ks" => m.specular = nonnegative(color(&mut words)?, &mut self.warnings),
-                "Ke" => m.emission = nonnegative(color(&mut words)?, &mut self.warnings),
-                "Ns" => {
-                    let ns = scalar(&mut words)?;
-                    m.shininess = ns.clamp(0.0, MAX_NS);
-                    if m.shininess != ns {
-                        self.warnings
-                            .push(format!("{at}: Ns {ns} is outside 0 ..= {MAX_NS}; clamped to {}", m.shininess));
-                    }
-                }
-                "Ni" => {
-                    let ni = scalar(&mut words)?;
-                    m.ior = if ni > 0.0 { ni } else { 1.0 };
-                    if ni <= 0.0 {
-                        self.warnings.push(format!("{at}: Ni {ni} is not positive; using 1"));
-                    }
-                }
-                "d" => m.transparency = (1.0 - unit(scalar(&mut words)?, &mut self.warnings)).clamp(0.0, 1.0),
-                "Tr" => m.transparency = unit(scalar(&mut words)?, &mut self.warnings),
-                "map_Kd" | "map_Ks" | "map_Ke" | "map_Bump" | "map_bump" | "bump" | "norm" => {
-                    let space = match keyword {
-                        "map_Kd" | "map_Ks" | "map_Ke" => ColorSpace::Srgb,
-                        _ => ColorSpace::Linear,
-                    };
-                    let slot = Some(self.texture(mtl, n, rest, space, scene, files)?);
-                    match keyword {
-                        "map_Kd" => m.textures.diffuse = slot,
-                        "map_Ks" => m.textures.specular = slot,
-                        "map_Ke" => m.textures.emission = slot,
-                        "norm" => m.textures.normal = slot,
-                        _ => m.textures.bump = slot,
-                    }
-                }
-                _ => {}
-            }
-        }
-        finish(current, &mut finished);
-        for m in finished {
-            let name = m.name.clone();
-            let id = scene.add_material(m);
-            self.material_of.insert(name, id);
-        }
         Ok(())
     }
 
