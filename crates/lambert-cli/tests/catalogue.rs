@@ -157,6 +157,7 @@ fn cases() -> Vec<Case> {
         case("mtl-clamp-option", "MTL `map_Kd -clamp on t.png`", vec![("m.obj", text(&format!("mtllib m.mtl\nusemtl a\n{TRI}"))), ("m.mtl", text("newmtl a\nmap_Kd -clamp on t.png\n")), ("t.png", png(2, 2))], R(&[])),
         case("mtl-windows-path", "MTL `map_Kd C:\\Users\\me\\t.png`", vec![("m.obj", text(&format!("mtllib m.mtl\nusemtl a\n{TRI}"))), ("m.mtl", text("newmtl a\nmap_Kd C:\\Users\\me\\t.png\n")), ("t.png", png(2, 2))], R(&["m.mtl:2", "not found; using"])),
         case("mtl-texture-option-malformed", "MTL `map_Kd -s abc t.png`", vec![("m.obj", text(&format!("mtllib m.mtl\nusemtl a\n{TRI}"))), ("m.mtl", text("newmtl a\nmap_Kd -s abc t.png\n")), ("t.png", png(2, 2))], R(&["m.mtl:2", "'-s' needs a number, found 'abc'"])),
+        case("mtl-illum-unknown", "MTL `illum 12`", vec![("m.obj", text(&format!("mtllib m.mtl\nusemtl a\n{TRI}"))), ("m.mtl", text("newmtl a\nillum 12\n"))], R(&["m.mtl:2", "illum", "found '12'; using 2"])),
         // ---- PLY
         case("ply-bad-magic", "PLY not starting with `ply`", vec![("m.ply", text("plx\nformat ascii 1.0\nend_header\n"))], E(&["m.ply:1", "not a PLY file"])),
         case("ply-unknown-type", "PLY property type `flaot`", vec![("m.ply", text("ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n0\n"))], E(&["m.ply:4", "flaot"])),

@@ -538,7 +538,7 @@ fn out_of_range_mtl_and_gltf_light_values_are_clamped_with_warnings() {
     std::fs::write(dir.join("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl bad\nf 1 2 3\n").unwrap();
     let l = load_path(&dir.join("m.obj")).unwrap();
     let m = &l.scene.materials[0];
-    assert_eq!((m.shininess, m.diffuse, m.ior, m.transparency), (0.0, Vec3::new(0.5, 0.0, 0.5), 1.0, 0.0));
+    assert_eq!((m.shininess, m.diffuse, m.ior, m.transparency), (0.0, Vec3::new(0.5, 0.0, 0.5), 1.5, 0.0));
     let w = l.warnings.join("\n");
     for needle in ["m.mtl:2: 'Kd'", "m.mtl:3: Ns -10", "m.mtl:4: Ni 0", "m.mtl:5: 'd' 1.5"] {
         assert!(w.contains(needle), "'{needle}' not in:\n{w}");

@@ -69,6 +69,7 @@ pub struct TextureSlots {
 /// | `emission` | 0 | added to the result unlit |
 /// | `reflectivity` | 0 | mirror weight (ray tracer) |
 /// | `transparency` | 0 | transmitted weight (ray tracer) |
+/// | `transmission` | (1, 1, 1) | filter colour of transmitted light (MTL `Tf`) |
 /// | `ior` | 1.5 | index of refraction |
 /// | `glossiness` | 0 | blur of reflections (distributed ray tracing) |
 /// | `mapping` | uv | texture coordinates: the mesh's, or generated (planar, cylindrical, spherical, cube) |
@@ -93,6 +94,9 @@ pub struct Material {
     pub reflectivity: f32,
     /// Transmission weight in [0, 1].
     pub transparency: f32,
+    /// The filter colour that multiplies light transmitted through the surface (MTL `Tf`),
+    /// in [0, 1] per channel; white passes everything.
+    pub transmission: Vec3,
     /// Index of refraction.
     pub ior: f32,
     /// Glossiness of reflections in [0, 1] (0 = perfect mirror).
@@ -132,6 +136,7 @@ impl Material {
             emission: Vec3::ZERO,
             reflectivity: 0.0,
             transparency: 0.0,
+            transmission: Vec3::ONE,
             ior: 1.5,
             glossiness: 0.0,
             textures: TextureSlots::default(),

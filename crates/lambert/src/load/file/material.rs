@@ -67,6 +67,7 @@ impl Builder<'_> {
                 emission: color("emission", m.emission, base.emission)?,
                 reflectivity: scalar("reflectivity", m.reflectivity, base.reflectivity, 0.0, 1.0)?,
                 transparency: scalar("transparency", m.transparency, base.transparency, 0.0, 1.0)?,
+                transmission: base.transmission,
                 ior: scalar("ior", m.ior, base.ior, 0.0, f32::INFINITY)?,
                 glossiness: scalar("glossiness", m.glossiness, base.glossiness, 0.0, 1.0)?,
                 textures: Default::default(),

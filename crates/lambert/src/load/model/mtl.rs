@@ -1,10 +1,35 @@
 //! Wavefront material libraries (`.mtl`), named by an OBJ's `mtllib`.
 //!
 //! Statements: `newmtl name`, `Ka` (ambient; defaults to `Kd`), `Kd`, `Ks`, `Ns` (shininess),
-//! `Ke` (emission), `d` (transparency = 1 − d) or `Tr` (transparency), `Ni` (ior), and the
+//! `Ke` (emission), `d` (transparency = 1 − d) or `Tr` (transparency), `Ni` (ior, > 0, else
+//! 1.5 with a warning), `Tf` (the transmission filter colour), `illum` (below), and the
 //! texture maps `map_Kd` (diffuse, sRGB), `map_Ks` (specular, sRGB), `map_Ke` (emission,
 //! sRGB), `map_Bump`/`map_bump`/`bump` (bump, linear) and `norm` (normal map, linear). Other
-//! statements are skipped.
+//! statements are skipped. Colours and `d`/`Tr` out of range are clamped with a warning.
+//!
+//! `illum n` selects the specification's illumination model; it is applied when the material
+//! is complete (the statements may come in any order), from the material's values:
+//!
+//! | illum | the specification | Lambert |
+//! | --- | --- | --- |
+//! | (none) | — | as 2 |
+//! | 0 | colour on, ambient off | constant colour: emission = `Kd` (and `map_Kd`), replacing `Ke`; ambient, diffuse, specular 0 |
+//! | 1 | colour on, ambient on | diffuse only: specular 0 |
+//! | 2 | highlight on | ambient + diffuse + specular, as given |
+//! | 3 | reflection on, ray trace on | 2 + mirror: reflectivity = max(`Ks`), or 1 when `Ks` is 0 (the file asks for a mirror but gives no weight) |
+//! | 4 | glass on, ray trace on | 2 + glass: transparency from `d`/`Tr`, ior `Ni`, reflectivity = max(`Ks`) (may be 0: the ray tracer's Fresnel split of the transmitted light reflects too) |
+//! | 5 | Fresnel mirror | as 3 (the mirror's Fresnel term is not modelled) |
+//! | 6 | refraction, Fresnel off | as 4 |
+//! | 7 | refraction, Fresnel on | as 4 (Fresnel weighting is the render setting `fresnel`, for every material) |
+//! | 8 | reflection, ray trace off | as 3 (reflections are always ray traced) |
+//! | 9 | glass on, ray trace off | as 4 with specular 0 |
+//! | 10 | casts shadows onto invisible surfaces | not supported: as 1, with a warning |
+//! | other | — | as 2, with a warning (also for a negative or non-integer value) |
+//!
+//! Transparency always comes from `d`/`Tr` (the dissolve), whatever the model; a glass model
+//! (4, 6, 7, 9) whose `d`/`Tr` leave it opaque is rendered opaque, with a warning, as Blender
+//! renders it (its importer takes alpha from `d` only). `Tf` filters the transmitted light:
+//! it is the colour of the glass, not how much light passes.
 //!
 //! Texture statements are `map_xx [options] file`; the file name is the rest of the line
 //! after the options, so it may contain spaces. The options of the MTL specification:
@@ -39,6 +64,53 @@ use std::path::{Path, PathBuf};
 
 /// The largest `Ns` (shininess) kept: beyond it a highlight is far below one pixel.
 const MAX_NS: f32 = 1e4;
+
+/// The index of refraction used when `Ni` is not positive (common glass, the default).
+const DEFAULT_NI: f32 = 1.5;
+
+/// Applies illumination model `model` (0 ..= 10) to a complete material, as the module's
+/// table says; `at` (file:line of the `illum` statement) names it in warnings.
+fn apply_illum(m: &mut Material, model: u8, at: &str, warnings: &mut Vec<String>) {
+    let ks = m.specular.max_element();
+    let mirror = if ks > 0.0 { ks } else { 1.0 };
+    let no_highlight = |m: &mut Material| {
+        m.specular = Vec3::ZERO;
+        m.textures.specular = None;
+    };
+    let glass = |m: &mut Material, warnings: &mut Vec<String>| {
+        m.reflectivity = ks;
+        if m.transparency <= 0.0 {
+            warnings.push(format!(
+                "{at}: illum {model} asks for glass, but 'd'/'Tr' leave material '{}' opaque; it is rendered \
+                 opaque (give 'd' below 1 for glass)",
+                m.name
+            ));
+        }
+    };
+    match model {
+        0 => {
+            m.emission = m.diffuse;
+            m.textures.emission = m.textures.diffuse.take();
+            m.ambient = Vec3::ZERO;
+            m.diffuse = Vec3::ZERO;
+            no_highlight(m);
+        }
+        1 => no_highlight(m),
+        3 | 5 | 8 => m.reflectivity = mirror,
+        4 | 6 | 7 => glass(m, warnings),
+        9 => {
+            glass(m, warnings);
+            no_highlight(m);
+        }
+        10 => {
+            warnings.push(format!(
+                "{at}: illum 10 (casting shadows onto invisible surfaces) is not supported; rendered as illum 1"
+            ));
+            no_highlight(m);
+        }
+        _ => {} // 2, and what the parser already turned into 2
+    }
+}
 
 /// Scene textures made for MTL maps, by (file, colour space, clamped): shared by every
 /// library of one OBJ.
@@ -219,11 +291,18 @@ impl Library<'_> {
         let mtl = self.path;
         let err = |n: usize, msg: String| Error::parse(FileLoc::line(mtl, n), msg);
         let mut current: Option<(Material, bool)> = None; // (material, ambient given)
+        let mut illum: Option<(u8, usize)> = None; // (model, line) of the current material
         let mut finished: Vec<Material> = Vec::new();
-        let finish = |cur: Option<(Material, bool)>, out: &mut Vec<Material>| {
+        let finish = |cur: Option<(Material, bool)>,
+                      illum: Option<(u8, usize)>,
+                      out: &mut Vec<Material>,
+                      warnings: &mut Vec<String>| {
             if let Some((mut m, ambient_given)) = cur {
                 if !ambient_given {
                     m.ambient = m.diffuse;
+                }
+                if let Some((model, n)) = illum {
+                    apply_illum(&mut m, model, &format!("{}:{n}", mtl.display()), warnings);
                 }
                 out.push(m);
             }
@@ -240,7 +319,7 @@ impl Library<'_> {
             // with other whitespace, a vertical tab or U+00A0, has it inside its keyword).
             let rest = line.trim_start_matches(|c: char| c.is_ascii_whitespace())[keyword.len()..].trim();
             if keyword == "newmtl" {
-                finish(current.take(), &mut finished);
+                finish(current.take(), illum.take(), &mut finished, self.warnings);
                 if rest.is_empty() {
                     return Err(err(n, "'newmtl' without a name".into()));
                 }
@@ -306,10 +385,34 @@ impl Library<'_> {
                 }
                 "Ni" => {
                     let ni = scalar(&mut words)?;
-                    m.ior = if ni > 0.0 { ni } else { 1.0 };
+                    m.ior = if ni > 0.0 { ni } else { DEFAULT_NI };
                     if ni <= 0.0 {
-                        warnings.push(format!("{at}: Ni {ni} is not positive; using 1"));
+                        warnings.push(format!("{at}: Ni {ni} is not positive; using {DEFAULT_NI}"));
                     }
+                }
+                "Tf" if matches!(rest.split_ascii_whitespace().next(), Some("spectral" | "xyz")) => {
+                    warnings
+                        .push(format!("{at}: 'Tf {rest}' (a spectral or CIE XYZ filter) is not supported; ignored"));
+                }
+                "Tf" => {
+                    let c = color(&mut words)?;
+                    m.transmission = c.clamp(Vec3::ZERO, Vec3::ONE);
+                    if m.transmission != c {
+                        warnings.push(format!("{at}: 'Tf' {c} is outside 0 ..= 1; clamped"));
+                    }
+                }
+                "illum" => {
+                    let word = words.next().unwrap_or("");
+                    illum = match word.parse::<u8>() {
+                        Ok(model) if model <= 10 => Some((model, n)),
+                        _ => {
+                            warnings.push(format!(
+                                "{at}: 'illum' needs an illumination model (an integer 0 ..= 10), found '{word}'; \
+                                 using 2"
+                            ));
+                            None
+                        }
+                    };
                 }
                 "d" => m.transparency = (1.0 - unit(scalar(&mut words)?, warnings)).clamp(0.0, 1.0),
                 "Tr" => m.transparency = unit(scalar(&mut words)?, warnings),
@@ -330,7 +433,7 @@ impl Library<'_> {
                 _ => {}
             }
         }
-        finish(current, &mut finished);
+        finish(current, illum, &mut finished, self.warnings);
         Ok(finished)
     }
 }
@@ -349,6 +452,74 @@ mod tests {
 
     fn uv(s: &TextureStatement, u: f32, v: f32) -> Vec2 {
         s.transform.transform_point2(Vec2::new(u, v))
+    }
+
+    /// The materials of an MTL text, and the warnings.
+    fn library(text: &str) -> (Vec<Material>, Vec<String>) {
+        let path = Path::new("m.mtl");
+        let (mut scene, mut files) = (Scene::default(), Files::new(path, &Default::default()).unwrap());
+        let (mut textures, mut warnings) = (TextureCache::new(), Vec::new());
+        let mut lib =
+            Library { path, scene: &mut scene, files: &mut files, textures: &mut textures, warnings: &mut warnings };
+        let materials = lib.parse(text).unwrap();
+        (materials, warnings)
+    }
+
+    #[test]
+    fn illumination_models_map_onto_the_material_model() {
+        // The statements of every material but the model, which may come first.
+        let body = "Kd 0.5 0.25 0\nKs 0.4 0.2 0.1\nNs 50\nd 0.25\nNi 1.33\nTf 1 0.5 0.25\n";
+        let text: String = (0..=10).map(|k| format!("newmtl m{k}\nillum {k}\n{body}")).collect();
+        let (m, w) = library(&format!("{text}newmtl none\n{body}"));
+        let (kd, ks) = (Vec3::new(0.5, 0.25, 0.0), Vec3::new(0.4, 0.2, 0.1));
+        let none = &m[11];
+        assert_eq!((none.diffuse, none.ambient, none.specular, none.reflectivity), (kd, kd, ks, 0.0));
+        assert_eq!((none.transparency, none.ior, none.transmission), (0.75, 1.33, Vec3::new(1.0, 0.5, 0.25)));
+        // 2 is what no model gives.
+        assert_eq!(Material { name: "none".into(), ..m[2].clone() }, *none);
+        // 0: constant colour.
+        assert_eq!(
+            (m[0].emission, m[0].diffuse, m[0].ambient, m[0].specular),
+            (kd, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
+        );
+        // 1 and 10: no highlight.
+        for k in [1, 10] {
+            assert_eq!((m[k].specular, m[k].diffuse, m[k].reflectivity), (Vec3::ZERO, kd, 0.0), "illum {k}");
+        }
+        // 3, 5, 8: mirrors weighted by Ks; 4, 6, 7, 9: glass (transparency from d) reflecting by Ks.
+        for k in [3, 4, 5, 6, 7, 8, 9] {
+            assert_eq!((m[k].reflectivity, m[k].transparency, m[k].ior), (0.4, 0.75, 1.33), "illum {k}");
+            assert_eq!(m[k].specular, if k == 9 { Vec3::ZERO } else { ks }, "illum {k}");
+        }
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].starts_with("m.mtl:") && w[0].contains("illum 10") && w[0].contains("as illum 1"), "{w:?}");
+    }
+
+    #[test]
+    fn mirrors_without_ks_and_opaque_glass_and_bad_values() {
+        let (m, w) = library(
+            "newmtl mirror\nillum 3\nnewmtl glass\nKs 0.1\nillum 7\nnewmtl tex\nillum 0\nKe 1 1 1\n\
+             newmtl bad\nillum 11\nillum 2.5\nillum -1\nillum\nNi 0\nTf 2 0.5 -1\nTf spectral f.rfl 1\n",
+        );
+        assert_eq!((m[0].reflectivity, m[0].specular), (1.0, Vec3::ZERO), "a mirror without Ks reflects fully");
+        assert_eq!((m[1].reflectivity, m[1].transparency), (0.1, 0.0), "opaque glass stays opaque");
+        assert!(w[0].contains("m.mtl:5: illum 7 asks for glass") && w[0].contains("'glass' opaque"), "{w:?}");
+        assert_eq!(m[2].emission, Material::default().diffuse, "illum 0 emits Kd, replacing Ke");
+        let bad = &m[3];
+        assert_eq!((bad.ior, bad.transmission, bad.specular), (1.5, Vec3::new(1.0, 0.5, 0.0), Vec3::ZERO));
+        let w = w[1..].to_vec();
+        assert_eq!(w.len(), 7, "{w:?}");
+        for (warning, needle) in w.iter().zip([
+            "m.mtl:10: 'illum' needs an illumination model (an integer 0 ..= 10), found '11'; using 2",
+            "m.mtl:11: 'illum' needs an illumination model (an integer 0 ..= 10), found '2.5'",
+            "m.mtl:12: 'illum' needs an illumination model (an integer 0 ..= 10), found '-1'",
+            "m.mtl:13: 'illum' needs an illumination model (an integer 0 ..= 10), found ''",
+            "m.mtl:14: Ni 0 is not positive; using 1.5",
+            "m.mtl:15: 'Tf' [2, 0.5, -1] is outside 0 ..= 1; clamped",
+            "m.mtl:16: 'Tf spectral f.rfl 1'",
+        ]) {
+            assert!(warning.starts_with(needle), "{warning} vs {needle}");
+        }
     }
 
     #[test]

@@ -6,9 +6,10 @@
 //! - mirror reflection r̂ = l̂ − 2(n̂·l̂)n̂ weighted by the material's `reflectivity`;
 //! - refraction t = n v + (n c₁ − c₂) n ([`crate::shading::optics::refract`]) weighted by
 //!   `transparency`, with the material's `ior`; under total internal reflection the
-//!   transmitted weight goes to the reflection.
+//!   transmitted weight goes to the reflection. The transmitted radiance is filtered by the
+//!   material's `transmission` colour T_f (MTL `Tf`; white by default).
 //!
-//! I = I_local + k_r I_reflected + k_t I_transmitted. With `fresnel = true` (the default,
+//! I = I_local + k_r I_reflected + k_t T_f ⊙ I_transmitted. With `fresnel = true` (the default,
 //! beyond the notes) a transparent surface splits k_t by the exact dielectric Fresnel
 //! reflectance F: k_r + k_t F reflected, k_t (1 − F) transmitted.
 //!
@@ -290,7 +291,10 @@ impl Whitted<'_> {
                     let f = if self.settings.fresnel { fresnel_dielectric(-ray.dir.dot(nf), n1, n2) } else { 0.0 };
                     reflect_weight += kt * f;
                     let trans_weight = kt * (1.0 - f);
-                    if trans_weight > 0.0 && Self::spawn(weight * trans_weight, tree) {
+                    // The filter colour scales what the branch can bring (for the cut-off).
+                    let filter = material.transmission;
+                    let branch_weight = weight * trans_weight * filter.max_element();
+                    if trans_weight > 0.0 && Self::spawn(branch_weight, tree) {
                         let r = Ray::new(hit.offset_origin(t_dir), t_dir);
                         let bend = |d: Vec3| refract(d, nf, n1, n2).map(|t| t.normalize_or(t_dir));
                         let differential = RayDifferential {
@@ -299,9 +303,8 @@ impl Whitted<'_> {
                             dody: moves.dpdy,
                             dddy: directional(bend, ray.dir, differential.dddy),
                         };
-                        let child =
-                            Branch { depth: depth + 1, weight: weight * trans_weight, media: inside, differential };
-                        color += trans_weight * self.trace(&r, child, tree, stats);
+                        let child = Branch { depth: depth + 1, weight: branch_weight, media: inside, differential };
+                        color += trans_weight * filter * self.trace(&r, child, tree, stats);
                     }
                 }
                 None => reflect_weight += kt, // total internal reflection
