@@ -161,6 +161,7 @@ fn cases() -> Vec<Case> {
         // ---- PLY
         case("ply-bad-magic", "PLY not starting with `ply`", vec![("m.ply", text("plx\nformat ascii 1.0\nend_header\n"))], E(&["m.ply:1", "not a PLY file"])),
         case("ply-unknown-type", "PLY property type `flaot`", vec![("m.ply", text("ply\nformat ascii 1.0\nelement vertex 1\nproperty flaot x\nend_header\n0\n"))], E(&["m.ply:4", "flaot"])),
+        case("ply-unknown-header-line", "PLY header line `Created by Scanner 2.1`", vec![("m.ply", text(&format!("{PLY_HEAD}element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").replace("format ascii 1.0\n", "format ascii 1.0\nCreated by Scanner 2.1\n")))], R(&["m.ply:3", "unknown keyword 'Created'"])),
         case("ply-vertexs", "PLY `element vertexs`", vec![("m.ply", text("ply\nformat ascii 1.0\nelement vertexs 3\nproperty float x\nend_header\n"))], E(&["m.ply", "no 'vertex' element", "did you mean 'vertex'"])),
         case("ply-no-z", "PLY vertex without `z`", vec![("m.ply", text("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n"))], E(&["m.ply:3", "'z'"])),
         case("ply-point-cloud", "PLY of vertices and no faces", vec![("m.ply", text(&format!("{PLY_HEAD}end_header\n0 0 0\n1 0 0\n0 1 0\n")))], E(&["m.ply", "point cloud", "3 vertices"])),

@@ -12,6 +12,7 @@ mod gltf_data;
 mod mtl;
 pub(crate) mod obj;
 pub(crate) mod ply;
+mod ply_header;
 pub(crate) mod texture;
 
 use super::access::{Files, LoadOptions};
@@ -113,7 +114,7 @@ pub(crate) fn load_in(path: &Path, files: &mut Files) -> Result<Scene> {
     let scene = match format {
         Format::Obj => obj::parse(path, &String::from_utf8_lossy(&bytes), files)?,
         Format::Gltf => parse_gltf_guarded(path, &bytes, files)?,
-        Format::Ply | Format::PlyGz => ply::parse(path, &bytes)?,
+        Format::Ply | Format::PlyGz => ply::parse(path, &bytes, &mut files.warnings)?,
         Format::SceneFile => unreachable!("refused above"),
     };
     scene.validate()?;

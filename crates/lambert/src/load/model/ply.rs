@@ -10,192 +10,18 @@
 //! with fewer than three indices are skipped. Every other property and element is skipped.
 //!
 //! ASCII bodies are read one row per line, so errors name the line; binary errors name the
-//! element row and byte offset. Errors: malformed header (names the header line), truncated
+//! element row and byte offset. Header lines of unknown keywords are skipped with a warning
+//! ([`super::ply_header`]). Errors: malformed header (names the header line), truncated
 //! body or a header whose counts do not match the body, non-finite values, indices out of
 //! range. The result is one mesh with one object and the default material.
 
+use super::ply_header::{parse_header, Element, Format, Header, Kind, Scalar};
 use crate::geometry::Mesh;
 use crate::image::tonemap::srgb_decode;
 use crate::math::{Transform, Vec2, Vec3};
 use crate::scene::{Geometry, Material, Scene};
 use crate::{Error, FileLoc, Result};
 use std::path::Path;
-
-/// A PLY scalar type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Scalar {
-    I8,
-    U8,
-    I16,
-    U16,
-    I32,
-    U32,
-    F32,
-    F64,
-}
-
-impl Scalar {
-    fn parse(s: &str) -> Option<Self> {
-        Some(match s {
-            "char" | "int8" => Scalar::I8,
-            "uchar" | "uint8" => Scalar::U8,
-            "short" | "int16" => Scalar::I16,
-            "ushort" | "uint16" => Scalar::U16,
-            "int" | "int32" => Scalar::I32,
-            "uint" | "uint32" => Scalar::U32,
-            "float" | "float32" => Scalar::F32,
-            "double" | "float64" => Scalar::F64,
-            _ => return None,
-        })
-    }
-
-    /// Bytes of one value in a binary body.
-    fn size(self) -> usize {
-        match self {
-            Scalar::I8 | Scalar::U8 => 1,
-            Scalar::I16 | Scalar::U16 => 2,
-            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
-            Scalar::F64 => 8,
-        }
-    }
-
-    fn is_float(self) -> bool {
-        matches!(self, Scalar::F32 | Scalar::F64)
-    }
-
-    /// The value that means "full intensity" for a colour of this type.
-    fn color_max(self) -> f64 {
-        match self {
-            Scalar::I8 => 127.0,
-            Scalar::U8 => 255.0,
-            Scalar::I16 => 32767.0,
-            Scalar::U16 => 65535.0,
-            Scalar::I32 => i32::MAX as f64,
-            Scalar::U32 => u32::MAX as f64,
-            Scalar::F32 | Scalar::F64 => 1.0,
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kind {
-    Scalar(Scalar),
-    List { count: Scalar, item: Scalar },
-}
-
-#[derive(Clone, Debug)]
-struct Property {
-    name: String,
-    kind: Kind,
-}
-
-#[derive(Clone, Debug)]
-struct Element {
-    name: String,
-    count: usize,
-    props: Vec<Property>,
-    /// 1-based header line of the `element` statement.
-    line: usize,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Format {
-    Ascii,
-    BinaryLe,
-    BinaryBe,
-}
-
-struct Header {
-    format: Format,
-    elements: Vec<Element>,
-    /// Byte offset of the body.
-    body: usize,
-    /// Number of header lines (the body's first line is `lines + 1`).
-    lines: usize,
-}
-
-fn parse_header(path: &Path, bytes: &[u8]) -> Result<Header> {
-    let err = |line: usize, msg: String| Error::parse(FileLoc::line(path, line), msg);
-    let mut pos = 0;
-    let mut line_no = 0;
-    let mut format = None;
-    let mut elements: Vec<Element> = Vec::new();
-    loop {
-        if pos >= bytes.len() {
-            return Err(err(line_no.max(1), "header has no 'end_header' line (truncated file?)".into()));
-        }
-        let end = bytes[pos..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| pos + i);
-        let raw = &bytes[pos..end];
-        pos = (end + 1).min(bytes.len());
-        line_no += 1;
-        let line = std::str::from_utf8(raw)
-            .map_err(|_| err(line_no, "header line is not ASCII text".into()))?
-            .trim_end_matches('\r');
-        let mut words = line.split_ascii_whitespace();
-        let Some(keyword) = words.next() else { continue };
-        if line_no == 1 {
-            if keyword != "ply" {
-                return Err(err(1, format!("not a PLY file: the first line is '{line}', expected 'ply'")));
-            }
-            continue;
-        }
-        match keyword {
-            "format" => {
-                format = Some(match words.next() {
-                    Some("ascii") => Format::Ascii,
-                    Some("binary_little_endian") => Format::BinaryLe,
-                    Some("binary_big_endian") => Format::BinaryBe,
-                    other => return Err(err(line_no, format!("unknown PLY format {:?}", other.unwrap_or("")))),
-                });
-            }
-            "comment" | "obj_info" => {}
-            "element" => {
-                let (Some(name), Some(count)) = (words.next(), words.next()) else {
-                    return Err(err(line_no, "expected 'element <name> <count>'".into()));
-                };
-                let count = count
-                    .parse::<usize>()
-                    .map_err(|_| err(line_no, format!("element '{name}' has a bad count '{count}'")))?;
-                // The elements the loader reads are found by name: a second one would be read
-                // with the first one's properties.
-                if let Some(first) = elements.iter().find(|e| e.name == name && (name == "vertex" || name == "face")) {
-                    return Err(err(
-                        line_no,
-                        format!("element '{name}' is declared twice (first on line {})", first.line),
-                    ));
-                }
-                elements.push(Element { name: name.into(), count, props: Vec::new(), line: line_no });
-            }
-            "property" => {
-                let Some(el) = elements.last_mut() else {
-                    return Err(err(line_no, "property before any element".into()));
-                };
-                let ty = words.next().unwrap_or("");
-                let scalar = |s: Option<&str>| {
-                    let s = s.unwrap_or("");
-                    Scalar::parse(s).ok_or_else(|| err(line_no, format!("unknown property type '{s}'")))
-                };
-                let kind = if ty == "list" {
-                    let count = scalar(words.next())?;
-                    if count.is_float() {
-                        return Err(err(line_no, "a list's count type must be an integer type".into()));
-                    }
-                    Kind::List { count, item: scalar(words.next())? }
-                } else {
-                    Kind::Scalar(scalar(Some(ty))?)
-                };
-                let Some(name) = words.next() else {
-                    return Err(err(line_no, "property has no name".into()));
-                };
-                el.props.push(Property { name: name.into(), kind });
-            }
-            "end_header" => break,
-            other => return Err(err(line_no, format!("unknown header keyword '{other}'"))),
-        }
-    }
-    let format = format.ok_or_else(|| err(2, "header has no 'format' line".into()))?;
-    Ok(Header { format, elements, body: pos, lines: line_no })
-}
 
 /// Why a value could not be read.
 enum ReadErr {
@@ -348,12 +174,13 @@ impl VertexRoles {
     }
 }
 
-/// Parses a PLY file's bytes (already decompressed) into a scene.
+/// Parses a PLY file's bytes (already decompressed) into a scene; what was skipped goes to
+/// `warnings`.
 ///
 /// # Errors
 /// [`Error::Parse`] naming `path` and the header line, or the element, row and line/byte.
-pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Scene> {
-    let header = parse_header(path, bytes)?;
+pub(crate) fn parse(path: &Path, bytes: &[u8], warnings: &mut Vec<String>) -> Result<Scene> {
+    let header = parse_header(path, bytes, warnings)?;
     let body = &bytes[header.body..];
     match header.format {
         Format::Ascii => {
@@ -608,9 +435,13 @@ mod tests {
         Path::new("quad.ply")
     }
 
+    fn parse_quiet(path: &Path, bytes: &[u8]) -> Result<Scene> {
+        parse(path, bytes, &mut Vec::new())
+    }
+
     #[test]
     fn ascii_quad_is_fan_triangulated_with_colours() {
-        let s = parse(p(), QUAD.as_bytes()).unwrap();
+        let s = parse_quiet(p(), QUAD.as_bytes()).unwrap();
         let m = &s.meshes[0];
         assert_eq!(m.indices, vec![[0, 1, 2], [0, 2, 3]]);
         let c = m.colors.as_ref().unwrap();
@@ -623,7 +454,7 @@ mod tests {
 
     #[test]
     fn binary_big_and_little_endian_match_ascii() {
-        let ascii = parse(p(), QUAD.as_bytes()).unwrap();
+        let ascii = parse_quiet(p(), QUAD.as_bytes()).unwrap();
         for big in [false, true] {
             let fmt = if big { "binary_big_endian" } else { "binary_little_endian" };
             let mut b = format!(
@@ -649,10 +480,10 @@ mod tests {
                 b.extend(if big { i.to_be_bytes() } else { i.to_le_bytes() });
             }
             b.extend(7i32.to_le_bytes());
-            let bin = parse(p(), &b).unwrap();
+            let bin = parse_quiet(p(), &b).unwrap();
             assert_eq!(bin.meshes[0], ascii.meshes[0], "{fmt}");
             // Truncating the binary body is an error naming the element.
-            let e = parse(p(), &b[..b.len() - 6]).unwrap_err().to_string();
+            let e = parse_quiet(p(), &b[..b.len() - 6]).unwrap_err().to_string();
             assert!(e.contains("quad.ply") && e.contains("face"), "{e}");
         }
     }
@@ -660,34 +491,34 @@ mod tests {
     #[test]
     fn bad_input_names_the_place() {
         let huge = QUAD.replace("element vertex 4", "element vertex 99999999999999");
-        assert!(parse(p(), huge.as_bytes()).unwrap_err().to_string().contains("quad.ply"));
+        assert!(parse_quiet(p(), huge.as_bytes()).unwrap_err().to_string().contains("quad.ply"));
 
         let bad_type = QUAD.replace("property float y", "property flot y");
-        let e = parse(p(), bad_type.as_bytes()).unwrap_err().to_string();
+        let e = parse_quiet(p(), bad_type.as_bytes()).unwrap_err().to_string();
         assert!(e.contains("quad.ply:6") && e.contains("flot"), "{e}");
 
         let out_of_range = QUAD.replace("4 0 1 2 3 7", "4 0 1 2 9 7");
-        let e = parse(p(), out_of_range.as_bytes()).unwrap_err().to_string();
+        let e = parse_quiet(p(), out_of_range.as_bytes()).unwrap_err().to_string();
         assert!(e.contains("line 20") && e.contains("out of range"), "{e}");
 
         let nan = QUAD.replace("1 1 0 0 0 255 1", "1 nan 0 0 0 255 1");
-        let e = parse(p(), nan.as_bytes()).unwrap_err().to_string();
+        let e = parse_quiet(p(), nan.as_bytes()).unwrap_err().to_string();
         assert!(e.contains("line 18") && e.contains("non-finite"), "{e}");
 
         let lying = QUAD.replace("element vertex 4", "element vertex 5");
-        let e = parse(p(), lying.as_bytes()).unwrap_err().to_string();
+        let e = parse_quiet(p(), lying.as_bytes()).unwrap_err().to_string();
         assert!(e.contains("quad.ply") && e.contains("line 20"), "{e}");
 
         let short = QUAD.replace("element vertex 4", "element vertex 3");
-        assert!(parse(p(), short.as_bytes()).is_err());
+        assert!(parse_quiet(p(), short.as_bytes()).is_err());
 
         let truncated = &QUAD[..QUAD.len() - 12];
-        let e = parse(p(), truncated.as_bytes()).unwrap_err().to_string();
+        let e = parse_quiet(p(), truncated.as_bytes()).unwrap_err().to_string();
         assert!(e.contains("truncated") || e.contains("row ends"), "{e}");
 
-        let e = parse(p(), b"ply\nformat ascii 1.0\nelement vertex 1\n").unwrap_err().to_string();
+        let e = parse_quiet(p(), b"ply\nformat ascii 1.0\nelement vertex 1\n").unwrap_err().to_string();
         assert!(e.contains("end_header"), "{e}");
-        let e = parse(p(), b"OFF\n").unwrap_err().to_string();
+        let e = parse_quiet(p(), b"OFF\n").unwrap_err().to_string();
         assert!(e.contains("quad.ply:1"), "{e}");
     }
 
@@ -699,16 +530,55 @@ mod tests {
             .to_vec();
         f.extend([0u8; 12]);
         // (It reads to its one vertex, a point cloud: the error says so.)
-        let e = parse(p(), &f).unwrap_err().to_string();
+        let e = parse_quiet(p(), &f).unwrap_err().to_string();
         assert!(e.contains("a point cloud (1 vertex, no faces)"), "{e}");
         // A vertex count far beyond the body: refused before reading.
         let f = b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n\
                   property float y\nproperty float z\nend_header\n\0\0\0\0";
-        let e = parse(p(), f).unwrap_err().to_string();
+        let e = parse_quiet(p(), f).unwrap_err().to_string();
         assert!(e.contains("declares 4000000000 rows") && e.contains(":3"), "{e}");
         let f = b"ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nproperty float y\n\
                   property float z\nend_header\n0 0 0\n";
-        assert!(parse(p(), f).unwrap_err().to_string().contains("ends after 1 of the 1000000 rows"));
+        assert!(parse_quiet(p(), f).unwrap_err().to_string().contains("ends after 1 of the 1000000 rows"));
+    }
+
+    #[test]
+    fn header_lines_of_unknown_keywords_are_skipped_with_a_warning() {
+        // An older exporter's free-text line, as assimp and Blender accept it.
+        let old = QUAD.replace("comment test\n", "Created by SomeScanner 1.0\ncomment test\n");
+        let mut warnings = Vec::new();
+        let s = parse(p(), old.as_bytes(), &mut warnings).unwrap();
+        assert_eq!(s.meshes[0], parse_quiet(p(), QUAD.as_bytes()).unwrap().meshes[0]);
+        assert_eq!(
+            warnings,
+            ["quad.ply:3: header line 'Created by SomeScanner 1.0' has an unknown keyword 'Created'; skipped"]
+        );
+        // Body lines still count from the real header length.
+        let bad = old.replace("4 0 1 2 3 7", "4 0 1 2 9 7");
+        assert!(parse_quiet(p(), bad.as_bytes()).unwrap_err().to_string().contains("line 21"));
+        // Many such lines: four reported, the rest counted.
+        let many = QUAD.replace("comment test\n", &"junk\n".repeat(10));
+        let mut warnings = Vec::new();
+        parse(p(), many.as_bytes(), &mut warnings).unwrap();
+        assert_eq!(warnings.len(), 5, "{warnings:?}");
+        assert_eq!(warnings[4], "quad.ply: 6 more header lines of unknown keywords skipped");
+        // What cannot be read is still refused, naming the line.
+        for (text, needle) in [
+            (QUAD.replace("format ascii 1.0", "format ascii_le 1.0"), "quad.ply:2: unknown PLY format \"ascii_le\""),
+            (
+                QUAD.replace("format ascii 1.0\n", "format ascii 1.0\nproperty float w\n"),
+                "quad.ply:3: property before any element",
+            ),
+            (QUAD.replace("format ascii 1.0\n", ""), "quad.ply:2: header has no 'format' line"),
+            (
+                QUAD.replace("element vertex 4", "element vertex four"),
+                "quad.ply:4: element 'vertex' has a bad count 'four'",
+            ),
+            (QUAD.replace("end_header\n", ""), "end_header"),
+        ] {
+            let e = parse_quiet(p(), text.as_bytes()).unwrap_err().to_string();
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
     }
 
     #[test]
@@ -717,10 +587,10 @@ mod tests {
         // one's property roles and indexed past its row.
         let f = b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
                   property float u\nelement vertex 1\nproperty float x\nend_header\n0 0 0 0\n0\n";
-        let e = parse(p(), f).unwrap_err().to_string();
+        let e = parse_quiet(p(), f).unwrap_err().to_string();
         assert!(e.contains(":8") && e.contains("element 'vertex' is declared twice (first on line 3)"), "{e}");
         let f = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
                   element face 0\nproperty list uchar int vertex_indices\nelement face 0\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
-        assert!(parse(p(), f).unwrap_err().to_string().contains("element 'face' is declared twice"));
+        assert!(parse_quiet(p(), f).unwrap_err().to_string().contains("element 'face' is declared twice"));
     }
 }
