@@ -378,8 +378,14 @@ fn gltf_suzanne_textures_and_materials() {
     let m = &s.materials[0];
     let d = m.textures.diffuse.expect("baseColorTexture").texture as usize;
     assert_eq!(s.textures[d].texels.width(), 1024);
-    // Both images are decoded (the metallicRoughness one stays linear and unused by slots).
+    // Both images are decoded; the metallicRoughness one (linear) is the material's
+    // metallic-roughness slot, converted per texel with the factors (metallic 1, roughness 1).
     assert_eq!(s.textures.len(), 2);
+    let mr = m.textures.metallic_roughness.expect("metallicRoughnessTexture").texture as usize;
+    assert!(mr != d && !s.textures[mr].texels.is_srgb());
+    let f = m.metallic_roughness.expect("the glTF factors");
+    assert_eq!((f.base_color, f.metallic, f.roughness), (Vec3::ONE, 1.0, 1.0));
+    // The material's own terms (flat and Gouraud shading) use the texture's mean.
     assert!(m.diffuse.max_element() > 0.0, "not fully metallic on average");
 }
 

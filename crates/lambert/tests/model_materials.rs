@@ -94,3 +94,139 @@ fn mtl_illum_0_is_a_constant_colour_in_both_renderers() {
         assert_close(centre(&film), Vec3::new(0.25, 0.5, 0.75), 1e-4, &format!("{renderer:?}"));
     }
 }
+
+// ---------------------------------------------------------------- glTF
+
+/// Writes `dir/quad.bin` and `dir/quad.gltf`: a 2 × 2 quad facing +z whose glTF uv runs
+/// (0, 0) at the top-left to (1, 1) at the bottom-right, of material `material` (JSON), with
+/// `images` (PNG files in `dir`, each with its own texture of a nearest-filtering sampler)
+/// and `extra` top-level members.
+fn quad_gltf(dir: &Path, material: &str, images: &[&str], extra: &str) -> PathBuf {
+    let positions: [f32; 12] = [-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 1.0, 1.0, 0.0, -1.0, 1.0, 0.0];
+    let uvs: [f32; 8] = [0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0];
+    let indices: [u16; 6] = [0, 1, 2, 0, 2, 3];
+    let mut bin: Vec<u8> = positions.iter().chain(&uvs).flat_map(|f| f.to_le_bytes()).collect();
+    bin.extend(indices.iter().flat_map(|i| i.to_le_bytes()));
+    std::fs::write(dir.join("quad.bin"), &bin).unwrap();
+    let list = |f: &dyn Fn(usize, &str) -> String| {
+        images.iter().enumerate().map(|(i, s)| f(i, s)).collect::<Vec<_>>().join(",")
+    };
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"TEXCOORD_0":1}},"indices":2,"material":0}}]}}],
+        "buffers":[{{"uri":"quad.bin","byteLength":{}}}],
+        "bufferViews":[{{"buffer":0,"byteLength":48}},{{"buffer":0,"byteOffset":48,"byteLength":32}},{{"buffer":0,"byteOffset":80,"byteLength":12}}],
+        "accessors":[{{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[-1,-1,0],"max":[1,1,0]}},
+                     {{"bufferView":1,"componentType":5126,"count":4,"type":"VEC2"}},
+                     {{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}}],
+        "samplers":[{{"magFilter":9728,"minFilter":9728}}],
+        "images":[{}],"textures":[{}],
+        "materials":[{material}]{extra}}}"#,
+        bin.len(),
+        list(&|_, s| format!(r#"{{"uri":"{s}"}}"#)),
+        list(&|i, _| format!(r#"{{"source":{i},"sampler":0}}"#)),
+    );
+    let path = dir.join("quad.gltf");
+    std::fs::write(&path, json).unwrap();
+    path
+}
+
+/// A 2 × 1 PNG: `left` and `right` texels.
+fn two_texels(dir: &Path, name: &str, left: [u8; 3], right: [u8; 3]) {
+    let img = lambert::Image::from_vec(2, 1, vec![left, right]).unwrap();
+    lambert::image::io::write_png_rgb8(&dir.join(name), &img).unwrap();
+}
+
+/// The colours of the quad's left and right halves (pixels of 16 × 12), in both renderers.
+fn halves(dir: &Path) -> [(Vec3, Vec3); 2] {
+    let scene = scene_file(dir, "quad.gltf", [0.0; 3]);
+    [Renderer::Raster, Renderer::Raytrace].map(|r| {
+        let film = render(&scene, r, 16, 12);
+        (*film.color.get(4, 6), *film.color.get(11, 6))
+    })
+}
+
+#[test]
+fn gltf_emissive_textures_render_as_the_texture_in_both_renderers() {
+    let dir = tmp_dir("gltf-emissive");
+    two_texels(&dir, "e.png", [255, 0, 0], [0, 0, 255]);
+    // Black base colour, lit by ambient light only: what shows is the emission.
+    let material = r#"{"pbrMetallicRoughness":{"baseColorFactor":[0,0,0,1],"metallicFactor":0},
+        "emissiveFactor":[1,1,1],"emissiveTexture":{"index":0}}"#;
+    quad_gltf(&dir, material, &["e.png"], "");
+    for (left, right) in halves(&dir) {
+        assert_close(left, Vec3::X, 1e-4, "left half: the texture's red texel");
+        assert_close(right, Vec3::Z, 1e-4, "right half: the texture's blue texel");
+    }
+    // KHR_materials_emissive_strength multiplies the factor.
+    let material = material.replace(
+        r#""emissiveFactor":[1,1,1]"#,
+        r#""emissiveFactor":[0.5,0.5,0.5],"extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}}"#,
+    );
+    quad_gltf(&dir, &material, &["e.png"], r#","extensionsUsed":["KHR_materials_emissive_strength"]"#);
+    for (left, right) in halves(&dir) {
+        assert_close(left, 2.0 * Vec3::X, 1e-4, "left half, strength 4 × factor 0.5");
+        assert_close(right, 2.0 * Vec3::Z, 1e-4, "right half");
+    }
+}
+
+#[test]
+fn gltf_occlusion_darkens_the_ambient_term_and_metallic_roughness_is_per_texel() {
+    // Occlusion 0 (left) and 1 (right) at strength 0.5: ambient × (1 + 0.5 (occ − 1)).
+    let dir = tmp_dir("gltf-occlusion");
+    two_texels(&dir, "o.png", [0, 255, 255], [255, 0, 0]);
+    let material = r#"{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0},
+        "occlusionTexture":{"index":0,"strength":0.5}}"#;
+    quad_gltf(&dir, material, &["o.png"], "");
+    for (left, right) in halves(&dir) {
+        assert_close(left, Vec3::splat(0.5), 1e-4, "occluded half");
+        assert_close(right, Vec3::ONE, 1e-4, "open half");
+    }
+    // Metalness 0 (left) and 1 (right) in blue: the dielectric half keeps its base colour as
+    // diffuse (and ambient), the metal half has none. Averaged at load, both would be half.
+    let dir = tmp_dir("gltf-metallic");
+    two_texels(&dir, "mr.png", [0, 255, 0], [0, 255, 255]);
+    let material = r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.8,0.4,0.2,1],"metallicFactor":1,
+        "roughnessFactor":1,"metallicRoughnessTexture":{"index":0}}}"#;
+    quad_gltf(&dir, material, &["mr.png"], "");
+    for (left, right) in halves(&dir) {
+        assert_close(left, Vec3::new(0.8, 0.4, 0.2), 1e-4, "dielectric half");
+        assert_close(right, Vec3::ZERO, 1e-4, "metal half");
+    }
+}
+
+#[test]
+fn gltf_texture_parameters_sampler_filters_and_extensions() {
+    let dir = tmp_dir("gltf-params");
+    two_texels(&dir, "t.png", [255, 255, 255], [0, 0, 0]);
+    let transform = r#""extensions":{"KHR_texture_transform":{"offset":[0.5,0.25],"rotation":0.5,"scale":[2,3]}}"#;
+    let material = format!(
+        r#"{{"pbrMetallicRoughness":{{"baseColorTexture":{{"index":0,{transform}}}}},
+        "normalTexture":{{"index":0,"scale":0.5,{transform}}},
+        "occlusionTexture":{{"index":0,"strength":0.25,"texCoord":1}}}}"#
+    );
+    let used = r#","extensionsUsed":["KHR_texture_transform","EXT_imaginary"]"#;
+    let f = lambert::load_model_file(&quad_gltf(&dir, &material, &["t.png"], used)).unwrap();
+    let (s, m) = (&f.scene, &f.scene.materials[0]);
+    let (d, n, o) = (m.textures.diffuse.unwrap(), m.textures.normal.unwrap(), m.textures.occlusion.unwrap());
+    assert_eq!((n.strength, o.strength), (0.5, 0.25));
+    // The same transform on a typed textureInfo and on the normal texture's JSON; none on
+    // the occlusion texture. Lambert's (0.5, 0.5) is glTF's (0.5, 0.5): 2 · 0.5 = 1 and
+    // 3 · 0.5 = 1.5, rotated by 0.5 rad, offset, and flipped back.
+    assert_eq!(d.transform, n.transform);
+    let (sin, cos) = 0.5f32.sin_cos();
+    let expected = lambert::Vec2::new(0.5 + cos * 1.0 + sin * 1.5, 1.0 - (0.25 - sin * 1.0 + cos * 1.5));
+    assert!((d.transform.transform_point2(lambert::Vec2::splat(0.5)) - expected).length() < 1e-5);
+    assert_eq!(o.transform, lambert::math::Affine2::IDENTITY);
+    assert_eq!(s.textures[d.texture as usize].filter, Some(lambert::texture::TextureFilter::Nearest));
+    let w = f.warnings.join("\n");
+    assert!(w.contains("(extensionsUsed): Lambert does not read EXT_imaginary"), "{w}");
+    assert!(w.contains("materials[0].occlusionTexture): texture coordinate set 1"), "{w}");
+    assert!(!w.contains("KHR_texture_transform"), "{w}");
+    // A required extension Lambert does not read is an error naming it; honoured ones load.
+    let required = r#","extensionsUsed":["EXT_imaginary"],"extensionsRequired":["EXT_imaginary"]"#;
+    let e = lambert::load_model(&quad_gltf(&dir, &material, &["t.png"], required)).unwrap_err().to_string();
+    assert!(e.contains("quad.gltf (extensionsRequired)") && e.contains("requires EXT_imaginary"), "{e}");
+    let required = r#","extensionsUsed":["KHR_texture_transform"],"extensionsRequired":["KHR_texture_transform"]"#;
+    lambert::load_model(&quad_gltf(&dir, &material, &["t.png"], required)).unwrap();
+}

@@ -56,6 +56,25 @@ pub struct TextureSlots {
     pub bump: Option<TextureSlot>,
     /// Multiplies the emission.
     pub emission: Option<TextureSlot>,
+    /// Ambient occlusion (glTF `occlusionTexture`, linear, red channel): multiplies the
+    /// ambient term only, by 1 + strength · (occlusion − 1).
+    pub occlusion: Option<TextureSlot>,
+    /// glTF metallic-roughness (linear; roughness in green, metalness in blue), converted
+    /// per texel with the material's [`Material::metallic_roughness`] factors.
+    pub metallic_roughness: Option<TextureSlot>,
+}
+
+/// The glTF metallic-roughness parameters a material's empirical terms come from (see
+/// [`crate::shading::textured::empirical_from_metallic_roughness`]), kept so that a
+/// metallic-roughness texture can be converted per texel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetallicRoughness {
+    /// `baseColorFactor` (linear RGB, alpha dropped).
+    pub base_color: Vec3,
+    /// `metallicFactor` in [0, 1].
+    pub metallic: f32,
+    /// `roughnessFactor` in [0, 1].
+    pub roughness: f32,
 }
 
 /// A surface material.
@@ -72,6 +91,7 @@ pub struct TextureSlots {
 /// | `transmission` | (1, 1, 1) | filter colour of transmitted light (MTL `Tf`) |
 /// | `ior` | 1.5 | index of refraction |
 /// | `glossiness` | 0 | blur of reflections (distributed ray tracing) |
+/// | `metallic_roughness` | none | the glTF parameters the empirical terms came from (glTF materials only) |
 /// | `mapping` | uv | texture coordinates: the mesh's, or generated (planar, cylindrical, spherical, cube) |
 /// | `shading` | the render setting | flat, gouraud or phong for this material |
 /// | `double_sided` | true | shade back faces with the flipped normal |
@@ -103,6 +123,11 @@ pub struct Material {
     pub glossiness: f32,
     /// Texture slots.
     pub textures: TextureSlots,
+    /// The glTF metallic-roughness factors this material was converted from; with a
+    /// metallic-roughness texture, the renderers convert factors × texel at every point
+    /// instead of using `ambient`, `diffuse`, `specular` and `shininess`. `None` (the
+    /// default) for every other material.
+    pub metallic_roughness: Option<MetallicRoughness>,
     /// How the textures' coordinates are made: the mesh's own, or generated from the
     /// object-space point (planar, cylindrical, spherical, cube).
     pub mapping: crate::texture::Mapping,
@@ -140,6 +165,7 @@ impl Material {
             ior: 1.5,
             glossiness: 0.0,
             textures: TextureSlots::default(),
+            metallic_roughness: None,
             mapping: crate::texture::Mapping::UV,
             shading: None,
             double_sided: true,

@@ -12,7 +12,7 @@ pub(crate) mod material;
 pub(crate) mod texture;
 
 pub use light::{Attenuation, Light};
-pub use material::{Material, TextureId, TextureSlot, TextureSlots};
+pub use material::{Material, MetallicRoughness, TextureId, TextureSlot, TextureSlots};
 pub use texture::{Texture, WrapMode};
 
 use crate::camera::Camera;
@@ -243,6 +243,8 @@ impl Scene {
                 ("normal", m.textures.normal),
                 ("bump", m.textures.bump),
                 ("emission", m.textures.emission),
+                ("occlusion", m.textures.occlusion),
+                ("metallic_roughness", m.textures.metallic_roughness),
             ] {
                 if let Some(t) = t {
                     if t.texture as usize >= self.textures.len() {

@@ -6,7 +6,12 @@
 //! The diffuse texture multiplies the ambient and diffuse colours, the specular texture the
 //! specular colour, the emission texture the emission (glTF: the emissive factor times the
 //! emissive texture). Each slot's texture transform maps (u, v) (and the footprint) before
-//! the lookup.
+//! the lookup. The occlusion texture (glTF, red channel) multiplies the ambient term only, by
+//! 1 + strength · (occlusion − 1) (glTF's formula). A glTF metallic-roughness texture is
+//! converted per texel: base colour (factor × base-colour texture × vertex colour), metallic
+//! (factor × blue) and roughness (factor × green) become diffuse, specular and shininess by
+//! [`empirical_from_metallic_roughness`], the conversion the glTF loader uses for materials
+//! without that texture.
 //!
 //! Bump and normal maps perturb the shading normal ([`Texturing::normal`]), from the surface's
 //! tangents ∂p/∂u, ∂p/∂v:
@@ -32,6 +37,43 @@ use crate::texture::sat::SummedAreaTable;
 use crate::texture::{Footprint, TextureFilter};
 use rayon::prelude::*;
 use std::sync::{Arc, OnceLock};
+
+/// The empirical model's terms of a glTF metallic-roughness surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Empirical {
+    /// Diffuse (and ambient) reflectance.
+    pub diffuse: Vec3,
+    /// Specular reflectance.
+    pub specular: Vec3,
+    /// Specular exponent.
+    pub shininess: f32,
+}
+
+/// The smallest GGX α = roughness² used (a perfectly smooth surface would need an infinite
+/// exponent): with it the exponent reaches [`MAX_PBR_SHININESS`].
+const MIN_PBR_ALPHA: f32 = 1e-4;
+
+/// The largest exponent a metallic-roughness surface converts to: beyond it the highlight is
+/// far below one pixel.
+const MAX_PBR_SHININESS: f32 = 1e4;
+
+/// Converts glTF metallic-roughness parameters (base colour, metallic m and roughness r, each
+/// clamped to [0, 1]) to the empirical model:
+///
+/// - diffuse = base × (1 − m) (metals have no diffuse term),
+/// - F₀ = lerp(0.04, base, m) (dielectrics reflect 4 % at normal incidence, metals their colour),
+/// - shininess n = 2/α² − 2 with α = r² (the usual Blinn-Phong ↔ GGX correspondence),
+///   clamped to [1, 10⁴],
+/// - specular = min(1, F₀ · (n + 8)/8) (the normalization of Blinn-Phong, so rough
+///   surfaces get dim wide highlights and smooth ones bright narrow ones).
+#[inline]
+pub fn empirical_from_metallic_roughness(base: Vec3, metallic: f32, roughness: f32) -> Empirical {
+    let (metallic, roughness) = (metallic.clamp(0.0, 1.0), roughness.clamp(0.0, 1.0));
+    let alpha = (roughness * roughness).max(MIN_PBR_ALPHA);
+    let shininess = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, MAX_PBR_SHININESS);
+    let f0 = Vec3::splat(0.04).lerp(base, metallic);
+    Empirical { diffuse: base * (1.0 - metallic), specular: (f0 * (shininess + 8.0) / 8.0).min(Vec3::ONE), shininess }
+}
 
 /// One scene texture and what its filters read, built on first need.
 struct Entry {
@@ -149,10 +191,25 @@ impl Texturing<'_> {
     pub fn surface(&self, material: &Material, vertex_color: Vec3, at: &TexPoint) -> SurfaceMaterial {
         let mut sm = SurfaceMaterial::new(material, vertex_color);
         let slots = &material.textures;
-        if let Some(s) = &slots.diffuse {
-            let c = self.textures.lookup(s, at, self.filter).truncate();
-            sm.ambient *= c;
-            sm.diffuse *= c;
+        let base = slots.diffuse.as_ref().map(|s| self.textures.lookup(s, at, self.filter).truncate());
+        match (&slots.metallic_roughness, &material.metallic_roughness) {
+            (Some(s), Some(f)) => {
+                // glTF: roughness in G, metalness in B; the base colour as the loader's.
+                let t = self.textures.lookup(s, at, self.filter);
+                let color = f.base_color * base.unwrap_or(Vec3::ONE) * vertex_color;
+                let e = empirical_from_metallic_roughness(color, f.metallic * t.z, f.roughness * t.y);
+                (sm.ambient, sm.diffuse, sm.specular, sm.shininess) = (e.diffuse, e.diffuse, e.specular, e.shininess);
+            }
+            _ => {
+                if let Some(c) = base {
+                    sm.ambient *= c;
+                    sm.diffuse *= c;
+                }
+            }
+        }
+        if let Some(s) = &slots.occlusion {
+            let occlusion = self.textures.lookup(s, at, self.filter).x;
+            sm.ambient *= 1.0 + s.strength * (occlusion - 1.0);
         }
         if let Some(s) = &slots.specular {
             sm.specular *= self.textures.lookup(s, at, self.filter).truncate();
@@ -240,7 +297,12 @@ impl Texturing<'_> {
     #[inline]
     pub fn reads(material: &Material) -> bool {
         let s = &material.textures;
-        s.diffuse.is_some() || s.specular.is_some() || s.emission.is_some() || Self::perturbs(material)
+        s.diffuse.is_some()
+            || s.specular.is_some()
+            || s.emission.is_some()
+            || s.occlusion.is_some()
+            || s.metallic_roughness.is_some()
+            || Self::perturbs(material)
     }
 
     /// λ of the material's first colour texture at `at` (diffuse, specular, emission), or
@@ -249,5 +311,29 @@ impl Texturing<'_> {
         let s = &material.textures;
         let slot = s.diffuse.as_ref().or(s.specular.as_ref()).or(s.emission.as_ref())?;
         Some(self.textures.lod(slot, at))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metallic_roughness_conversion_at_its_ends() {
+        let base = Vec3::new(0.8, 0.4, 0.2);
+        // A rough dielectric: its base colour as diffuse, a dim 4 % highlight of exponent 1.
+        let e = empirical_from_metallic_roughness(base, 0.0, 1.0);
+        assert_eq!((e.diffuse, e.shininess), (base, 1.0));
+        assert!((e.specular - Vec3::splat(0.04 * 9.0 / 8.0)).abs().max_element() < 1e-6);
+        // A metal: no diffuse term, its colour as F₀; half roughness gives α = 1/4, n = 30.
+        let e = empirical_from_metallic_roughness(base, 1.0, 0.5);
+        assert_eq!((e.diffuse, e.shininess), (Vec3::ZERO, 30.0));
+        assert!((e.specular - (base * 38.0 / 8.0).min(Vec3::ONE)).abs().max_element() < 1e-6);
+        // Out-of-range inputs are clamped; a mirror-smooth surface stops at the largest exponent.
+        assert_eq!(
+            empirical_from_metallic_roughness(base, -1.0, 2.0),
+            empirical_from_metallic_roughness(base, 0.0, 1.0)
+        );
+        assert_eq!(empirical_from_metallic_roughness(base, 0.0, 0.0).shininess, MAX_PBR_SHININESS);
     }
 }

@@ -71,6 +71,7 @@ impl Builder<'_> {
                 ior: scalar("ior", m.ior, base.ior, 0.0, f32::INFINITY)?,
                 glossiness: scalar("glossiness", m.glossiness, base.glossiness, 0.0, 1.0)?,
                 textures: Default::default(),
+                metallic_roughness: None,
                 mapping: crate::texture::Mapping::UV,
                 shading: m.shading,
                 double_sided: m.double_sided.unwrap_or(base.double_sided),

@@ -10,23 +10,10 @@
 //!   skipped. Attributes: POSITION, NORMAL (computed when absent), TEXCOORD_0 with v flipped
 //!   (glTF's uv (0,0) is the top-left of the image, Lambert's the bottom-left: v' = 1 − v), and
 //!   COLOR_0 (vec3 or vec4; float or normalized integers; alpha dropped).
-//! - **Materials**: `baseColorFactor` → diffuse and ambient, `baseColorTexture` → the diffuse
-//!   slot, `emissiveFactor` / `emissiveTexture` → emission, `normalTexture` → the normal slot,
-//!   `doubleSided`, `alphaMode: BLEND` → transparency = 1 − alpha. Metallic/roughness map to the
-//!   empirical model as follows (metallic m and roughness r are the factors, times the mean
-//!   of the metallicRoughness texture's B and G channels when there is one):
-//!   - diffuse = base × (1 − m) (metals have no diffuse term),
-//!   - F₀ = lerp(0.04, base, m) (dielectrics reflect 4 % at normal incidence, metals their colour),
-//!   - shininess n = 2/α² − 2 with α = r² (the usual Blinn-Phong ↔ GGX correspondence),
-//!     clamped to [1, 10⁴],
-//!   - specular = min(1, F₀ · (n + 8)/8) (the normalization of Blinn-Phong, so rough
-//!     surfaces get dim wide highlights and smooth ones bright narrow ones).
-//!
+//! - **Materials and textures** ([`super::gltf_material`]): base colour, emission, normal,
+//!   occlusion and metallic-roughness textures into the material's slots, metallic/roughness
+//!   onto the empirical model, sampler wrap modes and filters, `KHR_texture_transform`.
 //!   Primitives without a material get [`Material::default`].
-//! - **Textures**: every glTF texture is decoded to linear RGBA: textures used as base colour
-//!   or emission are sRGB-decoded, all others (normal, metallicRoughness, occlusion) stay
-//!   linear. Sampler wrap modes map to [`WrapMode`] (REPEAT → Repeat, CLAMP_TO_EDGE → Clamp,
-//!   MIRRORED_REPEAT → Mirror).
 //! - **Cameras**, placed by their node's world transform (glTF cameras also look down −z, +y
 //!   up): perspective `yfov` (radians → degrees), `znear`, `zfar` (absent = infinite → znear ×
 //!   [`INFINITE_FAR_RATIO`]); orthographic `ymag` → `half_height`. The file's aspect ratio and
@@ -35,8 +22,13 @@
 //!   −z; colour, intensity and `range` as given, inverse-square attenuation (the extension's
 //!   physical falloff), spot `innerConeAngle`/`outerConeAngle`.
 //!
+//! Extensions honoured ([`HONOURED_EXTENSIONS`]): `KHR_lights_punctual`,
+//! `KHR_texture_transform`, `KHR_materials_emissive_strength`. A file whose
+//! `extensionsRequired` names any other is refused, naming them; other extensions in
+//! `extensionsUsed` are ignored with a warning.
+//!
 //! Errors name the file and the line (invalid JSON) or the JSON path (validation, missing
-//! buffer or image files, primitives without positions).
+//! buffer or image files, primitives without positions, required extensions).
 
 use super::gltf_data::{self, Images};
 use super::texture::ColorSpace;
@@ -44,7 +36,8 @@ use crate::camera::{Camera, Projection};
 use crate::geometry::Mesh;
 use crate::load::access::Files;
 use crate::math::{Mat4, Transform, Vec2, Vec3};
-use crate::scene::{Attenuation, Geometry, Light, Material, MaterialId, MeshId, Scene, Texture, TextureId, WrapMode};
+use crate::scene::{Attenuation, Geometry, Light, Material, MaterialId, MeshId, Scene, TextureId, WrapMode};
+use crate::texture::TextureFilter;
 use crate::{Error, FileLoc, Result};
 use std::collections::HashMap;
 use std::path::Path;
@@ -52,6 +45,10 @@ use std::path::Path;
 /// The far plane of a camera with an infinite `zfar`, as a multiple of its near plane: 10⁵
 /// keeps about 7 bits of a 24-bit depth buffer's precision at the far end.
 pub const INFINITE_FAR_RATIO: f32 = 1e5;
+
+/// The glTF extensions this loader reads.
+pub const HONOURED_EXTENSIONS: &[&str] =
+    &["KHR_lights_punctual", "KHR_texture_transform", "KHR_materials_emissive_strength"];
 
 /// Deepest node nesting accepted (guards against cyclic hierarchies in invalid files).
 const MAX_NODE_DEPTH: usize = 1024;
@@ -75,105 +72,21 @@ fn map_gltf_error(path: &Path, e: gltf::Error) -> Error {
     }
 }
 
-fn wrap(mode: gltf::texture::WrappingMode) -> WrapMode {
-    match mode {
-        gltf::texture::WrappingMode::Repeat => WrapMode::Repeat,
-        gltf::texture::WrappingMode::ClampToEdge => WrapMode::Clamp,
-        gltf::texture::WrappingMode::MirroredRepeat => WrapMode::Mirror,
-    }
-}
-
-struct Ctx<'a> {
-    path: &'a Path,
-    files: &'a mut Files,
-    buffers: Vec<gltf::buffer::Data>,
+/// One glTF file's conversion: where it is, its data, and the scene textures made so far.
+pub(super) struct Ctx<'a> {
+    pub(super) path: &'a Path,
+    pub(super) files: &'a mut Files,
+    pub(super) buffers: Vec<gltf::buffer::Data>,
     /// The file's images, decoded once per source.
-    images: Images,
-    /// Scene textures by (image source, colour space, wrap modes): textures that differ only
-    /// in their glTF index share one decoded image.
-    textures: HashMap<(usize, ColorSpace, WrapMode, WrapMode), TextureId>,
+    pub(super) images: Images,
+    /// Scene textures by (image source, colour space, wrap modes, filter): textures that
+    /// differ only in their glTF index share one decoded image.
+    pub(super) textures: HashMap<(usize, ColorSpace, WrapMode, WrapMode, Option<TextureFilter>), TextureId>,
     /// The glTF textures converted so far.
-    used: std::collections::HashSet<usize>,
+    pub(super) used: std::collections::HashSet<usize>,
 }
 
 impl<'a> Ctx<'a> {
-    fn texture(&mut self, scene: &mut Scene, t: &gltf::Texture, space: ColorSpace) -> Result<TextureId> {
-        let sampler = t.sampler();
-        let (wrap_u, wrap_v) = (wrap(sampler.wrap_s()), wrap(sampler.wrap_t()));
-        let key = (self.images.source[t.source().index()], space, wrap_u, wrap_v);
-        self.used.insert(t.index());
-        if let Some(&id) = self.textures.get(&key) {
-            return Ok(id);
-        }
-        let field = format!("textures[{}]", t.index());
-        let image = self
-            .images
-            .texels(t.source().index(), space, self.files)
-            .map_err(|e| Error::parse(FileLoc::field(self.path, field), e.to_string()))?;
-        let name = t
-            .name()
-            .or_else(|| t.source().name())
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("{} texture {}", self.path.display(), t.index()));
-        scene.textures.push(Texture { name, texels: image, wrap_u, wrap_v, filter: None });
-        let id = (scene.textures.len() - 1) as TextureId;
-        self.textures.insert(key, id);
-        Ok(id)
-    }
-
-    /// Mean of channel `c` of a texture's image (for metallic/roughness estimates).
-    fn mean_channel(&mut self, t: &gltf::Texture, c: usize) -> Result<f32> {
-        let texels = self.images.texels(t.source().index(), ColorSpace::Linear, self.files)?;
-        let texels = texels.to_linear();
-        if texels.is_empty() {
-            return Ok(1.0);
-        }
-        let sum: f64 = texels.iter().map(|p| p[c] as f64).sum();
-        Ok((sum / texels.len() as f64) as f32)
-    }
-
-    fn material(&mut self, scene: &mut Scene, m: &gltf::Material) -> Result<Material> {
-        use crate::scene::TextureSlot;
-        let pbr = m.pbr_metallic_roughness();
-        let [r, g, b, a] = pbr.base_color_factor();
-        let base = Vec3::new(r, g, b);
-        let (mut metallic, mut roughness) = (pbr.metallic_factor(), pbr.roughness_factor());
-        if let Some(info) = pbr.metallic_roughness_texture() {
-            // glTF: roughness in G, metalness in B.
-            roughness *= self.mean_channel(&info.texture(), 1)?;
-            metallic *= self.mean_channel(&info.texture(), 2)?;
-        }
-        let (metallic, roughness) = (metallic.clamp(0.0, 1.0), roughness.clamp(0.0, 1.0));
-        let alpha = (roughness * roughness).max(1e-4);
-        let shininess = (2.0 / (alpha * alpha) - 2.0).clamp(1.0, 1e4);
-        let f0 = Vec3::splat(0.04).lerp(base, metallic);
-        let diffuse = base * (1.0 - metallic);
-        let mut out = Material {
-            name: m.name().map(str::to_string).unwrap_or_else(|| match m.index() {
-                Some(i) => format!("material {i}"),
-                None => "default".into(),
-            }),
-            ambient: diffuse,
-            diffuse,
-            specular: (f0 * (shininess + 8.0) / 8.0).min(Vec3::ONE),
-            shininess,
-            emission: Vec3::from(m.emissive_factor()),
-            double_sided: m.double_sided(),
-            transparency: if m.alpha_mode() == gltf::material::AlphaMode::Blend { 1.0 - a } else { 0.0 },
-            ..Material::default()
-        };
-        if let Some(info) = pbr.base_color_texture() {
-            out.textures.diffuse = Some(TextureSlot::new(self.texture(scene, &info.texture(), ColorSpace::Srgb)?));
-        }
-        if let Some(info) = m.emissive_texture() {
-            out.textures.emission = Some(TextureSlot::new(self.texture(scene, &info.texture(), ColorSpace::Srgb)?));
-        }
-        if let Some(info) = m.normal_texture() {
-            out.textures.normal = Some(TextureSlot::new(self.texture(scene, &info.texture(), ColorSpace::Linear)?));
-        }
-        Ok(out)
-    }
-
     /// The triangle meshes of one primitive (`None` for points and lines).
     fn primitive(&self, mesh: &gltf::Mesh, p: &gltf::Primitive) -> Result<Option<Mesh>> {
         use gltf::mesh::Mode;
@@ -301,6 +214,15 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
     let images = Images::decode(path, &doc, &buffers, files)?;
     let mut ctx = Ctx { path, files, buffers, images, textures: HashMap::new(), used: Default::default() };
     let mut scene = Scene::default();
+    let ignored: Vec<&str> = doc.extensions_used().filter(|e| !HONOURED_EXTENSIONS.contains(e)).collect();
+    if !ignored.is_empty() {
+        ctx.files.warnings.push(format!(
+            "{} (extensionsUsed): Lambert does not read {}; the file is loaded without {}",
+            path.display(),
+            ignored.join(", "),
+            if ignored.len() == 1 { "it" } else { "them" }
+        ));
+    }
 
     // Materials, in file order, then any textures no material slot uses.
     for m in doc.materials() {

@@ -1,5 +1,5 @@
 //! What the `gltf` crate trusts, checked before it sees a file: the GLB container's header
-//! and chunks, the `asset.version`, and every index, count, stride and length its readers
+//! and chunks, the `asset.version`, the required extensions, and every index, count, stride and length its readers
 //! use unchecked (they panic or overflow on hostile files). Each error names the file and
 //! the JSON path.
 
@@ -78,6 +78,20 @@ pub(super) fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
     let Ok(g) = gltf::Gltf::from_slice_without_validation(bytes) else { return Ok(()) };
     let root = g.document.as_json();
     let err = |field: String, what: String| Error::parse(FileLoc::field(path, field), what);
+    // Required extensions Lambert does not read: the file cannot be shown as meant.
+    let honoured = super::gltf::HONOURED_EXTENSIONS;
+    let missing: Vec<&str> =
+        root.extensions_required.iter().map(String::as_str).filter(|e| !honoured.contains(e)).collect();
+    if !missing.is_empty() {
+        return Err(err(
+            "extensionsRequired".into(),
+            format!(
+                "the file requires {}, which Lambert does not support (it reads {})",
+                missing.join(", "),
+                honoured.join(", ")
+            ),
+        ));
+    }
     // `Image::source` unwraps the URI of an image without a buffer view, and the MIME type
     // of one with a buffer view (the spec requires it there).
     for (ii, im) in root.images.iter().enumerate() {

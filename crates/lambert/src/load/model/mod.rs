@@ -9,6 +9,7 @@
 pub(crate) mod gltf;
 mod gltf_check;
 mod gltf_data;
+mod gltf_material;
 mod mtl;
 pub(crate) mod obj;
 pub(crate) mod ply;
