@@ -9,8 +9,11 @@
 pub(crate) mod gltf;
 mod gltf_check;
 mod gltf_data;
+mod gltf_material;
+mod mtl;
 pub(crate) mod obj;
 pub(crate) mod ply;
+mod ply_header;
 pub(crate) mod texture;
 
 use super::access::{Files, LoadOptions};
@@ -112,7 +115,7 @@ pub(crate) fn load_in(path: &Path, files: &mut Files) -> Result<Scene> {
     let scene = match format {
         Format::Obj => obj::parse(path, &String::from_utf8_lossy(&bytes), files)?,
         Format::Gltf => parse_gltf_guarded(path, &bytes, files)?,
-        Format::Ply | Format::PlyGz => ply::parse(path, &bytes)?,
+        Format::Ply | Format::PlyGz => ply::parse(path, &bytes, &mut files.warnings)?,
         Format::SceneFile => unreachable!("refused above"),
     };
     scene.validate()?;
