@@ -1,0 +1,60 @@
+//! Criterion benches of the texture filters (issue 10): lookups of a 1024² RGBA8 sRGB
+//! texture (noise, so no cache favours one filter) at 4,096 random positions, through every
+//! filter, with a footprint of about 4 × 1.5 texels (a minified, anisotropic pixel), and the
+//! structures' builds.
+//!
+//! - `texture/lookup/{nearest,bilinear,mip,trilinear,sat,anisotropic}`: 4,096 lookups each
+//!   (criterion reports the time per 4,096; lookups per second = 4,096 / time).
+//! - `texture/build/{mip,sat}`: the MIP pyramid and the summed-area table of the texture.
+//!
+//! Run: `cargo bench -p lambert-bench --bench texture`.
+
+use criterion::{Criterion, Throughput};
+use lambert::texture::filter::{Footprint, Source};
+use lambert::texture::mip::MipChain;
+use lambert::texture::sat::SummedAreaTable;
+use lambert::texture::{TexelData, Texels, TextureFilter, WrapMode};
+use lambert::{Rng, Vec2};
+use std::sync::Arc;
+use std::time::Duration;
+
+const SIZE: u32 = 1024;
+const LOOKUPS: usize = 4096;
+
+fn texture() -> Arc<Texels> {
+    let mut r = Rng::new(&[7, 1]);
+    let data = (0..SIZE * SIZE).map(|_| std::array::from_fn(|_| (r.next_u32() >> 24) as u8)).collect();
+    Arc::new(Texels::new(SIZE, SIZE, true, TexelData::Rgba8(data)).expect("a valid texture"))
+}
+
+fn benches(c: &mut Criterion) {
+    let t = texture();
+    let (mips, sat) = (MipChain::build(Arc::clone(&t)), SummedAreaTable::build(&t));
+    let source = Source { base: &t, wrap: (WrapMode::Repeat, WrapMode::Repeat), mips: Some(&mips), sat: Some(&sat) };
+    let mut r = Rng::new(&[7, 2]);
+    let uvs: Vec<Vec2> = (0..LOOKUPS).map(|_| Vec2::new(r.next_f32(), r.next_f32())).collect();
+    let texel = 1.0 / SIZE as f32;
+    let fp = Footprint { duvdx: Vec2::new(4.0 * texel, 0.5 * texel), duvdy: Vec2::new(-0.3 * texel, 1.5 * texel) };
+
+    let mut group = c.benchmark_group("texture/lookup");
+    group.throughput(Throughput::Elements(LOOKUPS as u64));
+    group.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+    for filter in TextureFilter::ALL.into_iter().filter(|f| *f != TextureFilter::Auto) {
+        group.bench_function(filter.name(), |b| {
+            b.iter(|| uvs.iter().fold(lambert::Vec4::ZERO, |acc, &uv| acc + source.sample(uv, fp, filter)))
+        });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("texture/build");
+    group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
+    group.bench_function("mip", |b| b.iter(|| MipChain::build(Arc::clone(&t))));
+    group.bench_function("sat", |b| b.iter(|| SummedAreaTable::build(&t)));
+    group.finish();
+}
+
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    benches(&mut c);
+    c.final_summary();
+}
