@@ -1,7 +1,7 @@
 //! Texture-coordinate generation (notes: "Mapping objects to texture"), chosen per material:
 //! (u, v) from the object-space point instead of the mesh's own coordinates.
 //!
-//! - [`Mapping::Uv`]: the mesh's per-vertex (s, t) (decals), or the shape's parameterisation.
+//! - [`MappingKind::Uv`]: the mesh's per-vertex (s, t) (decals), or the shape's parameterisation.
 //! - Planar: drop one axis and scale, (u, v) = (x/W, y/H) when z is dropped (the axes that
 //!   remain keep their order: dropping x gives (y, z), dropping y gives (x, z)).
 //! - Cylindrical: cylinder coordinates (r, θ, h) about the axis, (u, v) = (θ/2π, h/H).

@@ -1,4 +1,4 @@
-//! Wrap modes (notes: "Wrapping: behavior of texture coordinates outside of range [0,1] is
+//! Wrap modes (notes: "Wrapping: behavior of texture coordinates outside of range \[0,1\] is
 //! determined by texture wrap options"): which texel an index outside the image stands
 //! for. Applied to integer texel indices, so bilinear taps and filter footprints that
 //! straddle an edge wrap texel by texel.
