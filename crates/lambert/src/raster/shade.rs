@@ -228,11 +228,11 @@ impl<'a> ShadeContext<'a> {
     /// The normal `n` after the material's bump and normal maps, with the triangle's world
     /// tangents (see [`crate::shading::textured`]).
     #[inline]
-    fn perturbed(&self, f: &Fragment, n: Vec3) -> Vec3 {
+    fn perturbed(&self, f: &Fragment, n: Vec3, at: &TexPoint) -> Vec3 {
         let p = f.idx.map(|k| f.draw.attr[k].world);
         let uv = self.corner_uvs(f);
         let (dpdu, dpdv) = crate::geometry::mesh::uv_tangents(p[1] - p[0], p[2] - p[0], uv[1] - uv[0], uv[2] - uv[0]);
-        self.texturing.normal(f.draw.material, n, dpdu, dpdv, &self.tex_point(f))
+        self.texturing.normal(f.draw.material, n, dpdu, dpdv, at)
     }
 
     /// The colour and shading normal of a fragment, by the draw's shading mode.
@@ -266,17 +266,18 @@ impl<'a> ShadeContext<'a> {
                 if flip {
                     n = -n;
                 }
-                if Texturing::perturbs(draw.material) {
-                    n = self.perturbed(f, n);
+                // The texture position, once for the normal maps and the colour lookups.
+                let at = Texturing::reads(draw.material).then(|| self.tex_point(f));
+                if let (Some(at), true) = (&at, Texturing::perturbs(draw.material)) {
+                    n = self.perturbed(f, n, at);
                 }
                 let vc = match draw.mesh.colors.as_deref() {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
                     None => Vec3::ONE,
                 };
-                let sm = if Texturing::reads(draw.material) {
-                    self.texturing.surface(draw.material, vc, &self.tex_point(f))
-                } else {
-                    SurfaceMaterial::new(draw.material, vc)
+                let sm = match &at {
+                    Some(at) => self.texturing.surface(draw.material, vc, at),
+                    None => SurfaceMaterial::new(draw.material, vc),
                 };
                 let sp = SurfacePoint { position: p, normal: n, to_eye: self.viewer.to_eye(p) };
                 let mut c = illuminate(&sp, &sm, self.lights, self.specular, &NoOcclusion);

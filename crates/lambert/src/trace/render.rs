@@ -242,9 +242,11 @@ fn primary_sample<I: Integrator>(
     };
     let color = integrator.radiance(ray, &hit, ctx);
     let material = &integrator.scene().materials[hit.material as usize];
-    let n = lit_normal(integrator.scene(), &frame.texturing, frame.shading.mode, &hit, ray, &ctx.differential);
-    let (albedo, mip_level) = if Texturing::reads(material) {
-        let at = tex_point(integrator.scene(), &hit, ray, &ctx.differential);
+    // The textured normal, albedo and MIP level are only AOVs: skip their lookups without.
+    let at = (Texturing::reads(material) && !frame.film.aovs.is_empty())
+        .then(|| tex_point(integrator.scene(), &hit, ray, &ctx.differential));
+    let n = lit_normal(integrator.scene(), &frame.texturing, frame.shading.mode, &hit, ray, at.as_ref());
+    let (albedo, mip_level) = if let Some(at) = at {
         let sm = frame.texturing.surface(material, hit.vertex_color, &at);
         (sm.diffuse, frame.texturing.lod(material, &at).map_or(f32::NEG_INFINITY, |l| l.max(0.0)))
     } else {
@@ -271,7 +273,8 @@ fn primary_sample<I: Integrator>(
 }
 
 /// The shading normal at `hit` seen along `ray`, as both renderers light it
-/// ([`Hit::lit_normal`]), then perturbed by the material's bump and normal maps.
+/// ([`Hit::lit_normal`]), then perturbed by the material's bump and normal maps at `at` (the
+/// hit's texture position, `None` when the material reads no texture).
 #[inline]
 pub(crate) fn lit_normal(
     scene: &Scene,
@@ -279,14 +282,13 @@ pub(crate) fn lit_normal(
     mode: crate::shading::ShadingMode,
     hit: &Hit,
     ray: &Ray,
-    rd: &RayDifferential,
+    at: Option<&TexPoint>,
 ) -> Vec3 {
     let material = &scene.materials[hit.material as usize];
     let n = hit.lit_normal(material, mode, ray.dir);
-    if Texturing::perturbs(material) {
-        texturing.normal(material, n, hit.dpdu, hit.dpdv, &tex_point(scene, hit, ray, rd))
-    } else {
-        n
+    match at {
+        Some(at) if Texturing::perturbs(material) => texturing.normal(material, n, hit.dpdu, hit.dpdv, at),
+        _ => n,
     }
 }
 

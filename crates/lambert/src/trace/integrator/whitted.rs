@@ -247,11 +247,12 @@ impl Whitted<'_> {
     fn shade(&self, hit: &Hit, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
         let Branch { depth, weight, media, differential } = branch;
         let material = &self.scene.scene().materials[hit.material as usize];
-        let n = lit_normal(self.scene.scene(), &self.texturing, self.shading.mode, hit, ray, &differential);
-        let sm = if Texturing::reads(material) {
-            self.texturing.surface(material, hit.vertex_color, &tex_point(self.scene.scene(), hit, ray, &differential))
-        } else {
-            SurfaceMaterial::new(material, hit.vertex_color)
+        // The texture position, once for the normal maps and the colour lookups.
+        let at = Texturing::reads(material).then(|| tex_point(self.scene.scene(), hit, ray, &differential));
+        let n = lit_normal(self.scene.scene(), &self.texturing, self.shading.mode, hit, ray, at.as_ref());
+        let sm = match &at {
+            Some(at) => self.texturing.surface(material, hit.vertex_color, at),
+            None => SurfaceMaterial::new(material, hit.vertex_color),
         };
         let sp = SurfacePoint { position: hit.point, normal: n, to_eye: -ray.dir };
         let cell = Cell::new(*stats);
