@@ -23,10 +23,11 @@ mkdir -p "$LOGS"
 LOGS=$(cd "$LOGS" && pwd)
 mkdir -p "$LOGS"
 
-# Longest input per target: enough for the seeds, small enough to keep executions fast.
+# Longest input per target: enough for the seeds, small enough to keep executions fast (256
+# bytes of settings are a dozen `--set` assignments).
 max_len() {
     case $1 in
-        settings) echo 1024 ;;
+        settings) echo 256 ;;
         ply_gz) echo 4096 ;;
         gltf | glb) echo 16384 ;;
         *) echo 8192 ;;
@@ -44,11 +45,18 @@ BIN="fuzz/target/$(rustc +nightly -vV | sed -n 's/^host: //p')/release"
 mkdir -p "$LOGS/bin"
 for t in "${TARGETS[@]}"; do cp "$BIN/$t" "$LOGS/bin/$t"; done
 # Decoded images are limited to 4 Mpixel (64 MiB of float texels) instead of the default
-# 64 Mpixel: a few hundred bytes of JPEG or PNG can declare the default's 1 GiB, which is
-# allowed and correct, but libFuzzer counts the process's peak RSS across millions of inputs,
-# and one such decode per minute dominates the run. The limit's check itself is exercised
-# all the same (every larger header is refused before decoding).
-export LAMBERT_MAX_IMAGE_PIXELS=${LAMBERT_MAX_IMAGE_PIXELS:-4194304}
+# 64 Mpixel, and to 64 kpixel for the texture target: a few hundred bytes of JPEG or PNG can
+# declare the default's 1 GiB, which is allowed and correct, but libFuzzer counts the
+# process's peak RSS across millions of inputs, and such decodes (and their MIP pyramids)
+# would take most of the run's time without reaching code that smaller images do not. The
+# limit's check itself is exercised all the same (every larger header is refused before
+# decoding). LAMBERT_MAX_IMAGE_PIXELS, when set, overrides both.
+max_pixels() {
+    case $1 in
+        texture) echo "${LAMBERT_MAX_IMAGE_PIXELS:-65536}" ;;
+        *) echo "${LAMBERT_MAX_IMAGE_PIXELS:-4194304}" ;;
+    esac
+}
 # The harness writes each input to files in the temporary directory: keep them in memory.
 if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 
@@ -60,7 +68,7 @@ for t in "${TARGETS[@]}"; do
     log="$LOGS/$t.log"
     echo "==> fuzzing $t for ${SECONDS_PER_TARGET}s (log: $log)"
     start=$SECONDS
-    (cd fuzz && "$LOGS/bin/$t" -artifact_prefix="artifacts/$t/" "corpus/$t" "seeds/$t" \
+    (cd fuzz && LAMBERT_MAX_IMAGE_PIXELS=$(max_pixels "$t") "$LOGS/bin/$t" -artifact_prefix="artifacts/$t/" "corpus/$t" "seeds/$t" \
         -dict="dict/$t.dict" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
         -timeout=10 -max_len="$(max_len "$t")" ${FUZZ_RUNS:+-runs="$FUZZ_RUNS"} -print_final_stats=1) >"$log" 2>&1 || true
     elapsed=$((SECONDS - start))

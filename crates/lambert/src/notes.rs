@@ -39,7 +39,8 @@
 //! | anisotropic filtering: the summed-area table | T(x₁, y₁) − T(x₀, y₁) − T(x₁, y₀) + T(x₀, y₀), exact in integers | [`crate::texture::sat`] |
 //! | Environmental Mapping | normal → reflection vector → index into the map; the one-point caveat | [`crate::texture::environment`], `raster/shade.rs`, [`crate::shading::textured`] |
 //! | Bump Mapping | the height function's partial derivatives perturb the normal (and tangent-space normal maps) | [`crate::shading::textured`] |
+//! | Shadow Maps | a depth render from each light (orthographic for directional lights, fitted to what the view sees; perspective for spots; a cube for point lights), the point's depth compared with the map's, constant and slope-scaled bias, percentage-closer filtering; the shading code's [`crate::shading::Occluder`] | `raster/shadow/` |
 //!
-//! The notes' remaining headings — Shadow Mapping, Displacement Mapping, distributed ray
+//! The notes' remaining headings — Displacement Mapping, distributed ray
 //! tracing and Image-Based Rendering — are the subject of the issues that follow; this page
 //! grows with them.

@@ -1,7 +1,8 @@
 //! The prepared scene: a scene plus everything the renderers build from it once and reuse
 //! for every later render, camera and setting that does not change it — the ray tracer's
-//! acceleration structures, the rasterizer's tessellations and normals, the BSP tree (and,
-//! the textures' MIP pyramids and summed-area tables; later, shadow maps).
+//! acceleration structures, the rasterizer's tessellations and normals, the BSP tree and
+//! the textures' MIP pyramids and summed-area tables. Shadow maps are rendered with each
+//! frame: a directional light's map is fitted to the view.
 //!
 //! A [`Prepared`] owns its scene behind an [`Arc`], so it can be kept (in a Python object,
 //! across the frames of an animation) without borrowing anything. Each structure is built on

@@ -7,6 +7,10 @@ use crate::names::named_enum;
 named_enum! {
     /// One measured quantity of a render. The name is what `lambert render --stats` prints.
     pub enum Stat: "statistic" {
+        /// Rasterizer: shadow-map depth renders.
+        ShadowMapMs = "shadow map ms",
+        /// Rasterizer: texels of the frame's shadow maps.
+        ShadowMapTexels = "shadow map texels",
         /// Rasterizer: vertex stage time.
         VertexMs = "vertex ms",
         /// Rasterizer: painter sort or BSP traversal time.

@@ -7,10 +7,11 @@
 
 use super::clip::{clip_triangle, Outcode};
 use super::setup::{is_front, pixel_bounds, signed_area2, SampleSpan, ScreenVertex, CLIPPED_FLAG};
+use super::shadow::illuminate;
 use super::vertex::{Draw, Viewer, WindowMap};
 use crate::math::Vec3;
 use crate::scene::Light;
-use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
+use crate::shading::{ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
 use rayon::prelude::*;
 
 /// Triangles per item.
@@ -113,6 +114,9 @@ pub struct TriangleContext<'a> {
     pub specular: SpecularModel,
     /// Where samples lie within a pixel.
     pub span: SampleSpan,
+    /// The frame's shadow maps, when it has them (flat shading looks them up at the
+    /// centroid).
+    pub shadows: Option<&'a super::shadow::ShadowMaps>,
 }
 
 /// Runs the triangle stage over all draws, in submission order (objects in scene order,
@@ -296,7 +300,11 @@ fn flat_color(ctx: &TriangleContext, draw: &Draw, idx: [usize; 3]) -> [Vec3; 2] 
     let to_eye = ctx.viewer.to_eye(centroid);
     let front = SurfacePoint { position: centroid, normal: n, to_eye };
     let back = SurfacePoint { normal: -n, ..front };
-    let f = illuminate(&front, &sm, ctx.lights, ctx.specular, &NoOcclusion);
-    let b = if draw.material.double_sided { illuminate(&back, &sm, ctx.lights, ctx.specular, &NoOcclusion) } else { f };
+    let f = illuminate(&front, &sm, ctx.lights, ctx.specular, ctx.shadows, || n);
+    let b = if draw.material.double_sided {
+        illuminate(&back, &sm, ctx.lights, ctx.specular, ctx.shadows, || n)
+    } else {
+        f
+    };
     [f, b]
 }

@@ -34,6 +34,7 @@ mod order;
 mod prepare;
 mod setup;
 mod shade;
+pub mod shadow;
 mod tile;
 mod vertex;
 pub(crate) mod visibility;
@@ -79,12 +80,16 @@ pub struct RasterSettings {
     /// affine texture mapping whose distortion the notes describe (key
     /// `perspective_correct`).
     pub perspective_correct: bool,
+    /// Shadow maps (keys `shadow_maps`, `shadow_map_size`, `shadow_bias`,
+    /// `shadow_slope_bias`, `shadow_pcf`).
+    pub shadows: shadow::ShadowSettings,
 }
 
 impl Default for RasterSettings {
     fn default() -> Self {
         Self {
             perspective_correct: true,
+            shadows: shadow::ShadowSettings::default(),
             cull_backfaces: false,
             depth: DepthSettings::default(),
             visibility: Visibility::default(),
@@ -125,8 +130,21 @@ pub(crate) fn render(
         camera.clip_from_camera(vp.aspect()).as_dmat4() * camera.world_from_camera.inverse_matrix().as_dmat4();
     let viewer =
         Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
-    let vctx =
-        VertexContext { clip_from_world, window, viewer, lights: &scene.lights, specular: frame.shading.specular };
+    let shadows = settings.shadows.enabled.then(|| {
+        let maps = shadow_maps(prepared, clip_from_world.inverse(), (near, far), &settings.shadows, camera);
+        stats.set(Stat::ShadowMapTexels, maps.texels() as f64);
+        laps.lap(&mut stats, Stat::ShadowMapMs);
+        maps
+    });
+    let shadows = shadows.as_ref();
+    let vctx = VertexContext {
+        clip_from_world,
+        window,
+        viewer,
+        lights: &scene.lights,
+        specular: frame.shading.specular,
+        shadows,
+    };
 
     let draws: Vec<Draw> = scene
         .objects
@@ -177,8 +195,15 @@ pub(crate) fn render(
         SampleSpan::WHOLE_PIXEL
     };
     let grid = TileGrid::new(film_settings.width, film_settings.height);
-    let tctx =
-        bin::TriangleContext { window, grid, lights: &scene.lights, viewer, specular: frame.shading.specular, span };
+    let tctx = bin::TriangleContext {
+        window,
+        grid,
+        lights: &scene.lights,
+        viewer,
+        specular: frame.shading.specular,
+        span,
+        shadows,
+    };
     let mut log = Vec::new();
     let sequence =
         order::sequence(prepared, &settings.visibility, camera, vp.aspect(), &draws, bsp, &mut stats, &mut log)?;
@@ -202,6 +227,7 @@ pub(crate) fn render(
         near_far_perspective: (near, far, camera.projection.is_perspective()),
         texturing: frame.texturing,
         perspective_correct: settings.perspective_correct,
+        shadows,
         environment: scene.environment.map(|env| shade::EnvView {
             env,
             world_from_clip: clip_from_world.inverse().as_mat4(),
@@ -304,6 +330,39 @@ pub(crate) fn render(
     film.stats = stats;
     film.log = log;
     Ok(film)
+}
+
+/// The shadow maps of a frame: the scene's triangles as the rasterizer draws them, seen from
+/// each light, for a camera whose view volume is the clip cube through `world_from_clip`
+/// (brought in to the scene's farthest point, so a directional light's map covers only
+/// what can be on screen).
+fn shadow_maps(
+    prepared: &RasterScene,
+    world_from_clip: glam::DMat4,
+    (near, far): (f32, f32),
+    settings: &shadow::ShadowSettings,
+    camera: &crate::camera::Camera,
+) -> shadow::ShadowMaps {
+    let scene = prepared.scene();
+    let casters: Vec<shadow::Caster> = (0..scene.objects.len())
+        .map(|i| {
+            let mesh = prepared.mesh(i);
+            shadow::Caster {
+                positions: &mesh.positions,
+                indices: &mesh.indices,
+                world_from_object: scene.objects[i].world_from_object.matrix(),
+            }
+        })
+        .collect();
+    let (_, deepest) = scene_depth(scene, camera);
+    let t = if far > near { f64::from(((deepest - near) / (far - near)).clamp(0.0, 1.0)) } else { 1.0 };
+    let frustum: [Vec3; 8] = std::array::from_fn(|k| {
+        let (x, y) = (if k & 1 == 0 { -1.0 } else { 1.0 }, if k & 2 == 0 { -1.0 } else { 1.0 });
+        let n = world_from_clip.project_point3(glam::DVec3::new(x, y, -1.0));
+        let f = world_from_clip.project_point3(glam::DVec3::new(x, y, 1.0));
+        (if k & 4 == 0 { n } else { n + (f - n) * t }).as_vec3()
+    });
+    shadow::ShadowMaps::build(&scene.lights, &casters, &scene.bounds(), &frustum, settings)
 }
 
 /// The eye depths d = −z_eye (nearest, farthest) of the corners of the scene's bounding box,

@@ -21,14 +21,13 @@
 
 use super::bin::Item;
 use super::setup::CLIPPED_FLAG;
+use super::shadow::illuminate;
 use super::tile::{SampleBuffer, BACK_FLAG, EMPTY};
 use super::vertex::{Draw, Viewer};
 use super::zbuffer::{key_depth, DepthFormat};
 use crate::math::{Mat4, Vec2, Vec3};
 use crate::scene::Light;
-use crate::shading::{
-    illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint, TexPoint, Texturing,
-};
+use crate::shading::{ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint, TexPoint, Texturing};
 use crate::texture::Footprint;
 
 /// Everything shading needs.
@@ -58,6 +57,8 @@ pub struct ShadeContext<'a> {
     pub texturing: Texturing<'a>,
     /// Perspective-correct interpolation (else affine in screen space).
     pub perspective_correct: bool,
+    /// The frame's shadow maps, when it has them.
+    pub shadows: Option<&'a super::shadow::ShadowMaps>,
     /// The environment map, when the scene has one.
     pub environment: Option<EnvView>,
 }
@@ -280,7 +281,9 @@ impl<'a> ShadeContext<'a> {
                     None => SurfaceMaterial::new(draw.material, vc),
                 };
                 let sp = SurfacePoint { position: p, normal: n, to_eye: self.viewer.to_eye(p) };
-                let mut c = illuminate(&sp, &sm, self.lights, self.specular, &NoOcclusion);
+                let face =
+                    || crate::math::vector::triangle_unit_normal(vs[0].world, vs[1].world, vs[2].world).unwrap_or(n);
+                let mut c = illuminate(&sp, &sm, self.lights, self.specular, self.shadows, face);
                 if let (Some(view), true) = (&self.environment, draw.material.reflectivity > 0.0) {
                     c += self.reflection(f, view, p, n, flip) * draw.material.reflectivity;
                 }

@@ -4,11 +4,12 @@
 
 use super::edge::snap;
 use super::setup::{DrawRaster, ScreenVertex};
+use super::shadow::illuminate;
 use crate::camera::Viewport;
 use crate::geometry::Mesh;
 use crate::math::{Mat4, Vec3, Vec4};
 use crate::scene::{Light, Material};
-use crate::shading::{illuminate, NoOcclusion, ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
+use crate::shading::{ShadingMode, SpecularModel, SurfaceMaterial, SurfacePoint};
 use rayon::prelude::*;
 
 /// The clip-space to window mapping of one render.
@@ -133,6 +134,8 @@ pub struct VertexContext<'a> {
     pub lights: &'a [Light],
     /// Specular model.
     pub specular: SpecularModel,
+    /// The frame's shadow maps, when it has them (Gouraud looks them up per vertex).
+    pub shadows: Option<&'a super::shadow::ShadowMaps>,
 }
 
 /// The output of the vertex stage for one object.
@@ -194,9 +197,10 @@ pub fn gouraud_colors(ctx: &VertexContext, mesh: &Mesh, material: &Material, ver
             let to_eye = ctx.viewer.to_eye(p);
             let front = SurfacePoint { position: p, normal: verts[i].normal, to_eye };
             let back = SurfacePoint { normal: -verts[i].normal, ..front };
-            o[0] = illuminate(&front, &sm, ctx.lights, ctx.specular, &NoOcclusion);
+            let n = verts[i].normal;
+            o[0] = illuminate(&front, &sm, ctx.lights, ctx.specular, ctx.shadows, || n);
             o[1] = if material.double_sided {
-                illuminate(&back, &sm, ctx.lights, ctx.specular, &NoOcclusion)
+                illuminate(&back, &sm, ctx.lights, ctx.specular, ctx.shadows, || n)
             } else {
                 o[0]
             };

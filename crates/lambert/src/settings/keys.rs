@@ -6,6 +6,7 @@ use super::RenderSettings;
 use crate::film::Aov;
 use crate::image::tonemap::ToneMap;
 use crate::names::did_you_mean;
+use crate::raster::shadow::{MAX_PCF, MAX_SIZE as MAX_SHADOW_SIZE};
 use crate::raster::visibility::bsp::{PartitionChoice, MAX_CANDIDATES, MAX_GROWTH};
 use crate::raster::visibility::painter::PainterKey;
 use crate::raster::visibility::VisibilityKind;
@@ -50,6 +51,14 @@ impl Key {
 
 const fn int(min: i64, max: i64) -> Values {
     Values::Int { min, max }
+}
+
+fn non_negative(v: f32) -> std::result::Result<f32, String> {
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} is negative"))
+    }
 }
 
 fn to_u32(v: i64) -> u32 {
@@ -180,6 +189,56 @@ pub const KEYS: &[Key] = &[
             Ok(())
         },
         get: |s| s.raster.perspective_correct.into(),
+    },
+    Key {
+        name: "shadow_maps",
+        values: Values::Bool,
+        help: "rasterizer: shadows from a depth map per light (the ray tracer always traces shadow rays)",
+        set: |s, v| {
+            s.raster.shadows.enabled = v.bool()?;
+            Ok(())
+        },
+        get: |s| s.raster.shadows.enabled.into(),
+    },
+    Key {
+        name: "shadow_map_size",
+        values: int(16, MAX_SHADOW_SIZE as i64),
+        help: "rasterizer: texels per side of a shadow map (a point light's cube faces are half this)",
+        set: |s, v| {
+            s.raster.shadows.size = to_u32(v.int(16, MAX_SHADOW_SIZE as i64)?);
+            Ok(())
+        },
+        get: |s| s.raster.shadows.size.into(),
+    },
+    Key {
+        name: "shadow_bias",
+        values: Values::Float,
+        help: "rasterizer: constant shadow-map bias, in texels (≥ 0)",
+        set: |s, v| {
+            s.raster.shadows.bias = non_negative(v.float()?)?;
+            Ok(())
+        },
+        get: |s| s.raster.shadows.bias.into(),
+    },
+    Key {
+        name: "shadow_slope_bias",
+        values: Values::Float,
+        help: "rasterizer: shadow-map bias in texels per unit of the surface's slope to the light and texel of filter reach (≥ 0)",
+        set: |s, v| {
+            s.raster.shadows.slope_bias = non_negative(v.float()?)?;
+            Ok(())
+        },
+        get: |s| s.raster.shadows.slope_bias.into(),
+    },
+    Key {
+        name: "shadow_pcf",
+        values: int(0, MAX_PCF as i64),
+        help: "rasterizer: percentage-closer filtering, 0 for one nearest-texel comparison, n for (2n − 1)² bilinear taps",
+        set: |s, v| {
+            s.raster.shadows.pcf = to_u32(v.int(0, MAX_PCF as i64)?);
+            Ok(())
+        },
+        get: |s| s.raster.shadows.pcf.into(),
     },
     Key {
         name: "cull_backfaces",
