@@ -56,6 +56,7 @@ pub(crate) fn decode(path: &Path, bytes: &[u8]) -> Result<image::DynamicImage> {
             .with_guessed_format()
             .map_err(|e| fail(format!("cannot read texture: {e}")))
     };
+    check_png_palette(bytes).map_err(|m| fail(format!("cannot decode texture: {m}")))?;
     let (w, h) = reader()?.into_dimensions().map_err(|e| fail(format!("cannot decode texture: {e}")))?;
     crate::image::check_size(w, h).map_err(|e| fail(format!("texture of {w}×{h} texels: {e}")))?;
     let mut limits = image::Limits::default();
@@ -66,6 +67,30 @@ pub(crate) fn decode(path: &Path, bytes: &[u8]) -> Result<image::DynamicImage> {
     let mut r = reader()?;
     r.limits(limits);
     r.decode().map_err(|e| fail(format!("cannot decode texture: {e}")))
+}
+
+/// Refuses a PNG whose palette (PLTE chunk) is not 1 to 256 RGB entries, as libpng does:
+/// the png crate (0.18.1) indexes past the end of a palette whose length is not a multiple
+/// of three and panics (found by fuzzing). Other data, and PNGs whose chunks end early, are
+/// left to the decoder.
+fn check_png_palette(bytes: &[u8]) -> std::result::Result<(), String> {
+    const SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
+    let Some(mut rest) = bytes.strip_prefix(SIGNATURE) else { return Ok(()) };
+    while rest.len() >= 8 {
+        let len = u32::from_be_bytes([rest[0], rest[1], rest[2], rest[3]]) as usize;
+        let kind = &rest[4..8];
+        if kind == b"PLTE" && (len == 0 || !len.is_multiple_of(3) || len > 3 * 256) {
+            return Err(format!("PNG palette of {len} bytes (it must hold 1 to 256 RGB entries of 3 bytes)"));
+        }
+        if kind == b"IDAT" || kind == b"IEND" {
+            // The palette comes before the image data.
+            return Ok(());
+        }
+        // Length, type, data and CRC.
+        let Some(next) = rest.get(len.saturating_add(12)..) else { return Ok(()) };
+        rest = next;
+    }
+    Ok(())
 }
 
 /// The texels of a decoded image in the precision it has: 8-bit images keep their codes
@@ -112,6 +137,50 @@ pub(crate) fn texture(path: &Path, texels: std::sync::Arc<Texels>) -> Texture {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A 2 × 1 palette PNG whose PLTE chunk is `palette`.
+    fn palette_png(palette: &[u8]) -> Vec<u8> {
+        use std::io::Write;
+        let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+        let mut chunk = |kind: &[u8], data: &[u8]| {
+            out.extend((data.len() as u32).to_be_bytes());
+            let mut crc = flate2::Crc::new();
+            crc.update(kind);
+            crc.update(data);
+            out.extend(kind);
+            out.extend(data);
+            out.extend(crc.sum().to_be_bytes());
+        };
+        // 2 × 1, 8-bit indexed colour.
+        chunk(b"IHDR", &[0, 0, 0, 2, 0, 0, 0, 1, 8, 3, 0, 0, 0]);
+        chunk(b"PLTE", palette);
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::default());
+        z.write_all(&[0, 0, 1]).unwrap();
+        chunk(b"IDAT", &z.finish().unwrap());
+        chunk(b"IEND", &[]);
+        out
+    }
+
+    #[test]
+    fn palettes_that_are_not_whole_rgb_entries_are_refused_before_decoding() {
+        let good = palette_png(&[255, 0, 0, 0, 0, 255]);
+        let img = decode(Path::new("ok.png"), &good).unwrap();
+        assert_eq!(img.to_rgb8().as_raw(), &[255, 0, 0, 0, 0, 255]);
+        // The fuzzer's file: 49 bytes of palette (16 entries and one byte).
+        let bad =
+            include_bytes!("../../../../../fuzz/regressions/texture/png_palette_of_49_bytes_panics_in_the_png_crate");
+        let e = decode(Path::new("bad.png"), bad).unwrap_err().to_string();
+        assert!(e.contains("bad.png") && e.contains("palette of 49 bytes"), "{e}");
+        for len in [0, 4, 771] {
+            let mut png = good.clone();
+            // Rewrite the PLTE chunk's length field (after the signature and IHDR).
+            let at = 8 + 25;
+            assert_eq!(&png[at + 4..at + 8], b"PLTE");
+            png[at..at + 4].copy_from_slice(&(len as u32).to_be_bytes());
+            let e = decode(Path::new("p.png"), &png).unwrap_err().to_string();
+            assert!(e.contains(&format!("palette of {len} bytes")), "{e}");
+        }
+    }
 
     #[test]
     fn eight_bit_images_keep_their_codes_and_sixteen_bit_ones_become_linear_float() {
