@@ -192,15 +192,18 @@ impl Texturing<'_> {
         let mut sm = SurfaceMaterial::new(material, vertex_color);
         let slots = &material.textures;
         let base = slots.diffuse.as_ref().map(|s| self.textures.lookup(s, at, self.filter).truncate());
-        match (&slots.metallic_roughness, &material.metallic_roughness) {
-            (Some(s), Some(f)) => {
+        match &material.metallic_roughness {
+            Some(f) => {
                 // glTF: roughness in G, metalness in B; the base colour as the loader's.
-                let t = self.textures.lookup(s, at, self.filter);
+                let t = match &slots.metallic_roughness {
+                    Some(s) => self.textures.lookup(s, at, self.filter),
+                    None => crate::math::Vec4::ONE,
+                };
                 let color = f.base_color * base.unwrap_or(Vec3::ONE) * vertex_color;
                 let e = empirical_from_metallic_roughness(color, f.metallic * t.z, f.roughness * t.y);
                 (sm.ambient, sm.diffuse, sm.specular, sm.shininess) = (e.diffuse, e.diffuse, e.specular, e.shininess);
             }
-            _ => {
+            None => {
                 if let Some(c) = base {
                     sm.ambient *= c;
                     sm.diffuse *= c;

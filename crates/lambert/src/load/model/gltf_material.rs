@@ -8,9 +8,11 @@
 //!   `strength` the slot's; `doubleSided`; `alphaMode: BLEND` → transparency = 1 − alpha.
 //! - Metallic/roughness become the empirical model by
 //!   [`crate::shading::textured::empirical_from_metallic_roughness`]. With a
-//!   `metallicRoughnessTexture` the renderers convert factors × texel at every point (the
-//!   material keeps the factors in [`Material::metallic_roughness`] and the texture in its
-//!   metallic-roughness slot); the material's own diffuse, specular and shininess (what
+//!   `metallicRoughnessTexture` or a `baseColorTexture` the renderers convert factors ×
+//!   texels at every point (the material keeps the factors in
+//!   [`Material::metallic_roughness`] and the textures in its slots), so a metal's base
+//!   colour texture colours its highlights and reflections (metals have no diffuse term for
+//!   it to modulate); the material's own diffuse, specular and shininess (what
 //!   flat and Gouraud shading use) are converted from the factors times the texture's mean.
 //! - Textures: base colour and emission are sRGB-decoded, all others (normal, occlusion,
 //!   metallicRoughness) stay linear. Sampler wrap modes map to [`WrapMode`] (REPEAT → Repeat,
@@ -232,6 +234,8 @@ impl Ctx<'_> {
         if let Some(info) = pbr.metallic_roughness_texture() {
             let field = format!("{at}.pbrMetallicRoughness.metallicRoughnessTexture");
             out.textures.metallic_roughness = Some(self.info_slot(scene, &info, ColorSpace::Linear, &field)?);
+        }
+        if out.textures.diffuse.is_some() || out.textures.metallic_roughness.is_some() {
             out.metallic_roughness = Some(factors);
         }
         if let Some(info) = m.emissive_texture() {
