@@ -79,8 +79,8 @@ pub use raster::RasterSettings;
 pub use render::{render, render_view, render_with_progress};
 pub use sampling::{Rng, SamplePattern, SamplingSettings, MAX_SPP};
 pub use scene::{
-    Attenuation, Environment, EnvironmentMap, Geometry, Light, Material, MaterialId, MeshId, MetallicRoughness, Object,
-    Scene, Texture, TextureId, TextureSlot, TextureSlots, WrapMode,
+    Attenuation, Displacement, Environment, EnvironmentMap, Geometry, Light, Material, MaterialId, MeshId,
+    MetallicRoughness, Object, Scene, Texture, TextureId, TextureSlot, TextureSlots, WrapMode,
 };
 pub use settings::{InactiveMethods, Key, RenderSettings, Renderer, Value, Values, KEYS};
 pub use shading::{ShadingMode, ShadingSettings, SpecularModel};

@@ -40,7 +40,8 @@
 //! | Environmental Mapping | normal → reflection vector → index into the map; the one-point caveat | [`crate::texture::environment`], `raster/shade.rs`, [`crate::shading::textured`] |
 //! | Bump Mapping | the height function's partial derivatives perturb the normal (and tangent-space normal maps) | [`crate::shading::textured`] |
 //! | Shadow Maps | a depth render from each light (orthographic for directional lights, fitted to what the view sees; perspective for spots; a cube for point lights), the point's depth compared with the map's, constant and slope-scaled bias, percentage-closer filtering; the shading code's [`crate::shading::Occluder`] | `raster/shadow/` |
+//! | Displacement Mapping | tessellation (uniform, or edge-length-driven red-green refinement) and vertices moved along their normals by the height map, before either renderer sees the mesh | `geometry/displace.rs`, `scene/displacement.rs` |
 //!
-//! The notes' remaining headings — Displacement Mapping, distributed ray
+//! The notes' remaining headings — distributed ray
 //! tracing and Image-Based Rendering — are the subject of the issues that follow; this page
 //! grows with them.

@@ -59,8 +59,13 @@ impl Prepared {
     /// [`Scene::validate`]'s errors.
     pub fn shared(scene: Arc<Scene>) -> Result<Self> {
         scene.validate()?;
-        let origin = crate::scene::render_origin(&scene);
-        let render = if origin == crate::math::Vec3::ZERO { scene.clone() } else { Arc::new(scene.recentred(origin)) };
+        // Displacement mapping changes the geometry both renderers see (not the scene's).
+        let displaced = match crate::scene::displacement::displaced(&scene)? {
+            Some(d) => Arc::new(d),
+            None => scene.clone(),
+        };
+        let origin = crate::scene::render_origin(&displaced);
+        let render = if origin == crate::math::Vec3::ZERO { displaced } else { Arc::new(displaced.recentred(origin)) };
         let textures = SceneTextures::new(&render.textures);
         Ok(Self {
             scene,

@@ -415,3 +415,61 @@ fn environment_maps_are_the_background_and_the_mirrors_of_both_renderers() {
     eprintln!("mirror against the reference: nearest {e_near:.4}, trilinear {e_tri_trace:.4} (ray tracer), {e_tri_raster:.4} (raster)");
     assert!(e_near > 1.5 * e_tri_trace && e_near > 1.5 * e_tri_raster);
 }
+
+/// A sphere with a `key` height map (a checker of 8 × 8 cells) of `extra`, lit by a sun.
+fn relief(key: &str, extra: &str) -> Loaded {
+    let text = format!(
+        r#"
+background = [0, 0, 0]
+[[camera]]
+eye = [0, 0, 4]
+look_at = [0, 0, 0]
+fov_deg = 40
+[[material]]
+name = "relief"
+diffuse = 0.8
+mapping = "spherical"
+{key} = {{ pattern = "checker", size = 64, cells = 8 }}
+{extra}
+[[light]]
+type = "directional"
+direction = [-0.3, -0.5, -1]
+[[object]]
+material = "relief"
+shape = "sphere"
+center = [0, 0, 0]
+radius = 1
+"#
+    );
+    load(&text)
+}
+
+/// Pixels covered by an object.
+fn coverage(film: &Film) -> Vec<bool> {
+    let Some(lambert::AovImage::Id(ids)) = film.aov(Aov::ObjectId) else { panic!("ids") };
+    ids.pixels().iter().map(|&i| i != u32::MAX).collect()
+}
+
+#[test]
+fn displacement_changes_the_silhouette_and_bump_mapping_does_not() {
+    let cover = |l: &Loaded, r: Renderer| {
+        let mut s = settings(96, 96, r, &[]);
+        s.film.aovs = vec![Aov::ObjectId];
+        coverage(&render(l, &s))
+    };
+    let bumped = relief("bump_texture", "");
+    let displaced = relief("displacement_texture", "displacement_scale = 0.15\ndisplacement_levels = 2");
+    let mut smooth = bumped.clone();
+    smooth.scene.materials[0].textures.bump = None;
+    for r in [Renderer::Raster, Renderer::Raytrace] {
+        let (s, b, d) = (cover(&smooth, r), cover(&bumped, r), cover(&displaced, r));
+        let differ = |a: &[bool], b: &[bool]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+        assert_eq!(differ(&s, &b), 0, "{r:?}: bump mapping keeps the outline");
+        let moved = differ(&s, &d);
+        assert!(moved > 100, "{r:?}: displacement moves the outline ({moved} pixels)");
+    }
+    // Both renderers see the same displaced mesh: their outlines agree but for edge pixels.
+    let (a, b) = (cover(&displaced, Renderer::Raster), cover(&displaced, Renderer::Raytrace));
+    let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+    assert!(differ < 40, "raster and ray tracer outlines of the displaced sphere differ in {differ} pixels");
+}

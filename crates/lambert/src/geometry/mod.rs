@@ -1,6 +1,7 @@
 //! Geometry: triangle meshes, analytic shapes, bounding boxes.
 
 pub mod aabb;
+pub mod displace;
 pub mod mesh;
 pub mod ray;
 pub mod shape;

@@ -62,6 +62,21 @@ pub struct TextureSlots {
     /// glTF metallic-roughness (linear; roughness in green, metalness in blue), converted
     /// per texel with the material's [`Material::metallic_roughness`] factors.
     pub metallic_roughness: Option<TextureSlot>,
+    /// Height map for displacement mapping (linear, red channel): the slot's strength is the
+    /// object-space distance of one unit of height; see [`Material::displacement`].
+    pub displacement: Option<TextureSlot>,
+}
+
+/// How a displaced material's geometry is tessellated and moved (with the height map of
+/// [`TextureSlots::displacement`]; see `geometry/displace.rs`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Displacement {
+    /// The height that does not move a vertex.
+    pub midlevel: f32,
+    /// Uniform tessellation rounds (each triangle becomes 4ᵏ).
+    pub levels: u32,
+    /// Then refine until no edge is longer than this (object space).
+    pub max_edge: Option<f32>,
 }
 
 /// The glTF metallic-roughness parameters a material's empirical terms come from (see
@@ -123,6 +138,9 @@ pub struct Material {
     pub glossiness: f32,
     /// Texture slots.
     pub textures: TextureSlots,
+    /// Tessellation and midlevel of displacement mapping (used when the material has a
+    /// displacement texture).
+    pub displacement: Displacement,
     /// The glTF metallic-roughness factors this material was converted from; with a
     /// metallic-roughness texture, the renderers convert factors × texel at every point
     /// instead of using `ambient`, `diffuse`, `specular` and `shininess`. `None` (the
@@ -165,6 +183,7 @@ impl Material {
             ior: 1.5,
             glossiness: 0.0,
             textures: TextureSlots::default(),
+            displacement: Displacement::default(),
             metallic_roughness: None,
             mapping: crate::texture::Mapping::UV,
             shading: None,

@@ -7,12 +7,13 @@
 //!
 //! Loaders (`crate::load`) map every supported file format into this model.
 
+pub mod displacement;
 pub(crate) mod light;
 pub(crate) mod material;
 pub(crate) mod texture;
 
 pub use light::{Attenuation, Light};
-pub use material::{Material, MetallicRoughness, TextureId, TextureSlot, TextureSlots};
+pub use material::{Displacement, Material, MetallicRoughness, TextureId, TextureSlot, TextureSlots};
 pub use texture::{Texture, WrapMode};
 
 use crate::camera::Camera;

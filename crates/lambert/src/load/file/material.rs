@@ -17,6 +17,9 @@ use crate::texture::{Procedural, TextureFilter};
 use crate::Result;
 use std::ops::Range;
 
+/// The most uniform tessellation rounds (4⁸ = 65,536 triangles per input triangle).
+const MAX_DISPLACEMENT_LEVELS: u32 = 8;
+
 /// The name that objects without a `material` use, if the file defines it.
 pub(super) const DEFAULT_MATERIAL: &str = "default";
 
@@ -71,6 +74,22 @@ impl Builder<'_> {
                 ior: scalar("ior", m.ior, base.ior, 0.0, f32::INFINITY)?,
                 glossiness: scalar("glossiness", m.glossiness, base.glossiness, 0.0, 1.0)?,
                 textures: Default::default(),
+                displacement: crate::scene::Displacement {
+                    midlevel: scalar(
+                        "displacement_midlevel",
+                        m.displacement_midlevel,
+                        0.0,
+                        f32::NEG_INFINITY,
+                        f32::INFINITY,
+                    )?,
+                    levels: m.displacement_levels.unwrap_or(0),
+                    max_edge: match m.displacement_max_edge {
+                        None => None,
+                        Some(e) => {
+                            Some(scalar("displacement_max_edge", Some(e), 0.0, f32::MIN_POSITIVE, f32::INFINITY)?)
+                        }
+                    },
+                },
                 metallic_roughness: None,
                 mapping: crate::texture::Mapping::UV,
                 shading: m.shading,
@@ -128,6 +147,15 @@ impl Builder<'_> {
             mat.textures.emission = slot(self, "emission_texture", &m.emission_texture, true)?;
             mat.textures.normal = slot(self, "normal_texture", &m.normal_texture, false)?;
             mat.textures.bump = slot(self, "bump_texture", &m.bump_texture, false)?;
+            mat.textures.displacement = slot(self, "displacement_texture", &m.displacement_texture, false)?
+                .map(|s| TextureSlot { strength: m.displacement_scale.unwrap_or(1.0), ..s });
+            if let Some(scale) = m.displacement_scale {
+                scalar("displacement_scale", Some(scale), 1.0, f32::NEG_INFINITY, f32::INFINITY)?;
+            }
+            if mat.displacement.levels > MAX_DISPLACEMENT_LEVELS {
+                let msg = format!("{} is more than {MAX_DISPLACEMENT_LEVELS}", mat.displacement.levels);
+                return Err(ctx.error(&span, Some("displacement_levels"), &label, msg));
+            }
             let id = self.scene.add_material(mat);
             self.materials.insert(name, (id, ctx.line_of(span.start)));
         }
