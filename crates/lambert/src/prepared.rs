@@ -61,7 +61,11 @@ impl Prepared {
         scene.validate()?;
         // Displacement mapping changes the geometry both renderers see (not the scene's).
         let displaced = match crate::scene::displacement::displaced(&scene)? {
-            Some(d) => Arc::new(d),
+            Some(d) => {
+                // (A huge displacement_scale can move vertices to where nothing is finite.)
+                d.validate()?;
+                Arc::new(d)
+            }
             None => scene.clone(),
         };
         let origin = crate::scene::render_origin(&displaced);
