@@ -1,6 +1,8 @@
 //! Integration tests of the model loaders (OBJ/MTL, glTF, PLY) and automatic framing, on the
 //! third-party assets in `scenes/assets/` (see scenes/assets/README.md), on malformed files in
-//! `tests/data/bad/`, and (the sweep) on every model in `/work/shared/assets` when present.
+//! `tests/data/bad/`, and (the sweep) on every model in `../shared/assets` beside the repository, when present.
+
+mod common;
 
 use lambert::Aabb;
 use lambert::Camera;
@@ -438,22 +440,6 @@ fn bad_files_give_clear_errors() {
 
 // ---------------------------------------------------------------- sweep
 
-fn model_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    let mut entries: Vec<_> = entries.flatten().map(|e| e.path()).collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            model_files(&p, out);
-        } else {
-            let n = p.to_string_lossy().to_lowercase();
-            if [".obj", ".gltf", ".glb", ".ply", ".ply.gz"].iter().any(|e| n.ends_with(e)) {
-                out.push(p);
-            }
-        }
-    }
-}
-
 /// Every model of `../shared/assets` (beside the repository) loads and is framed. Compiled as
 /// ignored when that folder is absent (see `build.rs`).
 #[test]
@@ -462,7 +448,7 @@ fn sweep_every_shared_asset() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets");
     assert!(root.is_dir(), "{} is absent: rebuild the tests to ignore this one", root.display());
     let mut files = Vec::new();
-    model_files(&root, &mut files);
+    common::model_files(&root, &mut files);
     assert!(files.len() >= 20, "{files:?}");
     for f in files {
         let t = std::time::Instant::now();

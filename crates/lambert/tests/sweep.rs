@@ -4,24 +4,10 @@
 //! show its textures (the image without them differs). Compiled as ignored when that folder
 //! is absent (see `build.rs`).
 
-use lambert::{Film, Loaded, Prepared, RenderSettings, Renderer, Vec3};
-use std::path::{Path, PathBuf};
+mod common;
 
-fn model_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    let mut entries: Vec<_> = entries.flatten().map(|e| e.path()).collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            model_files(&p, out);
-        } else {
-            let n = p.to_string_lossy().to_lowercase();
-            if [".obj", ".gltf", ".glb", ".ply", ".ply.gz"].iter().any(|e| n.ends_with(e)) {
-                out.push(p);
-            }
-        }
-    }
-}
+use lambert::{Film, Loaded, Prepared, RenderSettings, Renderer, Vec3};
+use std::path::Path;
 
 fn render(loaded: &Loaded, renderer: Renderer) -> Film {
     let mut s = RenderSettings { renderer, ..loaded.settings.clone() };
@@ -56,7 +42,7 @@ fn every_shared_asset_renders_shaded_and_textured_in_both_renderers() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets");
     assert!(root.is_dir(), "{} is absent: rebuild the tests to ignore this one", root.display());
     let mut files = Vec::new();
-    model_files(&root, &mut files);
+    common::model_files(&root, &mut files);
     assert!(files.len() >= 20, "{files:?}");
     for f in files {
         let loaded = lambert::load(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));

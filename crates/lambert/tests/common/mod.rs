@@ -246,3 +246,20 @@ pub fn assert_bit_identical(a: &Film, b: &Film, what: &str) {
         }
     }
 }
+
+/// The model files (OBJ, glTF, GLB, PLY, PLY.gz) under `dir`, recursively, sorted.
+pub fn model_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let mut entries: Vec<_> = entries.flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            model_files(&p, out);
+        } else {
+            let n = p.to_string_lossy().to_lowercase();
+            if [".obj", ".gltf", ".glb", ".ply", ".ply.gz"].iter().any(|e| n.ends_with(e)) {
+                out.push(p);
+            }
+        }
+    }
+}
