@@ -100,6 +100,7 @@ golden!(
     shading_flat,
     shading_gouraud,
     shading_phong,
+    shadow_maps,
     showcase,
     specular_blinn,
     specular_phong,
