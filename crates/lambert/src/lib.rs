@@ -79,7 +79,7 @@ pub use raster::RasterSettings;
 pub use render::{render, render_view, render_with_progress};
 pub use sampling::{Rng, SamplePattern, SamplingSettings, MAX_SPP};
 pub use scene::{
-    Attenuation, Displacement, Environment, EnvironmentMap, Geometry, Light, Material, MaterialId, MeshId,
+    AlphaMode, Attenuation, Displacement, Environment, EnvironmentMap, Geometry, Light, Material, MaterialId, MeshId,
     MetallicRoughness, Object, Scene, Texture, TextureId, TextureSlot, TextureSlots, WrapMode,
 };
 pub use settings::{InactiveMethods, Key, RenderSettings, Renderer, Value, Values, KEYS};

@@ -72,7 +72,13 @@ pub fn render_view(
             }
             Renderer::Raytrace => {
                 let ts = scene.trace(&settings.trace, &mut stats);
-                let whitted = Whitted { scene: &ts, shading: settings.shading, settings: settings.trace, texturing };
+                let whitted = Whitted {
+                    scene: &ts,
+                    shading: settings.shading,
+                    settings: settings.trace,
+                    texturing,
+                    alpha: crate::trace::alpha::any(ts.scene()),
+                };
                 crate::trace::render::render(&ts, &frame, &whitted)
             }
         };

@@ -127,7 +127,9 @@ fn obj_textures_from_mtl_and_clear_texture_errors() {
     let m = &s.materials[0];
     assert_eq!(m.specular, Vec3::splat(0.5));
     assert_eq!(m.shininess, 64.0);
-    assert!((m.transparency - 0.25).abs() < 1e-6 && (m.ior - 1.33).abs() < 1e-6);
+    // `d 0.75` on a model that is not glass: blended coverage, nothing refracts.
+    assert_eq!((m.alpha_mode, m.opacity, m.transparency), (lambert::AlphaMode::Blend, 0.75, 0.0));
+    assert!((m.ior - 1.33).abs() < 1e-6);
     let d = m.textures.diffuse.expect("diffuse texture").texture as usize;
     let b = m.textures.bump.expect("bump texture").texture as usize;
     assert_ne!(d, b, "sRGB and linear decodes of one file are separate textures");

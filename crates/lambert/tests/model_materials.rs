@@ -230,3 +230,80 @@ fn gltf_texture_parameters_sampler_filters_and_extensions() {
     let required = r#","extensionsUsed":["KHR_texture_transform"],"extensionsRequired":["KHR_texture_transform"]"#;
     lambert::load_model(&quad_gltf(&dir, &material, &["t.png"], required)).unwrap();
 }
+
+/// A 2 × 1 RGBA PNG: `left` and `right` texels.
+fn two_rgba_texels(dir: &Path, name: &str, left: [u8; 4], right: [u8; 4]) {
+    let img = image::RgbaImage::from_raw(2, 1, [left, right].concat()).unwrap();
+    img.save(dir.join(name)).unwrap();
+}
+
+#[test]
+fn gltf_alpha_modes_mask_and_blend_in_both_renderers() {
+    let background = [0.0, 0.0, 1.0];
+    // MASK: the base colour texture's alpha (1 left, 0.2 right) against the cutoff 0.5.
+    let dir = tmp_dir("gltf-mask");
+    two_rgba_texels(&dir, "a.png", [255, 255, 255, 255], [255, 255, 255, 51]);
+    let material = r#"{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0,
+        "baseColorTexture":{"index":0}},"alphaMode":"MASK","alphaCutoff":0.5}"#;
+    quad_gltf(&dir, material, &["a.png"], "");
+    let scene = scene_file(&dir, "quad.gltf", background);
+    let loaded = lambert::load(&scene).unwrap();
+    let m = &loaded.scene.materials[0];
+    assert_eq!((m.alpha_mode, m.alpha_cutoff, m.opacity), (lambert::AlphaMode::Mask, 0.5, 1.0));
+    for (left, right) in halves_over(&dir, background) {
+        assert_close(left, Vec3::ONE, 1e-4, "the kept half");
+        assert_close(right, Vec3::from(background), 1e-4, "the cut half shows the background");
+    }
+    // A lower cutoff keeps both halves; OPAQUE ignores alpha.
+    for material in [material.replace("0.5}", "0.1}"), material.replace(r#""MASK""#, r#""OPAQUE""#)] {
+        quad_gltf(&dir, &material, &["a.png"], "");
+        for (left, right) in halves_over(&dir, background) {
+            assert_close(left, Vec3::ONE, 1e-4, &material);
+            assert_close(right, Vec3::ONE, 1e-4, &material);
+        }
+    }
+    // BLEND: coverage = baseColorFactor's alpha × the texture's: 0.5 and 0.1 over blue.
+    let material = r#"{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,0.5],"metallicFactor":0,
+        "baseColorTexture":{"index":0}},"alphaMode":"BLEND"}"#;
+    quad_gltf(&dir, material, &["a.png"], "");
+    for (left, right) in halves_over(&dir, background) {
+        assert_close(left, Vec3::new(0.5, 0.5, 1.0), 1e-3, "half covered");
+        assert_close(right, Vec3::new(0.1, 0.1, 1.0), 1e-3, "a tenth covered");
+    }
+}
+
+/// As [`halves`], in front of `background`.
+fn halves_over(dir: &Path, background: [f32; 3]) -> [(Vec3, Vec3); 2] {
+    let scene = scene_file(dir, "quad.gltf", background);
+    [Renderer::Raster, Renderer::Raytrace].map(|r| {
+        let film = render(&scene, r, 16, 12);
+        (*film.color.get(4, 6), *film.color.get(11, 6))
+    })
+}
+
+#[test]
+fn mtl_dissolve_and_map_d_blend_in_both_renderers() {
+    let background = [0.0, 0.0, 1.0];
+    let dir = tmp_dir("map-d");
+    // map_d: a grey image (no alpha), white left, black right; `d 0.5` halves it.
+    let texels: Vec<u8> = (0..8).flat_map(|i| [if i < 4 { 255 } else { 0 }; 3]).collect();
+    image::RgbImage::from_raw(8, 1, texels).unwrap().save(dir.join("d.png")).unwrap();
+    std::fs::write(dir.join("m.mtl"), "newmtl leaf\nKd 1 1 1\nKs 0 0 0\nd 0.5\nmap_d d.png\n").unwrap();
+    std::fs::write(
+        dir.join("m.obj"),
+        "mtllib m.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl leaf\n\
+         f 1/1 2/2 3/3 4/4\n",
+    )
+    .unwrap();
+    let scene = scene_file(&dir, "m.obj", background);
+    let loaded = lambert::load(&scene).unwrap();
+    let m = &loaded.scene.materials[0];
+    assert_eq!((m.alpha_mode, m.opacity, m.transparency), (lambert::AlphaMode::Blend, 0.5, 0.0));
+    assert!(m.textures.opacity.is_some());
+    for renderer in [Renderer::Raster, Renderer::Raytrace] {
+        let film = render(&scene, renderer, 16, 12);
+        let (left, right) = (*film.color.get(4, 6), *film.color.get(11, 6));
+        assert_close(left, Vec3::new(0.5, 0.5, 1.0), 1e-3, &format!("{renderer}: white map × d 0.5"));
+        assert_close(right, Vec3::from(background), 1e-3, &format!("{renderer}: black map"));
+    }
+}

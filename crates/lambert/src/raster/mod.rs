@@ -13,7 +13,8 @@
 //! What the stages share (screen vertices, per-draw raster state, sample spans) is in
 //! [`setup`], below them all, so the stages depend on each other in pipeline order only.
 //! [`prepare`] makes what a scene needs once for every frame (tessellated shapes, normals),
-//! and [`order`] the painter's and BSP drawing orders.
+//! and [`order`] the painter's and BSP drawing orders; [`passes`] the two passes over a
+//! tile's triangles (opaque and masked, then blended).
 //!
 //! Tiles are rendered in parallel (rayon); every tile sees its triangles in submission
 //! order, so the image is bit-identical for any thread count.
@@ -31,6 +32,7 @@ mod bin;
 mod clip;
 pub(crate) mod edge;
 mod order;
+mod passes;
 mod prepare;
 mod setup;
 mod shade;
@@ -52,7 +54,7 @@ use edge::FIXED_ONE;
 pub(crate) use order::{painter_report, SceneBsp};
 pub(crate) use prepare::RasterScene;
 use rayon::prelude::*;
-use setup::{SampleSpan, CLIPPED_FLAG};
+use setup::SampleSpan;
 use shade::{Sample, ShadeContext};
 use std::sync::atomic::{AtomicU64, Ordering};
 use tile::{SampleBuffer, TileRaster};
@@ -131,7 +133,8 @@ pub(crate) fn render(
     let viewer =
         Viewer { eye: camera.eye(), forward: camera.forward(), perspective: camera.projection.is_perspective() };
     let shadows = settings.shadows.enabled.then(|| {
-        let maps = shadow_maps(prepared, clip_from_world.inverse(), (near, far), &settings.shadows, camera);
+        let maps =
+            shadow_maps(prepared, clip_from_world.inverse(), (near, far), &settings.shadows, camera, &frame.texturing);
         stats.set(Stat::ShadowMapTexels, maps.texels() as f64);
         laps.lap(&mut stats, Stat::ShadowMapMs);
         maps
@@ -236,6 +239,7 @@ pub(crate) fn render(
     };
 
     let count_writes = film_settings.aovs.contains(&Aov::Overdraw);
+    let blend_items = passes::blend_order(&draws, &items, viewer);
     let done = AtomicU64::new(0);
     let total = grid.count() as u64;
 
@@ -255,8 +259,8 @@ pub(crate) fn render(
         aov_samples.chunks_mut(band).map(Some).collect()
     };
     color.par_chunks_mut(band).zip(sample_bands).enumerate().for_each_init(
-        || SampleBuffer::new(0, 0, 1, depth.format),
-        |buf, (ty, (color_band, mut sample_band))| {
+        || (SampleBuffer::new(0, 0, 1, depth.format), Vec::new()),
+        |(buf, blend_colors), (ty, (color_band, mut sample_band))| {
             for tx in 0..grid.cols {
                 let t = ty * grid.cols as usize + tx as usize;
                 let (x0, y0) = (tx * TILE, ty as u32 * TILE);
@@ -283,41 +287,11 @@ pub(crate) fn render(
                 };
                 buf.reset(w, h, spp, depth.format, depth.reversed_z, count_writes);
                 buf.origin = (x0, y0);
-                for (ii, item) in items.iter().enumerate() {
-                    let refs = &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize];
-                    if item.prims.is_empty() {
-                        // A run of one object's triangles: the common, fast case.
-                        let draw = &draws[item.draw as usize];
-                        for &r in refs {
-                            let v = if r & CLIPPED_FLAG != 0 {
-                                item.clipped[(r & !CLIPPED_FLAG) as usize].v
-                            } else {
-                                draw.mesh.indices[(item.first_tri + r) as usize].map(|k| draw.screen[k as usize])
-                            };
-                            raster.triangle(buf, v, draw.raster, ii as u32, r);
-                        }
-                    } else {
-                        for &r in refs {
-                            let (v, local) = if r & CLIPPED_FLAG != 0 {
-                                let c = &item.clipped[(r & !CLIPPED_FLAG) as usize];
-                                (c.v, c.parent)
-                            } else {
-                                (Default::default(), r)
-                            };
-                            let (d, tri) = item.source(local);
-                            let draw = &draws[d as usize];
-                            let v = if r & CLIPPED_FLAG != 0 {
-                                v
-                            } else {
-                                draw.mesh.indices[tri as usize].map(|k| draw.screen[k as usize])
-                            };
-                            raster.triangle(buf, v, draw.raster, ii as u32, r);
-                        }
-                    }
-                }
+                passes::draw_tile(&raster, buf, &draws, &items, t, &sctx);
+                let colors = passes::blend_tile(&raster, buf, (&draws, &items, &blend_items), t, &sctx, blend_colors);
                 let out =
                     Resolved { color: color_band, samples: sample_band.as_deref_mut(), stride: width, x0: x0 as usize };
-                resolve(&sctx, buf, &offsets, shared, out);
+                resolve(&sctx, buf, &offsets, shared, out, colors.map(|c| &c[..]));
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress.advance(d, total);
             }
@@ -342,8 +316,16 @@ fn shadow_maps(
     (near, far): (f32, f32),
     settings: &shadow::ShadowSettings,
     camera: &crate::camera::Camera,
+    texturing: &crate::shading::Texturing,
 ) -> shadow::ShadowMaps {
     let scene = prepared.scene();
+    // The alpha tests of masked (and blended) materials' objects.
+    let tests: Vec<Option<CutoutTest>> = (0..scene.objects.len())
+        .map(|i| {
+            let material = &scene.materials[scene.objects[i].material as usize];
+            material.uses_alpha().then(|| cutout(prepared.mesh(i), material, texturing))
+        })
+        .collect();
     let casters: Vec<shadow::Caster> = (0..scene.objects.len())
         .map(|i| {
             let mesh = prepared.mesh(i);
@@ -351,6 +333,7 @@ fn shadow_maps(
                 positions: &mesh.positions,
                 indices: &mesh.indices,
                 world_from_object: scene.objects[i].world_from_object.matrix(),
+                cutout: tests[i].as_deref(),
             }
         })
         .collect();
@@ -363,6 +346,37 @@ fn shadow_maps(
         (if k & 4 == 0 { n } else { n + (f - n) * t }).as_vec3()
     });
     shadow::ShadowMaps::build(&scene.lights, &casters, &scene.bounds(), &frustum, settings)
+}
+
+/// A shadow caster's alpha test (see [`cutout`]).
+type CutoutTest<'a> = Box<dyn Fn(u32, Vec3) -> bool + Sync + 'a>;
+
+/// The coverage a shadow map sees of `material` on `mesh`: whether triangle `tri` is there at
+/// barycentrics `b`, by the alpha test of a masked material, or α ≥ 1/2 for a blended one
+/// (a map holds one depth per texel, so it cannot let part of the light through, as the ray
+/// tracer's shadow rays do); the texture's finest level (a light has no pixel footprint).
+fn cutout<'a>(
+    mesh: &'a crate::geometry::Mesh,
+    material: &'a crate::scene::Material,
+    texturing: &'a crate::shading::Texturing<'a>,
+) -> CutoutTest<'a> {
+    Box::new(move |tri, b| {
+        let Some(idx) = mesh.indices.get(tri as usize) else { return true };
+        let idx = idx.map(|k| k as usize);
+        let at = crate::shading::Texturing::reads(material).then(|| {
+            let uv = if material.mapping.generates() {
+                let p = mesh.positions[idx[0]] * b.x + mesh.positions[idx[1]] * b.y + mesh.positions[idx[2]] * b.z;
+                material.mapping.at(p, Vec3::ZERO, Vec3::ZERO).0
+            } else {
+                match mesh.uvs.as_deref() {
+                    Some(uvs) => uvs[idx[0]] * b.x + uvs[idx[1]] * b.y + uvs[idx[2]] * b.z,
+                    None => crate::math::Vec2::new(b.y, b.z),
+                }
+            };
+            crate::shading::TexPoint { uv, footprint: Default::default() }
+        });
+        crate::shading::Texturing::present(material, texturing.alpha(material, at.as_ref()), Some(0.5))
+    })
 }
 
 /// The eye depths d = −z_eye (nearest, farthest) of the corners of the scene's bounding box,
@@ -393,8 +407,21 @@ struct Resolved<'a> {
 }
 
 /// Shades every sample of a tile and averages each pixel's samples into the film: the
-/// colour, and the per-pixel AOV values when AOVs are wanted.
-fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared: bool, out: Resolved) {
+/// colour, and the per-pixel AOV values when AOVs are wanted. `colors`, when given, are the
+/// samples' colours already (with blended surfaces composited); the AOVs are always those of
+/// the samples' own (opaque or masked) surfaces.
+fn resolve(
+    ctx: &ShadeContext,
+    buf: &SampleBuffer,
+    offsets: &[[i32; 2]],
+    shared: bool,
+    out: Resolved,
+    colors: Option<&[Vec3]>,
+) {
+    let color_of = |i: usize| match colors {
+        Some(c) => c[i],
+        None => ctx.shade_color(buf, i),
+    };
     let spp = buf.spp as usize;
     let (tw, th) = (buf.width as usize, buf.height as usize);
     let inv = 1.0 / spp as f32;
@@ -404,9 +431,9 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
             for (x, c) in row.iter_mut().enumerate() {
                 let pix = y * tw + x;
                 *c = if spp == 1 {
-                    ctx.shade_color(buf, pix)
+                    color_of(pix)
                 } else {
-                    (0..spp).fold(Vec3::ZERO, |acc, s| acc + ctx.shade_color(buf, pix * spp + s)) * inv
+                    (0..spp).fold(Vec3::ZERO, |acc, s| acc + color_of(pix * spp + s)) * inv
                 };
             }
         }
@@ -428,7 +455,10 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
             let (mut c, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
             let mut overdraw = 0.0;
             for s in 0..spp {
-                let smp = ctx.shade(buf, pix * spp + s);
+                let mut smp = ctx.shade(buf, pix * spp + s);
+                if let Some(colors) = colors {
+                    smp.color = colors[pix * spp + s];
+                }
                 overdraw += smp.overdraw;
                 c += smp.color;
                 nw += smp.n_world;

@@ -170,11 +170,16 @@ impl<'a> ShadeContext<'a> {
     /// Finds the triangle and the eye-space barycentrics of a covered sample.
     #[inline]
     fn locate(&self, buf: &SampleBuffer, i: usize) -> Fragment<'a> {
-        let item = &self.items[buf.item[i] as usize];
-        let r = buf.tri[i];
+        self.fragment(buf.item[i], buf.tri[i], buf.l1[i], buf.l2[i])
+    }
+
+    /// The fragment of triangle `r` (a reference with [`BACK_FLAG`] when back-facing) of item
+    /// `item` at screen-space barycentrics λ₁, λ₂ of its second and third vertices.
+    #[inline]
+    fn fragment(&self, item: u32, r: u32, l1: f32, l2: f32) -> Fragment<'a> {
+        let item = &self.items[item as usize];
         let back = r & BACK_FLAG != 0;
         let r = r & !BACK_FLAG;
-        let (l1, l2) = (buf.l1[i], buf.l2[i]);
         let lambda = Vec3::new(1.0 - l1 - l2, l1, l2);
         let corner = |v: &super::setup::ScreenVertex| {
             Vec3::new(v.fx, v.fy, if self.perspective_correct { v.inv_w } else { 1.0 })
@@ -340,6 +345,26 @@ impl<'a> ShadeContext<'a> {
             view.direction(x, y + 0.5) - view.direction(x, y - 0.5),
         );
         self.texturing.environment(&view.env, d, dx, dy)
+    }
+
+    /// The coverage α of the fragment of triangle `r` of item `item` at λ₁, λ₂ (for the
+    /// alpha test of masked materials).
+    #[inline]
+    pub fn alpha_at(&self, item: u32, r: u32, l1: f32, l2: f32) -> f32 {
+        let f = self.fragment(item, r, l1, l2);
+        let material = f.draw.material;
+        let at = Texturing::reads(material).then(|| self.tex_point(&f));
+        self.texturing.alpha(material, at.as_ref())
+    }
+
+    /// The colour and coverage α of a blended fragment of triangle `r` of item `item` at λ₁,
+    /// λ₂.
+    #[inline]
+    pub fn blended(&self, item: u32, r: u32, l1: f32, l2: f32) -> (Vec3, f32) {
+        let f = self.fragment(item, r, l1, l2);
+        let material = f.draw.material;
+        let at = Texturing::reads(material).then(|| self.tex_point(&f));
+        (self.color(&f).0, self.texturing.alpha(material, at.as_ref()).clamp(0.0, 1.0))
     }
 
     /// The colour of sample `i` of `buf`.

@@ -118,24 +118,106 @@ pub struct TileRaster<'a> {
     pub count_writes: bool,
 }
 
+/// A triangle set up for scan conversion in one tile: its edge equations, depth plane and
+/// the tile's pixels its samples may cover.
+struct Setup {
+    e: [EdgeFunction; 3],
+    /// The top-left rule's biases of the edges.
+    bias: [i64; 3],
+    /// 1 / (twice the area), for the barycentrics.
+    inv_area: f32,
+    /// The depth plane z = z0 + a_z (x − zx0) + b_z (y − zy0).
+    a_z: f32,
+    b_z: f32,
+    zx0: f32,
+    zy0: f32,
+    z0: f32,
+    /// Vertices 1 and 2 were swapped to orient the triangle.
+    swapped: bool,
+    /// The triangle is back-facing.
+    back: bool,
+    /// Pixels px0..=px1 × py0..=py1 (image coordinates).
+    px: [i32; 2],
+    py: [i32; 2],
+}
+
 impl TileRaster<'_> {
     /// Rasterizes one triangle into `buf`. `reference` identifies it (item-local index,
     /// possibly with [`CLIPPED_FLAG`]).
     #[inline]
     pub fn triangle(&self, buf: &mut SampleBuffer, v: [ScreenVertex; 3], draw: DrawRaster, item: u32, reference: u32) {
-        let front_ccw = draw.front_ccw;
+        self.triangle_where(buf, v, draw, item, reference, |_, _| true);
+    }
+
+    /// As [`TileRaster::triangle`], writing only the samples for which `keep(λ₁, λ₂)` holds
+    /// (the screen-space barycentrics of the triangle's second and third vertices, as the
+    /// buffer stores them): the alpha test of masked materials. `keep` is asked only for
+    /// samples that pass the depth test.
+    #[inline]
+    pub fn triangle_where(
+        &self,
+        buf: &mut SampleBuffer,
+        v: [ScreenVertex; 3],
+        draw: DrawRaster,
+        item: u32,
+        reference: u32,
+        keep: impl Fn(f32, f32) -> bool,
+    ) {
         debug_assert!(reference & BACK_FLAG == 0 && (reference & !CLIPPED_FLAG) < CLIPPED_FLAG);
+        let Some(s) = self.setup(buf, v, draw) else { return };
+        let tri_ref = reference | if s.back { BACK_FLAG } else { 0 };
+        let (depth_test, count) = (self.depth_test, self.count_writes);
+        let (spp, tw) = (buf.spp as usize, buf.width as usize);
+        self.walk(&s, spp, tw, |i, key, l1, l2| {
+            if (!depth_test || key < buf.depth[i]) && keep(l1, l2) {
+                if count {
+                    buf.writes[i] = buf.writes[i].saturating_add(1);
+                }
+                buf.depth[i] = key;
+                buf.item[i] = item;
+                buf.tri[i] = tri_ref;
+                buf.l1[i] = l1;
+                buf.l2[i] = l2;
+            }
+        });
+    }
+
+    /// Calls `fragment(i, λ₁, λ₂, back)` for every sample `i` of `buf` the triangle covers
+    /// in front of what the buffer holds (the depth test, whatever the visibility method:
+    /// painted samples hold the depth of their last fragment), writing nothing: the blended
+    /// fragments, composited by the caller.
+    #[inline]
+    pub fn blend_triangle(
+        &self,
+        buf: &SampleBuffer,
+        v: [ScreenVertex; 3],
+        draw: DrawRaster,
+        mut fragment: impl FnMut(usize, f32, f32, bool),
+    ) {
+        let Some(s) = self.setup(buf, v, draw) else { return };
+        self.walk(&s, buf.spp as usize, buf.width as usize, |i, key, l1, l2| {
+            if key < buf.depth[i] {
+                fragment(i, l1, l2, s.back);
+            }
+        });
+    }
+
+    /// The edge equations and depth plane of a triangle, or `None` when it covers no pixel
+    /// of the tile (or has no area).
+    #[inline]
+    fn setup(&self, buf: &SampleBuffer, v: [ScreenVertex; 3], draw: DrawRaster) -> Option<Setup> {
+        let front_ccw = draw.front_ccw;
         // The pixels whose samples may lie in the bounding box, clipped to the tile.
-        let Some(b) = pixel_bounds(&v, self.span, u32::MAX >> 1, u32::MAX >> 1) else { return };
+        let b = pixel_bounds(&v, self.span, u32::MAX >> 1, u32::MAX >> 1)?;
         let (px0, py0) = (b[0].max(self.x0), b[1].max(self.y0));
         let (px1, py1) = (b[2].min(self.x0 + buf.width as i32 - 1), b[3].min(self.y0 + buf.height as i32 - 1));
         if px0 > px1 || py0 > py1 {
-            return;
+            return None;
         }
 
         let mut area = signed_area2(&v);
         if area == 0 {
-            return;
+            return None;
         }
         let back = !is_front(area, front_ccw);
         // Orient counter-clockwise in window space (interior positive); remember the swap so
@@ -150,14 +232,13 @@ impl TileRaster<'_> {
         let e0 = EdgeFunction::new(p[1], p[2]);
         let e1 = EdgeFunction::new(p[2], p[0]);
         let e2 = EdgeFunction::new(p[0], p[1]);
-        let (b0, b1, b2) = (e0.bias(), e1.bias(), e2.bias());
 
         // Depth plane z = A_z x + B_z y + C_z (per pixel), the notes' plane equation through
         // the three vertices, written relative to v0 for precision:
         // z = z0 + A_z (x − x0) + B_z (y − y0). The plane goes through the unsnapped window
         // positions (as OpenGL implementations do), while coverage uses the snapped edges;
         // for zero-area float triangles the snapped positions are used.
-        let inv_area32 = 1.0 / area as f32;
+        let inv_area = 1.0 / area as f32;
         let (dz1, dz2) = (v[1].z - v[0].z, v[2].z - v[0].z);
         let (dx1, dy1) = (v[1].fx - v[0].fx, v[1].fy - v[0].fy);
         let (dx2, dy2) = (v[2].fx - v[0].fx, v[2].fy - v[0].fy);
@@ -166,7 +247,7 @@ impl TileRaster<'_> {
             let inv = 1.0 / det;
             ((dz1 * dy2 - dz2 * dy1) * inv, (dx1 * dz2 - dx2 * dz1) * inv, v[0].fx, v[0].fy)
         } else {
-            let s = FIXED_ONE as f32 * inv_area32;
+            let s = FIXED_ONE as f32 * inv_area;
             (
                 (e1.a as f32 * dz1 + e2.a as f32 * dz2) * s,
                 (e1.b as f32 * dz1 + e2.b as f32 * dz2) * s,
@@ -187,24 +268,38 @@ impl TileRaster<'_> {
                 o
             }
         };
-        let z0 = v[0].z + offset;
-        let tri_ref = reference | if back { BACK_FLAG } else { 0 };
-        let spp = buf.spp as usize;
-        let tw = buf.width as usize;
-        let to_px = 1.0 / FIXED_ONE as f32;
+        Some(Setup {
+            bias: [e0.bias(), e1.bias(), e2.bias()],
+            e: [e0, e1, e2],
+            inv_area,
+            a_z,
+            b_z,
+            zx0,
+            zy0,
+            z0: v[0].z + offset,
+            swapped,
+            back,
+            px: [px0, px1],
+            py: [py0, py1],
+        })
+    }
 
-        let (depth_test, count) = (self.depth_test, self.count_writes);
-        let mut write = |i: usize, key: u32, l1: f32, l2: f32| {
-            if !depth_test || key < buf.depth[i] {
-                if count {
-                    buf.writes[i] = buf.writes[i].saturating_add(1);
-                }
-                buf.depth[i] = key;
-                buf.item[i] = item;
-                buf.tri[i] = tri_ref;
-                let (l1, l2) = if swapped { (l2, l1) } else { (l1, l2) };
-                buf.l1[i] = l1;
-                buf.l2[i] = l2;
+    /// Calls `f(i, key, λ₁, λ₂)` for every sample `i` the set-up triangle covers (top-left
+    /// rule on ties), with its depth key and the barycentrics of the original vertices 1 and
+    /// 2; `spp` samples per pixel, `tw` pixels per tile row.
+    #[inline(always)]
+    fn walk(&self, s: &Setup, spp: usize, tw: usize, mut f: impl FnMut(usize, u32, f32, f32)) {
+        let [e0, e1, e2] = &s.e;
+        let [b0, b1, b2] = s.bias;
+        let ([px0, px1], [py0, py1]) = (s.px, s.py);
+        let (a_z, b_z, zx0, zy0, z0, inv_area32) = (s.a_z, s.b_z, s.zx0, s.zy0, s.z0, s.inv_area);
+        let to_px = 1.0 / FIXED_ONE as f32;
+        let swapped = s.swapped;
+        let mut emit = |i: usize, key: u32, l1: f32, l2: f32| {
+            if swapped {
+                f(i, key, l2, l1)
+            } else {
+                f(i, key, l1, l2)
             }
         };
 
@@ -226,7 +321,7 @@ impl TileRaster<'_> {
                     if (w0 | w1 | w2) >= 0 {
                         let z = z_row + a_z * k as f32;
                         let key = if self.reversed { depth_key_reversed(z) } else { depth_key(self.format, z) };
-                        write(row + k, key, (w1 - b1) as f32 * inv_area32, (w2 - b2) as f32 * inv_area32);
+                        emit(row + k, key, (w1 - b1) as f32 * inv_area32, (w2 - b2) as f32 * inv_area32);
                     }
                     w0 += sa0;
                     w1 += sa1;
@@ -241,7 +336,7 @@ impl TileRaster<'_> {
                 let pix = (py - self.y0) as usize * tw + (px - self.x0) as usize;
                 let offs =
                     if self.shared_pattern { &self.offsets[..spp] } else { &self.offsets[pix * spp..pix * spp + spp] };
-                for (s, off) in offs.iter().enumerate() {
+                for (k, off) in offs.iter().enumerate() {
                     let sx = ((px as i64) << SUBPIXEL_BITS) + off[0] as i64;
                     let sy = ((py as i64) << SUBPIXEL_BITS) + off[1] as i64;
                     let w0 = e0.eval(sx, sy);
@@ -252,7 +347,7 @@ impl TileRaster<'_> {
                     }
                     let z = z0 + a_z * (sx as f32 * to_px - zx0) + b_z * (sy as f32 * to_px - zy0);
                     let key = if self.reversed { depth_key_reversed(z) } else { depth_key(self.format, z) };
-                    write(pix * spp + s, key, w1 as f32 * inv_area32, w2 as f32 * inv_area32);
+                    emit(pix * spp + k, key, w1 as f32 * inv_area32, w2 as f32 * inv_area32);
                 }
             }
         }

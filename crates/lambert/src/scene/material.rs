@@ -18,6 +18,24 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// How a surface's coverage α (its `opacity` times the alpha of its opacity or diffuse
+    /// texture) acts: glTF's `alphaMode`.
+    #[derive(Default)]
+    pub enum AlphaMode: "alpha mode" {
+        /// α is ignored: the surface covers everything it is drawn over.
+        #[default]
+        Opaque = "opaque",
+        /// Alpha testing: the surface is there where α ≥ `alpha_cutoff` and absent elsewhere
+        /// (cut-out leaves, fences), for the camera and for shadows alike.
+        Mask = "mask",
+        /// Alpha blending: the surface covers a fraction α of what is behind it
+        /// (I = α I_surface + (1 − α) I_behind, "over"); see `docs/scene-format.md` for how
+        /// each renderer orders it.
+        Blend = "blend",
+    }
+}
+
 /// Index of a texture in [`crate::scene::Scene::textures`].
 pub type TextureId = u32;
 
@@ -65,6 +83,9 @@ pub struct TextureSlots {
     /// Height map for displacement mapping (linear, red channel): the slot's strength is the
     /// object-space distance of one unit of height; see [`Material::displacement`].
     pub displacement: Option<TextureSlot>,
+    /// Coverage (MTL `map_d`, linear): the texture's alpha channel when it has one, else its
+    /// first channel (a grey mask). Without it, the diffuse texture's alpha is the coverage.
+    pub opacity: Option<TextureSlot>,
 }
 
 /// How a displaced material's geometry is tessellated and moved (with the height map of
@@ -106,6 +127,9 @@ pub struct MetallicRoughness {
 /// | `transmission` | (1, 1, 1) | filter colour of transmitted light (MTL `Tf`) |
 /// | `ior` | 1.5 | index of refraction |
 /// | `glossiness` | 0 | blur of reflections (distributed ray tracing) |
+/// | `alpha_mode` | opaque | what the coverage α does: nothing, alpha test, alpha blending |
+/// | `opacity` | 1 | coverage factor (glTF `baseColorFactor` alpha, MTL `d` on non-glass models) |
+/// | `alpha_cutoff` | 0.5 | the alpha test's threshold (`mask`) |
 /// | `metallic_roughness` | none | the glTF parameters the empirical terms came from (glTF materials only) |
 /// | `mapping` | uv | texture coordinates: the mesh's, or generated (planar, cylindrical, spherical, cube) |
 /// | `shading` | the render setting | flat, gouraud or phong for this material |
@@ -138,6 +162,12 @@ pub struct Material {
     pub glossiness: f32,
     /// Texture slots.
     pub textures: TextureSlots,
+    /// What the coverage α = `opacity` × the opacity (or diffuse) texture's alpha does.
+    pub alpha_mode: AlphaMode,
+    /// Coverage factor in [0, 1].
+    pub opacity: f32,
+    /// The alpha test's threshold in [0, 1] ([`AlphaMode::Mask`]).
+    pub alpha_cutoff: f32,
     /// Tessellation and midlevel of displacement mapping (used when the material has a
     /// displacement texture).
     pub displacement: Displacement,
@@ -183,6 +213,9 @@ impl Material {
             ior: 1.5,
             glossiness: 0.0,
             textures: TextureSlots::default(),
+            alpha_mode: AlphaMode::Opaque,
+            opacity: 1.0,
+            alpha_cutoff: 0.5,
             displacement: Displacement::default(),
             metallic_roughness: None,
             mapping: crate::texture::Mapping::UV,
@@ -191,6 +224,12 @@ impl Material {
             depth_bias_factor: 0.0,
             depth_bias_units: 0.0,
         }
+    }
+
+    /// Whether α changes what is seen (the alpha mode is not opaque).
+    #[inline]
+    pub fn uses_alpha(&self) -> bool {
+        self.alpha_mode != AlphaMode::Opaque
     }
 
     /// A plastic-like material: diffuse colour plus a white highlight.

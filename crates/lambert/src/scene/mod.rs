@@ -13,7 +13,7 @@ pub(crate) mod material;
 pub(crate) mod texture;
 
 pub use light::{Attenuation, Light};
-pub use material::{Displacement, Material, MetallicRoughness, TextureId, TextureSlot, TextureSlots};
+pub use material::{AlphaMode, Displacement, Material, MetallicRoughness, TextureId, TextureSlot, TextureSlots};
 pub use texture::{Texture, WrapMode};
 
 use crate::camera::Camera;
@@ -238,6 +238,14 @@ impl Scene {
             }
         }
         for m in &self.materials {
+            for (field, v) in [("opacity", m.opacity), ("alpha_cutoff", m.alpha_cutoff)] {
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(Error::invalid(
+                        format!("material '{}'.{field}", m.name),
+                        format!("{v} is not in [0, 1]"),
+                    ));
+                }
+            }
             for (slot, t) in [
                 ("diffuse", m.textures.diffuse),
                 ("specular", m.textures.specular),
@@ -246,6 +254,8 @@ impl Scene {
                 ("emission", m.textures.emission),
                 ("occlusion", m.textures.occlusion),
                 ("metallic_roughness", m.textures.metallic_roughness),
+                ("displacement", m.textures.displacement),
+                ("opacity", m.textures.opacity),
             ] {
                 if let Some(t) = t {
                     if t.texture as usize >= self.textures.len() {

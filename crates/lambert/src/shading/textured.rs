@@ -30,7 +30,7 @@
 
 use super::illumination::SurfaceMaterial;
 use crate::math::{Vec2, Vec3, Vec4};
-use crate::scene::{Environment, EnvironmentMap, Material, Texture, TextureSlot};
+use crate::scene::{AlphaMode, Environment, EnvironmentMap, Material, Texture, TextureSlot};
 use crate::texture::filter::Source;
 use crate::texture::mip::MipChain;
 use crate::texture::sat::SummedAreaTable;
@@ -162,6 +162,18 @@ impl SceneTextures {
         source.sample(uv, at.footprint.transformed(slot.transform.matrix2), self.filter(i, setting))
     }
 
+    /// The coverage the slot's texture gives at `at` (see [`crate::scene::TextureSlots::opacity`]): its
+    /// alpha, or its first channel when it has no alpha.
+    #[inline]
+    pub fn coverage(&self, slot: &TextureSlot, at: &TexPoint, setting: TextureFilter) -> f32 {
+        let t = self.lookup(slot, at, setting);
+        if self.entries[slot.texture as usize].texture.texels.data().has_alpha() {
+            t.w
+        } else {
+            t.x
+        }
+    }
+
     /// The notes' λ = log₂ m of the slot's texture at `at` (for the `mip_level` output).
     pub fn lod(&self, slot: &TextureSlot, at: &TexPoint) -> f32 {
         let t = &self.entries[slot.texture as usize].texture.texels;
@@ -289,6 +301,33 @@ impl Texturing<'_> {
         self.textures.lookup(&TextureSlot::new(id), &at, self.filter).truncate() * env.intensity
     }
 
+    /// The coverage α of `material` at `at`: its `opacity` times the alpha of its opacity
+    /// texture, or else of its diffuse texture ([`crate::scene::TextureSlots::opacity`]); `at` is `None`
+    /// for a material that reads no texture.
+    #[inline]
+    pub fn alpha(&self, material: &Material, at: Option<&TexPoint>) -> f32 {
+        let s = &material.textures;
+        let texel = match (at, &s.opacity, &s.diffuse) {
+            (Some(at), Some(slot), _) => self.textures.coverage(slot, at, self.filter),
+            (Some(at), None, Some(slot)) => self.textures.lookup(slot, at, self.filter).w,
+            _ => 1.0,
+        };
+        material.opacity * texel
+    }
+
+    /// Whether the surface of `material` is there at a point of coverage `alpha`, for
+    /// visibility (the camera's, a shadow ray's or a shadow map's): the alpha test of a
+    /// masked material; always for an opaque one; for a blended one, `blend_cutoff`
+    /// (`None`: never, the caller blends it instead).
+    #[inline]
+    pub fn present(material: &Material, alpha: f32, blend_cutoff: Option<f32>) -> bool {
+        match material.alpha_mode {
+            AlphaMode::Opaque => true,
+            AlphaMode::Mask => alpha >= material.alpha_cutoff,
+            AlphaMode::Blend => blend_cutoff.is_some_and(|c| alpha >= c),
+        }
+    }
+
     /// Whether `material` perturbs its normals (bump or normal map).
     #[inline]
     pub fn perturbs(material: &Material) -> bool {
@@ -305,6 +344,7 @@ impl Texturing<'_> {
             || s.emission.is_some()
             || s.occlusion.is_some()
             || s.metallic_roughness.is_some()
+            || (s.opacity.is_some() && material.uses_alpha())
             || Self::perturbs(material)
     }
 

@@ -4,7 +4,7 @@
 //! demonstration of the notes' "Minification").
 
 use super::texels::Texels;
-use crate::math::{Vec3, Vec4};
+use crate::math::Vec3;
 use crate::names::named_enum;
 
 named_enum! {
@@ -39,7 +39,8 @@ impl Procedural {
         Self { pattern, size: 256, cells: 8, colors: [Vec3::splat(0.9), Vec3::splat(0.1)] }
     }
 
-    /// The texels (linear float RGBA).
+    /// The texels (linear float RGB: no alpha channel, so an opacity slot reads the
+    /// pattern's grey).
     ///
     /// # Errors
     /// A size of 0 or past the image limits, or 0 cells.
@@ -52,7 +53,7 @@ impl Procedural {
         let cell = |x: u32| (x as u64 * self.cells as u64 / n as u64) as u32;
         let [a, b] = self.colors;
         let line = (n / self.cells / 16).max(1);
-        let texels: Vec<Vec4> = (0..n)
+        let texels: Vec<[f32; 3]> = (0..n)
             .flat_map(|y| (0..n).map(move |x| (x, y)))
             .map(|(x, y)| {
                 let c = match self.pattern {
@@ -78,10 +79,10 @@ impl Procedural {
                         Vec3::new(u, v, k)
                     }
                 };
-                c.extend(1.0)
+                c.to_array()
             })
             .collect();
-        Texels::from_linear(n, n, &texels)
+        Texels::new(n, n, false, super::texels::TexelData::Rgb32F(texels))
     }
 }
 

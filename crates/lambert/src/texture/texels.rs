@@ -62,6 +62,11 @@ impl TexelData {
         }
     }
 
+    /// Whether the storage has an alpha channel.
+    pub fn has_alpha(&self) -> bool {
+        matches!(self, TexelData::La8(_) | TexelData::Rgba8(_) | TexelData::Rgba32F(_))
+    }
+
     /// Bytes per texel of this storage.
     pub fn bytes_per_texel(&self) -> usize {
         match self {

@@ -11,6 +11,7 @@
 //! - [`integrator`]: the integrators: Whitted (shadow rays, reflection, refraction).
 
 pub(crate) mod accel;
+pub(crate) mod alpha;
 pub mod bounds;
 pub(crate) mod camera;
 pub(crate) mod hit;

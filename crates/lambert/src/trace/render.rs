@@ -55,6 +55,7 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
     let shared = sampling.pattern == SamplePattern::RotatedGrid || spp == 1;
     let shared_offsets = snapped(sample_offsets(sampling.pattern, spp, sampling.seed, 0, 0));
     let want_aovs = !film_settings.aovs.is_empty();
+    let alpha = super::alpha::any(scene.scene());
     let done = AtomicU64::new(0);
 
     // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one sample
@@ -113,14 +114,30 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                         };
                         let (x, y) = pixels[p];
                         let [px, py] = positions[k];
+                        let differential = rays.differential(px, py);
+                        let hit = if alpha {
+                            let (texturing, tmax) = (&frame.texturing, spans.tmax[k]);
+                            super::alpha::visible(
+                                scene,
+                                texturing,
+                                ray,
+                                &differential,
+                                (hit, tmax),
+                                false,
+                                &mut band_stats,
+                            )
+                        } else {
+                            hit
+                        };
                         let mut ctx = SampleContext {
                             pixel: [x as u32, y as u32],
                             sample: s as u32,
                             seed: sampling.seed,
                             stats: &mut band_stats,
-                            differential: rays.differential(px, py),
+                            differential,
                         };
-                        let smp = primary_sample(integrator, frame, &view, ray, hit, cost, &mut ctx);
+                        let primary = Primary { ray, hit, cost, tmax: spans.tmax[k] };
+                        let smp = primary_sample(integrator, scene, frame, &view, primary, &mut ctx);
                         acc[p].add(smp, s == central[p]);
                     }
                 }
@@ -224,23 +241,43 @@ struct View {
     camera_from_world: Mat4,
 }
 
-/// The primary sample of `ray` given its nearest hit (and the traversal cost of finding it).
-fn primary_sample<I: Integrator>(
-    integrator: &I,
-    frame: &Frame,
-    view: &View,
-    ray: &Ray,
+/// A primary ray, its nearest visible hit (past masked-out surfaces), the traversal cost of
+/// finding it and the ray's far end.
+struct Primary<'r> {
+    ray: &'r Ray,
     hit: Option<Hit>,
     cost: f32,
+    tmax: f32,
+}
+
+/// The primary sample of a primary ray. Its outputs other than colour describe the nearest
+/// surface that is not blended (the rasterizer's definition: blended surfaces are drawn
+/// into the colour only).
+fn primary_sample<I: Integrator>(
+    integrator: &I,
+    scene: &TraceScene,
+    frame: &Frame,
+    view: &View,
+    Primary { ray, hit, cost, tmax }: Primary,
     ctx: &mut SampleContext,
 ) -> PixelSample {
-    let Some(hit) = hit else {
-        return PixelSample {
-            traversal_cost: cost,
-            ..PixelSample::background(integrator.background(ray, &ctx.differential))
-        };
+    let background = |ctx: &SampleContext| PixelSample {
+        traversal_cost: cost,
+        ..PixelSample::background(integrator.background(ray, &ctx.differential))
     };
+    let Some(hit) = hit else { return background(ctx) };
     let color = integrator.radiance(ray, &hit, ctx);
+    let blended = integrator.scene().materials[hit.material as usize].alpha_mode == crate::scene::AlphaMode::Blend;
+    let hit = if blended && !frame.film.aovs.is_empty() {
+        let opaque =
+            super::alpha::visible(scene, &frame.texturing, ray, &ctx.differential, (Some(hit), tmax), true, ctx.stats);
+        match opaque {
+            Some(h) => h,
+            None => return PixelSample { color, ..background(ctx) },
+        }
+    } else {
+        hit
+    };
     let material = &integrator.scene().materials[hit.material as usize];
     // The textured normal, albedo and MIP level are only AOVs: skip their lookups without.
     let at = (Texturing::reads(material) && !frame.film.aovs.is_empty())

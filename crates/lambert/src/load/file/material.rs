@@ -2,7 +2,8 @@
 //! shininess) plus the ray tracer's fields and texture files.
 //!
 //! Colour textures (`diffuse_texture`, `specular_texture`, `emission_texture`) are decoded
-//! from sRGB to linear; data textures (`normal_texture`, `bump_texture`) stay as stored.
+//! from sRGB to linear; data textures (`normal_texture`, `bump_texture`, `opacity_texture`,
+//! `displacement_texture`) stay as stored.
 //! A texture is a file or a procedural pattern (`{ pattern = "checker", ... }`); the
 //! material's `texture_scale`, `texture_offset` and `texture_rotation` map (u, v) for all
 //! its textures, and `texture_filter` overrides the render's `auto` filter for them.
@@ -74,6 +75,9 @@ impl Builder<'_> {
                 ior: scalar("ior", m.ior, base.ior, 0.0, f32::INFINITY)?,
                 glossiness: scalar("glossiness", m.glossiness, base.glossiness, 0.0, 1.0)?,
                 textures: Default::default(),
+                alpha_mode: m.alpha_mode.unwrap_or_default(),
+                opacity: scalar("opacity", m.opacity, base.opacity, 0.0, 1.0)?,
+                alpha_cutoff: scalar("alpha_cutoff", m.alpha_cutoff, base.alpha_cutoff, 0.0, 1.0)?,
                 displacement: crate::scene::Displacement {
                     midlevel: scalar(
                         "displacement_midlevel",
@@ -147,6 +151,7 @@ impl Builder<'_> {
             mat.textures.emission = slot(self, "emission_texture", &m.emission_texture, true)?;
             mat.textures.normal = slot(self, "normal_texture", &m.normal_texture, false)?;
             mat.textures.bump = slot(self, "bump_texture", &m.bump_texture, false)?;
+            mat.textures.opacity = slot(self, "opacity_texture", &m.opacity_texture, false)?;
             mat.textures.displacement = slot(self, "displacement_texture", &m.displacement_texture, false)?
                 .map(|s| TextureSlot { strength: m.displacement_scale.unwrap_or(1.0), ..s });
             if let Some(scale) = m.displacement_scale {

@@ -5,7 +5,10 @@
 //!   `emissiveTexture` → the emission slot (emission = factor × texture); `normalTexture` →
 //!   the normal slot, its `scale` the slot's strength; `occlusionTexture` → the occlusion slot
 //!   (it multiplies the ambient term only, by 1 + strength · (occlusion.r − 1)), its
-//!   `strength` the slot's; `doubleSided`; `alphaMode: BLEND` → transparency = 1 − alpha.
+//!   `strength` the slot's; `doubleSided`; `alphaMode` (OPAQUE, MASK with `alphaCutoff`,
+//!   BLEND) → [`Material::alpha_mode`] and `alpha_cutoff`, the base colour's alpha
+//!   (`baseColorFactor`'s, clamped to [0, 1]) → `opacity`, times the base colour texture's
+//!   alpha at each point.
 //! - Metallic/roughness become the empirical model by
 //!   [`crate::shading::textured::empirical_from_metallic_roughness`]. With a
 //!   `metallicRoughnessTexture` or a `baseColorTexture` the renderers convert factors ×
@@ -42,7 +45,7 @@
 use super::gltf::Ctx;
 use super::texture::ColorSpace;
 use crate::math::{Affine2, Mat2, Vec2, Vec3};
-use crate::scene::{Material, MetallicRoughness, Scene, Texture, TextureId, TextureSlot, WrapMode};
+use crate::scene::{AlphaMode, Material, MetallicRoughness, Scene, Texture, TextureId, TextureSlot, WrapMode};
 use crate::shading::textured::empirical_from_metallic_roughness;
 use crate::texture::TextureFilter;
 use crate::{Error, FileLoc, Result};
@@ -142,6 +145,17 @@ impl Ctx<'_> {
         self.files.warnings.push(format!("{} ({field}): {what}", self.path.display()));
     }
 
+    /// `v` clamped to [0, 1], with a warning naming `at`.`key` when it was outside (or 1 when
+    /// not finite).
+    fn unit(&mut self, v: f32, at: &str, key: &str) -> f32 {
+        if (0.0..=1.0).contains(&v) {
+            return v;
+        }
+        let clamped = if v.is_finite() { v.clamp(0.0, 1.0) } else { 1.0 };
+        self.warn(&format!("{at}.{key}"), format!("{v} is not in [0, 1]; using {clamped}"));
+        clamped
+    }
+
     /// The slot of a textureInfo at JSON path `field`: its texture, transform and strength 1.
     fn slot(
         &mut self,
@@ -224,9 +238,17 @@ impl Ctx<'_> {
             shininess: e.shininess,
             emission,
             double_sided: m.double_sided(),
-            transparency: if m.alpha_mode() == gltf::material::AlphaMode::Blend { 1.0 - a } else { 0.0 },
+            alpha_mode: match m.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+                gltf::material::AlphaMode::Mask => AlphaMode::Mask,
+                gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+            },
             ..Material::default()
         };
+        out.opacity = self.unit(a, &at, "pbrMetallicRoughness.baseColorFactor[3]");
+        if let Some(cutoff) = m.alpha_cutoff() {
+            out.alpha_cutoff = self.unit(cutoff, &at, "alphaCutoff");
+        }
         if let Some(info) = pbr.base_color_texture() {
             let field = format!("{at}.pbrMetallicRoughness.baseColorTexture");
             out.textures.diffuse = Some(self.info_slot(scene, &info, ColorSpace::Srgb, &field)?);

@@ -4,7 +4,8 @@
 //! `Ke` (emission), `d` (transparency = 1 − d) or `Tr` (transparency), `Ni` (ior, > 0, else
 //! 1.5 with a warning), `Tf` (the transmission filter colour), `illum` (below), and the
 //! texture maps `map_Kd` (diffuse, sRGB), `map_Ks` (specular, sRGB), `map_Ke` (emission,
-//! sRGB), `map_Bump`/`map_bump`/`bump` (bump, linear) and `norm` (normal map, linear). Other
+//! sRGB), `map_Bump`/`map_bump`/`bump` (bump, linear), `norm` (normal map, linear) and
+//! `map_d` (opacity, linear: the image's alpha, or its grey when it has none). Other
 //! statements are skipped. Colours and `d`/`Tr` out of range are clamped with a warning.
 //!
 //! `illum n` selects the specification's illumination model; it is applied when the material
@@ -26,10 +27,14 @@
 //! | 10 | casts shadows onto invisible surfaces | not supported: as 1, with a warning |
 //! | other | — | as 2, with a warning (also for a negative or non-integer value) |
 //!
-//! Transparency always comes from `d`/`Tr` (the dissolve), whatever the model; a glass model
-//! (4, 6, 7, 9) whose `d`/`Tr` leave it opaque is rendered opaque, with a warning, as Blender
-//! renders it (its importer takes alpha from `d` only). `Tf` filters the transmitted light:
-//! it is the colour of the glass, not how much light passes.
+//! The dissolve (`d`/`Tr`, and `map_d`) means two things, by the model. In a glass model (4, 6,
+//! 7, 9) it is the refracted share: transparency = 1 − `d`, with `Ni` and `Tf`; a glass model
+//! whose `d`/`Tr` leave it opaque is rendered opaque, with a warning, as Blender renders it
+//! (its importer takes alpha from `d` only). In every other model it is coverage, as Blender,
+//! assimp and three.js read it: a material with `d` below 1 or a `map_d` is alpha blended
+//! ([`crate::scene::AlphaMode::Blend`]) with opacity `d` (times the map), in both renderers,
+//! and nothing refracts. `Tf` filters the transmitted light: it is the colour of the glass,
+//! not how much light passes.
 //!
 //! Texture statements are `map_xx [options] file`; the file name is the rest of the line
 //! after the options, so it may contain spaces. The options of the MTL specification:
@@ -109,6 +114,23 @@ fn apply_illum(m: &mut Material, model: u8, at: &str, warnings: &mut Vec<String>
             no_highlight(m);
         }
         _ => {} // 2, and what the parser already turned into 2
+    }
+}
+
+/// Whether illumination model `model` is one of the glass models (4, 6, 7, 9), whose
+/// dissolve is refraction.
+fn is_glass(model: u8) -> bool {
+    matches!(model, 4 | 6 | 7 | 9)
+}
+
+/// A material of a model other than glass that `d`/`Tr` or `map_d` make see-through: alpha
+/// blended, its opacity the dissolve (as Blender, assimp and three.js read it), instead of
+/// the ray tracer's refraction.
+fn see_through(m: &mut Material) {
+    if m.transparency > 0.0 || m.textures.opacity.is_some() {
+        m.alpha_mode = crate::scene::AlphaMode::Blend;
+        m.opacity = 1.0 - m.transparency;
+        m.transparency = 0.0;
     }
 }
 
@@ -304,6 +326,9 @@ impl Library<'_> {
                 if let Some((model, n)) = illum {
                     apply_illum(&mut m, model, &format!("{}:{n}", mtl.display()), warnings);
                 }
+                if !illum.is_some_and(|(model, _)| is_glass(model)) {
+                    see_through(&mut m);
+                }
                 out.push(m);
             }
         };
@@ -416,7 +441,7 @@ impl Library<'_> {
                 }
                 "d" => m.transparency = (1.0 - unit(scalar(&mut words)?, warnings)).clamp(0.0, 1.0),
                 "Tr" => m.transparency = unit(scalar(&mut words)?, warnings),
-                "map_Kd" | "map_Ks" | "map_Ke" | "map_Bump" | "map_bump" | "bump" | "norm" => {
+                "map_Kd" | "map_Ks" | "map_Ke" | "map_Bump" | "map_bump" | "bump" | "norm" | "map_d" => {
                     let space = match keyword {
                         "map_Kd" | "map_Ks" | "map_Ke" => ColorSpace::Srgb,
                         _ => ColorSpace::Linear,
@@ -427,6 +452,7 @@ impl Library<'_> {
                         "map_Ks" => m.textures.specular = slot,
                         "map_Ke" => m.textures.emission = slot,
                         "norm" => m.textures.normal = slot,
+                        "map_d" => m.textures.opacity = slot,
                         _ => m.textures.bump = slot,
                     }
                 }
@@ -474,7 +500,9 @@ mod tests {
         let (kd, ks) = (Vec3::new(0.5, 0.25, 0.0), Vec3::new(0.4, 0.2, 0.1));
         let none = &m[11];
         assert_eq!((none.diffuse, none.ambient, none.specular, none.reflectivity), (kd, kd, ks, 0.0));
-        assert_eq!((none.transparency, none.ior, none.transmission), (0.75, 1.33, Vec3::new(1.0, 0.5, 0.25)));
+        // Not glass: the dissolve is coverage (blended, opacity d), not refraction.
+        assert_eq!((none.transparency, none.ior, none.transmission), (0.0, 1.33, Vec3::new(1.0, 0.5, 0.25)));
+        assert_eq!((none.alpha_mode, none.opacity), (crate::scene::AlphaMode::Blend, 0.25));
         // 2 is what no model gives.
         assert_eq!(Material { name: "none".into(), ..m[2].clone() }, *none);
         // 0: constant colour.
@@ -488,7 +516,13 @@ mod tests {
         }
         // 3, 5, 8: mirrors weighted by Ks; 4, 6, 7, 9: glass (transparency from d) reflecting by Ks.
         for k in [3, 4, 5, 6, 7, 8, 9] {
-            assert_eq!((m[k].reflectivity, m[k].transparency, m[k].ior), (0.4, 0.75, 1.33), "illum {k}");
+            let (transparency, mode) = if is_glass(k as u8) {
+                (0.75, crate::scene::AlphaMode::Opaque)
+            } else {
+                (0.0, crate::scene::AlphaMode::Blend)
+            };
+            assert_eq!((m[k].reflectivity, m[k].transparency, m[k].ior), (0.4, transparency, 1.33), "illum {k}");
+            assert_eq!(m[k].alpha_mode, mode, "illum {k}");
             assert_eq!(m[k].specular, if k == 9 { Vec3::ZERO } else { ks }, "illum {k}");
         }
         assert_eq!(w.len(), 1, "{w:?}");

@@ -8,6 +8,11 @@
 //! minimum-depth buffer does not mind (and no crack can open between them). The result does
 //! not depend on the order of the triangles (the minimum is exact), so bands of texel rows
 //! are rendered in parallel, each with the triangles binned to it.
+//!
+//! A caster may have a cut-out test (masked materials, [`Caster::cutout`]): its triangles
+//! are drawn only at the texels where the test passes at the texel centre's point of the
+//! original triangle (perspective-correct for perspective views), so leaves and fences cast
+//! the shadows of their alpha, as the ray tracer's shadow rays see them.
 
 use super::view::{Projection, View};
 use crate::math::{Mat4, Vec3};
@@ -17,13 +22,31 @@ use rayon::prelude::*;
 const BAND: u32 = 16;
 
 /// A triangle on the map: texel-space x, y and the interpolated depth attribute (z, or 1/z
-/// for perspective views) of its corners.
+/// for perspective views) of its corners, and its cut-out record (an index into the
+/// render's [`Cut`]s, or [`NO_CUT`]).
 #[derive(Clone, Copy, Debug)]
 struct MapTriangle {
     x: [f32; 3],
     y: [f32; 3],
     a: [f32; 3],
+    cut: u32,
 }
+
+/// [`MapTriangle::cut`] of a triangle without a cut-out test.
+const NO_CUT: u32 = u32::MAX;
+
+/// Where a map triangle of a caster with a cut-out test comes from: the caster, the
+/// triangle, and the barycentrics of the map triangle's corners in it (a part of it after
+/// near-plane clipping).
+#[derive(Clone, Copy, Debug)]
+struct Cut {
+    caster: u32,
+    tri: u32,
+    corners: [Vec3; 3],
+}
+
+/// The cut-out test of a caster: whether triangle `tri` is there at barycentrics `b`.
+pub type Cutout<'a> = &'a (dyn Fn(u32, Vec3) -> bool + Sync);
 
 /// One object's triangles: its object-space positions and indices, and world from object.
 pub struct Caster<'a> {
@@ -33,6 +56,8 @@ pub struct Caster<'a> {
     pub indices: &'a [[u32; 3]],
     /// World from object.
     pub world_from_object: Mat4,
+    /// The alpha test of a masked material (`None`: every texel a triangle covers).
+    pub cutout: Option<Cutout<'a>>,
 }
 
 /// The depth map of `casters` seen through `view`: `size²` linear depths, row by row, +∞
@@ -40,23 +65,42 @@ pub struct Caster<'a> {
 pub fn render(view: &View, casters: &[Caster]) -> Vec<f32> {
     let size = view.size;
     let mut triangles = Vec::new();
-    for c in casters {
+    let mut cuts = Vec::new();
+    for (ci, c) in casters.iter().enumerate() {
         let light: Vec<Vec3> =
             c.positions.par_iter().map(|&p| view.in_light_space(c.world_from_object.transform_point3(p))).collect();
-        let parts: Vec<Vec<MapTriangle>> = c
+        const PART: usize = 8192;
+        let parts: Vec<(Vec<MapTriangle>, Vec<Cut>)> = c
             .indices
-            .par_chunks(8192)
-            .map(|chunk| {
-                let mut out = Vec::new();
-                for t in chunk {
+            .par_chunks(PART)
+            .enumerate()
+            .map(|(part, chunk)| {
+                let (mut out, mut part_cuts) = (Vec::new(), Vec::new());
+                let mut corners = Vec::new();
+                for (k, t) in chunk.iter().enumerate() {
                     if let Some(l) = t.iter().map(|&k| light.get(k as usize).copied()).collect::<Option<Vec<_>>>() {
-                        project(view, [l[0], l[1], l[2]], &mut out);
+                        let first = out.len();
+                        project(view, [l[0], l[1], l[2]], &mut out, c.cutout.is_some().then_some(&mut corners));
+                        // The cut records (indices local to the part, made global below).
+                        for (m, corners) in out[first..].iter_mut().zip(corners.drain(..)) {
+                            m.cut = part_cuts.len() as u32;
+                            part_cuts.push(Cut { caster: ci as u32, tri: (part * PART + k) as u32, corners });
+                        }
                     }
                 }
-                out
+                (out, part_cuts)
             })
             .collect();
-        triangles.extend(parts.into_iter().flatten());
+        for (mut out, part_cuts) in parts {
+            let base = cuts.len() as u32;
+            for m in &mut out {
+                if m.cut != NO_CUT {
+                    m.cut += base;
+                }
+            }
+            triangles.extend(out);
+            cuts.extend(part_cuts);
+        }
     }
     // Bin each triangle to the bands of rows it spans (counting, then filling).
     let bands = size.div_ceil(BAND) as usize;
@@ -92,19 +136,44 @@ pub fn render(view: &View, casters: &[Caster]) -> Vec<f32> {
         let y0 = b as u32 * BAND;
         let y1 = (y0 + BAND).min(size);
         for &i in &binned[start[b] as usize..start[b + 1] as usize] {
-            draw(&triangles[i as usize], rows, size, y0, y1, perspective);
+            let t = &triangles[i as usize];
+            match cuts.get(t.cut as usize) {
+                None => draw(t, rows, (size, y0, y1), perspective, |_| true),
+                Some(cut) => {
+                    let Some(test) = casters[cut.caster as usize].cutout else { continue };
+                    // The texel centre's barycentrics in the map triangle, perspective-corrected
+                    // (the attribute a is 1/z), then in the original triangle.
+                    let keep = |w: [f64; 3]| {
+                        let q = if perspective {
+                            [w[0] * t.a[0] as f64, w[1] * t.a[1] as f64, w[2] * t.a[2] as f64]
+                        } else {
+                            w
+                        };
+                        let sum = q[0] + q[1] + q[2];
+                        if sum == 0.0 || !sum.is_finite() {
+                            return false;
+                        }
+                        let b = cut.corners[0] * (q[0] / sum) as f32
+                            + cut.corners[1] * (q[1] / sum) as f32
+                            + cut.corners[2] * (q[2] / sum) as f32;
+                        test(cut.tri, b)
+                    };
+                    draw(t, rows, (size, y0, y1), perspective, keep);
+                }
+            }
         }
     });
     depth
 }
 
 /// The parts of a light-space triangle on the map (clipped at a perspective view's near
-/// plane), pushed to `out`; nothing for a triangle entirely off the map or non-finite.
-fn project(view: &View, l: [Vec3; 3], out: &mut Vec<MapTriangle>) {
+/// plane), pushed to `out`; nothing for a triangle entirely off the map or non-finite. With
+/// `corners`, each part's corners as barycentrics of the triangle are pushed there too.
+fn project(view: &View, l: [Vec3; 3], out: &mut Vec<MapTriangle>, mut corners: Option<&mut Vec<[Vec3; 3]>>) {
     if !l.iter().all(|p| p.is_finite()) {
         return;
     }
-    let mut push = |p: [Vec3; 3]| {
+    let mut push = |p: [Vec3; 3], b: [Vec3; 3]| {
         let m = p.map(|q| view.on_map(q).unwrap_or((f32::NAN, f32::NAN, f32::NAN)));
         let (x, y) = (m.map(|v| v.0), m.map(|v| v.1));
         let size = view.size as f32;
@@ -120,41 +189,56 @@ fn project(view: &View, l: [Vec3; 3], out: &mut Vec<MapTriangle>) {
             Projection::Ortho { .. } => m.map(|v| v.2),
             Projection::Perspective { .. } => m.map(|v| 1.0 / v.2),
         };
-        out.push(MapTriangle { x, y, a });
+        out.push(MapTriangle { x, y, a, cut: NO_CUT });
+        if let Some(c) = corners.as_deref_mut() {
+            c.push(b);
+        }
     };
+    const WHOLE: [Vec3; 3] = [Vec3::X, Vec3::Y, Vec3::Z];
     let Projection::Perspective { near, .. } = view.projection else {
-        push(l);
+        push(l, WHOLE);
         return;
     };
     let inside = l.map(|p| p.z >= near);
     match inside.iter().filter(|&&b| b).count() {
-        3 => push(l),
+        3 => push(l, WHOLE),
         0 => {}
         _ => {
-            // Sutherland–Hodgman against z = near: a triangle or a quad.
-            let mut poly: Vec<Vec3> = Vec::with_capacity(4);
+            // Sutherland–Hodgman against z = near: a triangle or a quad (with each corner's
+            // barycentrics).
+            let mut poly: Vec<(Vec3, Vec3)> = Vec::with_capacity(4);
             for i in 0..3 {
-                let (p, q) = (l[i], l[(i + 1) % 3]);
+                let j = (i + 1) % 3;
+                let (p, q) = (l[i], l[j]);
                 if inside[i] {
-                    poly.push(p);
+                    poly.push((p, WHOLE[i]));
                 }
-                if inside[i] != inside[(i + 1) % 3] {
+                if inside[i] != inside[j] {
                     let t = (near - p.z) / (q.z - p.z);
                     let mut c = p + (q - p) * t;
                     c.z = near;
-                    poly.push(c);
+                    poly.push((c, WHOLE[i] + (WHOLE[j] - WHOLE[i]) * t));
                 }
             }
             for k in 1..poly.len().saturating_sub(1) {
-                push([poly[0], poly[k], poly[k + 1]]);
+                let (a, b, c) = (poly[0], poly[k], poly[k + 1]);
+                push([a.0, b.0, c.0], [a.1, b.1, c.1]);
             }
         }
     }
 }
 
 /// Writes the minimum depth of triangle `t` into rows `y0..y1` of the map (`rows` holds
-/// exactly those rows).
-fn draw(t: &MapTriangle, rows: &mut [f32], size: u32, y0: u32, y1: u32, perspective: bool) {
+/// exactly those rows), at the texels where `keep` holds for the texel centre's edge values
+/// (proportional to its screen-space barycentrics), asked only where the depth is nearer.
+#[inline]
+fn draw(
+    t: &MapTriangle,
+    rows: &mut [f32],
+    (size, y0, y1): (u32, u32, u32),
+    perspective: bool,
+    keep: impl Fn([f64; 3]) -> bool,
+) {
     let [x0, x1, x2] = t.x.map(f64::from);
     let [v0, v1, v2] = t.y.map(f64::from);
     let area = (x1 - x0) * (v2 - v0) - (x2 - x0) * (v1 - v0);
@@ -189,7 +273,7 @@ fn draw(t: &MapTriangle, rows: &mut [f32], size: u32, y0: u32, y1: u32, perspect
         for texel in &mut row[ix0..=ix1] {
             if w[0] >= 0.0 && w[1] >= 0.0 && w[2] >= 0.0 {
                 let z = if perspective { (1.0 / d) as f32 } else { d as f32 };
-                if z < *texel {
+                if z < *texel && keep(w) {
                     *texel = z;
                 }
             }
@@ -226,8 +310,10 @@ mod tests {
         ];
         let indices = [[0, 1, 2], [0, 2, 3]];
         let view = ortho_down(64);
-        let d =
-            render(&view, &[Caster { positions: &positions, indices: &indices, world_from_object: Mat4::IDENTITY }]);
+        let d = render(
+            &view,
+            &[Caster { positions: &positions, indices: &indices, world_from_object: Mat4::IDENTITY, cutout: None }],
+        );
         let covered = d.iter().filter(|v| v.is_finite()).count();
         assert_eq!(covered, 32 * 32, "the square is half the map's side");
         // Light space z is the depth along −z: the plane z = 0 sits at depth 0.
@@ -245,7 +331,12 @@ mod tests {
         for order in [[&low, &high], [&high, &low]] {
             let casters: Vec<Caster> = order
                 .iter()
-                .map(|p| Caster { positions: &p[..], indices: &indices, world_from_object: Mat4::IDENTITY })
+                .map(|p| Caster {
+                    positions: &p[..],
+                    indices: &indices,
+                    world_from_object: Mat4::IDENTITY,
+                    cutout: None,
+                })
                 .collect();
             let d = render(&view, &casters);
             assert!(d.iter().all(|&v| (v + 0.5).abs() < 1e-6), "depth along −z of the plane z = 0.5 is −0.5");
@@ -258,13 +349,17 @@ mod tests {
         // everywhere, with a triangle reaching behind the light clipped, not dropped.
         let view = perspective(Vec3::ZERO, -Vec3::Z, 0.6, 32, 0, 0.01);
         let plane = [Vec3::new(-50.0, -50.0, -2.0), Vec3::new(50.0, -50.0, -2.0), Vec3::new(0.0, 50.0, -2.0)];
-        let d =
-            render(&view, &[Caster { positions: &plane, indices: &[[0, 1, 2]], world_from_object: Mat4::IDENTITY }]);
+        let d = render(
+            &view,
+            &[Caster { positions: &plane, indices: &[[0, 1, 2]], world_from_object: Mat4::IDENTITY, cutout: None }],
+        );
         let centre = d[16 * 32 + 16];
         assert!((centre - 2.0).abs() < 1e-4, "{centre}");
         let slanted = [Vec3::new(-1.0, -1.0, 1.0), Vec3::new(1.0, -1.0, 1.0), Vec3::new(0.0, 1.0, -3.0)];
-        let d =
-            render(&view, &[Caster { positions: &slanted, indices: &[[0, 1, 2]], world_from_object: Mat4::IDENTITY }]);
+        let d = render(
+            &view,
+            &[Caster { positions: &slanted, indices: &[[0, 1, 2]], world_from_object: Mat4::IDENTITY, cutout: None }],
+        );
         assert!(d.iter().any(|v| v.is_finite()), "the part in front of the light is drawn");
         assert!(d.iter().filter(|v| v.is_finite()).all(|&v| (0.01 - 1e-6..=3.0 + 1e-4).contains(&v)));
     }

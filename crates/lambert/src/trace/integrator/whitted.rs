@@ -51,9 +51,11 @@
 use super::{Integrator, SampleContext};
 use crate::geometry::Ray;
 use crate::math::Vec3;
+use crate::scene::AlphaMode;
 use crate::scene::Scene;
 use crate::shading::optics::{fresnel_dielectric, reflect, refract};
 use crate::shading::{illuminate, Occluder, ShadingSettings, SurfaceMaterial, SurfacePoint, Texturing};
+use crate::trace::alpha;
 use crate::trace::hit::{Hit, RayDifferential};
 use crate::trace::render::{lit_normal, tex_point};
 use crate::trace::scene::{TraceScene, TraceStats};
@@ -172,11 +174,16 @@ pub struct Whitted<'a> {
     pub settings: TraceSettings,
     /// The scene's textures and the filter.
     pub texturing: Texturing<'a>,
+    /// Whether any material uses its coverage ([`crate::trace::alpha::any`]): rays then
+    /// pass masked-out surfaces and blend through blended ones.
+    pub alpha: bool,
 }
 
 /// Shadow rays as the shading module's [`Occluder`].
 struct ShadowRays<'a> {
     scene: &'a TraceScene,
+    /// For the coverage of masked and blended occluders, when the scene has any.
+    alpha: Option<&'a Texturing<'a>>,
     hit: &'a Hit,
     /// Unit vector towards the viewer (the side of the surface the shading is for).
     to_viewer: Vec3,
@@ -199,13 +206,14 @@ impl Occluder for ShadowRays<'_> {
             (to_light, f32::INFINITY)
         };
         let mut stats = self.stats.get();
-        let blocked = self.scene.occluded(&Ray::new(origin, dir), 0.0, tmax, &mut stats);
+        let ray = Ray::new(origin, dir);
+        let through = match self.alpha {
+            Some(texturing) => alpha::transmittance(self.scene, texturing, &ray, tmax, &mut stats),
+            None if self.scene.occluded(&ray, 0.0, tmax, &mut stats) => 0.0,
+            None => 1.0,
+        };
         self.stats.set(stats);
-        if blocked {
-            0.0
-        } else {
-            1.0
-        }
+        through
     }
 }
 
@@ -231,7 +239,12 @@ impl Whitted<'_> {
     /// The radiance arriving along the secondary ray `ray` of `branch`.
     fn trace(&self, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
         tree.rays_left -= 1;
-        match self.scene.intersect(ray, 0.0, f32::INFINITY, stats) {
+        let mut hit = self.scene.intersect(ray, 0.0, f32::INFINITY, stats);
+        if self.alpha {
+            let rd = &branch.differential;
+            hit = alpha::visible(self.scene, &self.texturing, ray, rd, (hit, f32::INFINITY), false, stats);
+        }
+        match hit {
             Some(hit) => self.shade(&hit, ray, branch, tree, stats),
             None => self.background(ray, &branch.differential),
         }
@@ -243,8 +256,44 @@ impl Whitted<'_> {
         weight >= MIN_WEIGHT && tree.rays_left > 0
     }
 
-    /// The radiance leaving `hit` towards the origin of `ray`.
+    /// The radiance leaving `hit` towards the origin of `ray`: of its surface, composited
+    /// over what is behind it when the surface is blended.
     fn shade(&self, hit: &Hit, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
+        let material = &self.scene.scene().materials[hit.material as usize];
+        if material.alpha_mode != AlphaMode::Blend {
+            return self.shade_surface(hit, ray, branch, tree, stats);
+        }
+        let a = alpha::alpha_at(self.scene.scene(), &self.texturing, hit, ray, &branch.differential).clamp(0.0, 1.0);
+        let mut color = Vec3::ZERO;
+        if a > 0.0 {
+            color += a * self.shade_surface(hit, ray, Branch { weight: branch.weight * a, ..branch }, tree, stats);
+        }
+        // What is behind, along the same ray (its differential stays exact: the ray is the
+        // same line), as one more ray of the tree.
+        let behind = Branch { weight: branch.weight * (1.0 - a), ..branch };
+        if a < 1.0 && Self::spawn(behind.weight, tree) {
+            tree.rays_left -= 1;
+            let rd = &branch.differential;
+            let next = alpha::visible(
+                self.scene,
+                &self.texturing,
+                ray,
+                rd,
+                (alpha::beyond(self.scene, ray, hit, f32::INFINITY, stats), f32::INFINITY),
+                false,
+                stats,
+            );
+            color += (1.0 - a)
+                * match next {
+                    Some(next) => self.shade(&next, ray, behind, tree, stats),
+                    None => self.background(ray, rd),
+                };
+        }
+        color
+    }
+
+    /// The radiance leaving the surface at `hit` towards the origin of `ray`.
+    fn shade_surface(&self, hit: &Hit, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
         let Branch { depth, weight, media, differential } = branch;
         let material = &self.scene.scene().materials[hit.material as usize];
         // The texture position, once for the normal maps and the colour lookups.
@@ -261,7 +310,13 @@ impl Whitted<'_> {
             &sm,
             &self.scene.scene().lights,
             self.shading.specular,
-            &ShadowRays { scene: self.scene, hit, to_viewer: -ray.dir, stats: &cell },
+            &ShadowRays {
+                scene: self.scene,
+                alpha: self.alpha.then_some(&self.texturing),
+                hit,
+                to_viewer: -ray.dir,
+                stats: &cell,
+            },
         );
         *stats = cell.get();
         let (kr, kt) = (material.reflectivity, material.transparency);
