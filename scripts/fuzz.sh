@@ -57,6 +57,9 @@ max_pixels() {
         *) echo "${LAMBERT_MAX_IMAGE_PIXELS:-4194304}" ;;
     esac
 }
+# Displacement mapping may add 2¹⁸ triangles per scene instead of 2²⁴ (for the same reason:
+# a scene file of a few hundred bytes may ask for the default's 16 million, which is allowed;
+# the budget's check runs all the same). LAMBERT_MAX_DISPLACED_TRIANGLES, when set, overrides.
 # The harness writes each input to files in the temporary directory: keep them in memory.
 if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 
@@ -68,7 +71,7 @@ for t in "${TARGETS[@]}"; do
     log="$LOGS/$t.log"
     echo "==> fuzzing $t for ${SECONDS_PER_TARGET}s (log: $log)"
     start=$SECONDS
-    (cd fuzz && LAMBERT_MAX_IMAGE_PIXELS=$(max_pixels "$t") "$LOGS/bin/$t" -artifact_prefix="artifacts/$t/" "corpus/$t" "seeds/$t" \
+    (cd fuzz && LAMBERT_MAX_IMAGE_PIXELS=$(max_pixels "$t") LAMBERT_MAX_DISPLACED_TRIANGLES=${LAMBERT_MAX_DISPLACED_TRIANGLES:-262144} "$LOGS/bin/$t" -artifact_prefix="artifacts/$t/" "corpus/$t" "seeds/$t" \
         -dict="dict/$t.dict" -max_total_time="$SECONDS_PER_TARGET" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
         -timeout=10 -max_len="$(max_len "$t")" ${FUZZ_RUNS:+-runs="$FUZZ_RUNS"} -print_final_stats=1) >"$log" 2>&1 || true
     elapsed=$((SECONDS - start))

@@ -201,10 +201,12 @@ pub fn scene(data: &[u8]) {
 }
 
 /// The fixed model of the `texture` target: a textured quad whose material uses `tex.png`
-/// as its diffuse colour and its bump map.
+/// as its diffuse colour, its bump map and its opacity (so it is blended, and both
+/// renderers' coverage paths read the texture too).
 const TEXTURED_OBJ: &[u8] = b"mtllib tex.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n\
 vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl textured\nf 1/1 2/2 3/3 4/4\n";
-const TEXTURED_MTL: &[u8] = b"newmtl textured\nKd 1 1 1\nKs 0.5 0.5 0.5\nmap_Kd tex.png\nmap_Bump tex.png\n";
+const TEXTURED_MTL: &[u8] =
+    b"newmtl textured\nKd 1 1 1\nKs 0.5 0.5 0.5\nmap_Kd tex.png\nmap_Bump tex.png\nmap_d tex.png\n";
 
 /// A texture image: the input is `tex.png` (decoded by content, so JPEG and Radiance HDR
 /// payloads are exercised too), used by a fixed OBJ + MTL pair: decoded, and (one in

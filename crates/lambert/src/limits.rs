@@ -71,8 +71,19 @@ pub const GLTF_DATALESS_ELEMENTS: Limit = Limit {
     what: "elements of a glTF accessor whose data is not in the file",
 };
 
+/// Triangles that displacement mapping may make in one scene, over all its displaced
+/// meshes: 2²⁴ (a few hundred bytes of scene file can ask a 2-triangle quad for any number),
+/// counted before each mesh is built.
+pub const DISPLACED_TRIANGLES: Limit = Limit {
+    env: "LAMBERT_MAX_DISPLACED_TRIANGLES",
+    default: 1 << 24,
+    unit: "triangles",
+    what: "triangles displacement mapping makes in one scene",
+};
+
 /// Every limit, for documentation and listings.
-pub const ALL: [Limit; 4] = [IMAGE_PIXELS, INFLATED_MIB, GLTF_NODE_PLACEMENTS, GLTF_DATALESS_ELEMENTS];
+pub const ALL: [Limit; 5] =
+    [IMAGE_PIXELS, INFLATED_MIB, GLTF_NODE_PLACEMENTS, GLTF_DATALESS_ELEMENTS, DISPLACED_TRIANGLES];
 
 #[cfg(test)]
 mod tests {

@@ -10,20 +10,22 @@ use crate::texture::filter::bilinear;
 use crate::{Error, Result};
 use std::collections::HashMap;
 
-/// The most triangles one displaced mesh may become.
-pub const MAX_DISPLACED_TRIANGLES: usize = 1 << 24;
-
 /// `scene` with its displaced materials' geometry tessellated and moved, or `None` when no
 /// material displaces.
 ///
 /// # Errors
-/// When a tessellation would pass [`MAX_DISPLACED_TRIANGLES`], naming the material.
+/// When the tessellations would add more than [`crate::limits::DISPLACED_TRIANGLES`]
+/// triangles to the scene in all, naming the material that passes it.
 pub fn displaced(scene: &Scene) -> Result<Option<Scene>> {
     if scene.materials.iter().all(|m| m.textures.displacement.is_none()) {
         return Ok(None);
     }
     let mut out = scene.clone();
     let mut made: HashMap<(MeshId, u32), MeshId> = HashMap::new();
+    let limit = crate::limits::DISPLACED_TRIANGLES;
+    let most = usize::try_from(limit.get()).unwrap_or(usize::MAX);
+    // Triangles added by tessellation so far (a mesh's own do not count).
+    let mut grown = 0usize;
     for o in &mut out.objects {
         let m = &scene.materials[o.material as usize];
         let Some(slot) = m.textures.displacement else { continue };
@@ -38,15 +40,20 @@ pub fn displaced(scene: &Scene) -> Result<Option<Scene>> {
             Geometry::Shape(s) => s.tessellate(),
         };
         let d = m.displacement;
-        let mut mesh = tessellate(&base, d.levels, d.max_edge, MAX_DISPLACED_TRIANGLES).map_err(|n| {
+        let budget = base.indices.len().saturating_add(most.saturating_sub(grown));
+        let mut mesh = tessellate(&base, d.levels, d.max_edge, budget).map_err(|n| {
             Error::invalid(
                 format!("material '{}' displacement", m.name),
                 format!(
-                    "tessellating '{}' would make {n} triangles (at most {MAX_DISPLACED_TRIANGLES}); lower displacement_levels or raise displacement_max_edge",
-                    base.name
+                    "tessellating '{}' would add {} triangles to the scene (at most {most}); lower \
+                     displacement_levels or raise displacement_max_edge, or {}",
+                    base.name,
+                    grown.saturating_add(n.saturating_sub(base.indices.len())),
+                    limit.hint()
                 ),
             )
         })?;
+        grown += mesh.indices.len().saturating_sub(base.indices.len());
         let texture = &scene.textures[slot.texture as usize];
         let height = |p: Vec3, uv: Vec2| {
             let uv = if m.mapping.generates() { m.mapping.at(p, Vec3::ZERO, Vec3::ZERO).0 } else { uv };
@@ -145,5 +152,30 @@ mod tests {
         s.materials[0].displacement.max_edge = Some(1e-5);
         let e = displaced(&s).unwrap_err().to_string();
         assert!(e.contains("material 'default' displacement") && e.contains("displacement_max_edge"), "{e}");
+        assert!(e.contains("LAMBERT_MAX_DISPLACED_TRIANGLES"), "{e}");
+    }
+
+    #[test]
+    fn the_budget_counts_every_displaced_mesh_of_the_scene() {
+        // 40 materials, each displacing the quad 8 rounds (2 · 4⁸ = 131,072 triangles): 5.2 M
+        // in all fit; 160 (21 M) would pass 2²⁴ although each mesh alone is far below it.
+        let many = |n: usize| {
+            let mut s = scene(8, 0.1);
+            s.objects.clear();
+            for k in 0..n {
+                let m = Material { name: format!("m{k}"), ..s.materials[0].clone() };
+                s.materials.push(m);
+                s.objects.push(Object {
+                    name: format!("q{k}"),
+                    geometry: Geometry::Mesh(0),
+                    world_from_object: Transform::IDENTITY,
+                    material: k as u32 + 1,
+                });
+            }
+            s
+        };
+        assert!(displaced(&many(40)).is_ok());
+        let e = displaced(&many(160)).unwrap_err().to_string();
+        assert!(e.contains("would add") && e.contains("16777216"), "{e}");
     }
 }
