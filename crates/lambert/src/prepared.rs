@@ -68,6 +68,11 @@ impl Prepared {
             }
             None => scene.clone(),
         };
+        // Normal maps need tangent frames: MikkTSpace where the meshes have none.
+        let displaced = match crate::scene::tangents::with_tangents(&displaced) {
+            Some(t) => Arc::new(t),
+            None => displaced,
+        };
         let origin = crate::scene::render_origin(&displaced);
         let render = if origin == crate::math::Vec3::ZERO { displaced } else { Arc::new(displaced.recentred(origin)) };
         let textures = SceneTextures::new(&render.textures);

@@ -307,3 +307,45 @@ fn mtl_dissolve_and_map_d_blend_in_both_renderers() {
         assert_close(right, Vec3::from(background), 1e-3, &format!("{renderer}: black map"));
     }
 }
+
+#[test]
+fn gltf_tangents_orient_the_normal_map_in_both_renderers() {
+    // The quad's uv has u along +x, but its TANGENT says +y (w = 1): a map tilting towards
+    // the tangent tilts the normal towards +y, which ∂p/∂u alone would put along +x.
+    let dir = tmp_dir("gltf-tangents");
+    let n_t = Vec3::new(0.6, 0.0, 0.8);
+    let c = ((n_t + Vec3::ONE) * 0.5 * 255.0).round();
+    two_texels(&dir, "n.png", [c.x as u8, c.y as u8, c.z as u8], [c.x as u8, c.y as u8, c.z as u8]);
+    let material = r#"{"pbrMetallicRoughness":{"metallicFactor":0},"normalTexture":{"index":0}}"#;
+    let path = quad_gltf(&dir, material, &["n.png"], "");
+    // Append a TANGENT accessor (four times (0, 1, 0, 1)) to the buffer and the JSON.
+    let mut bin = std::fs::read(dir.join("quad.bin")).unwrap();
+    let offset = bin.len();
+    bin.extend((0..4).flat_map(|_| [0.0f32, 1.0, 0.0, 1.0]).flat_map(f32::to_le_bytes));
+    std::fs::write(dir.join("quad.bin"), &bin).unwrap();
+    let json = std::fs::read_to_string(&path).unwrap();
+    let json = json
+        .replace(r#""TEXCOORD_0":1}"#, r#""TEXCOORD_0":1,"TANGENT":3}"#)
+        .replace(&format!(r#""byteLength":{offset}}}"#), &format!(r#""byteLength":{}}}"#, bin.len()))
+        .replace(
+            r#"{"buffer":0,"byteOffset":80,"byteLength":12}"#,
+            &format!(r#"{{"buffer":0,"byteOffset":80,"byteLength":12}},{{"buffer":0,"byteOffset":{offset},"byteLength":64}}"#),
+        )
+        .replace(
+            r#"{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}"#,
+            r#"{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"},{"bufferView":3,"componentType":5126,"count":4,"type":"VEC4"}"#,
+        );
+    std::fs::write(&path, json).unwrap();
+    let loaded = lambert::load(&scene_file(&dir, "quad.gltf", [0.0; 3])).unwrap();
+    let mesh = &loaded.scene.meshes[0];
+    assert_eq!(mesh.tangents.as_deref().map(|t| t[0]), Some(lambert::Vec4::new(0.0, 1.0, 0.0, 1.0)));
+    let prepared = Prepared::new(loaded.scene).unwrap();
+    let want = Vec3::new(0.0, 0.6, 0.8);
+    for renderer in [Renderer::Raster, Renderer::Raytrace] {
+        let mut settings = RenderSettings { renderer, ..common::settings(16, 12) };
+        settings.film.aovs = vec![lambert::Aov::NormalWorld];
+        let film = lambert::render(&prepared, &settings).unwrap();
+        let got = *common::vector(&film, lambert::Aov::NormalWorld).get(8, 6);
+        assert!((got - want).length() < 0.01, "{renderer}: {got} instead of {want}");
+    }
+}

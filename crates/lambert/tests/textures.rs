@@ -473,3 +473,43 @@ fn displacement_changes_the_silhouette_and_bump_mapping_does_not() {
     let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
     assert!(differ < 40, "raster and ray tracer outlines of the displaced sphere differ in {differ} pixels");
 }
+
+#[test]
+fn normal_maps_on_meshes_use_mikktspace_tangents_along_the_uv_direction() {
+    // An OBJ quad in z = 0 whose u runs down (−y) and v to the right: MikkTSpace's tangent
+    // is −ŷ (and the bitangent n × t = +x̂ is +v: right-handed), so a map tilting towards +x
+    // in tangent space tilts the normal towards −y, in both renderers; with u running up
+    // and v still right, the frame is left-handed (w = −1) and the tilt still follows u.
+    let dir = std::env::temp_dir().join(format!("lambert-mikktspace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let n_t = Vec3::new(0.6, 0.0, 0.8);
+    let c = (n_t + Vec3::ONE) * 0.5;
+    for (uvs, want) in [
+        ("vt 1 0\nvt 1 1\nvt 0 1\nvt 0 0\n", Vec3::new(0.0, -0.6, 0.8)),
+        ("vt 0 0\nvt 0 1\nvt 1 1\nvt 1 0\n", Vec3::new(0.0, 0.6, 0.8)),
+    ] {
+        std::fs::write(
+            dir.join("quad.obj"),
+            format!("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\n{uvs}f 1/1 2/2 3/3 4/4\n"),
+        )
+        .unwrap();
+        let scene = flat_quad(&format!(
+            r#"normal_texture = {{ pattern = "checker", size = 8, cells = 2, colors = [[{0}, {1}, {2}], [{0}, {1}, {2}]] }}"#,
+            c.x, c.y, c.z
+        ));
+        let scene = scene.replace(
+            "shape = \"quad\"\ncorner = [-1, -1, 0]\nedge_u = [2, 0, 0]\nedge_v = [0, 2, 0]",
+            "mesh = \"quad.obj\"",
+        );
+        let path = dir.join("scene.toml");
+        std::fs::write(&path, &scene).unwrap();
+        let loaded = lambert::load(&path).unwrap();
+        let prepared = Prepared::new(loaded.scene.clone()).unwrap();
+        for r in [Renderer::Raster, Renderer::Raytrace] {
+            let s = common::with_aovs(&settings(64, 64, r, &[]), &[Aov::NormalWorld]);
+            let film = lambert::render(&prepared, &s).unwrap();
+            let got = *common::vector(&film, Aov::NormalWorld).get(32, 32);
+            assert!((got - want).length() < 2e-3, "{r}, uvs {uvs:?}: {got} instead of {want}");
+        }
+    }
+}

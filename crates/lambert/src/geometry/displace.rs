@@ -146,6 +146,7 @@ mod tests {
 
     fn tetrahedron() -> Mesh {
         Mesh {
+            tangents: None,
             name: "tet".into(),
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z],
             normals: None,

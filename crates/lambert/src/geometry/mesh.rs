@@ -19,6 +19,11 @@ pub struct Mesh {
     pub uvs: Option<Vec<Vec2>>,
     /// Linear RGB vertex colours, multiplied into the material's diffuse colour.
     pub colors: Option<Vec<Vec3>>,
+    /// Tangents of the normal map's frame, object space: xyz along ∂p/∂u (unit, orthogonal
+    /// to the normal), w = ±1 the handedness, the bitangent being w (n × t) (glTF's
+    /// `TANGENT`). When a normal-mapped mesh has none, the prepared scene computes them by
+    /// MikkTSpace (`scene/tangents.rs`).
+    pub tangents: Option<Vec<crate::math::Vec4>>,
     /// Triangles as indices into the vertex arrays.
     pub indices: Vec<[u32; 3]>,
 }
@@ -68,6 +73,7 @@ impl Mesh {
             ("normals", self.normals.as_ref().map(Vec::len)),
             ("uvs", self.uvs.as_ref().map(Vec::len)),
             ("colors", self.colors.as_ref().map(Vec::len)),
+            ("tangents", self.tangents.as_ref().map(Vec::len)),
         ] {
             if let Some(len) = len {
                 if len != n {
@@ -83,6 +89,9 @@ impl Mesh {
         }
         if let Some(i) = self.colors.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
             return bad(format!("vertex {i} has a non-finite color"));
+        }
+        if let Some(i) = self.tangents.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
+            return bad(format!("vertex {i} has a non-finite tangent"));
         }
         if let Some((t, tri)) = self.indices.iter().enumerate().find(|(_, t)| t.iter().any(|&i| i as usize >= n)) {
             return bad(format!("triangle {t} has index {tri:?} out of range (vertex count {n})"));

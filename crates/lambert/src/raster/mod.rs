@@ -180,6 +180,7 @@ pub(crate) fn render(
                 outcode: out.outcode,
                 attr: out.attr,
                 gouraud,
+                tangents: material.textures.normal.and_then(|_| vertex::world_tangents(mesh, &o.world_from_object)),
             }
         })
         .collect();

@@ -232,13 +232,20 @@ impl<'a> ShadeContext<'a> {
     }
 
     /// The normal `n` after the material's bump and normal maps, with the triangle's world
-    /// tangents (see [`crate::shading::textured`]).
+    /// tangents and, for the normal map, the mesh's interpolated tangent frame when it has
+    /// one (see [`crate::shading::textured`]); `flipped`: `n` is a back face's flipped normal.
     #[inline]
-    fn perturbed(&self, f: &Fragment, n: Vec3, at: &TexPoint) -> Vec3 {
+    fn perturbed(&self, f: &Fragment, n: Vec3, flipped: bool, at: &TexPoint) -> Vec3 {
         let p = f.idx.map(|k| f.draw.attr[k].world);
         let uv = self.corner_uvs(f);
         let (dpdu, dpdv) = crate::geometry::mesh::uv_tangents(p[1] - p[0], p[2] - p[0], uv[1] - uv[0], uv[2] - uv[0]);
-        self.texturing.normal(f.draw.material, n, dpdu, dpdv, at)
+        let tangent = f.draw.tangents.as_deref().map(|t| {
+            let b = f.b;
+            let (t0, t1, t2) = (t[f.idx[0]], t[f.idx[1]], t[f.idx[2]]);
+            let xyz = t0.truncate() * b.x + t1.truncate() * b.y + t2.truncate() * b.z;
+            xyz.extend(if flipped { -t0.w } else { t0.w })
+        });
+        self.texturing.normal(f.draw.material, n, (dpdu, dpdv), tangent, at)
     }
 
     /// The colour and shading normal of a fragment, by the draw's shading mode.
@@ -275,7 +282,7 @@ impl<'a> ShadeContext<'a> {
                 // The texture position, once for the normal maps and the colour lookups.
                 let at = Texturing::reads(draw.material).then(|| self.tex_point(f));
                 if let (Some(at), true) = (&at, Texturing::perturbs(draw.material)) {
-                    n = self.perturbed(f, n, at);
+                    n = self.perturbed(f, n, flip, at);
                 }
                 let vc = match draw.mesh.colors.as_deref() {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,

@@ -118,6 +118,19 @@ pub struct Draw<'a> {
     pub attr: Vec<VertexAttr>,
     /// Gouraud colours per vertex, for the front and the back side.
     pub gouraud: Option<Vec<[Vec3; 2]>>,
+    /// World-space tangents of the normal map's frame ([`world_tangents`]), when the mesh
+    /// has them and the material has a normal map.
+    pub tangents: Option<Vec<crate::math::Vec4>>,
+}
+
+/// The mesh's tangents in world space: xyz by the object's linear map (a surface
+/// direction), w times the sign of its determinant (a mirroring transform turns the
+/// bitangent w (n × t) the other way).
+pub fn world_tangents(mesh: &Mesh, world_from_object: &crate::math::Transform) -> Option<Vec<crate::math::Vec4>> {
+    let m = world_from_object.matrix();
+    let sign = if world_from_object.swaps_handedness() { -1.0 } else { 1.0 };
+    let t = mesh.tangents.as_deref()?;
+    Some(t.iter().map(|t| m.transform_vector3(t.truncate()).normalize_or_zero().extend(t.w * sign)).collect())
 }
 
 /// Everything the vertex stage needs besides the object.

@@ -10,6 +10,7 @@
 pub mod displacement;
 pub(crate) mod light;
 pub(crate) mod material;
+pub mod tangents;
 pub(crate) mod texture;
 
 pub use light::{Attenuation, Light};

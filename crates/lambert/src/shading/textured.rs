@@ -237,17 +237,37 @@ impl Texturing<'_> {
 
     /// The shading normal `n` (unit, facing the viewer) after the material's bump and normal
     /// maps, for a surface of tangents `dpdu`, `dpdv` at `at`; `n` itself when the material
-    /// has neither (or the tangents are degenerate).
+    /// has neither (or the tangents are degenerate). The normal map's frame is the mesh's
+    /// interpolated `tangent` when it has one (xyz along ∂p/∂u, bitangent w (n × t), w
+    /// already negated by the caller where `n` is a back face's flipped normal), else
+    /// ∂p/∂u with the handedness of ∂p/∂v.
     #[inline]
-    pub fn normal(&self, material: &Material, n: Vec3, dpdu: Vec3, dpdv: Vec3, at: &TexPoint) -> Vec3 {
+    pub fn normal(
+        &self,
+        material: &Material,
+        n: Vec3,
+        (dpdu, dpdv): (Vec3, Vec3),
+        tangent: Option<Vec4>,
+        at: &TexPoint,
+    ) -> Vec3 {
         let slots = &material.textures;
         let mut n = n;
         if let Some(s) = &slots.normal {
-            let t = (dpdu - n * n.dot(dpdu)).normalize_or_zero();
+            let (along, w) = match tangent {
+                Some(t) if t.truncate() != Vec3::ZERO => (t.truncate(), if t.w < 0.0 { -1.0 } else { 1.0 }),
+                _ => (dpdu, 0.0),
+            };
+            let t = (along - n * n.dot(along)).normalize_or_zero();
             if t != Vec3::ZERO {
                 let c = self.textures.lookup(s, at, self.filter);
                 let m = Vec3::new((2.0 * c.x - 1.0) * s.strength, (2.0 * c.y - 1.0) * s.strength, 2.0 * c.z - 1.0);
-                let w = if n.cross(t).dot(dpdv) < 0.0 { -1.0 } else { 1.0 };
+                let w = if w != 0.0 {
+                    w
+                } else if n.cross(t).dot(dpdv) < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                };
                 let b = n.cross(t) * w;
                 n = (t * m.x + b * m.y + n * m.z).normalize_or(n);
             }

@@ -41,6 +41,9 @@ pub struct Hit {
     pub dndv: Vec3,
     /// Vertex colour at the hit (`Vec3::ONE` when the mesh has none).
     pub vertex_color: Vec3,
+    /// The mesh's interpolated tangent frame at the hit, world space (xyz along ∂p/∂u, w the
+    /// handedness; see [`crate::geometry::Mesh::tangents`]); zero when it has none.
+    pub tangent: crate::math::Vec4,
     /// Index of the object (the instance) in the scene.
     pub object: u32,
     /// Index of the primitive within the object: the triangle, or the box face.
@@ -197,6 +200,7 @@ mod tests {
             dndu: Vec3::ZERO,
             dndv: Vec3::ZERO,
             vertex_color: Vec3::ONE,
+            tangent: crate::math::Vec4::ZERO,
             object: 0,
             primitive: 0,
             material: 0,
@@ -231,6 +235,7 @@ mod tests {
             dndu: Vec3::ZERO,
             dndv: Vec3::ZERO,
             vertex_color: Vec3::ONE,
+            tangent: crate::math::Vec4::ZERO,
             object: 0,
             primitive: 0,
             material: 0,

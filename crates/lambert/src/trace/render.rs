@@ -324,7 +324,12 @@ pub(crate) fn lit_normal(
     let material = &scene.materials[hit.material as usize];
     let n = hit.lit_normal(material, mode, ray.dir);
     match at {
-        Some(at) if Texturing::perturbs(material) => texturing.normal(material, n, hit.dpdu, hit.dpdv, at),
+        Some(at) if Texturing::perturbs(material) => {
+            let flipped = hit.is_back_face(ray.dir) && material.double_sided;
+            let t = hit.tangent;
+            let tangent = (t != crate::math::Vec4::ZERO).then(|| if flipped { t.truncate().extend(-t.w) } else { t });
+            texturing.normal(material, n, (hit.dpdu, hit.dpdv), tangent, at)
+        }
         _ => n,
     }
 }

@@ -449,6 +449,7 @@ impl TraceScene {
                     dndu,
                     dndv,
                     vertex_color: Vec3::ONE,
+                    tangent: crate::math::Vec4::ZERO,
                     object: o,
                     primitive: s.face,
                     material: obj.material,
@@ -487,6 +488,16 @@ impl TraceScene {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
                     None => Vec3::ONE,
                 };
+                // As the rasterizer: each vertex tangent to world space and normalized, then
+                // interpolated; the first corner's handedness, flipped by a mirroring transform.
+                let tangent = match mesh.tangents.as_deref() {
+                    Some(t) => {
+                        let w = |k: usize| m.transform_vector3(t[k].truncate()).normalize_or_zero();
+                        let xyz = w(idx[0]) * b.x + w(idx[1]) * b.y + w(idx[2]) * b.z;
+                        xyz.extend(if m.determinant() < 0.0 { -t[idx[0]].w } else { t[idx[0]].w })
+                    }
+                    None => crate::math::Vec4::ZERO,
+                };
                 Hit {
                     t: th.t,
                     point: m.transform_point3(p_obj),
@@ -498,6 +509,7 @@ impl TraceScene {
                     dndu,
                     dndv,
                     vertex_color,
+                    tangent,
                     object: o,
                     primitive: th.prim,
                     material: obj.material,

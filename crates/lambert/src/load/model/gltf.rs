@@ -9,7 +9,8 @@
 //!   TRIANGLE_FAN ((0, i+1, i+2)) becomes one [`Mesh`]; POINTS and LINES primitives are
 //!   skipped. Attributes: POSITION, NORMAL (computed when absent), TEXCOORD_0 with v flipped
 //!   (glTF's uv (0,0) is the top-left of the image, Lambert's the bottom-left: v' = 1 − v), and
-//!   COLOR_0 (vec3 or vec4; float or normalized integers; alpha dropped).
+//!   COLOR_0 (vec3 or vec4; float or normalized integers; alpha dropped), TANGENT (float
+//!   vec4; the normal map's frame; computed by MikkTSpace when absent or broken).
 //! - **Materials and textures** ([`super::gltf_material`]): base colour, emission, normal,
 //!   occlusion and metallic-roughness textures into the material's slots, metallic/roughness
 //!   onto the empirical model, sampler wrap modes and filters, `KHR_texture_transform`.
@@ -160,12 +161,25 @@ impl<'a> Ctx<'a> {
         if let Some(v) = &colors {
             expect("COLOR_0", v.len())?;
         }
+        // TANGENT (checked FLOAT VEC4 before): xyz made unit, w a sign; an attribute with a
+        // non-finite or zero tangent is dropped, and the prepared scene computes MikkTSpace
+        // tangents instead (what glTF asks of a viewer when there are none).
+        let tangents: Option<Vec<crate::math::Vec4>> = reader.read_tangents().and_then(|it| {
+            it.map(|[x, y, z, w]| {
+                let t = Vec3::new(x, y, z).normalize_or_zero();
+                (t != Vec3::ZERO && w.is_finite()).then(|| t.extend(if w < 0.0 { -1.0 } else { 1.0 }))
+            })
+            .collect()
+        });
+        if let Some(v) = &tangents {
+            expect("TANGENT", v.len())?;
+        }
         let name = match (mesh.name(), mesh.primitives().len()) {
             (Some(name), 1) => name.to_string(),
             (Some(name), _) => format!("{name}.{}", p.index()),
             (None, _) => field.clone(),
         };
-        let mut out = Mesh { name, positions, normals, uvs, colors, indices };
+        let mut out = Mesh { tangents, name, positions, normals, uvs, colors, indices };
         match out.normals {
             Some(_) => out.normalize_normals(),
             None => out.compute_normals(),

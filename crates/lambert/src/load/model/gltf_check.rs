@@ -142,7 +142,7 @@ pub(super) fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
         }
     }
     // The reader reads the attributes Lambert uses as the types the spec gives them, and
-    // asserts (POSITION, NORMAL) or reaches `unreachable!` (TEXCOORD_0, COLOR_0) on others.
+    // asserts (POSITION, NORMAL, TANGENT) or reaches `unreachable!` (TEXCOORD_0, COLOR_0) on others.
     for (mi, m) in root.meshes.iter().enumerate() {
         for (pi, p) in m.primitives.iter().enumerate() {
             for (semantic, a) in &p.attributes {
@@ -159,6 +159,7 @@ pub(super) fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
                 let (ok, name, must) = match semantic {
                     S::Positions => (ct == C::F32 && ty == T::Vec3, "POSITION", "FLOAT VEC3"),
                     S::Normals => (ct == C::F32 && ty == T::Vec3, "NORMAL", "FLOAT VEC3"),
+                    S::Tangents => (ct == C::F32 && ty == T::Vec4, "TANGENT", "FLOAT VEC4"),
                     S::TexCoords(0) => {
                         (small && ty == T::Vec2, "TEXCOORD_0", "FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC2")
                     }

@@ -57,6 +57,7 @@ pub(crate) fn decode(path: &Path, bytes: &[u8]) -> Result<image::DynamicImage> {
             .map_err(|e| fail(format!("cannot read texture: {e}")))
     };
     check_png_palette(bytes).map_err(|m| fail(format!("cannot decode texture: {m}")))?;
+    check_jpeg_sampling(bytes).map_err(|m| fail(format!("cannot decode texture: {m}")))?;
     let (w, h) = reader()?.into_dimensions().map_err(|e| fail(format!("cannot decode texture: {e}")))?;
     crate::image::check_size(w, h).map_err(|e| fail(format!("texture of {w}×{h} texels: {e}")))?;
     let mut limits = image::Limits::default();
@@ -91,6 +92,49 @@ fn check_png_palette(bytes: &[u8]) -> std::result::Result<(), String> {
         rest = next;
     }
     Ok(())
+}
+
+/// Refuses a JPEG whose first component (luma) is sampled more coarsely than another, in
+/// either direction: valid in the standard but written by no encoder, and zune-jpeg
+/// (0.5.15, the image crate's decoder) sizes its upsampling rows by the first component and
+/// panics on such a file (found by fuzzing: a progressive 8 × 8 image of sampling factors
+/// 1×1, 1×1, 2×2). Other data, and JPEGs whose headers end early, are left to the decoder.
+fn check_jpeg_sampling(bytes: &[u8]) -> std::result::Result<(), String> {
+    let Some(mut rest) = bytes.strip_prefix(&[0xFF, 0xD8]) else { return Ok(()) };
+    loop {
+        // Skip fill bytes to the next marker.
+        let Some(at) = rest.iter().position(|&b| b != 0xFF) else { return Ok(()) };
+        if at == 0 {
+            return Ok(()); // not at a marker: leave it to the decoder
+        }
+        let marker = rest[at];
+        rest = &rest[at + 1..];
+        if matches!(marker, 0x01 | 0xD0..=0xD7) {
+            continue; // no length
+        }
+        let [hi, lo, ..] = *rest else { return Ok(()) };
+        let len = u16::from_be_bytes([hi, lo]) as usize;
+        let Some(segment) = rest.get(2..len.max(2)) else { return Ok(()) };
+        // SOF0–SOF15 but DHT (C4), JPG (C8) and DAC (CC).
+        if (0xC0..=0xCF).contains(&marker) && !matches!(marker, 0xC4 | 0xC8 | 0xCC) {
+            // Precision, height, width, component count, then (id, H << 4 | V, table) each.
+            let Some(&n) = segment.get(5) else { return Ok(()) };
+            let factors: Vec<(u8, u8)> =
+                (0..n as usize).filter_map(|k| segment.get(6 + 3 * k + 1).map(|&hv| (hv >> 4, hv & 15))).collect();
+            let Some(&(h0, v0)) = factors.first() else { return Ok(()) };
+            if let Some((k, &(h, v))) = factors.iter().enumerate().find(|(_, &(h, v))| h > h0 || v > v0) {
+                return Err(format!(
+                    "JPEG component {k} is sampled {h}×{v}, more finely than the first component's {h0}×{v0} \
+                     (not supported: re-save the image with a common chroma subsampling)"
+                ));
+            }
+            return Ok(());
+        }
+        if marker == 0xDA || marker == 0xD9 {
+            return Ok(()); // image data (or the end) before any frame header
+        }
+        rest = &rest[len.max(2)..];
+    }
 }
 
 /// The texels of a decoded image in the precision it has: 8-bit images keep their codes
@@ -180,6 +224,23 @@ mod tests {
             let e = decode(Path::new("p.png"), &png).unwrap_err().to_string();
             assert!(e.contains(&format!("palette of {len} bytes")), "{e}");
         }
+    }
+
+    #[test]
+    fn jpegs_whose_chroma_is_sampled_finer_than_their_luma_are_refused_before_decoding() {
+        // The fuzzer's file: a progressive 8 × 8 JPEG of sampling factors 1×1, 1×1, 2×2.
+        let bad = include_bytes!(
+            "../../../../../fuzz/regressions/texture/jpeg_chroma_sampled_finer_than_luma_panics_in_zune_jpeg"
+        );
+        let e = decode(Path::new("bad.jpg"), bad).unwrap_err().to_string();
+        assert!(e.contains("bad.jpg") && e.contains("component 2 is sampled 2×2"), "{e}");
+        // Ordinary JPEGs (the encoder's subsampling, luma first) still decode.
+        let img = image::RgbImage::from_fn(16, 16, |x, y| image::Rgb([(x * 16) as u8, (y * 16) as u8, 128]));
+        let mut jpeg = Vec::new();
+        image::codecs::jpeg::JpegEncoder::new(&mut jpeg).encode_image(&img).unwrap();
+        assert_eq!(decode(Path::new("ok.jpg"), &jpeg).unwrap().width(), 16);
+        // Truncated headers are the decoder's to report.
+        assert!(check_jpeg_sampling(&jpeg[..40]).is_ok());
     }
 
     #[test]
