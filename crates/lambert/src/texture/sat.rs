@@ -125,13 +125,29 @@ impl SummedAreaTable {
         debug_assert!(x0 < x1 && y0 < y1);
         let area = ((x1 - x0) as f64) * ((y1 - y0) as f64);
         let mut out = [0.0f32; 4];
-        for (c, o) in out.iter_mut().enumerate().take(self.channels) {
-            let s = self
-                .prefix(x1, y1, wrap, c)
-                .wrapping_sub(self.prefix(x0, y1, wrap, c))
-                .wrapping_sub(self.prefix(x1, y0, wrap, c))
-                .wrapping_add(self.prefix(x0, y0, wrap, c));
-            *o = (s as f64 / self.scale / area) as f32;
+        let (w, h) = (self.width as i64, self.height as i64);
+        if x0 >= 0 && y0 >= 0 && x1 <= w && y1 <= h {
+            // Inside the texture (the common case): the notes' four lookups, every channel of
+            // a corner at once. (The wrapped prefixes give the same integers here.)
+            let corner = |x: i64, y: i64| (y as usize * (self.width as usize + 1) + x as usize) * self.channels;
+            let (a, b, c, d) = (corner(x1, y1), corner(x0, y1), corner(x1, y0), corner(x0, y0));
+            let inv = 1.0 / (self.scale * area);
+            for (k, o) in out.iter_mut().enumerate().take(self.channels) {
+                let s = self.sums[a + k]
+                    .wrapping_sub(self.sums[b + k])
+                    .wrapping_sub(self.sums[c + k])
+                    .wrapping_add(self.sums[d + k]);
+                *o = (s as f64 * inv) as f32;
+            }
+        } else {
+            for (c, o) in out.iter_mut().enumerate().take(self.channels) {
+                let s = self
+                    .prefix(x1, y1, wrap, c)
+                    .wrapping_sub(self.prefix(x0, y1, wrap, c))
+                    .wrapping_sub(self.prefix(x1, y0, wrap, c))
+                    .wrapping_add(self.prefix(x0, y0, wrap, c));
+                *o = (s as f64 / self.scale / area) as f32;
+            }
         }
         if self.channels == 1 {
             Vec4::new(out[0], out[0], out[0], 1.0)
