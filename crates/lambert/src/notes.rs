@@ -38,7 +38,7 @@
 //! | Minification; MIP Mapping; Finding MIP Level | the pyramid (1/3 overhead), λ = log₂ m from the rasterizer's plane equations and the ray tracer's ray differentials; ⌊λ⌋ and trilinear | [`crate::texture::mip`], [`crate::texture::filter`], `trace/hit.rs` |
 //! | anisotropic filtering: the summed-area table | T(x₁, y₁) − T(x₀, y₁) − T(x₁, y₀) + T(x₀, y₀), exact in integers | [`crate::texture::sat`] |
 //! | Environmental Mapping | normal → reflection vector → index into the map; the one-point caveat | [`crate::texture::environment`], `raster/shade.rs`, [`crate::shading::textured`] |
-//! | Bump Mapping | the height function's partial derivatives perturb the normal (and tangent-space normal maps) | [`crate::shading::textured`] |
+//! | Bump Mapping | the height function's partial derivatives perturb the normal (and tangent-space normal maps, in the mesh's or MikkTSpace's frame) | [`crate::shading::textured`], `scene/tangents.rs` |
 //! | Shadow Maps | a depth render from each light (orthographic for directional lights, fitted to what the view sees; perspective for spots; a cube for point lights), the point's depth compared with the map's, constant and slope-scaled bias, percentage-closer filtering; the shading code's [`crate::shading::Occluder`] | `raster/shadow/` |
 //! | Displacement Mapping | tessellation (uniform, or edge-length-driven red-green refinement) and vertices moved along their normals by the height map, before either renderer sees the mesh | `geometry/displace.rs`, `scene/displacement.rs` |
 //!
