@@ -11,6 +11,9 @@ named_enum! {
         ShadowMapMs = "shadow map ms",
         /// Rasterizer: texels of the frame's shadow maps.
         ShadowMapTexels = "shadow map texels",
+        /// Rasterizer: lights whose shadow maps an earlier frame rendered (spot and point
+        /// lights' maps are kept by the prepared scene).
+        ShadowMapsReused = "shadow maps reused",
         /// Rasterizer: vertex stage time.
         VertexMs = "vertex ms",
         /// Rasterizer: painter sort or BSP traversal time.

@@ -212,3 +212,25 @@ fn shadowed_renders_are_the_same_for_any_thread_count() {
         |threads: &str| render(&loaded, Renderer::Raster, &[("shadow_maps", "true"), ("threads", threads)]).color;
     assert_eq!(phong("1").pixels(), phong("3").pixels());
 }
+
+#[test]
+fn spot_and_point_maps_are_kept_across_frames_and_directional_ones_are_not() {
+    for (light, kept) in [(LAMP, 1.0), (SPOT, 1.0), (SUN, 0.0)] {
+        let loaded = scene(light, true);
+        let prepared = Prepared::new(loaded.scene.clone()).unwrap();
+        let frame = |set: &[(&str, &str)]| {
+            let mut s = RenderSettings { renderer: Renderer::Raster, ..common::settings(80, 60) };
+            for (k, v) in [("shadow_maps", "true")].iter().chain(set) {
+                s.set_assignment(&format!("{k}={v}")).unwrap();
+            }
+            lambert::render(&prepared, &s).unwrap()
+        };
+        let (first, second) = (frame(&[]), frame(&[]));
+        assert_eq!(first.stats.get(Stat::ShadowMapsReused), Some(0.0), "{light}: first frame");
+        assert_eq!(second.stats.get(Stat::ShadowMapsReused), Some(kept), "{light}: second frame");
+        common::assert_bit_identical(&first, &second, light);
+        // Other map settings are other maps.
+        let resized = frame(&[("shadow_map_size", "512")]);
+        assert_eq!(resized.stats.get(Stat::ShadowMapsReused), Some(0.0), "{light}: another size");
+    }
+}

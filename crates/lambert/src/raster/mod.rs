@@ -136,6 +136,7 @@ pub(crate) fn render(
         let maps =
             shadow_maps(prepared, clip_from_world.inverse(), (near, far), &settings.shadows, camera, &frame.texturing);
         stats.set(Stat::ShadowMapTexels, maps.texels() as f64);
+        stats.set(Stat::ShadowMapsReused, maps.reused() as f64);
         laps.lap(&mut stats, Stat::ShadowMapMs);
         maps
     });
@@ -346,7 +347,10 @@ fn shadow_maps(
         let f = world_from_clip.project_point3(glam::DVec3::new(x, y, 1.0));
         (if k & 4 == 0 { n } else { n + (f - n) * t }).as_vec3()
     });
-    shadow::ShadowMaps::build(&scene.lights, &casters, &scene.bounds(), &frustum, settings)
+    // The alpha tests read textures through the frame's filter: cached maps depend on it.
+    let casters_key = if tests.iter().any(Option::is_some) { format!("{:?}", texturing.filter) } else { String::new() };
+    let cache = (prepared.shadow_cache(), casters_key.as_str());
+    shadow::ShadowMaps::build(&scene.lights, &casters, &scene.bounds(), &frustum, settings, cache)
 }
 
 /// A shadow caster's alpha test (see [`cutout`]).

@@ -14,6 +14,9 @@ pub(crate) struct RasterScene {
     made: Vec<Option<Arc<Mesh>>>,
     /// Distinct meshes made: one per shape, one per mesh completed with normals.
     made_count: usize,
+    /// Spot and point lights' shadow maps, kept across frames (they do not depend on the
+    /// camera).
+    shadow_cache: super::shadow::MapCache,
 }
 
 impl RasterScene {
@@ -41,7 +44,7 @@ impl RasterScene {
                 Geometry::Mesh(id) => completed[*id as usize].clone(),
             })
             .collect();
-        Self { scene, made, made_count }
+        Self { scene, made, made_count, shadow_cache: Default::default() }
     }
 
     /// The scene.
@@ -56,6 +59,11 @@ impl RasterScene {
             (None, Geometry::Mesh(id)) => &self.scene.meshes[*id as usize],
             (None, Geometry::Shape(_)) => unreachable!("shapes are always tessellated"),
         }
+    }
+
+    /// The view-independent shadow maps kept for this scene.
+    pub(crate) fn shadow_cache(&self) -> &super::shadow::MapCache {
+        &self.shadow_cache
     }
 
     /// How many meshes this preparation made (tessellations and normal completions; a mesh

@@ -24,6 +24,10 @@
 //!
 //! The maps plug into [`Occluder`], the trait the ray tracer's shadow rays implement: the
 //! illumination code does not know which answers it.
+//!
+//! Spot and point lights' maps do not depend on the camera: they are kept in a
+//! [`MapCache`] (the prepared scene's) and reused by every later frame of the same light and
+//! map settings; directional maps, fitted to each view, are rendered per frame.
 
 mod depth;
 pub mod view;
@@ -33,6 +37,8 @@ use crate::math::Vec3;
 use crate::scene::Light;
 use crate::shading::{NoOcclusion, Occluder, SpecularModel, SurfaceMaterial, SurfacePoint};
 pub use depth::Caster;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 use view::View;
 
 /// Shadow-map settings (keys `shadow_maps`, `shadow_map_size`, `shadow_bias`,
@@ -84,66 +90,109 @@ enum LightMaps {
 
 /// The shadow maps of a frame's lights (none for ambient lights).
 pub struct ShadowMaps {
-    lights: Vec<Option<LightMaps>>,
+    lights: Vec<Option<Arc<LightMaps>>>,
     settings: ShadowSettings,
+    /// Lights whose maps came from the cache.
+    reused: usize,
+}
+
+/// The most maps a [`MapCache`] keeps (it is emptied when full: a sweep over map settings
+/// should not keep every variant's texels).
+const CACHE_ENTRIES: usize = 16;
+
+/// View-independent maps (spot and point lights') of one scene, by the light and every
+/// setting and input their texels depend on, kept across frames.
+#[derive(Default)]
+pub struct MapCache {
+    maps: Mutex<HashMap<String, Arc<LightMaps>>>,
+}
+
+impl MapCache {
+    /// The maps under `key`, rendered by `render` when absent; counts a reuse in `reused`.
+    fn get_or_render(&self, key: String, reused: &mut usize, render: impl FnOnce() -> LightMaps) -> Arc<LightMaps> {
+        if let Some(m) = self.maps.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+            *reused += 1;
+            return Arc::clone(m);
+        }
+        let maps = Arc::new(render());
+        let mut cache = self.maps.lock().unwrap_or_else(|e| e.into_inner());
+        if cache.len() >= CACHE_ENTRIES {
+            cache.clear();
+        }
+        cache.insert(key, Arc::clone(&maps));
+        maps
+    }
 }
 
 impl ShadowMaps {
     /// Renders the maps of every light of `lights` that casts shadows, from `casters` (the
     /// scene's triangles, whose box is `bounds`), for a camera whose view volume has the
-    /// eight corners `frustum` (its far corners brought in to the scene).
+    /// eight corners `frustum` (its far corners brought in to the scene). Spot and point
+    /// lights' maps come from `cache` when it holds them for the same light, settings and
+    /// `casters_key` (what else the casters' coverage depends on: the texture filter of
+    /// their alpha tests), and go into it when not.
     pub fn build(
         lights: &[Light],
         casters: &[Caster],
         bounds: &Aabb,
         frustum: &[Vec3; 8],
         settings: &ShadowSettings,
+        (cache, casters_key): (&MapCache, &str),
     ) -> Self {
         let margin = settings.pcf + 1;
         let diag = bounds.extent().length();
         let render = |v: View| Map { depth: depth::render(&v, casters), view: v };
-        let lights = lights
-            .iter()
-            .map(|light| {
-                if bounds.is_empty() {
-                    return None;
-                }
-                // Casters are kept from a small fraction of the scene's size in front of a
-                // light on (depth is stored linearly, so this costs no precision).
-                let near = |p: Vec3| {
-                    let d = (p.clamp(bounds.min, bounds.max) - p).length();
-                    (1e-4 * diag).max(1e-3 * d).max(f32::MIN_POSITIVE)
-                };
-                let cube = |p: Vec3| {
-                    let faces = view::cube(p, (settings.size / 2).max(1), near(p));
-                    LightMaps::Cube(Box::new(faces.map(render)))
-                };
-                match *light {
-                    Light::Ambient { .. } => None,
-                    Light::Directional { direction, .. } => Some(LightMaps::One(render(view::directional(
-                        direction,
-                        bounds,
-                        frustum,
-                        settings.size,
-                        margin,
-                    )))),
-                    Light::Spot { position, direction, outer_angle, .. }
-                        if outer_angle <= view::MAX_SPOT_HALF_ANGLE =>
-                    {
-                        Some(LightMaps::One(render(view::perspective(
-                            position,
-                            direction,
-                            outer_angle,
-                            settings.size,
-                            margin,
-                            near(position),
-                        ))))
+        let mut reused = 0;
+        let lights =
+            lights
+                .iter()
+                .enumerate()
+                .map(|(i, light)| {
+                    if bounds.is_empty() {
+                        return None;
                     }
-                    Light::Spot { position, .. } | Light::Point { position, .. } => Some(cube(position)),
-                }
-            })
-            .collect();
-        Self { lights, settings: *settings }
+                    // Casters are kept from a small fraction of the scene's size in front of a
+                    // light on (depth is stored linearly, so this costs no precision).
+                    let near = |p: Vec3| {
+                        let d = (p.clamp(bounds.min, bounds.max) - p).length();
+                        (1e-4 * diag).max(1e-3 * d).max(f32::MIN_POSITIVE)
+                    };
+                    let cube = |p: Vec3| {
+                        let faces = view::cube(p, (settings.size / 2).max(1), near(p));
+                        LightMaps::Cube(Box::new(faces.map(render)))
+                    };
+                    let key = || format!("{i} {light:?} {} {margin} {casters_key}", settings.size);
+                    match *light {
+                        Light::Ambient { .. } => None,
+                        Light::Directional { direction, .. } => Some(Arc::new(LightMaps::One(render(
+                            view::directional(direction, bounds, frustum, settings.size, margin),
+                        )))),
+                        Light::Spot { position, direction, outer_angle, .. }
+                            if outer_angle <= view::MAX_SPOT_HALF_ANGLE =>
+                        {
+                            Some(cache.get_or_render(key(), &mut reused, || {
+                                LightMaps::One(render(view::perspective(
+                                    position,
+                                    direction,
+                                    outer_angle,
+                                    settings.size,
+                                    margin,
+                                    near(position),
+                                )))
+                            }))
+                        }
+                        Light::Spot { position, .. } | Light::Point { position, .. } => {
+                            Some(cache.get_or_render(key(), &mut reused, || cube(position)))
+                        }
+                    }
+                })
+                .collect();
+        Self { lights, settings: *settings, reused }
+    }
+
+    /// How many lights' maps an earlier frame rendered.
+    pub fn reused(&self) -> usize {
+        self.reused
     }
 
     /// Texels of every map.
@@ -151,7 +200,7 @@ impl ShadowMaps {
         self.lights
             .iter()
             .flatten()
-            .map(|l| match l {
+            .map(|l| match &**l {
                 LightMaps::One(m) => m.depth.len(),
                 LightMaps::Cube(f) => f.iter().map(|m| m.depth.len()).sum(),
             })
@@ -168,7 +217,7 @@ impl ShadowMaps {
     /// to the light `l`).
     fn visibility(&self, light: usize, p: Vec3, n: Vec3, l: Vec3) -> f32 {
         let Some(Some(maps)) = self.lights.get(light) else { return 1.0 };
-        let map = match maps {
+        let map = match &**maps {
             LightMaps::One(m) => m,
             LightMaps::Cube(faces) => &faces[view::cube_face(p - faces[0].view.origin)],
         };
