@@ -193,6 +193,7 @@ pub fn displaced_icosphere(subdivisions: u32) -> Mesh {
     }
     let to_vec3 = |a: V3| Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32);
     Mesh {
+        uvs1: None,
         tangents: None,
         name: format!("icosphere_{subdivisions}"),
         positions: p.iter().map(|&q| to_vec3(q)).collect(),

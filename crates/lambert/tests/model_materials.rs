@@ -203,7 +203,7 @@ fn gltf_texture_parameters_sampler_filters_and_extensions() {
     let material = format!(
         r#"{{"pbrMetallicRoughness":{{"baseColorTexture":{{"index":0,{transform}}}}},
         "normalTexture":{{"index":0,"scale":0.5,{transform}}},
-        "occlusionTexture":{{"index":0,"strength":0.25,"texCoord":1}}}}"#
+        "occlusionTexture":{{"index":0,"strength":0.25,"texCoord":2}}}}"#
     );
     let used = r#","extensionsUsed":["KHR_texture_transform","EXT_imaginary"]"#;
     let f = lambert::load_model_file(&quad_gltf(&dir, &material, &["t.png"], used)).unwrap();
@@ -221,7 +221,8 @@ fn gltf_texture_parameters_sampler_filters_and_extensions() {
     assert_eq!(s.textures[d.texture as usize].filter, Some(lambert::texture::TextureFilter::Nearest));
     let w = f.warnings.join("\n");
     assert!(w.contains("(extensionsUsed): Lambert does not read EXT_imaginary"), "{w}");
-    assert!(w.contains("materials[0].occlusionTexture): texture coordinate set 1"), "{w}");
+    assert!(w.contains("materials[0].occlusionTexture): texture coordinate set 2"), "{w}");
+    assert_eq!(o.uv_set, 0, "an unknown set reads the first");
     assert!(!w.contains("KHR_texture_transform"), "{w}");
     // A required extension Lambert does not read is an error naming it; honoured ones load.
     let required = r#","extensionsUsed":["EXT_imaginary"],"extensionsRequired":["EXT_imaginary"]"#;
@@ -318,24 +319,9 @@ fn gltf_tangents_orient_the_normal_map_in_both_renderers() {
     two_texels(&dir, "n.png", [c.x as u8, c.y as u8, c.z as u8], [c.x as u8, c.y as u8, c.z as u8]);
     let material = r#"{"pbrMetallicRoughness":{"metallicFactor":0},"normalTexture":{"index":0}}"#;
     let path = quad_gltf(&dir, material, &["n.png"], "");
-    // Append a TANGENT accessor (four times (0, 1, 0, 1)) to the buffer and the JSON.
-    let mut bin = std::fs::read(dir.join("quad.bin")).unwrap();
-    let offset = bin.len();
-    bin.extend((0..4).flat_map(|_| [0.0f32, 1.0, 0.0, 1.0]).flat_map(f32::to_le_bytes));
-    std::fs::write(dir.join("quad.bin"), &bin).unwrap();
-    let json = std::fs::read_to_string(&path).unwrap();
-    let json = json
-        .replace(r#""TEXCOORD_0":1}"#, r#""TEXCOORD_0":1,"TANGENT":3}"#)
-        .replace(&format!(r#""byteLength":{offset}}}"#), &format!(r#""byteLength":{}}}"#, bin.len()))
-        .replace(
-            r#"{"buffer":0,"byteOffset":80,"byteLength":12}"#,
-            &format!(r#"{{"buffer":0,"byteOffset":80,"byteLength":12}},{{"buffer":0,"byteOffset":{offset},"byteLength":64}}"#),
-        )
-        .replace(
-            r#"{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}"#,
-            r#"{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"},{"bufferView":3,"componentType":5126,"count":4,"type":"VEC4"}"#,
-        );
-    std::fs::write(&path, json).unwrap();
+    // Four times (0, 1, 0, 1).
+    let tangents: Vec<f32> = (0..4).flat_map(|_| [0.0, 1.0, 0.0, 1.0]).collect();
+    add_attribute(&dir, &path, "TANGENT", &tangents, "VEC4");
     let loaded = lambert::load(&scene_file(&dir, "quad.gltf", [0.0; 3])).unwrap();
     let mesh = &loaded.scene.meshes[0];
     assert_eq!(mesh.tangents.as_deref().map(|t| t[0]), Some(lambert::Vec4::new(0.0, 1.0, 0.0, 1.0)));
@@ -347,5 +333,53 @@ fn gltf_tangents_orient_the_normal_map_in_both_renderers() {
         let film = lambert::render(&prepared, &settings).unwrap();
         let got = *common::vector(&film, lambert::Aov::NormalWorld).get(8, 6);
         assert!((got - want).length() < 0.01, "{renderer}: {got} instead of {want}");
+    }
+}
+
+/// Appends the attribute `name` (four vertices of `values`, FLOAT of type `ty`) to the quad
+/// written by [`quad_gltf`]: its data to the buffer, a buffer view and an accessor to the
+/// JSON (accessor 3).
+fn add_attribute(dir: &Path, gltf: &Path, name: &str, values: &[f32], ty: &str) {
+    let mut bin = std::fs::read(dir.join("quad.bin")).unwrap();
+    let offset = bin.len();
+    bin.extend(values.iter().flat_map(|v| v.to_le_bytes()));
+    std::fs::write(dir.join("quad.bin"), &bin).unwrap();
+    let json = std::fs::read_to_string(gltf).unwrap();
+    let json = json
+        .replace(r#""TEXCOORD_0":1}"#, &format!(r#""TEXCOORD_0":1,"{name}":3}}"#))
+        .replace(&format!(r#""byteLength":{offset}}}"#), &format!(r#""byteLength":{}}}"#, bin.len()))
+        .replace(
+            r#"{"buffer":0,"byteOffset":80,"byteLength":12}"#,
+            &format!(
+                r#"{{"buffer":0,"byteOffset":80,"byteLength":12}},{{"buffer":0,"byteOffset":{offset},"byteLength":{}}}"#,
+                values.len() * 4
+            ),
+        )
+        .replace(
+            r#"{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}"#,
+            &format!(
+                r#"{{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}},{{"bufferView":3,"componentType":5126,"count":4,"type":"{ty}"}}"#
+            ),
+        );
+    std::fs::write(gltf, json).unwrap();
+}
+
+#[test]
+fn gltf_textures_read_the_second_texture_coordinate_set_when_they_ask_for_it() {
+    // Occlusion 0 (left texel) and 1 (right) at strength 0.5, read through TEXCOORD_1 =
+    // TEXCOORD_0 mirrored in u: the halves swap, in both renderers.
+    let dir = tmp_dir("gltf-texcoord1");
+    two_texels(&dir, "o.png", [0, 255, 255], [255, 0, 0]);
+    let material = r#"{"pbrMetallicRoughness":{"baseColorFactor":[1,1,1,1],"metallicFactor":0},
+        "occlusionTexture":{"index":0,"strength":0.5,"texCoord":1}}"#;
+    let path = quad_gltf(&dir, material, &["o.png"], "");
+    // TEXCOORD_0 is (0, 1), (1, 1), (1, 0), (0, 0) (glTF's v down); set 1 mirrors u.
+    add_attribute(&dir, &path, "TEXCOORD_1", &[1.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0], "VEC2");
+    let loaded = lambert::load(&scene_file(&dir, "quad.gltf", [0.0; 3])).unwrap();
+    assert_eq!(loaded.scene.materials[0].textures.occlusion.map(|s| s.uv_set), Some(1));
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    for (left, right) in halves(&dir) {
+        assert_close(left, Vec3::ONE, 1e-4, "left half: the right texel through set 1");
+        assert_close(right, Vec3::splat(0.5), 1e-4, "right half");
     }
 }

@@ -65,7 +65,8 @@ pub fn tessellate(mesh: &Mesh, levels: u32, max_edge: Option<f32>, budget: usize
 /// One round: every edge for which `chosen(a, b)` holds is split at its midpoint, and each
 /// triangle is cut by its split edges.
 fn split(m: &Mesh, chosen: impl Fn(u32, u32) -> bool) -> Mesh {
-    let mut out = m.clone();
+    // (Tangents are recomputed after displacement, which moves every normal.)
+    let mut out = Mesh { tangents: None, ..m.clone() };
     let mut mids: HashMap<(u32, u32), u32> = HashMap::new();
     let mut mid = |out: &mut Mesh, a: u32, b: u32| -> u32 {
         let key = (a.min(b), a.max(b));
@@ -76,7 +77,7 @@ fn split(m: &Mesh, chosen: impl Fn(u32, u32) -> bool) -> Mesh {
                 let v = (n[i] + n[j]).normalize_or(n[i]);
                 n.push(v);
             }
-            if let Some(uv) = &mut out.uvs {
+            for uv in [&mut out.uvs, &mut out.uvs1].into_iter().flatten() {
                 let v: Vec2 = (uv[i] + uv[j]) * 0.5;
                 uv.push(v);
             }
@@ -146,6 +147,7 @@ mod tests {
 
     fn tetrahedron() -> Mesh {
         Mesh {
+            uvs1: None,
             tangents: None,
             name: "tet".into(),
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z],

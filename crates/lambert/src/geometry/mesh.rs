@@ -17,6 +17,9 @@ pub struct Mesh {
     /// Texture coordinates, (0, 0) at the bottom-left of the image (OBJ's convention; the
     /// glTF loader flips v).
     pub uvs: Option<Vec<Vec2>>,
+    /// A second set of texture coordinates (glTF `TEXCOORD_1`, v flipped as the first), for
+    /// the texture slots whose [`crate::scene::TextureSlot::uv_set`] is 1.
+    pub uvs1: Option<Vec<Vec2>>,
     /// Linear RGB vertex colours, multiplied into the material's diffuse colour.
     pub colors: Option<Vec<Vec3>>,
     /// Tangents of the normal map's frame, object space: xyz along ∂p/∂u (unit, orthogonal
@@ -72,6 +75,7 @@ impl Mesh {
         for (name, len) in [
             ("normals", self.normals.as_ref().map(Vec::len)),
             ("uvs", self.uvs.as_ref().map(Vec::len)),
+            ("second uvs", self.uvs1.as_ref().map(Vec::len)),
             ("colors", self.colors.as_ref().map(Vec::len)),
             ("tangents", self.tangents.as_ref().map(Vec::len)),
         ] {
@@ -84,8 +88,10 @@ impl Mesh {
         if let Some(i) = self.normals.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
             return bad(format!("vertex {i} has a non-finite normal"));
         }
-        if let Some(i) = self.uvs.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
-            return bad(format!("vertex {i} has a non-finite uv"));
+        for set in [&self.uvs, &self.uvs1] {
+            if let Some(i) = set.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
+                return bad(format!("vertex {i} has a non-finite uv"));
+            }
         }
         if let Some(i) = self.colors.as_ref().and_then(|v| v.iter().position(|x| !x.is_finite())) {
             return bad(format!("vertex {i} has a non-finite color"));

@@ -158,6 +158,7 @@ impl Shape {
 fn quad_mesh(corner: Vec3, eu: Vec3, ev: Vec3) -> Mesh {
     let n = eu.cross(ev).normalize();
     Mesh {
+        uvs1: None,
         tangents: None,
         name: "quad".into(),
         positions: vec![corner, corner + eu, corner + eu + ev, corner + ev],

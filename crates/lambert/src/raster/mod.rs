@@ -378,7 +378,11 @@ fn cutout<'a>(
                     None => crate::math::Vec2::new(b.y, b.z),
                 }
             };
-            crate::shading::TexPoint { uv, footprint: Default::default() }
+            let mut at = crate::shading::TexPoint::new(uv, Default::default());
+            if let (Some(uvs1), false) = (mesh.uvs1.as_deref(), material.mapping.generates()) {
+                at.uv1 = uvs1[idx[0]] * b.x + uvs1[idx[1]] * b.y + uvs1[idx[2]] * b.z;
+            }
+            at
         });
         crate::shading::Texturing::present(material, texturing.alpha(material, at.as_ref()), Some(0.5))
     })

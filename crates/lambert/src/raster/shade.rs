@@ -214,10 +214,15 @@ impl<'a> ShadeContext<'a> {
             let positions = &f.draw.mesh.positions;
             let (p, dpdx, dpdy) = interpolate(f, f.idx.map(|k| positions[k]));
             let (uv, footprint) = mapping.at(p, dpdx, dpdy);
-            return TexPoint { uv, footprint };
+            return TexPoint::new(uv, footprint);
         }
         let (uv, duvdx, duvdy) = interpolate(f, self.corner_uvs(f));
-        TexPoint { uv, footprint: Footprint { duvdx, duvdy } }
+        let mut at = TexPoint::new(uv, Footprint { duvdx, duvdy });
+        if let Some(uvs1) = f.draw.mesh.uvs1.as_deref() {
+            let (uv1, duvdx, duvdy) = interpolate(f, f.idx.map(|k| uvs1[k]));
+            (at.uv1, at.footprint1) = (uv1, Footprint { duvdx, duvdy });
+        }
+        at
     }
 
     /// The texture coordinates of the fragment's triangle's vertices: the mesh's, or (as the

@@ -98,6 +98,7 @@ mod tests {
         m.displacement.midlevel = 0.25;
         s.materials.push(m);
         s.meshes.push(Mesh {
+            uvs1: None,
             tangents: None,
             name: "quad".into(),
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, -1.0), Vec3::new(0.0, 0.0, -1.0)],

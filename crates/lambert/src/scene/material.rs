@@ -51,12 +51,15 @@ pub struct TextureSlot {
     /// map's height scale (MTL `-bm`), the normal map's scale (glTF `normalTexture.scale`),
     /// the occlusion's strength. 1 by default; colour slots ignore it.
     pub strength: f32,
+    /// Which of the mesh's texture-coordinate sets the slot reads: 0 (`uvs`) or 1 (`uvs1`,
+    /// glTF `TEXCOORD_1`; the first set on meshes without a second).
+    pub uv_set: u8,
 }
 
 impl TextureSlot {
     /// The slot of `texture` with untransformed coordinates and strength 1.
     pub fn new(texture: TextureId) -> Self {
-        Self { texture, transform: crate::math::Affine2::IDENTITY, strength: 1.0 }
+        Self { texture, transform: crate::math::Affine2::IDENTITY, strength: 1.0, uv_set: 0 }
     }
 }
 

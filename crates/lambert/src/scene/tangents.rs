@@ -128,6 +128,9 @@ fn copy_vertex(m: &mut Mesh, v: usize) {
     if let Some(a) = &mut m.uvs {
         a.push(a[v]);
     }
+    if let Some(a) = &mut m.uvs1 {
+        a.push(a[v]);
+    }
     if let Some(a) = &mut m.colors {
         a.push(a[v]);
     }
@@ -142,6 +145,7 @@ mod tests {
     fn quad(u_dir: f32) -> Mesh {
         let uv = |x: f32, y: f32| Vec2::new(if u_dir > 0.0 { x } else { 1.0 - x }, y);
         Mesh {
+            uvs1: None,
             name: "q".into(),
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
             normals: Some(vec![Vec3::Z; 4]),

@@ -87,13 +87,36 @@ pub struct SceneTextures {
     entries: Vec<Entry>,
 }
 
-/// Where a point is in texture space: its (u, v) and the pixel's footprint there.
+/// Where a point is in texture space: its (u, v) and the pixel's footprint there, in each
+/// of the two texture-coordinate sets (the same when the mesh has one).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TexPoint {
     /// Texture coordinates.
     pub uv: Vec2,
     /// Screen-space derivatives of `uv`.
     pub footprint: Footprint,
+    /// The second set's coordinates (slots of `uv_set` 1).
+    pub uv1: Vec2,
+    /// Screen-space derivatives of `uv1`.
+    pub footprint1: Footprint,
+}
+
+impl TexPoint {
+    /// A point with one texture-coordinate set (both sets alike).
+    #[inline]
+    pub fn new(uv: Vec2, footprint: Footprint) -> Self {
+        Self { uv, footprint, uv1: uv, footprint1: footprint }
+    }
+
+    /// The coordinates and footprint of set `set` (0 or 1).
+    #[inline]
+    pub fn set(&self, set: u8) -> (Vec2, Footprint) {
+        if set == 1 {
+            (self.uv1, self.footprint1)
+        } else {
+            (self.uv, self.footprint)
+        }
+    }
 }
 
 impl SceneTextures {
@@ -158,8 +181,9 @@ impl SceneTextures {
             mips: e.mips.get(),
             sat: e.sat.get(),
         };
-        let uv = slot.transform.transform_point2(at.uv);
-        source.sample(uv, at.footprint.transformed(slot.transform.matrix2), self.filter(i, setting))
+        let (uv, footprint) = at.set(slot.uv_set);
+        let uv = slot.transform.transform_point2(uv);
+        source.sample(uv, footprint.transformed(slot.transform.matrix2), self.filter(i, setting))
     }
 
     /// The coverage the slot's texture gives at `at` (see [`crate::scene::TextureSlots::opacity`]): its
@@ -177,7 +201,7 @@ impl SceneTextures {
     /// The notes' λ = log₂ m of the slot's texture at `at` (for the `mip_level` output).
     pub fn lod(&self, slot: &TextureSlot, at: &TexPoint) -> f32 {
         let t = &self.entries[slot.texture as usize].texture.texels;
-        at.footprint.transformed(slot.transform.matrix2).lod(t.width(), t.height())
+        at.set(slot.uv_set).1.transformed(slot.transform.matrix2).lod(t.width(), t.height())
     }
 }
 
@@ -288,7 +312,8 @@ impl Texturing<'_> {
     /// the footprint (at least half a texel), in the slot's (untransformed) coordinates.
     fn height_gradient(&self, s: &TextureSlot, at: &TexPoint) -> (f32, f32) {
         let texels = &self.textures.entries[s.texture as usize].texture.texels;
-        let fp = at.footprint;
+        let (uv, fp) = at.set(s.uv_set);
+        let at = &TexPoint::new(uv, fp);
         // Steps in the surface's (u, v) that move half a texel in the texture after the
         // slot's transform, or the footprint if larger.
         let m = s.transform.matrix2;
@@ -298,7 +323,7 @@ impl Texturing<'_> {
         );
         let du = (0.5 * (fp.duvdx.x.abs() + fp.duvdy.x.abs())).max(texel.x);
         let dv = (0.5 * (fp.duvdx.y.abs() + fp.duvdy.y.abs())).max(texel.y);
-        let h = |d: Vec2| self.textures.lookup(s, &TexPoint { uv: at.uv + d, ..*at }, self.filter).x;
+        let h = |d: Vec2| self.textures.lookup(s, &TexPoint::new(at.uv + d, at.footprint), self.filter).x;
         let bu = (h(Vec2::new(du, 0.0)) - h(Vec2::new(-du, 0.0))) / (2.0 * du);
         let bv = (h(Vec2::new(0.0, dv)) - h(Vec2::new(0.0, -dv))) / (2.0 * dv);
         (if bu.is_finite() { bu } else { 0.0 }, if bv.is_finite() { bv } else { 0.0 })
@@ -317,7 +342,7 @@ impl Texturing<'_> {
             EnvironmentMap::Equirect(t) => t,
             EnvironmentMap::Cube(faces) => faces[l.face],
         };
-        let at = TexPoint { uv: l.uv, footprint: l.footprint };
+        let at = TexPoint::new(l.uv, l.footprint);
         self.textures.lookup(&TextureSlot::new(id), &at, self.filter).truncate() * env.intensity
     }
 

@@ -30,6 +30,11 @@ pub struct Hit {
     pub shading_normal: Vec3,
     /// Texture coordinates (the mesh's uvs, or the shape's parameterisation).
     pub uv: Vec2,
+    /// The second set's coordinates (the mesh's `uvs1`; `uv` without them).
+    pub uv1: Vec2,
+    /// ∂uv1/∂uv over the hit's triangle (uv1 is affine in uv on a triangle), which carries
+    /// the footprint to the second set; the identity without a second set.
+    pub uv1_from_uv: crate::math::Mat2,
     /// ∂p/∂u, world space (for texture filtering and ray differentials).
     pub dpdu: Vec3,
     /// ∂p/∂v, world space.
@@ -195,6 +200,8 @@ mod tests {
             geometric_normal: Vec3::Z,
             shading_normal: Vec3::Z,
             uv: Vec2::new(0.5, 0.5),
+            uv1: Vec2::new(0.5, 0.5),
+            uv1_from_uv: crate::math::Mat2::IDENTITY,
             dpdu: Vec3::X * 4.0,
             dpdv: Vec3::Y * 4.0,
             dndu: Vec3::ZERO,
@@ -230,6 +237,8 @@ mod tests {
             geometric_normal: Vec3::Y,
             shading_normal: Vec3::Y,
             uv: Vec2::ZERO,
+            uv1: Vec2::ZERO,
+            uv1_from_uv: crate::math::Mat2::IDENTITY,
             dpdu: Vec3::X,
             dpdv: Vec3::Z,
             dndu: Vec3::ZERO,

@@ -346,7 +346,13 @@ pub(crate) fn tex_point(scene: &Scene, hit: &Hit, ray: &Ray, rd: &RayDifferentia
         let m = t.inverse_matrix();
         let (uv, footprint) =
             mapping.at(m.transform_point3(hit.point), m.transform_vector3(d.dpdx), m.transform_vector3(d.dpdy));
-        return TexPoint { uv, footprint };
+        return TexPoint::new(uv, footprint);
     }
-    TexPoint { uv: hit.uv, footprint: Footprint { duvdx: d.duvdx, duvdy: d.duvdy } }
+    let j = hit.uv1_from_uv;
+    TexPoint {
+        uv: hit.uv,
+        footprint: Footprint { duvdx: d.duvdx, duvdy: d.duvdy },
+        uv1: hit.uv1,
+        footprint1: Footprint { duvdx: j * d.duvdx, duvdy: j * d.duvdy },
+    }
 }

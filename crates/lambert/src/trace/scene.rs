@@ -17,7 +17,7 @@ use super::bounds::{BoundingVolume, BoundingVolumeKind};
 use super::hit::Hit;
 use super::intersect::{intersect_shape, is_bounded, SurfaceHit};
 use crate::geometry::{Aabb, Mesh, Ray, Shape};
-use crate::math::{Mat3, Mat4, Vec2, Vec3};
+use crate::math::{Mat2, Mat3, Mat4, Vec2, Vec3};
 use crate::scene::{Geometry, Scene};
 use std::borrow::Cow;
 use std::f32::consts::PI;
@@ -444,6 +444,8 @@ impl TraceScene {
                     geometric_normal: gn,
                     shading_normal: gn,
                     uv: s.uv,
+                    uv1: s.uv,
+                    uv1_from_uv: Mat2::IDENTITY,
                     dpdu: m.transform_vector3(s.dpdu),
                     dpdv: m.transform_vector3(s.dpdv),
                     dndu,
@@ -488,6 +490,20 @@ impl TraceScene {
                     Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
                     None => Vec3::ONE,
                 };
+                // The second set, and its Jacobian against the first over the triangle.
+                let (uv1, uv1_from_uv) = match mesh.uvs1.as_deref() {
+                    Some(uvs1) => {
+                        let corners0 = match mesh.uvs.as_deref() {
+                            Some(uvs) => idx.map(|k| uvs[k]),
+                            None => [Vec2::ZERO, Vec2::X, Vec2::Y],
+                        };
+                        let a = Mat2::from_cols(corners0[1] - corners0[0], corners0[2] - corners0[0]);
+                        let c = Mat2::from_cols(uvs1[idx[1]] - uvs1[idx[0]], uvs1[idx[2]] - uvs1[idx[0]]);
+                        let j = if a.determinant().abs() > 1e-20 { c * a.inverse() } else { Mat2::ZERO };
+                        (lerp2(uvs1), if j.is_finite() { j } else { Mat2::ZERO })
+                    }
+                    None => (uv, Mat2::IDENTITY),
+                };
                 // As the rasterizer: each vertex tangent to world space and normalized, then
                 // interpolated; the first corner's handedness, flipped by a mirroring transform.
                 let tangent = match mesh.tangents.as_deref() {
@@ -504,6 +520,8 @@ impl TraceScene {
                     geometric_normal: gn,
                     shading_normal: sn,
                     uv,
+                    uv1,
+                    uv1_from_uv,
                     dpdu: m.transform_vector3(dpdu),
                     dpdv: m.transform_vector3(dpdv),
                     dndu,

@@ -9,7 +9,7 @@
 //!   TRIANGLE_FAN ((0, i+1, i+2)) becomes one [`Mesh`]; POINTS and LINES primitives are
 //!   skipped. Attributes: POSITION, NORMAL (computed when absent), TEXCOORD_0 with v flipped
 //!   (glTF's uv (0,0) is the top-left of the image, Lambert's the bottom-left: v' = 1 − v), and
-//!   COLOR_0 (vec3 or vec4; float or normalized integers; alpha dropped), TANGENT (float
+//!   TEXCOORD_1 (the same; for textures whose `texCoord` is 1), COLOR_0 (vec3 or vec4; float or normalized integers; alpha dropped), TANGENT (float
 //!   vec4; the normal map's frame; computed by MikkTSpace when absent or broken).
 //! - **Materials and textures** ([`super::gltf_material`]): base colour, emission, normal,
 //!   occlusion and metallic-roughness textures into the material's slots, metallic/roughness
@@ -157,6 +157,11 @@ impl<'a> Ctx<'a> {
         if let Some(v) = &uvs {
             expect("TEXCOORD_0", v.len())?;
         }
+        let uvs1: Option<Vec<Vec2>> =
+            reader.read_tex_coords(1).map(|it| it.into_f32().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect());
+        if let Some(v) = &uvs1 {
+            expect("TEXCOORD_1", v.len())?;
+        }
         let colors: Option<Vec<Vec3>> = reader.read_colors(0).map(|it| it.into_rgb_f32().map(Vec3::from).collect());
         if let Some(v) = &colors {
             expect("COLOR_0", v.len())?;
@@ -179,7 +184,7 @@ impl<'a> Ctx<'a> {
             (Some(name), _) => format!("{name}.{}", p.index()),
             (None, _) => field.clone(),
         };
-        let mut out = Mesh { tangents, name, positions, normals, uvs, colors, indices };
+        let mut out = Mesh { tangents, name, positions, normals, uvs, uvs1, colors, indices };
         match out.normals {
             Some(_) => out.normalize_normals(),
             None => out.compute_normals(),

@@ -163,6 +163,9 @@ pub(super) fn precheck(path: &Path, bytes: &[u8]) -> Result<()> {
                     S::TexCoords(0) => {
                         (small && ty == T::Vec2, "TEXCOORD_0", "FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC2")
                     }
+                    S::TexCoords(1) => {
+                        (small && ty == T::Vec2, "TEXCOORD_1", "FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT VEC2")
+                    }
                     S::Colors(0) => (
                         small && matches!(ty, T::Vec3 | T::Vec4),
                         "COLOR_0",

@@ -39,8 +39,8 @@
 //!   model and the three.js, Babylon and Blender implementations have it (the GLSL listing in
 //!   the extension, read column-major, has the opposite sign: KhronosGroup/glTF issue 1563).
 //!   Lambert's uv is F(uv_glTF) with F(u, v) = (u, 1 − v), so the slot's transform is
-//!   F ∘ T_glTF ∘ F. `texCoord` (on the textureInfo or in the extension) other than 0 is
-//!   warned about: Lambert reads TEXCOORD_0 only.
+//!   F ∘ T_glTF ∘ F. `texCoord` (on the textureInfo or in the extension) 0 or 1 is the
+//!   slot's `uv_set`; another set is warned about and read as 0.
 
 use super::gltf::Ctx;
 use super::texture::ColorSpace;
@@ -168,8 +168,12 @@ impl Ctx<'_> {
     ) -> Result<TextureSlot> {
         let mut slot = TextureSlot::new(self.texture(scene, texture, space)?);
         let set = ext.as_ref().and_then(|e| e.tex_coord).unwrap_or(tex_coord);
-        if set != 0 {
-            self.warn(field, format!("texture coordinate set {set} (TEXCOORD_{set}); Lambert reads TEXCOORD_0 only"));
+        match set {
+            0 | 1 => slot.uv_set = set as u8,
+            _ => self.warn(
+                field,
+                format!("texture coordinate set {set} (TEXCOORD_{set}); Lambert reads TEXCOORD_0 and _1: using 0"),
+            ),
         }
         if let Some(e) = ext {
             let transform = slot_transform(e.offset, e.rotation, e.scale);

@@ -301,7 +301,7 @@ impl Library<'_> {
                 id
             }
         };
-        Ok(TextureSlot { texture: id, transform: statement.transform, strength: statement.strength })
+        Ok(TextureSlot { texture: id, transform: statement.transform, strength: statement.strength, uv_set: 0 })
     }
 
     /// Parses the library's text into its materials, in file order.

@@ -370,6 +370,7 @@ impl<'a> Parser<'a> {
             let n = g.positions.len();
             let name = if g.name.is_empty() { stem.clone() } else { g.name };
             let mut mesh = Mesh {
+                uvs1: None,
                 tangents: None,
                 name: name.clone(),
                 positions: g.positions,
