@@ -104,6 +104,7 @@ golden!(
     showcase,
     specular_blinn,
     specular_phong,
+    texture_filters,
     trace_shapes,
     trace_whitted,
     visibility_painter,
