@@ -102,11 +102,11 @@ fn check_png_palette(bytes: &[u8]) -> std::result::Result<(), String> {
 fn check_jpeg_sampling(bytes: &[u8]) -> std::result::Result<(), String> {
     let Some(mut rest) = bytes.strip_prefix(&[0xFF, 0xD8]) else { return Ok(()) };
     loop {
-        // Skip fill bytes to the next marker.
+        // Skip to the next marker: decoders skip bytes between segments that are not one
+        // (found by fuzzing: two garbage bytes before a frame header), then its fill bytes.
+        let Some(ff) = rest.iter().position(|&b| b == 0xFF) else { return Ok(()) };
+        rest = &rest[ff..];
         let Some(at) = rest.iter().position(|&b| b != 0xFF) else { return Ok(()) };
-        if at == 0 {
-            return Ok(()); // not at a marker: leave it to the decoder
-        }
         let marker = rest[at];
         rest = &rest[at + 1..];
         if matches!(marker, 0x01 | 0xD0..=0xD7) {
@@ -239,6 +239,11 @@ mod tests {
         let mut jpeg = Vec::new();
         image::codecs::jpeg::JpegEncoder::new(&mut jpeg).encode_image(&img).unwrap();
         assert_eq!(decode(Path::new("ok.jpg"), &jpeg).unwrap().width(), 16);
+        // Garbage between segments does not hide the frame header (the fuzzer's second file).
+        let bad =
+            include_bytes!("../../../../../fuzz/regressions/texture/jpeg_finer_chroma_after_garbage_between_segments");
+        let e = decode(Path::new("bad2.jpg"), bad).unwrap_err().to_string();
+        assert!(e.contains("component 2 is sampled 2×2"), "{e}");
         // Truncated headers are the decoder's to report.
         assert!(check_jpeg_sampling(&jpeg[..40]).is_ok());
     }
