@@ -265,6 +265,58 @@ pub fn benchmark_scene(mesh: Mesh) -> (Scene, RenderSettings) {
     (scene, bench_settings())
 }
 
+/// The side of [`bench_texture`] (the textured peers' benchmark's texture).
+pub const BENCH_TEXTURE_SIZE: u32 = 2048;
+
+/// The texture of the textured benchmark (`scripts/bench_gl_textured.py` builds the same
+/// texels with numpy): 2048² RGBA8, sRGB-encoded; texel (x, y), row y = 0 at the top:
+///
+/// ```text
+/// r = 255·x / 2047,  g = 255·y / 2047  (integer division: two gradients)
+/// b = 220 where ⌊x/128⌋ + ⌊y/128⌋ is odd, else 30  (a 16 × 16 checkerboard)
+/// a = 255
+/// ```
+pub fn bench_texture() -> lambert::Texture {
+    let n = BENCH_TEXTURE_SIZE;
+    let texels: Vec<[u8; 4]> = (0..n * n)
+        .map(|i| {
+            let (x, y) = (i % n, i / n);
+            let b = if ((x >> 7) + (y >> 7)) % 2 == 1 { 220 } else { 30 };
+            [(255 * x / (n - 1)) as u8, (255 * y / (n - 1)) as u8, b, 255]
+        })
+        .collect();
+    let texels = lambert::texture::Texels::new(n, n, true, lambert::texture::TexelData::Rgba8(texels))
+        .unwrap_or_else(|_| unreachable!("the texel count matches the size"));
+    lambert::Texture {
+        name: "bench_texture".into(),
+        texels: std::sync::Arc::new(texels),
+        wrap_u: lambert::WrapMode::default(),
+        wrap_v: lambert::WrapMode::default(),
+        filter: None,
+    }
+}
+
+/// The textured variant of [`benchmark_scene`] (`lambert bench --texture`): the same scene
+/// with the albedo read from [`bench_texture`] through spherical mapping about y, computed
+/// per pixel from the object-space point, and trilinear filtering. bench_gl_textured.py's
+/// shader does the same: u = atan2(x, z)/2π (wrapped to [0, 1)), v = ½ + asin(y/‖p‖)/π,
+/// `GL_LINEAR_MIPMAP_LINEAR` on the texture's full MIP chain, albedo = the texel, and the
+/// Blinn-Phong terms of [`bench_material`] (ambient 0.1·albedo, diffuse 0.8·albedo).
+pub fn textured_benchmark_scene(mesh: Mesh) -> (Scene, RenderSettings) {
+    let (mut scene, mut settings) = benchmark_scene(mesh);
+    scene.textures.push(bench_texture());
+    let m = &mut scene.materials[0];
+    (m.ambient, m.diffuse) = (Vec3::ONE, Vec3::splat(0.8));
+    m.textures.diffuse = Some(lambert::TextureSlot::new(0));
+    m.mapping = lambert::texture::Mapping {
+        kind: lambert::texture::MappingKind::Spherical,
+        axis: lambert::texture::Axis::Y,
+        size: lambert::Vec2::ONE,
+    };
+    settings.shading.texture_filter = lambert::texture::TextureFilter::Trilinear;
+    (scene, settings)
+}
+
 /// The largest half-extent [`framed_benchmark_scene`] scales a model to: the peers' sphere
 /// reaches ±1.0268 on each axis, so a model framed to ±1 fills the view about as much.
 pub const FRAMED_HALF_EXTENT: f32 = 1.0;

@@ -12,7 +12,8 @@
 use anyhow::{bail, Context};
 use lambert::{Prepared, RenderSettings, Scene, Stat, VisibilityKind};
 use lambert_bench::{
-    benchmark_scene, displaced_icosphere, framed_benchmark_scene, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS,
+    benchmark_scene, displaced_icosphere, framed_benchmark_scene, textured_benchmark_scene, SPHERE_1M_SUBDIVISIONS,
+    SPHERE_20K_SUBDIVISIONS,
 };
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -55,6 +56,15 @@ pub struct BenchArgs {
     /// For a model file: how many times to load it (the best time is reported)
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub load_repeats: u32,
+    /// The textured variant: the albedo from a 2048² RGBA8 texture by spherical mapping,
+    /// trilinear (`lambert_bench::textured_benchmark_scene`; bench_gl_textured.py times the
+    /// same with llvmpipe)
+    #[arg(long)]
+    pub texture: bool,
+    /// A render setting, KEY=VALUE, as `lambert render --set` (repeatable), applied after the
+    /// benchmark's own: `--set fragment_batch=false`, `--set shadow_maps=true`
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Milliseconds since `t`.
@@ -95,9 +105,11 @@ fn load_timed(path: &Path, repeats: u32) -> anyhow::Result<Scene> {
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     // Build the scene once.
     let t = Instant::now();
+    let scene_of = |mesh| if args.texture { textured_benchmark_scene(mesh) } else { benchmark_scene(mesh) };
     let (label, (scene, mut settings)) = match args.mesh.as_str() {
-        "sphere_1m" => ("sphere_1m".to_string(), benchmark_scene(displaced_icosphere(SPHERE_1M_SUBDIVISIONS))),
-        "sphere_20k" => ("sphere_20k".to_string(), benchmark_scene(displaced_icosphere(SPHERE_20K_SUBDIVISIONS))),
+        "sphere_1m" => ("sphere_1m".to_string(), scene_of(displaced_icosphere(SPHERE_1M_SUBDIVISIONS))),
+        "sphere_20k" => ("sphere_20k".to_string(), scene_of(displaced_icosphere(SPHERE_20K_SUBDIVISIONS))),
+        path if args.texture => bail!("--texture needs sphere_1m or sphere_20k for --mesh, not {path}"),
         path => {
             let path = Path::new(path);
             if !path.is_file() {
@@ -159,9 +171,18 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         last = Some(film);
     }
     times.sort_by(f64::total_cmp);
+    let mut variant = String::new();
+    if args.visibility != "zbuffer" {
+        variant += &format!(" {}", args.visibility);
+    }
+    if args.texture {
+        variant += " textured";
+    }
+    if settings.raster.shadows.enabled {
+        variant += " shadow";
+    }
     println!(
-        "RESULT lambert raster {label} {cull}{} best_ms {:.2} median_ms {:.2} tris {tris}",
-        if args.visibility == "zbuffer" { String::new() } else { format!(" {}", args.visibility) },
+        "RESULT lambert raster {label} {cull}{variant} best_ms {:.2} median_ms {:.2} tris {tris}",
         times[0],
         median(&times)
     );
@@ -189,6 +210,9 @@ fn apply_args(settings: &mut RenderSettings, args: &BenchArgs) -> lambert::Resul
     settings.set("visibility", args.visibility.as_str())?;
     // Time the algorithm, not its diagnosis.
     settings.set("painter_check", false)?;
+    for a in &args.set {
+        settings.set_assignment(a)?;
+    }
     settings.validate()
 }
 

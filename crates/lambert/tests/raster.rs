@@ -357,3 +357,135 @@ fn antialiasing_averages_edges_but_never_ids() {
     assert!(ids(&film, Aov::ObjectId).pixels().iter().all(|&i| i == 0 || i == u32::MAX));
     let _ = Vec2::ZERO;
 }
+
+/// Every path of the fragment stage at once: Phong, Gouraud and flat objects side by side,
+/// a bump-mapped and a normal-mapped one, textures, vertex-colourless meshes, a double-sided
+/// plane seen from behind, a reflective sphere in an environment, all four light types and
+/// shadow maps.
+const EVERY_FRAGMENT_PATH: &str = r#"
+background = [0.1, 0.2, 0.3]
+[environment]
+map = { pattern = "checker", size = 64, cells = 8 }
+[render]
+shadow_maps = true
+[[camera]]
+eye = [0.3, 2.5, 5]
+look_at = [0, 0.3, 0]
+fov_deg = 50
+[[material]]
+name = "floor"
+diffuse = 1
+diffuse_texture = { pattern = "uv_test", size = 64 }
+bump_texture = { pattern = "checker", size = 32, cells = 4 }
+specular = 0.3
+shininess = 12
+[[material]]
+name = "mirror"
+diffuse = [0.2, 0.3, 0.8]
+specular = 0.9
+shininess = 300
+reflectivity = 0.5
+[[material]]
+name = "mapped"
+diffuse = [0.8, 0.5, 0.2]
+normal_texture = { pattern = "checker", size = 8, cells = 2, colors = [[0.7, 0.5, 0.9], [0.3, 0.5, 0.9]] }
+specular = 0.5
+shininess = 40
+[[material]]
+name = "flat"
+diffuse = [0.9, 0.2, 0.2]
+shading = "flat"
+[[material]]
+name = "gouraud"
+diffuse = [0.2, 0.9, 0.2]
+specular = 0.4
+shading = "gouraud"
+[[material]]
+name = "two sided"
+diffuse = [0.9, 0.9, 0.3]
+specular = 0.5
+shininess = 8
+double_sided = true
+[[light]]
+type = "ambient"
+color = [0.1, 0.1, 0.12]
+[[light]]
+type = "directional"
+direction = [-0.3, -1, -0.4]
+intensity = 0.8
+[[light]]
+type = "point"
+position = [1.5, 1.5, 1.5]
+intensity = 2
+attenuation = [1, 0.1, 0.3]
+range = 6
+[[light]]
+type = "spot"
+position = [-1.5, 3, 1]
+direction = [1.5, -3, -1]
+inner_angle_deg = 15
+outer_angle_deg = 30
+intensity = 1.5
+[[object]]
+shape = "plane"
+size = 8
+material = "floor"
+[[object]]
+shape = "sphere"
+center = [-0.9, 0.5, 0]
+radius = 0.5
+material = "mirror"
+[[object]]
+shape = "sphere"
+center = [0.4, 0.5, 0.6]
+radius = 0.45
+material = "mapped"
+[[object]]
+shape = "sphere"
+center = [1.3, 0.4, -0.5]
+radius = 0.4
+material = "flat"
+[[object]]
+shape = "box"
+min = [-0.3, 0, -1.4]
+max = [0.3, 0.6, -0.8]
+material = "gouraud"
+[[object]]
+shape = "quad"
+corner = [-2, 0.05, -2]
+edge_u = [0, 1.5, 0]
+edge_v = [1.5, 0, 0]
+material = "two sided"
+"#;
+
+#[test]
+fn batched_fragments_are_bit_identical_to_one_at_a_time() {
+    let loaded = lambert::load_scene_str(EVERY_FRAGMENT_PATH, std::path::Path::new("fragments-test.toml")).unwrap();
+    let prepared = lambert::Prepared::new(loaded.scene).unwrap();
+    for (specular, spp, aovs) in [("blinn", 1, false), ("phong", 4, true)] {
+        let mut s = loaded.settings.clone();
+        s.set("width", 96).unwrap();
+        s.set("height", 64).unwrap();
+        s.set("specular", specular).unwrap();
+        s.set("spp", spp).unwrap();
+        if aovs {
+            s = common::with_aovs(&s, &[Aov::NormalWorld, Aov::Albedo]);
+        }
+        let batched = lambert::render(&prepared, &s).unwrap();
+        s.set("fragment_batch", false).unwrap();
+        let single = lambert::render(&prepared, &s).unwrap();
+        let bits = |f: &lambert::Film| {
+            f.color.pixels().iter().flat_map(|c| c.to_array().map(f32::to_bits)).collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&batched), bits(&single), "{specular}, {spp} spp: batched colours differ");
+        // The scene is lit, textured and shadowed where expected: not a flat image.
+        let lum: Vec<f32> = batched.color.pixels().iter().map(|c| c.x + c.y + c.z).collect();
+        let distinct = lum.iter().map(|l| (l * 64.0) as i32).collect::<std::collections::BTreeSet<_>>();
+        assert!(distinct.len() > 50, "{} distinct levels", distinct.len());
+        if aovs {
+            for aov in [Aov::NormalWorld, Aov::Albedo] {
+                assert_eq!(common::vector(&batched, aov).pixels(), common::vector(&single, aov).pixels());
+            }
+        }
+    }
+}

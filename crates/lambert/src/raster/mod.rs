@@ -31,6 +31,7 @@
 mod bin;
 mod clip;
 pub(crate) mod edge;
+mod fragments;
 mod order;
 mod passes;
 mod prepare;
@@ -82,6 +83,9 @@ pub struct RasterSettings {
     /// affine texture mapping whose distortion the notes describe (key
     /// `perspective_correct`).
     pub perspective_correct: bool,
+    /// Shade Phong fragments eight at a time (in SIMD lanes, `raster/fragments.rs`); `false` shades
+    /// them one at a time, to the same bits (key `fragment_batch`).
+    pub fragment_batch: bool,
     /// Shadow maps (keys `shadow_maps`, `shadow_map_size`, `shadow_bias`,
     /// `shadow_slope_bias`, `shadow_pcf`).
     pub shadows: shadow::ShadowSettings,
@@ -91,6 +95,7 @@ impl Default for RasterSettings {
     fn default() -> Self {
         Self {
             perspective_correct: true,
+            fragment_batch: true,
             shadows: shadow::ShadowSettings::default(),
             cull_backfaces: false,
             depth: DepthSettings::default(),
@@ -262,7 +267,7 @@ pub(crate) fn render(
     };
     color.par_chunks_mut(band).zip(sample_bands).enumerate().for_each_init(
         || (SampleBuffer::new(0, 0, 1, depth.format), Vec::new()),
-        |(buf, blend_colors), (ty, (color_band, mut sample_band))| {
+        |(buf, colors), (ty, (color_band, mut sample_band))| {
             for tx in 0..grid.cols {
                 let t = ty * grid.cols as usize + tx as usize;
                 let (x0, y0) = (tx * TILE, ty as u32 * TILE);
@@ -290,10 +295,11 @@ pub(crate) fn render(
                 buf.reset(w, h, spp, depth.format, depth.reversed_z, count_writes);
                 buf.origin = (x0, y0);
                 passes::draw_tile(&raster, buf, &draws, &items, t, &sctx);
-                let colors = passes::blend_tile(&raster, buf, (&draws, &items, &blend_items), t, &sctx, blend_colors);
+                fragments::shade_colors(&sctx, buf, colors, settings.fragment_batch);
+                passes::blend_tile(&raster, buf, (&draws, &items, &blend_items), t, &sctx, colors);
                 let out =
                     Resolved { color: color_band, samples: sample_band.as_deref_mut(), stride: width, x0: x0 as usize };
-                resolve(&sctx, buf, &offsets, shared, out, colors.map(|c| &c[..]));
+                resolve(&sctx, buf, &offsets, shared, out, colors);
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress.advance(d, total);
             }
@@ -415,35 +421,24 @@ struct Resolved<'a> {
     x0: usize,
 }
 
-/// Shades every sample of a tile and averages each pixel's samples into the film: the
-/// colour, and the per-pixel AOV values when AOVs are wanted. `colors`, when given, are the
-/// samples' colours already (with blended surfaces composited); the AOVs are always those of
-/// the samples' own (opaque or masked) surfaces.
-fn resolve(
-    ctx: &ShadeContext,
-    buf: &SampleBuffer,
-    offsets: &[[i32; 2]],
-    shared: bool,
-    out: Resolved,
-    colors: Option<&[Vec3]>,
-) {
-    let color_of = |i: usize| match colors {
-        Some(c) => c[i],
-        None => ctx.shade_color(buf, i),
-    };
+/// Averages each pixel's samples of a tile into the film: the colour (`colors`, the
+/// samples' shaded colours with blended surfaces composited), and the per-pixel AOV values
+/// when AOVs are wanted (always those of the samples' own opaque or masked surfaces).
+fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared: bool, out: Resolved, colors: &[Vec3]) {
+    let color_of = |i: usize| colors[i];
     let spp = buf.spp as usize;
     let (tw, th) = (buf.width as usize, buf.height as usize);
     let inv = 1.0 / spp as f32;
     let Some(samples) = out.samples else {
         for y in 0..th {
             let row = &mut out.color[y * out.stride + out.x0..y * out.stride + out.x0 + tw];
+            if spp == 1 {
+                row.copy_from_slice(&colors[y * tw..(y + 1) * tw]);
+                continue;
+            }
             for (x, c) in row.iter_mut().enumerate() {
                 let pix = y * tw + x;
-                *c = if spp == 1 {
-                    color_of(pix)
-                } else {
-                    (0..spp).fold(Vec3::ZERO, |acc, s| acc + color_of(pix * spp + s)) * inv
-                };
+                *c = (0..spp).fold(Vec3::ZERO, |acc, s| acc + color_of(pix * spp + s)) * inv;
             }
         }
         return;
@@ -464,10 +459,7 @@ fn resolve(
             let (mut c, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
             let mut overdraw = 0.0;
             for s in 0..spp {
-                let mut smp = ctx.shade(buf, pix * spp + s);
-                if let Some(colors) = colors {
-                    smp.color = colors[pix * spp + s];
-                }
+                let smp = ctx.shade(buf, pix * spp + s, colors[pix * spp + s]);
                 overdraw += smp.overdraw;
                 c += smp.color;
                 nw += smp.n_world;

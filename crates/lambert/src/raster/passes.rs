@@ -95,24 +95,17 @@ pub(super) fn blend_order(draws: &[Draw], items: &[Item], viewer: Viewer) -> Vec
     runs
 }
 
-/// Composites tile `t`'s blended triangles over its shaded samples: each fragment in front
-/// of the sample's surface is shaded and put over the sample's colour,
-/// c ← α c_fragment + (1 − α) c, in [`blend_order`]. Returns the samples' colours (in
-/// `scratch`), or `None` when no blended triangle touches the tile.
-pub(super) fn blend_tile<'s>(
+/// Composites tile `t`'s blended triangles over its shaded samples' colours `colors`: each
+/// fragment in front of the sample's surface is shaded and put over the sample's colour,
+/// c ← α c_fragment + (1 − α) c, in [`blend_order`].
+pub(super) fn blend_tile(
     raster: &TileRaster,
     buf: &SampleBuffer,
     (draws, items, order): (&[Draw], &[Item], &[usize]),
     t: usize,
     sctx: &ShadeContext,
-    scratch: &'s mut Vec<Vec3>,
-) -> Option<&'s mut Vec<Vec3>> {
-    let touched = order.iter().any(|&ii| items[ii].tile_start[t] < items[ii].tile_start[t + 1]);
-    if !touched {
-        return None;
-    }
-    scratch.clear();
-    scratch.extend((0..buf.depth.len()).map(|i| sctx.shade_color(buf, i)));
+    colors: &mut [Vec3],
+) {
     for &ii in order {
         let item = &items[ii];
         for &r in &item.refs[item.tile_start[t] as usize..item.tile_start[t + 1] as usize] {
@@ -122,9 +115,8 @@ pub(super) fn blend_tile<'s>(
             }
             raster.blend_triangle(buf, v, draw.raster, |i, l1, l2, back| {
                 let (c, a) = sctx.blended(ii as u32, r | if back { tile::BACK_FLAG } else { 0 }, l1, l2);
-                scratch[i] = c * a + scratch[i] * (1.0 - a);
+                colors[i] = c * a + colors[i] * (1.0 - a);
             });
         }
     }
-    Some(scratch)
 }

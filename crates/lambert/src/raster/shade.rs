@@ -148,66 +148,89 @@ fn interpolate<T: Attribute>(f: &Fragment, orig: [T; 3]) -> (T, T, T) {
 }
 
 /// A visible sample, located in its original triangle.
-struct Fragment<'d> {
-    draw: &'d Draw<'d>,
-    item: &'d Item,
-    local: u32,
-    prim: u32,
-    idx: [usize; 3],
+#[derive(Clone, Copy)]
+pub(super) struct Fragment<'d> {
+    pub(super) draw: &'d Draw<'d>,
+    pub(super) item: &'d Item,
+    pub(super) local: u32,
+    pub(super) prim: u32,
+    pub(super) idx: [usize; 3],
     /// Perspective-correct barycentrics in the original triangle.
-    b: Vec3,
-    back: bool,
+    pub(super) b: Vec3,
+    pub(super) back: bool,
     /// The rasterized triangle (the original, or the clipped piece): window x, y and the
     /// 1/w used to interpolate (1 when affine), per vertex.
-    screen: [Vec3; 3],
+    pub(super) screen: [Vec3; 3],
     /// Screen-space barycentrics of the sample in the rasterized triangle.
-    lambda: Vec3,
+    pub(super) lambda: Vec3,
     /// For a clipped piece, its vertices' barycentrics in the original triangle.
-    corners: Option<[Vec3; 3]>,
+    pub(super) corners: Option<[Vec3; 3]>,
+}
+
+impl Fragment<'_> {
+    /// The same triangle's fragment at screen-space barycentrics λ₁, λ₂ (the triangle's
+    /// part of a fragment is looked up once for a run of samples on one triangle).
+    #[inline]
+    pub(super) fn at(mut self, l1: f32, l2: f32) -> Self {
+        self.set_at(l1, l2);
+        self
+    }
+
+    /// Moves the fragment to screen-space barycentrics λ₁, λ₂ of its triangle (see
+    /// [`Self::at`]).
+    #[inline]
+    pub(super) fn set_at(&mut self, l1: f32, l2: f32) {
+        let s = &self.screen;
+        self.lambda = Vec3::new(1.0 - l1 - l2, l1, l2);
+        let q = self.lambda * Vec3::new(s[0].z, s[1].z, s[2].z);
+        let q = q / (q.x + q.y + q.z);
+        self.b = match &self.corners {
+            Some(c) => c[0] * q.x + c[1] * q.y + c[2] * q.z,
+            None => q,
+        };
+    }
 }
 
 impl<'a> ShadeContext<'a> {
     /// Finds the triangle and the eye-space barycentrics of a covered sample.
     #[inline]
-    fn locate(&self, buf: &SampleBuffer, i: usize) -> Fragment<'a> {
+    pub(super) fn locate(&self, buf: &SampleBuffer, i: usize) -> Fragment<'a> {
         self.fragment(buf.item[i], buf.tri[i], buf.l1[i], buf.l2[i])
     }
 
     /// The fragment of triangle `r` (a reference with [`BACK_FLAG`] when back-facing) of item
     /// `item` at screen-space barycentrics λ₁, λ₂ of its second and third vertices.
     #[inline]
-    fn fragment(&self, item: u32, r: u32, l1: f32, l2: f32) -> Fragment<'a> {
+    pub(super) fn fragment(&self, item: u32, r: u32, l1: f32, l2: f32) -> Fragment<'a> {
         let item = &self.items[item as usize];
         let back = r & BACK_FLAG != 0;
         let r = r & !BACK_FLAG;
-        let lambda = Vec3::new(1.0 - l1 - l2, l1, l2);
         let corner = |v: &super::setup::ScreenVertex| {
             Vec3::new(v.fx, v.fy, if self.perspective_correct { v.inv_w } else { 1.0 })
         };
-        if r & CLIPPED_FLAG != 0 {
+        let f = if r & CLIPPED_FLAG != 0 {
             let c = &item.clipped[(r & !CLIPPED_FLAG) as usize];
             let screen = c.v.each_ref().map(corner);
-            let q = lambda * Vec3::new(screen[0].z, screen[1].z, screen[2].z);
-            let q = q / (q.x + q.y + q.z);
-            let b = c.bary[0] * q.x + c.bary[1] * q.y + c.bary[2] * q.z;
             let (d, prim) = item.source(c.parent);
             let draw = &self.draws[d as usize];
             let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
+            let (b, lambda) = (Vec3::ZERO, Vec3::ZERO);
             Fragment { draw, item, local: c.parent, prim, idx, b, back, screen, lambda, corners: Some(c.bary) }
         } else {
             let (d, prim) = item.source(r);
             let draw = &self.draws[d as usize];
             let idx = draw.mesh.indices[prim as usize].map(|k| k as usize);
             let screen = idx.map(|k| corner(&draw.screen[k]));
-            let q = lambda * Vec3::new(screen[0].z, screen[1].z, screen[2].z);
-            Fragment { draw, item, local: r, prim, idx, b: q / (q.x + q.y + q.z), back, screen, lambda, corners: None }
-        }
+            let (b, lambda) = (Vec3::ZERO, Vec3::ZERO);
+            Fragment { draw, item, local: r, prim, idx, b, back, screen, lambda, corners: None }
+        };
+        f.at(l1, l2)
     }
 
     /// The fragment's texture coordinates and their screen-space derivatives, from the
     /// rasterized triangle's planes (see the module docs).
     #[inline]
-    fn tex_point(&self, f: &Fragment) -> TexPoint {
+    pub(super) fn tex_point(&self, f: &Fragment) -> TexPoint {
         let mapping = &f.draw.material.mapping;
         if mapping.generates() {
             // The mapping of the object-space point, through its derivatives.
@@ -253,61 +276,109 @@ impl<'a> ShadeContext<'a> {
         self.texturing.normal(f.draw.material, n, (dpdu, dpdv), tangent, at)
     }
 
-    /// The colour and shading normal of a fragment, by the draw's shading mode.
+    /// The shading normal and the world position of a fragment, by the draw's shading mode
+    /// (flat: the face's normal; Gouraud: the interpolated one; Phong: the interpolated one
+    /// after the material's bump and normal maps), whether the normal was flipped (a
+    /// double-sided material's back face), and for Phong the texture position when the
+    /// material reads textures.
     #[inline]
-    fn color(&self, f: &Fragment) -> (Vec3, Vec3, Vec3) {
-        let (draw, b, idx) = (f.draw, f.b, f.idx);
-        let vs = idx.map(|k| &draw.attr[k]);
-        let side = f.back as usize;
+    pub(super) fn normal_at(&self, f: &Fragment) -> (Vec3, Vec3, bool, Option<TexPoint>) {
+        let (draw, b) = (f.draw, f.b);
+        let vs = f.idx.map(|k| &draw.attr[k]);
         let flip = f.back && draw.material.double_sided;
         let p = vs[0].world * b.x + vs[1].world * b.y + vs[2].world * b.z;
-        let normal_lerp = || (vs[0].normal * b.x + vs[1].normal * b.y + vs[2].normal * b.z).normalize_or(Vec3::Z);
-        let (color, normal) = match draw.mode {
+        let mut n = match draw.mode {
             ShadingMode::Flat => {
-                let mut n =
+                let n =
                     crate::math::vector::triangle_unit_normal(vs[0].world, vs[1].world, vs[2].world).unwrap_or(Vec3::Z);
-                if !draw.front_ccw {
-                    n = -n;
+                if draw.front_ccw {
+                    n
+                } else {
+                    -n
                 }
-                (self.modulated(f, f.item.flat[f.local as usize][side]), if flip { -n } else { n })
             }
+            _ => (vs[0].normal * b.x + vs[1].normal * b.y + vs[2].normal * b.z).normalize_or(Vec3::Z),
+        };
+        if flip {
+            n = -n;
+        }
+        if draw.mode != ShadingMode::Phong {
+            return (n, p, flip, None);
+        }
+        // The texture position, once for the normal maps and the colour lookups.
+        let at = Texturing::reads(draw.material).then(|| self.tex_point(f));
+        if let (Some(at), true) = (&at, Texturing::perturbs(draw.material)) {
+            n = self.perturbed(f, n, flip, at);
+        }
+        (n, p, flip, at)
+    }
+
+    /// The interpolated vertex colour of a fragment (white for a mesh without colours).
+    #[inline]
+    pub(super) fn vertex_color(f: &Fragment) -> Vec3 {
+        let (b, idx) = (f.b, f.idx);
+        match f.draw.mesh.colors.as_deref() {
+            Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
+            None => Vec3::ONE,
+        }
+    }
+
+    /// The reflectances at a Phong fragment: the material's, times the vertex colour and
+    /// the textures at `at`.
+    #[inline]
+    pub(super) fn surface_material(&self, f: &Fragment, at: Option<&TexPoint>) -> SurfaceMaterial {
+        let vc = Self::vertex_color(f);
+        match at {
+            Some(at) => self.texturing.surface(f.draw.material, vc, at),
+            None => SurfaceMaterial::new(f.draw.material, vc),
+        }
+    }
+
+    /// The colour and shading normal of a fragment, by the draw's shading mode (one
+    /// fragment at a time; [`super::fragments`] shades Phong fragments eight at a time to
+    /// the same bits).
+    #[inline]
+    pub(super) fn color(&self, f: &Fragment) -> (Vec3, Vec3, Vec3) {
+        let (draw, b, idx) = (f.draw, f.b, f.idx);
+        let (n, p, flip, at) = self.normal_at(f);
+        let color = match draw.mode {
+            ShadingMode::Flat => self.modulated(f, f.item.flat[f.local as usize][f.back as usize]),
             ShadingMode::Gouraud => {
+                let side = f.back as usize;
                 let c = match draw.gouraud.as_deref() {
                     Some(g) => g[idx[0]][side] * b.x + g[idx[1]][side] * b.y + g[idx[2]][side] * b.z,
                     None => Vec3::ZERO,
                 };
-                let n = normal_lerp();
-                (self.modulated(f, c), if flip { -n } else { n })
+                self.modulated(f, c)
             }
             ShadingMode::Phong => {
-                let mut n = normal_lerp();
-                if flip {
-                    n = -n;
-                }
-                // The texture position, once for the normal maps and the colour lookups.
-                let at = Texturing::reads(draw.material).then(|| self.tex_point(f));
-                if let (Some(at), true) = (&at, Texturing::perturbs(draw.material)) {
-                    n = self.perturbed(f, n, flip, at);
-                }
-                let vc = match draw.mesh.colors.as_deref() {
-                    Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
-                    None => Vec3::ONE,
-                };
-                let sm = match &at {
-                    Some(at) => self.texturing.surface(draw.material, vc, at),
-                    None => SurfaceMaterial::new(draw.material, vc),
-                };
+                let sm = self.surface_material(f, at.as_ref());
                 let sp = SurfacePoint { position: p, normal: n, to_eye: self.viewer.to_eye(p) };
-                let face =
-                    || crate::math::vector::triangle_unit_normal(vs[0].world, vs[1].world, vs[2].world).unwrap_or(n);
+                let face = || self.face_normal(f, n);
                 let mut c = illuminate(&sp, &sm, self.lights, self.specular, self.shadows, face);
-                if let (Some(view), true) = (&self.environment, draw.material.reflectivity > 0.0) {
-                    c += self.reflection(f, view, p, n, flip) * draw.material.reflectivity;
-                }
-                (c, n)
+                c += self.reflected(f, p, n, flip);
+                c
             }
         };
-        (color, normal, p)
+        (color, n, p)
+    }
+
+    /// The unit normal of a fragment's triangle (for the shadow maps' slope bias), or
+    /// `fallback` for a degenerate one.
+    #[inline]
+    pub(super) fn face_normal(&self, f: &Fragment, fallback: Vec3) -> Vec3 {
+        let w = f.idx.map(|k| f.draw.attr[k].world);
+        crate::math::vector::triangle_unit_normal(w[0], w[1], w[2]).unwrap_or(fallback)
+    }
+
+    /// What a reflective material adds at a Phong fragment: the environment in the mirror
+    /// direction times the material's reflectivity (zero without either).
+    #[inline]
+    pub(super) fn reflected(&self, f: &Fragment, p: Vec3, n: Vec3, flip: bool) -> Vec3 {
+        match (&self.environment, f.draw.material.reflectivity > 0.0) {
+            (Some(view), true) => self.reflection(f, view, p, n, flip) * f.draw.material.reflectivity,
+            _ => Vec3::ZERO,
+        }
     }
 
     /// The environment seen in the mirror direction at a fragment (notes: "Environmental
@@ -346,7 +417,7 @@ impl<'a> ShadeContext<'a> {
     /// What an uncovered sample of `buf` sees: the environment map through the sample's
     /// pixel (its centre, with the pixel's footprint), else the background colour.
     #[inline]
-    fn background_at(&self, buf: &SampleBuffer, i: usize) -> Vec3 {
+    pub(super) fn background_at(&self, buf: &SampleBuffer, i: usize) -> Vec3 {
         let Some(view) = &self.environment else { return self.background };
         let pix = i / buf.spp as usize;
         let x = buf.origin.0 as f32 + (pix % buf.width as usize) as f32 + 0.5;
@@ -379,16 +450,6 @@ impl<'a> ShadeContext<'a> {
         (self.color(&f).0, self.texturing.alpha(material, at.as_ref()).clamp(0.0, 1.0))
     }
 
-    /// The colour of sample `i` of `buf`.
-    #[inline]
-    pub fn shade_color(&self, buf: &SampleBuffer, i: usize) -> Vec3 {
-        if buf.item[i] == EMPTY {
-            return self.background_at(buf, i);
-        }
-        let f = self.locate(buf, i);
-        self.color(&f).0
-    }
-
     /// The eye-space size of one depth step at distance `d` in front of the camera, for
     /// stored depth value `z`: the step (2⁻²⁴ for fixed24, one ulp of z for float32) divided
     /// by |∂z/∂d|, which is fn/((f − n)d²) for a perspective camera (both for z_w and for
@@ -406,20 +467,17 @@ impl<'a> ShadeContext<'a> {
         }
     }
 
-    /// Shades sample `i` of `buf`, with every AOV value.
+    /// Sample `i` of `buf` with every AOV value, given its shaded colour.
     #[inline]
-    pub fn shade(&self, buf: &SampleBuffer, i: usize) -> Sample {
+    pub fn shade(&self, buf: &SampleBuffer, i: usize, color: Vec3) -> Sample {
         let overdraw = buf.writes.get(i).map_or(0.0, |&w| w as f32);
         if buf.item[i] == EMPTY {
-            return Sample { overdraw, ..Sample::background(self.background_at(buf, i)) };
+            return Sample { overdraw, ..Sample::background(color) };
         }
         let f = self.locate(buf, i);
-        let (color, normal, p) = self.color(&f);
-        let (draw, b, idx) = (f.draw, f.b, f.idx);
-        let vc = match draw.mesh.colors.as_deref() {
-            Some(c) => c[idx[0]] * b.x + c[idx[1]] * b.y + c[idx[2]] * b.z,
-            None => Vec3::ONE,
-        };
+        let (normal, p, _, _) = self.normal_at(&f);
+        let draw = f.draw;
+        let vc = Self::vertex_color(&f);
         let p_eye = self.camera_from_world.transform_point3(p);
         let depth = if self.reversed {
             super::zbuffer::key_depth_reversed(buf.depth[i])

@@ -191,6 +191,16 @@ pub const KEYS: &[Key] = &[
         get: |s| s.raster.perspective_correct.into(),
     },
     Key {
+        name: "fragment_batch",
+        values: Values::Bool,
+        help: "rasterizer: shade Phong fragments eight at a time in SIMD lanes (false: one at a time, to measure the batch; the image is bit-identical)",
+        set: |s, v| {
+            s.raster.fragment_batch = v.bool()?;
+            Ok(())
+        },
+        get: |s| s.raster.fragment_batch.into(),
+    },
+    Key {
         name: "shadow_maps",
         values: Values::Bool,
         help: "rasterizer: shadows from a depth map per light (the ray tracer always traces shadow rays)",

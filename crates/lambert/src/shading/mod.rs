@@ -7,6 +7,7 @@
 //! - [`ShadingMode`]: where the rasterizer evaluates it (flat, Gouraud, Phong; chosen per
 //!   material, so it is defined with the material model).
 
+pub mod batch;
 pub mod illumination;
 pub mod optics;
 pub mod textured;

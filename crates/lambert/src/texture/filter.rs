@@ -119,7 +119,7 @@ pub fn bilinear(t: &Texels, wrap_uv: (WrapMode, WrapMode), uv: Vec2) -> Vec4 {
     let (x0, y0) = (x0 as i64, y0 as i64);
     let (xa, xb) = (wrap(wrap_uv.0, x0, w), wrap(wrap_uv.0, x0 + 1, w));
     let (ya, yb) = (wrap(wrap_uv.1, y0, h), wrap(wrap_uv.1, y0 + 1, h));
-    let (c0, c1, c2, c3) = (t.fetch(xa, ya), t.fetch(xb, ya), t.fetch(xa, yb), t.fetch(xb, yb));
+    let [c0, c1, c2, c3] = t.fetch_n([(xa, ya), (xb, ya), (xa, yb), (xb, yb)]);
     (c0 * (1.0 - alpha) + c1 * alpha) * (1.0 - beta) + (c2 * (1.0 - alpha) + c3 * alpha) * beta
 }
 

@@ -145,33 +145,44 @@ impl Texels {
     /// The linear RGBA value of texel (x, y) (x < width, y < height; row 0 at the top).
     #[inline]
     pub fn fetch(&self, x: u32, y: u32) -> Vec4 {
-        debug_assert!(x < self.width && y < self.height);
-        let i = y as usize * self.width as usize + x as usize;
+        let [c] = self.fetch_n([(x, y)]);
+        c
+    }
+
+    /// The linear RGBA values of `N` texels (x, y), with one look at the storage format
+    /// for all of them (a bilinear lookup reads four).
+    #[inline]
+    pub fn fetch_n<const N: usize>(&self, at: [(u32, u32); N]) -> [Vec4; N] {
+        let w = self.width as usize;
+        let i = at.map(|(x, y)| {
+            debug_assert!(x < self.width && y < self.height);
+            y as usize * w + x as usize
+        });
         let c = if self.srgb { srgb_table() } else { unorm_table() };
         let a = unorm_table();
         match &self.data {
-            TexelData::L8(v) => {
+            TexelData::L8(v) => i.map(|i| {
                 let g = c[v[i] as usize];
                 Vec4::new(g, g, g, 1.0)
-            }
-            TexelData::La8(v) => {
+            }),
+            TexelData::La8(v) => i.map(|i| {
                 let [g, al] = v[i];
                 let g = c[g as usize];
                 Vec4::new(g, g, g, a[al as usize])
-            }
-            TexelData::Rgb8(v) => {
+            }),
+            TexelData::Rgb8(v) => i.map(|i| {
                 let [r, g, b] = v[i];
                 Vec4::new(c[r as usize], c[g as usize], c[b as usize], 1.0)
-            }
-            TexelData::Rgba8(v) => {
+            }),
+            TexelData::Rgba8(v) => i.map(|i| {
                 let [r, g, b, al] = v[i];
                 Vec4::new(c[r as usize], c[g as usize], c[b as usize], a[al as usize])
-            }
-            TexelData::Rgb32F(v) => {
+            }),
+            TexelData::Rgb32F(v) => i.map(|i| {
                 let [r, g, b] = v[i];
                 Vec4::new(r, g, b, 1.0)
-            }
-            TexelData::Rgba32F(v) => Vec4::from_array(v[i]),
+            }),
+            TexelData::Rgba32F(v) => i.map(|i| Vec4::from_array(v[i])),
         }
     }
 

@@ -1,0 +1,263 @@
+//! The fragment stage: the colour of every sample of a tile, Phong fragments eight at a time.
+//!
+//! The tile's visible samples are taken in order. An uncovered one gets the background (or
+//! the environment through its pixel), a flat or Gouraud one its interpolated colour, one at
+//! a time ([`ShadeContext::color`]). Phong fragments, where nearly all the time of a frame
+//! goes, gather into batches of eight (any mix of triangles and objects). What each lane
+//! needs of its triangle (vertices, normals, 1/w, the draw's material) is looked up once per
+//! run of samples on one triangle; the batch then computes the perspective-correct
+//! barycentrics, interpolates the world position and normal, normalizes them, and evaluates
+//! the illumination model over every light for all eight lanes at once
+//! ([`crate::shading::batch::illuminate8`]), as llvmpipe's shaders run eight fragments
+//! through one 256-bit instruction stream. Lanes of textured materials do their texture
+//! lookups (and bump or normal maps) as they join; shadow maps and environment reflections
+//! are looked up per lane.
+//!
+//! Every lane computes the same operations in the same order as the one-at-a-time path
+//! (`fragment_batch = false`), so the colours are bit-identical to it (tested in
+//! `tests/raster.rs` on a scene with every kind of fragment).
+
+use super::shade::{Fragment, ShadeContext};
+use super::tile::{SampleBuffer, EMPTY};
+use crate::math::lanes::{V3x8, LANES, M8};
+use crate::math::Vec3;
+use crate::shading::batch::{illuminate8, SurfaceMaterials, SurfacePoints};
+use crate::shading::{ShadingMode, SurfaceMaterial, Texturing};
+
+/// Up to eight Phong fragments waiting to be shaded.
+struct Batch<'a> {
+    /// Lanes in use.
+    len: usize,
+    /// Each lane's sample index in the tile.
+    sample: [usize; LANES],
+    /// Each lane's fragment, when its material reflects the environment.
+    frags: [Option<Fragment<'a>>; LANES],
+    /// Screen-space barycentrics λ and the rasterized triangle's vertices' 1/w, whose
+    /// products give the perspective-correct barycentrics b = (λᵢ/wᵢ)/Σⱼ(λⱼ/wⱼ) in the batch.
+    lambda: V3x8,
+    inv_w: V3x8,
+    /// Lanes whose b is given in `b` instead (clipped and textured fragments, which need it
+    /// before the batch).
+    has_b: M8,
+    b: V3x8,
+    /// The triangle's world positions and normals, per vertex.
+    world: [V3x8; 3],
+    normal: [V3x8; 3],
+    /// Lanes whose normal is flipped (a double-sided material's back face).
+    flip: M8,
+    /// Lanes whose normal is given (perturbed by a bump or normal map) in `given`.
+    has_given: M8,
+    given: V3x8,
+    /// The reflectances.
+    materials: SurfaceMaterials,
+}
+
+/// What shading a draw's fragments involves, looked up once per triangle.
+#[derive(Clone, Copy)]
+struct DrawNeeds {
+    /// Its textures perturb the normal.
+    perturbs: bool,
+    /// It reflects the environment.
+    reflects: bool,
+    /// Its reflectances, when they are the same at every fragment (no textures, no vertex
+    /// colours).
+    uniform: Option<SurfaceMaterial>,
+    /// Phong shading (batched); else one at a time.
+    phong: bool,
+}
+
+impl DrawNeeds {
+    fn of(ctx: &ShadeContext, draw: &super::vertex::Draw) -> Self {
+        let m = draw.material;
+        let reads = Texturing::reads(m);
+        Self {
+            perturbs: reads && Texturing::perturbs(m),
+            reflects: ctx.environment.is_some() && m.reflectivity > 0.0,
+            uniform: (!reads && draw.mesh.colors.is_none()).then(|| SurfaceMaterial::new(m, Vec3::ONE)),
+            phong: draw.mode == ShadingMode::Phong,
+        }
+    }
+}
+
+impl<'a> Batch<'a> {
+    fn new() -> Self {
+        Self {
+            len: 0,
+            sample: [0; LANES],
+            frags: std::array::from_fn(|_| None),
+            lambda: V3x8::ZERO,
+            inv_w: V3x8::ZERO,
+            has_b: M8::NONE,
+            b: V3x8::ZERO,
+            world: [V3x8::ZERO; 3],
+            normal: [V3x8::ZERO; 3],
+            flip: M8::NONE,
+            has_given: M8::NONE,
+            given: V3x8::ZERO,
+            materials: SurfaceMaterials::default(),
+        }
+    }
+
+    /// Adds the triangle part of fragment `f` of sample `i` (its b may be stale), as lane
+    /// `k`.
+    #[inline(always)]
+    fn push_triangle(&mut self, i: usize, f: &Fragment<'a>, needs: &DrawNeeds) -> usize {
+        let k = self.len;
+        let draw = f.draw;
+        self.sample[k] = i;
+        for v in 0..3 {
+            let a = &draw.attr[f.idx[v]];
+            self.world[v].set(k, a.world);
+            self.normal[v].set(k, a.normal);
+        }
+        self.flip.set(k, f.back && draw.material.double_sided);
+        self.frags[k] = if needs.reflects { Some(*f) } else { None };
+        self.len += 1;
+        k
+    }
+
+    /// Adds Phong fragment `f` of sample `i` at screen-space barycentrics λ₁, λ₂, for an
+    /// unclipped triangle of a material whose reflectances are uniform: its b is computed in
+    /// the batch.
+    #[inline(always)]
+    fn push_uniform(&mut self, i: usize, f: &Fragment<'a>, needs: &DrawNeeds, l1: f32, l2: f32) {
+        let k = self.push_triangle(i, f, needs);
+        let s = &f.screen;
+        self.lambda.set(k, Vec3::new(1.0 - l1 - l2, l1, l2));
+        self.inv_w.set(k, Vec3::new(s[0].z, s[1].z, s[2].z));
+        self.has_b.set(k, false);
+        self.has_given.set(k, false);
+        if let Some(m) = &needs.uniform {
+            self.materials.set(k, m);
+        }
+    }
+
+    /// Adds Phong fragment `f` (its b up to date) of sample `i`, with its textures looked up
+    /// here.
+    #[inline]
+    fn push(&mut self, ctx: &ShadeContext, i: usize, f: &Fragment<'a>, needs: &DrawNeeds) {
+        let k = self.push_triangle(i, f, needs);
+        self.b.set(k, f.b);
+        self.has_b.set(k, true);
+        let mut given = false;
+        let material = match needs.uniform {
+            Some(m) => m,
+            None => {
+                let at = if needs.perturbs {
+                    let (n, _, _, at) = ctx.normal_at(f);
+                    self.given.set(k, n);
+                    given = true;
+                    at
+                } else {
+                    Texturing::reads(f.draw.material).then(|| ctx.tex_point(f))
+                };
+                ctx.surface_material(f, at.as_ref())
+            }
+        };
+        self.has_given.set(k, given);
+        self.materials.set(k, &material);
+    }
+
+    /// Shades the batch's lanes into `out` and empties it.
+    fn flush(&mut self, ctx: &ShadeContext, out: &mut [Vec3]) {
+        let n = self.len;
+        if n == 0 {
+            return;
+        }
+        let active = M8::first(n);
+        // b = q / (q₀ + q₁ + q₂), q = λ · (1/w), as `Fragment::at` computes it.
+        let q = self.lambda.mul3(self.inv_w);
+        let sum = q.x + q.y + q.z;
+        let b = self.has_b.select3(self.b, V3x8 { x: q.x / sum, y: q.y / sum, z: q.z / sum });
+        let (w, nv) = (&self.world, &self.normal);
+        let p = w[0] * b.x + w[1] * b.y + w[2] * b.z;
+        let normal = (nv[0] * b.x + nv[1] * b.y + nv[2] * b.z).normalize_or(Vec3::Z);
+        let normal = self.flip.select3(-normal, normal);
+        let normal = self.has_given.select3(self.given, normal);
+        let viewer = ctx.viewer;
+        let to_eye = if viewer.perspective {
+            (V3x8::splat(viewer.eye) - p).normalize_or(-viewer.forward)
+        } else {
+            V3x8::splat(-viewer.forward)
+        };
+        let sp = SurfacePoints { position: p, normal, to_eye };
+        let c = match ctx.shadows {
+            None => illuminate8(
+                &sp,
+                &self.materials,
+                ctx.lights,
+                ctx.specular,
+                active,
+                None::<fn(usize, usize, Vec3, Vec3, f32) -> f32>,
+            ),
+            Some(maps) => {
+                // Each lane's face normal, for the slope bias.
+                let face: [Vec3; LANES] = std::array::from_fn(|k| {
+                    let w = [w[0].get(k), w[1].get(k), w[2].get(k)];
+                    crate::math::vector::triangle_unit_normal(w[0], w[1], w[2]).unwrap_or(normal.get(k))
+                });
+                let vis = |k: usize, light: usize, p: Vec3, l: Vec3, d: f32| {
+                    crate::shading::Occluder::visibility(&maps.at(face[k]), light, p, l, d)
+                };
+                illuminate8(&sp, &self.materials, ctx.lights, ctx.specular, active, Some(vis))
+            }
+        };
+        for k in 0..n {
+            let mut color = c.get(k);
+            if let Some(fr) = self.frags[k].take() {
+                color += ctx.reflected(&fr, p.get(k), normal.get(k), self.flip.get(k));
+            }
+            out[self.sample[k]] = color;
+        }
+        self.len = 0;
+    }
+}
+
+/// Shades every sample of `buf` into `out` (resized to the buffer's sample count): the
+/// colour of its visible surface, or what is behind an uncovered sample; Phong fragments in
+/// batches of eight when `batched`, else one at a time.
+pub(super) fn shade_colors(ctx: &ShadeContext, buf: &SampleBuffer, out: &mut Vec<Vec3>, batched: bool) {
+    let count = buf.depth.len();
+    out.clear();
+    // Uncovered samples see the background colour, or the environment through their pixel.
+    out.resize(count, ctx.background);
+    let env = ctx.environment.is_some();
+    let mut batch = Batch::new();
+    // The triangle's part of the fragment and what its draw needs, looked up once per run
+    // of samples on one triangle.
+    let mut last: Option<((u32, u32), Fragment, DrawNeeds)> = None;
+    for i in 0..count {
+        if buf.item[i] == EMPTY {
+            if env {
+                out[i] = ctx.background_at(buf, i);
+            }
+            continue;
+        }
+        let key = (buf.item[i], buf.tri[i]);
+        let (l1, l2) = (buf.l1[i], buf.l2[i]);
+        let (f, needs) = match &mut last {
+            Some((k, f, needs)) if *k == key => (f, *needs),
+            slot => {
+                let f = ctx.locate(buf, i);
+                let needs = DrawNeeds::of(ctx, f.draw);
+                let (_, f, _) = slot.insert((key, f, needs));
+                (f, needs)
+            }
+        };
+        if batched && needs.phong && needs.uniform.is_some() && !needs.reflects && f.corners.is_none() {
+            batch.push_uniform(i, f, &needs, l1, l2);
+        } else {
+            f.set_at(l1, l2);
+            if batched && needs.phong {
+                batch.push(ctx, i, f, &needs);
+            } else {
+                out[i] = ctx.color(f).0;
+                continue;
+            }
+        }
+        if batch.len == LANES {
+            batch.flush(ctx, out);
+        }
+    }
+    batch.flush(ctx, out);
+}
