@@ -592,3 +592,35 @@ fn gltf_nodes_skipped_for_their_matrix_are_reported_unless_scaled_to_zero() {
     assert!(!w.contains("nodes[0]"), "scale 0 hides a node quietly: {w}");
     assert!(w.contains("nodes[1]") && w.contains("nodes[2]"), "{w}");
 }
+
+/// Lambert's own glTF sample (scripts/make_lantern_gltf.py): base colour, normal and
+/// emissive textures, all three read, and the emissive bricks glow in both renderers.
+#[test]
+fn gltf_lantern_has_base_colour_normal_and_emissive_maps_and_glows() {
+    let path = asset("gltf/lantern/lantern.gltf");
+    let scene = load_model(&path).unwrap();
+    let m = &scene.materials[0];
+    let t = &m.textures;
+    assert!(t.diffuse.is_some() && t.normal.is_some() && t.emission.is_some(), "{t:?}");
+    assert_eq!(scene.textures.len(), 3);
+    // Lit only by a dim ambient light: the emissive bricks are far brighter than the rest.
+    let mut lit = scene.clone();
+    lit.lights = vec![Light::Ambient { color: Vec3::ONE, intensity: 0.05 }];
+    lit.cameras = vec![Camera::look_at(
+        Vec3::new(1.2, 0.9, 1.6),
+        Vec3::ZERO,
+        Vec3::Y,
+        lambert::Projection::Perspective { vfov_deg: 45.0, near: 0.1, far: 10.0 },
+    )
+    .unwrap()];
+    let prepared = lambert::Prepared::new(lit).unwrap();
+    for renderer in [lambert::Renderer::Raster, lambert::Renderer::Raytrace] {
+        let mut s = lambert::RenderSettings { renderer, ..Default::default() };
+        (s.film.width, s.film.height) = (96, 72);
+        let film = lambert::render(&prepared, &s).unwrap();
+        let lum: Vec<f32> = film.color.pixels().iter().map(|c| c.x + c.y + c.z).collect();
+        let glowing = lum.iter().filter(|&&l| l > 0.8).count();
+        let dim = lum.iter().filter(|&&l| l > 0.0 && l < 0.2).count();
+        assert!(glowing > 50 && dim > 500, "{renderer:?}: {glowing} glowing, {dim} dim pixels");
+    }
+}

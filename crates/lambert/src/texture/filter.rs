@@ -24,7 +24,7 @@
 use super::mip::MipChain;
 use super::sat::SummedAreaTable;
 use super::texels::Texels;
-use super::wrap::{sane, wrap, WrapMode};
+use super::wrap::{sane, wrap, wrap_pair, WrapMode};
 use crate::math::{Vec2, Vec4};
 use crate::names::named_enum;
 
@@ -117,8 +117,8 @@ pub fn bilinear(t: &Texels, wrap_uv: (WrapMode, WrapMode), uv: Vec2) -> Vec4 {
     let (x0, y0) = (x.floor(), y.floor());
     let (alpha, beta) = (x - x0, y - y0);
     let (x0, y0) = (x0 as i64, y0 as i64);
-    let (xa, xb) = (wrap(wrap_uv.0, x0, w), wrap(wrap_uv.0, x0 + 1, w));
-    let (ya, yb) = (wrap(wrap_uv.1, y0, h), wrap(wrap_uv.1, y0 + 1, h));
+    let (xa, xb) = wrap_pair(wrap_uv.0, x0, w);
+    let (ya, yb) = wrap_pair(wrap_uv.1, y0, h);
     let [c0, c1, c2, c3] = t.fetch_n([(xa, ya), (xb, ya), (xa, yb), (xb, yb)]);
     (c0 * (1.0 - alpha) + c1 * alpha) * (1.0 - beta) + (c2 * (1.0 - alpha) + c3 * alpha) * beta
 }

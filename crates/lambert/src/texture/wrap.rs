@@ -20,6 +20,9 @@ pub enum WrapMode {
 pub fn wrap(mode: WrapMode, i: i64, n: u32) -> u32 {
     let n = n as i64;
     let k = match mode {
+        // A power-of-two size wraps with a mask (two's complement makes it Euclid's modulo
+        // for negative i too), sparing the division.
+        WrapMode::Repeat if n & (n - 1) == 0 => i & (n - 1),
         WrapMode::Repeat => i.rem_euclid(n),
         WrapMode::Clamp => i.clamp(0, n - 1),
         WrapMode::Mirror => {
@@ -32,6 +35,24 @@ pub fn wrap(mode: WrapMode, i: i64, n: u32) -> u32 {
         }
     };
     k as u32
+}
+
+/// The wrapped texel indices of `i` and `i + 1` along an axis of `n` texels (the two texels
+/// a bilinear lookup blends): one wrap, the neighbour from it where the mode allows.
+#[inline]
+pub fn wrap_pair(mode: WrapMode, i: i64, n: u32) -> (u32, u32) {
+    let a = wrap(mode, i, n);
+    let b = match mode {
+        WrapMode::Repeat => {
+            if a + 1 == n {
+                0
+            } else {
+                a + 1
+            }
+        }
+        _ => wrap(mode, i + 1, n),
+    };
+    (a, b)
 }
 
 /// A continuous texel coordinate as an integer-safe float: non-finite values become 0 and
@@ -49,6 +70,20 @@ pub fn sane(x: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wrap_pair_equals_two_wraps_and_masks_equal_the_modulo() {
+        for mode in [WrapMode::Repeat, WrapMode::Clamp, WrapMode::Mirror] {
+            for n in [1u32, 2, 3, 7, 8, 64, 100] {
+                for i in -300i64..300 {
+                    assert_eq!(wrap_pair(mode, i, n), (wrap(mode, i, n), wrap(mode, i + 1, n)), "{mode:?} {n} {i}");
+                }
+            }
+        }
+        for i in [-(1i64 << 40), -5, 0, 5, 1 << 40] {
+            assert_eq!(wrap(WrapMode::Repeat, i, 256), i.rem_euclid(256) as u32);
+        }
+    }
 
     #[test]
     fn indices_wrap_as_each_mode_says() {
