@@ -3,8 +3,11 @@
 //! filter, with a footprint of about 4 × 1.5 texels (a minified, anisotropic pixel), and the
 //! structures' builds.
 //!
-//! - `texture/lookup/{nearest,bilinear,mip,trilinear,sat,anisotropic}`: 4,096 lookups each
-//!   (criterion reports the time per 4,096; lookups per second = 4,096 / time).
+//! - `texture/lookup/{nearest,bilinear,mip,trilinear,sat,anisotropic}`: a batch of 4,096
+//!   lookups at random positions each (criterion reports lookups per second).
+//! - `texture/coherent/<filter>`: a batch of 4,096 lookups along 64 rows of 64 neighbouring
+//!   pixels, as a rasterizer's tile asks for them (the same footprint; caches help).
+//! - `texture/single/<filter>`: one lookup per iteration (the latency of one).
 //! - `texture/build/{mip,sat}`: the MIP pyramid and the summed-area table of the texture.
 //!
 //! Run: `cargo bench -p lambert-bench --bench texture`.
@@ -42,6 +45,33 @@ fn benches(c: &mut Criterion) {
     for filter in TextureFilter::ALL.into_iter().filter(|f| *f != TextureFilter::Auto) {
         group.bench_function(filter.name(), |b| {
             b.iter(|| uvs.iter().fold(lambert::Vec4::ZERO, |acc, &uv| acc + source.sample(uv, fp, filter)))
+        });
+    }
+    group.finish();
+
+    // A 64 × 64 tile of pixels, each 4 × 1.5 texels apart like the footprint.
+    let tile: Vec<Vec2> =
+        (0..LOOKUPS).map(|i| Vec2::new(0.3, 0.4) + fp.duvdx * (i % 64) as f32 + fp.duvdy * (i / 64) as f32).collect();
+    let mut group = c.benchmark_group("texture/coherent");
+    group.throughput(Throughput::Elements(LOOKUPS as u64));
+    group.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+    for filter in TextureFilter::ALL.into_iter().filter(|f| *f != TextureFilter::Auto) {
+        group.bench_function(filter.name(), |b| {
+            b.iter(|| tile.iter().fold(lambert::Vec4::ZERO, |acc, &uv| acc + source.sample(uv, fp, filter)))
+        });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("texture/single");
+    group.throughput(Throughput::Elements(1));
+    group.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(2));
+    for filter in TextureFilter::ALL.into_iter().filter(|f| *f != TextureFilter::Auto) {
+        let mut k = 0usize;
+        group.bench_function(filter.name(), |b| {
+            b.iter(|| {
+                k = (k + 1) % LOOKUPS;
+                source.sample(std::hint::black_box(uvs[k]), fp, filter)
+            })
         });
     }
     group.finish();

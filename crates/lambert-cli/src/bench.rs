@@ -155,21 +155,22 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             stat(Stat::BspFragments)
         );
     }
-    let frame = || -> anyhow::Result<lambert::Film> { Ok(lambert::render(&scene, &settings)?) };
+    // Every frame renders into the last one's film (`render_into`), as an animation or a
+    // dataset generator would: the colour buffer's memory is reused.
+    let mut film = first;
     // Warm up, then time each frame.
     for _ in 0..args.warmup {
-        frame().context("rendering a warm-up frame")?;
+        lambert::render_into(&scene, &settings, &mut film).context("rendering a warm-up frame")?;
     }
     let mut times = Vec::with_capacity(args.frames as usize);
-    let mut last = None;
     for i in 0..args.frames {
         let t = Instant::now();
-        let film = frame().context("rendering a timed frame")?;
+        lambert::render_into(&scene, &settings, &mut film).context("rendering a timed frame")?;
         let ms = ms_since(t);
         println!("frame {i} ms {ms:.2}");
         times.push(ms);
-        last = Some(film);
     }
+    let last = Some(film);
     times.sort_by(f64::total_cmp);
     let mut variant = String::new();
     if args.visibility != "zbuffer" {

@@ -29,6 +29,21 @@ pub fn render_with_progress(scene: &Prepared, settings: &RenderSettings, progres
     render_view(scene, settings, camera, progress)
 }
 
+/// [`render`] into the film of an earlier frame, reusing its colour buffer: a program that
+/// renders many frames (a turntable, a dataset) keeps one film's memory instead of
+/// allocating (and the system zeroing) a new one per frame. Any size works. A missing
+/// camera is found before `film` is touched; after any other error it is left empty
+/// (0 × 0).
+///
+/// # Errors
+/// As [`render`].
+pub fn render_into(scene: &Prepared, settings: &RenderSettings, film: &mut Film) -> Result<()> {
+    let camera = scene.scene().camera(settings.camera)?;
+    let recycled = std::mem::replace(&mut film.color, crate::Image::new(0, 0, crate::Vec3::ZERO)).into_vec();
+    *film = render_view_reusing(scene, settings, camera, &Silent, recycled)?;
+    Ok(())
+}
+
 /// Renders `scene` through `camera` (any camera, not only the scene's: a camera path, a
 /// turntable); the settings' `camera` index is ignored.
 ///
@@ -39,6 +54,18 @@ pub fn render_view(
     settings: &RenderSettings,
     camera: &Camera,
     progress: &dyn Progress,
+) -> Result<Film> {
+    render_view_reusing(scene, settings, camera, progress, Vec::new())
+}
+
+/// [`render_view`], with the memory of an earlier colour buffer for the new one (the
+/// rasterizer's; the ray tracer allocates its own).
+fn render_view_reusing(
+    scene: &Prepared,
+    settings: &RenderSettings,
+    camera: &Camera,
+    progress: &dyn Progress,
+    recycled: Vec<crate::Vec3>,
 ) -> Result<Film> {
     settings.validate()?;
     camera.projection.validate()?;
@@ -68,7 +95,7 @@ pub fn render_view(
                     Visibility::Bsp(b) => Some(scene.bsp(&meshes, b, settings.raster.bsp_max_growth, &mut stats)?),
                     Visibility::ZBuffer | Visibility::Painter(_) => None,
                 };
-                crate::raster::render(&meshes, &frame, &settings.raster, bsp.as_deref())?
+                crate::raster::render(&meshes, &frame, &settings.raster, bsp.as_deref(), recycled)?
             }
             Renderer::Raytrace => {
                 let ts = scene.trace(&settings.trace, &mut stats);

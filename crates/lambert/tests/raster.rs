@@ -489,3 +489,25 @@ fn batched_fragments_are_bit_identical_to_one_at_a_time() {
         }
     }
 }
+
+#[test]
+fn render_into_reuses_a_film_and_renders_what_render_renders() {
+    let loaded = lambert::load_scene_str(EVERY_FRAGMENT_PATH, std::path::Path::new("fragments-test.toml")).unwrap();
+    let prepared = lambert::Prepared::new(loaded.scene).unwrap();
+    let mut s = loaded.settings.clone();
+    let mut film = lambert::render(&prepared, &common::settings(8, 8)).unwrap();
+    // From a smaller film to a larger one and back, and with the same size twice.
+    for (w, h) in [(64, 48), (64, 48), (16, 12), (96, 64)] {
+        s.set("width", w).unwrap();
+        s.set("height", h).unwrap();
+        lambert::render_into(&prepared, &s, &mut film).unwrap();
+        let fresh = lambert::render(&prepared, &s).unwrap();
+        assert_eq!((film.width(), film.height()), (w, h));
+        assert_eq!(film.color.pixels(), fresh.color.pixels(), "{w}×{h}");
+    }
+    // A missing camera is an error, found before the film is touched.
+    s.set("camera", 7).unwrap();
+    let e = lambert::render_into(&prepared, &s, &mut film).unwrap_err();
+    assert!(e.to_string().contains("camera"), "{e}");
+    assert_eq!((film.width(), film.height()), (96, 64));
+}

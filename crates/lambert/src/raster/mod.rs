@@ -117,6 +117,7 @@ pub(crate) fn render(
     frame: &Frame,
     settings: &RasterSettings,
     bsp: Option<&SceneBsp>,
+    recycled: Vec<Vec3>,
 ) -> Result<Film> {
     let scene = prepared.scene();
     let camera = frame.camera;
@@ -253,7 +254,11 @@ pub(crate) fn render(
     // The image is split into bands one tile high, which are disjoint slices of the film;
     // each band's tiles are rendered in turn by one worker and resolved straight into it.
     let (width, height) = (film_settings.width as usize, film_settings.height as usize);
-    let mut color = vec![scene.background; width * height];
+    // The colour buffer, in an earlier frame's memory when the caller gave it back
+    // (`render_into`): no new pages for the system to zero.
+    let mut color = recycled;
+    color.clear();
+    color.resize(width * height, scene.background);
     let mut aov_samples: Vec<Sample> = if film_settings.aovs.is_empty() {
         Vec::new()
     } else {
