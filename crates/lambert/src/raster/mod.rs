@@ -255,10 +255,13 @@ pub(crate) fn render(
     // each band's tiles are rendered in turn by one worker and resolved straight into it.
     let (width, height) = (film_settings.width as usize, film_settings.height as usize);
     // The colour buffer, in an earlier frame's memory when the caller gave it back
-    // (`render_into`): no new pages for the system to zero.
+    // (`render_into`): no new pages for the system to zero. Every pixel is written when its
+    // tile resolves, so a buffer of the right size is not cleared first.
     let mut color = recycled;
-    color.clear();
-    color.resize(width * height, scene.background);
+    if color.len() != width * height {
+        color.clear();
+        color.resize(width * height, scene.background);
+    }
     let mut aov_samples: Vec<Sample> = if film_settings.aovs.is_empty() {
         Vec::new()
     } else {
