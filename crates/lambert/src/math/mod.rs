@@ -4,6 +4,7 @@
 //! the named vector equations of the course notes (see [`vector`]) and a [`Transform`]
 //! that keeps a matrix together with its inverse.
 
+pub mod approx;
 pub mod lanes;
 pub mod transform;
 pub mod vector;

@@ -8,8 +8,9 @@
 //! order, with a lane's skipped terms (light behind the surface, occluded) masked out instead
 //! of branched over. The rasterizer's fragment stage shades its fragments this way.
 
-use super::illumination::{exp2_approx, incident, log2_approx};
+use super::illumination::incident;
 use super::{SpecularModel, SurfaceMaterial};
+use crate::math::approx::{exp2_approx, log2_approx};
 use crate::math::lanes::{V3x8, F8, LANES, M8};
 use crate::math::Vec3;
 use crate::scene::Light;

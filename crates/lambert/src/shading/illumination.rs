@@ -18,6 +18,7 @@
 //! exactly zero there. Spot lights scale by smoothstep(cos θ_outer, cos θ_inner, cos θ).
 
 use super::SpecularModel;
+use crate::math::approx::{exp2_approx, log2_approx};
 use crate::math::Vec3;
 use crate::scene::Light;
 
@@ -178,36 +179,6 @@ pub fn pow_unit(x: f32, n: f32) -> f32 {
         return 0.0;
     }
     exp2_approx(y)
-}
-
-/// log₂ x for a positive normal float: exponent plus a degree-7 polynomial of the mantissa
-/// m ∈ [√½, √2) in t = (m − 1)/(m + 1) (log₂ m = 2/ln2 · atanh t, |t| ≤ 0.172), error below
-/// 10⁻⁷.
-#[inline(always)]
-pub(crate) fn log2_approx(x: f32) -> f32 {
-    let bits = x.to_bits();
-    let mut e = ((bits >> 23) & 0xFF) as i32 - 127;
-    let mut m = f32::from_bits((bits & 0x007F_FFFF) | 0x3F80_0000);
-    if m > std::f32::consts::SQRT_2 {
-        m *= 0.5;
-        e += 1;
-    }
-    let t = (m - 1.0) / (m + 1.0);
-    let t2 = t * t;
-    // 2/ln 2 · (t + t³/3 + t⁵/5 + t⁷/7)
-    let p = t * (2.885_39 + t2 * (0.961_797_6 + t2 * (0.577_078 + t2 * 0.412_198_6)));
-    e as f32 + p
-}
-
-/// 2^y for y ∈ [−126, 0]: the nearest integer into the exponent, a degree-5 Taylor
-/// polynomial for the fraction f ∈ [−½, ½] (error below 3·10⁻⁷ relative).
-#[inline(always)]
-pub(crate) fn exp2_approx(y: f32) -> f32 {
-    let fi = y.round();
-    let f = y - fi;
-    let p = 1.0
-        + f * (std::f32::consts::LN_2 + f * (0.240_226_5 + f * (0.055_504_1 + f * (0.009_618_1 + f * 0.001_333_6))));
-    f32::from_bits(((fi as i32).wrapping_add(127).max(1) as u32) << 23) * p
 }
 
 /// r̂ = 2(n̂·l̂)n̂ − l̂: the mirror direction of `to_light` (pointing away from the surface)

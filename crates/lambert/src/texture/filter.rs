@@ -76,14 +76,18 @@ impl Footprint {
         Self { duvdx: m * self.duvdx, duvdy: m * self.duvdy }
     }
 
-    /// The notes' λ = log₂ m for a texture of `w × h` texels (−∞ for a zero footprint).
+    /// The notes' λ = log₂ m for a texture of `w × h` texels (−∞ for a zero footprint), as
+    /// ½ log₂ m² (no square roots) with a polynomial log₂ (error below 10⁻⁷; exact for
+    /// powers of two).
     pub fn lod(self, w: u32, h: u32) -> f32 {
         let scale = Vec2::new(w as f32, h as f32);
-        let m = (self.duvdx * scale).length().max((self.duvdy * scale).length());
-        if m.is_finite() {
-            m.log2()
-        } else {
+        let m2 = (self.duvdx * scale).length_squared().max((self.duvdy * scale).length_squared());
+        if !m2.is_finite() {
             0.0
+        } else if m2.is_normal() {
+            0.5 * crate::math::approx::log2_approx(m2)
+        } else {
+            0.5 * m2.log2()
         }
     }
 }
