@@ -48,8 +48,11 @@ struct Batch<'a> {
     /// Lanes whose normal is given (perturbed by a bump or normal map) in `given`.
     has_given: M8,
     given: V3x8,
-    /// The reflectances.
+    /// The reflectances, per lane; unset while every lane so far shares `shared`'s.
     materials: SurfaceMaterials,
+    /// The reflectances of every lane so far, when they are one draw's uniform ones (the
+    /// common case: set once for the batch instead of per lane).
+    shared: Option<(*const super::vertex::Draw<'a>, SurfaceMaterial)>,
 }
 
 /// What shading a draw's fragments involves, looked up once per triangle.
@@ -95,6 +98,26 @@ impl<'a> Batch<'a> {
             has_given: M8::NONE,
             given: V3x8::ZERO,
             materials: SurfaceMaterials::default(),
+            shared: None,
+        }
+    }
+
+    /// Lane `k`'s reflectances are `m`; `uniform_of`: they are that draw's uniform ones.
+    #[inline(always)]
+    fn set_material(&mut self, k: usize, m: &SurfaceMaterial, uniform_of: Option<*const super::vertex::Draw<'a>>) {
+        match (uniform_of, self.shared) {
+            (Some(d), None) if k == 0 => self.shared = Some((d, *m)),
+            (Some(d), Some((s, _))) if d == s => {}
+            (_, shared) => {
+                // Mixed from now on: the lanes so far get the shared reflectances.
+                if let Some((_, sm)) = shared {
+                    for i in 0..k {
+                        self.materials.set(i, &sm);
+                    }
+                    self.shared = None;
+                }
+                self.materials.set(k, m);
+            }
         }
     }
 
@@ -128,7 +151,7 @@ impl<'a> Batch<'a> {
         self.has_b.set(k, false);
         self.has_given.set(k, false);
         if let Some(m) = &needs.uniform {
-            self.materials.set(k, m);
+            self.set_material(k, m, Some(std::ptr::from_ref(f.draw)));
         }
     }
 
@@ -155,7 +178,8 @@ impl<'a> Batch<'a> {
             }
         };
         self.has_given.set(k, given);
-        self.materials.set(k, &material);
+        let uniform_of = needs.uniform.is_some().then(|| std::ptr::from_ref(f.draw));
+        self.set_material(k, &material, uniform_of);
     }
 
     /// Shades the batch's lanes into `out` and empties it.
@@ -165,6 +189,9 @@ impl<'a> Batch<'a> {
             return;
         }
         let active = M8::first(n);
+        if let Some((_, m)) = self.shared.take() {
+            self.materials = SurfaceMaterials::splat(&m);
+        }
         // b = q / (q₀ + q₁ + q₂), q = λ · (1/w), as `Fragment::at` computes it.
         let q = self.lambda.mul3(self.inv_w);
         let sum = q.x + q.y + q.z;

@@ -42,6 +42,18 @@ pub struct SurfaceMaterials {
 }
 
 impl SurfaceMaterials {
+    /// `m` in every lane.
+    #[inline(always)]
+    pub fn splat(m: &SurfaceMaterial) -> Self {
+        Self {
+            ambient: V3x8::splat(m.ambient),
+            diffuse: V3x8::splat(m.diffuse),
+            specular: V3x8::splat(m.specular),
+            shininess: F8::splat(m.shininess),
+            emission: V3x8::splat(m.emission),
+        }
+    }
+
     /// Sets lane `i`.
     #[inline(always)]
     pub fn set(&mut self, i: usize, m: &SurfaceMaterial) {
