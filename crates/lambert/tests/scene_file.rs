@@ -711,3 +711,13 @@ fn huge_camera_coordinates_name_the_key() {
     let e = err_at("[[camera]]\neye = [0, 0, 3]\nlook_at = [0, 0, -2e30]\n", 3);
     assert!(e.contains("camera[0].look_at"), "{e}");
 }
+
+#[test]
+fn an_empty_render_key_is_an_error_at_the_table_not_a_hang() {
+    // Found by the `scene` fuzz target (fuzz/regressions/scene/): the error locator searched
+    // for the empty key forever.
+    let e = err_at("[render]\n''.'' =\"-?m\"", 1);
+    assert!(e.contains("render.''"), "{e}");
+    let e = err_at("background = 0\n[render]\nspp = 1\n'' = 3\n", 2);
+    assert!(e.contains("render.''"), "{e}");
+}

@@ -157,7 +157,12 @@ impl<'a> Ctx<'a> {
     }
 
     /// The byte offset of `key = ...` (or `key.sub = ...`) inside `span`, if written there.
+    /// An empty key (TOML's `'' = ...`) is never located: every position would match it
+    /// (and the search would not advance).
     fn key_offset(&self, span: &Range<usize>, key: &str) -> Option<usize> {
+        if key.is_empty() {
+            return None;
+        }
         let s = self.text?.get(span.clone())?;
         let mut from = 0;
         while let Some(i) = s[from..].find(key) {
@@ -188,9 +193,13 @@ impl<'a> Ctx<'a> {
             start..end
         });
         let at = table
+            .clone()
             .and_then(|span| self.key_offset(&span, key))
-            .or_else(|| self.key_offset(&(0..text.len()), &format!("render.{key}")));
-        FileLoc { path: self.path.to_path_buf(), line: at.and_then(|a| self.line_of(a)), field: Some(key.to_string()) }
+            .or_else(|| self.key_offset(&(0..text.len()), &format!("render.{key}")))
+            // A key the text search cannot find (quoted, or empty): the table's line.
+            .or(table.map(|span| span.start));
+        let field = if key.is_empty() { "render.''".to_string() } else { key.to_string() };
+        FileLoc { path: self.path.to_path_buf(), line: at.and_then(|a| self.line_of(a)), field: Some(field) }
     }
 
     /// An error about `key` (or the whole table when `None`) of the table at `span`, which
