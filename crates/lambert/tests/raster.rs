@@ -458,6 +458,163 @@ edge_v = [1.5, 0, 0]
 material = "two sided"
 "#;
 
+/// Textured materials whose lanes the batch textures itself: the mesh's coordinates with a
+/// texture transform and a second set, generated coordinates of every kind, vertex colours,
+/// metallic-roughness, occlusion, emission and specular textures.
+const TEXTURED_LANES: &str = r#"
+background = [0.05, 0.05, 0.1]
+[render]
+shadow_maps = true
+[[camera]]
+eye = [0.4, 2.2, 4.2]
+look_at = [0, 0.3, 0]
+fov_deg = 55
+[[material]]
+name = "decal"
+diffuse = 0.9
+diffuse_texture = { pattern = "uv_test", size = 64 }
+specular = 0.4
+specular_texture = { pattern = "checker", size = 16, cells = 4 }
+emission = [0.1, 0.05, 0]
+emission_texture = { pattern = "grid", size = 32, cells = 4 }
+texture_scale = [2, 3]
+texture_rotation = 30
+texture_offset = [0.1, 0.2]
+texture_wrap = "mirror"
+double_sided = true
+[[material]]
+name = "globe"
+diffuse = [0.8, 0.7, 0.6]
+diffuse_texture = { pattern = "checker", size = 128, cells = 16 }
+mapping = "spherical"
+specular = 0.5
+shininess = 30
+[[material]]
+name = "can"
+diffuse = [0.6, 0.8, 0.7]
+diffuse_texture = { pattern = "uv_test", size = 32 }
+mapping = "cylindrical"
+mapping_axis = "x"
+texture_wrap = "clamp"
+[[material]]
+name = "crate"
+diffuse_texture = { pattern = "grid", size = 64, cells = 8 }
+mapping = "cube"
+[[material]]
+name = "tiles"
+diffuse_texture = { pattern = "checker", size = 256, cells = 32 }
+mapping = "planar"
+mapping_axis = "y"
+mapping_size = [0.5, 0.25]
+specular = 0.2
+[[material]]
+name = "painted"
+diffuse_texture = { pattern = "uv_test", size = 64 }
+emission_texture = { pattern = "checker", size = 8, cells = 2 }
+emission = 0.2
+[[light]]
+type = "ambient"
+color = [0.2, 0.2, 0.2]
+[[light]]
+type = "directional"
+direction = [-0.3, -1, -0.4]
+[[light]]
+type = "point"
+position = [1, 1.5, 1.5]
+intensity = 2
+[[object]]
+shape = "plane"
+size = 8
+material = "tiles"
+[[object]]
+shape = "sphere"
+center = [-0.9, 0.5, 0]
+radius = 0.5
+material = "globe"
+[[object]]
+shape = "sphere"
+center = [0.5, 0.45, 0.5]
+radius = 0.45
+material = "can"
+[[object]]
+shape = "box"
+min = [0.8, 0, -1.2]
+max = [1.4, 0.6, -0.6]
+material = "crate"
+[[object]]
+shape = "quad"
+corner = [-2, 0.05, -2]
+edge_u = [0, 1.5, 0]
+edge_v = [1.5, 0, 0]
+material = "decal"
+"#;
+
+#[test]
+fn batched_textures_are_bit_identical_to_one_at_a_time() {
+    let mut loaded = lambert::load_scene_str(TEXTURED_LANES, std::path::Path::new("textured-lanes.toml")).unwrap();
+    let scene = &mut loaded.scene;
+    // A wavy patch with vertex colours and two coordinate sets (the second mirrored): the
+    // diffuse texture reads set 1, the emission set 0; a metallic-roughness copy beside it
+    // reads its texture per texel, with an occlusion texture.
+    let n = 8;
+    let mut mesh = Mesh { name: "patch".into(), ..Mesh::default() };
+    for j in 0..=n {
+        for i in 0..=n {
+            let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
+            mesh.positions.push(Vec3::new(u - 0.5, 0.2 * (6.0 * u).sin() * v, v - 0.5));
+        }
+    }
+    let grid = |f: &dyn Fn(f32, f32) -> Vec2| {
+        (0..(n + 1) * (n + 1))
+            .map(|k| f((k % (n + 1)) as f32 / n as f32, (k / (n + 1)) as f32 / n as f32))
+            .collect::<Vec<_>>()
+    };
+    mesh.uvs = Some(grid(&|u, v| Vec2::new(u, v)));
+    mesh.uvs1 = Some(grid(&|u, v| Vec2::new(1.0 - u, v * 2.0)));
+    mesh.colors =
+        Some(grid(&|u, v| Vec2::new(u, v)).iter().map(|c| Vec3::new(0.3 + 0.7 * c.x, 1.0 - 0.5 * c.y, 0.8)).collect());
+    for j in 0..n {
+        for i in 0..n {
+            let k = (j * (n + 1) + i) as u32;
+            let w = (n + 1) as u32;
+            mesh.indices.push([k, k + w, k + 1]);
+            mesh.indices.push([k + 1, k + w, k + w + 1]);
+        }
+    }
+    mesh.compute_normals();
+    let painted = scene.materials.iter().position(|m| m.name == "painted").unwrap();
+    let mut m = scene.materials[painted].clone();
+    m.textures.diffuse.as_mut().unwrap().uv_set = 1;
+    scene.materials[painted] = m.clone();
+    let checker = m.textures.emission.unwrap();
+    m.name = "metal".into();
+    m.metallic_roughness =
+        Some(lambert::MetallicRoughness { base_color: Vec3::new(0.9, 0.6, 0.3), metallic: 0.8, roughness: 0.6 });
+    m.textures.metallic_roughness = Some(checker);
+    m.textures.occlusion = Some(lambert::TextureSlot { strength: 0.5, uv_set: 1, ..checker });
+    let metal = scene.add_material(m);
+    let at = |x: f32| Transform::from_matrix(lambert::math::Mat4::from_translation(Vec3::new(x, 0.3, 1.2))).unwrap();
+    common::mesh_object(scene, "patch", mesh.clone(), at(-1.0), painted as u32);
+    common::mesh_object(scene, "metal patch", mesh, at(0.2), metal);
+    let prepared = lambert::Prepared::new(loaded.scene).unwrap();
+    for filter in ["auto", "nearest", "bilinear", "mip", "trilinear", "sat", "anisotropic"] {
+        for affine in [false, true] {
+            let mut s = loaded.settings.clone();
+            s.set("width", 96).unwrap();
+            s.set("height", 64).unwrap();
+            s.set("texture_filter", filter).unwrap();
+            s.set("perspective_correct", !affine).unwrap();
+            let batched = lambert::render(&prepared, &s).unwrap();
+            s.set("fragment_batch", false).unwrap();
+            let single = lambert::render(&prepared, &s).unwrap();
+            common::assert_bit_identical(&batched, &single, &format!("{filter}, affine {affine}"));
+            let lum: Vec<f32> = batched.color.pixels().iter().map(|c| c.x + c.y + c.z).collect();
+            let distinct = lum.iter().map(|l| (l * 64.0) as i32).collect::<std::collections::BTreeSet<_>>();
+            assert!(distinct.len() > 50, "{filter}: {} distinct levels", distinct.len());
+        }
+    }
+}
+
 #[test]
 fn batched_fragments_are_bit_identical_to_one_at_a_time() {
     let loaded = lambert::load_scene_str(EVERY_FRAGMENT_PATH, std::path::Path::new("fragments-test.toml")).unwrap();

@@ -1,5 +1,6 @@
-//! Eight-lane values for batched shading: [`F8`] (eight `f32`), [`M8`] (eight lane flags)
-//! and [`V3x8`] (eight [`Vec3`]s, stored as three [`F8`] planes, "structure of arrays").
+//! Eight-lane values for batched shading: [`F8`] (eight `f32`), [`M8`] (eight lane flags),
+//! [`V2x8`] and [`V3x8`] (eight [`Vec2`]s or [`Vec3`]s, stored as planes of [`F8`],
+//! "structure of arrays").
 //!
 //! Every operation is a loop over the eight lanes that LLVM turns into one 256-bit
 //! instruction (the build targets x86-64-v3; see `.cargo/config.toml`), the way llvmpipe's
@@ -8,7 +9,7 @@
 //! `x·x' + y·y' + z·z'`, its `normalize_or` multiplies by `1/length`), so a batched result is
 //! bit-identical to the scalar one: the batch is a speed-up, never a different image.
 
-use super::Vec3;
+use super::{Vec2, Vec3};
 use std::ops::{Add, Div, Mul, Neg, Not, Sub};
 
 /// Lanes per batch.
@@ -78,6 +79,18 @@ impl F8 {
     #[inline(always)]
     pub fn sqrt(self) -> Self {
         self.map(f32::sqrt)
+    }
+
+    /// ⌊x⌋ per lane.
+    #[inline(always)]
+    pub fn floor(self) -> Self {
+        self.map(f32::floor)
+    }
+
+    /// Lane `i`.
+    #[inline(always)]
+    pub fn get(self, i: usize) -> f32 {
+        self.0[i]
     }
 
     /// Per-lane a < b.
@@ -226,6 +239,68 @@ impl Neg for F8 {
     }
 }
 
+/// Eight 2-vectors as two planes of lanes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct V2x8 {
+    /// The x components.
+    pub x: F8,
+    /// The y components.
+    pub y: F8,
+}
+
+impl V2x8 {
+    /// Zero in every lane.
+    pub const ZERO: Self = Self { x: F8::ZERO, y: F8::ZERO };
+
+    /// Lane `i`.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> Vec2 {
+        Vec2::new(self.x.0[i], self.y.0[i])
+    }
+
+    /// Sets lane `i`.
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, v: Vec2) {
+        (self.x.0[i], self.y.0[i]) = (v.x, v.y);
+    }
+
+    /// Per lane: both components finite.
+    #[inline(always)]
+    pub fn is_finite(self) -> M8 {
+        self.x.is_finite().and(self.y.is_finite())
+    }
+
+    /// Per lane: `a` where set in `m`, else `b`.
+    #[inline(always)]
+    pub fn select(m: M8, a: Self, b: Self) -> Self {
+        Self { x: m.select(a.x, b.x), y: m.select(a.y, b.y) }
+    }
+}
+
+impl Add for V2x8 {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self { x: self.x + o.x, y: self.y + o.y }
+    }
+}
+
+impl Sub for V2x8 {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self { x: self.x - o.x, y: self.y - o.y }
+    }
+}
+
+impl Mul<F8> for V2x8 {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, s: F8) -> Self {
+        Self { x: self.x * s, y: self.y * s }
+    }
+}
+
 /// Eight 3-vectors as three planes of lanes.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct V3x8 {
@@ -284,6 +359,12 @@ impl V3x8 {
         let rcp = F8::splat(1.0) / self.length();
         let ok = rcp.is_finite().and(rcp.gt(F8::ZERO));
         ok.select3(self * rcp, Self::splat(fallback))
+    }
+
+    /// Per lane: every component finite (glam's `is_finite`).
+    #[inline(always)]
+    pub fn is_finite(self) -> M8 {
+        self.x.is_finite().and(self.y.is_finite()).and(self.z.is_finite())
     }
 
     /// Per lane: any component non-zero (glam's `v != Vec3::ZERO`).

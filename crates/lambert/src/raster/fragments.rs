@@ -9,20 +9,27 @@
 //! barycentrics, interpolates the world position and normal, normalizes them, and evaluates
 //! the illumination model over every light for all eight lanes at once
 //! ([`crate::shading::batch::illuminate8`]), as llvmpipe's shaders run eight fragments
-//! through one 256-bit instruction stream. Lanes of textured materials do their texture
-//! lookups (and bump or normal maps) as they join; shadow maps and environment reflections
-//! are looked up per lane.
+//! through one 256-bit instruction stream. Lanes of textured materials (one draw's per
+//! batch) interpolate their texture coordinates or object-space points with the derivatives
+//! ([`super::interpolate::interpolate8`]), generate coordinates ([`crate::texture::Mapping::at8`])
+//! and filter ([`crate::shading::Texturing::surface8`]) eight at a time too; lanes whose
+//! textures perturb the normal (bump and normal maps) and clipped triangles' lanes do their
+//! texture lookups one at a time as they join. Shadow maps and environment reflections are
+//! looked up per lane.
 //!
 //! Every lane computes the same operations in the same order as the one-at-a-time path
 //! (`fragment_batch = false`), so the colours are bit-identical to it (tested in
 //! `tests/raster.rs` on a scene with every kind of fragment).
 
+use super::interpolate::{interpolate8, lambda_gradients, Planes8};
 use super::shade::{Fragment, ShadeContext};
 use super::tile::{SampleBuffer, EMPTY};
-use crate::math::lanes::{V3x8, LANES, M8};
-use crate::math::Vec3;
+use super::vertex::Draw;
+use crate::math::lanes::{V2x8, V3x8, LANES, M8};
+use crate::math::{Vec2, Vec3};
 use crate::shading::batch::{illuminate8, SurfaceMaterials, SurfacePoints};
-use crate::shading::{ShadingMode, SurfaceMaterial, Texturing};
+use crate::shading::{ShadingMode, SurfaceMaterial, TexPoint8, Texturing};
+use crate::texture::batch::Footprint8;
 
 /// Up to eight Phong fragments waiting to be shaded.
 struct Batch<'a> {
@@ -53,6 +60,44 @@ struct Batch<'a> {
     /// The reflectances of every lane so far, when they are one draw's uniform ones (the
     /// common case: set once for the batch instead of per lane).
     shared: Option<(*const super::vertex::Draw<'a>, SurfaceMaterial)>,
+    /// Lanes whose reflectances come from `tex_draw`'s textures, looked up in the batch.
+    textured: M8,
+    tex_draw: Option<&'a Draw<'a>>,
+    /// The textured lanes' vertex indices (for vertex colours), λ gradients, zero-area
+    /// triangles, and vertex attributes ([`TriTex`]).
+    idx: [[usize; 3]; LANES],
+    dl: [V2x8; 3],
+    flat: M8,
+    attr: [V3x8; 3],
+    attr1: [V2x8; 3],
+}
+
+/// What a textured lane needs of its (unclipped) triangle, looked up once per run of
+/// samples on it.
+#[derive(Clone, Copy)]
+struct TriTex {
+    /// ∂λᵢ/∂x, ∂λᵢ/∂y per vertex; zero, with `flat`, for a triangle of zero area.
+    dl: [Vec2; 3],
+    flat: bool,
+    /// Per vertex: the object-space position (generated coordinates) or (u, v, 0).
+    attr: [Vec3; 3],
+    /// Per vertex: the second set's (u, v), when the mesh has one and the mapping reads it.
+    attr1: Option<[Vec2; 3]>,
+}
+
+impl TriTex {
+    fn of(ctx: &ShadeContext, f: &Fragment) -> Self {
+        let (dl, flat) = match lambda_gradients(&f.screen) {
+            Some(dl) => (dl, false),
+            None => ([Vec2::ZERO; 3], true),
+        };
+        let mesh = &f.draw.mesh;
+        if f.draw.material.mapping.generates() {
+            return Self { dl, flat, attr: f.idx.map(|k| mesh.positions[k]), attr1: None };
+        }
+        let attr = ctx.corner_uvs(f).map(|uv| uv.extend(0.0));
+        Self { dl, flat, attr, attr1: mesh.uvs1.as_deref().map(|u| f.idx.map(|k| u[k])) }
+    }
 }
 
 /// What shading a draw's fragments involves, looked up once per triangle.
@@ -65,6 +110,9 @@ struct DrawNeeds {
     /// Its reflectances, when they are the same at every fragment (no textures, no vertex
     /// colours).
     uniform: Option<SurfaceMaterial>,
+    /// It reads textures and does not perturb the normal (its lanes are textured in the
+    /// batch).
+    textured: bool,
     /// Phong shading (batched); else one at a time.
     phong: bool,
 }
@@ -77,6 +125,7 @@ impl DrawNeeds {
             perturbs: reads && Texturing::perturbs(m),
             reflects: ctx.environment.is_some() && m.reflectivity > 0.0,
             uniform: (!reads && draw.mesh.colors.is_none()).then(|| SurfaceMaterial::new(m, Vec3::ONE)),
+            textured: reads && !Texturing::perturbs(m),
             phong: draw.mode == ShadingMode::Phong,
         }
     }
@@ -99,6 +148,24 @@ impl<'a> Batch<'a> {
             given: V3x8::ZERO,
             materials: SurfaceMaterials::default(),
             shared: None,
+            textured: M8::NONE,
+            tex_draw: None,
+            idx: [[0; 3]; LANES],
+            dl: [V2x8::ZERO; 3],
+            flat: M8::NONE,
+            attr: [V3x8::ZERO; 3],
+            attr1: [V2x8::ZERO; 3],
+        }
+    }
+
+    /// From lane `k` on, the lanes' reflectances are per lane (the lanes so far get the
+    /// shared ones).
+    #[inline(always)]
+    fn unshare(&mut self, k: usize) {
+        if let Some((_, sm)) = self.shared.take() {
+            for i in 0..k {
+                self.materials.set(i, &sm);
+            }
         }
     }
 
@@ -108,14 +175,9 @@ impl<'a> Batch<'a> {
         match (uniform_of, self.shared) {
             (Some(d), None) if k == 0 => self.shared = Some((d, *m)),
             (Some(d), Some((s, _))) if d == s => {}
-            (_, shared) => {
-                // Mixed from now on: the lanes so far get the shared reflectances.
-                if let Some((_, sm)) = shared {
-                    for i in 0..k {
-                        self.materials.set(i, &sm);
-                    }
-                    self.shared = None;
-                }
+            _ => {
+                // Mixed from now on.
+                self.unshare(k);
                 self.materials.set(k, m);
             }
         }
@@ -155,6 +217,72 @@ impl<'a> Batch<'a> {
         }
     }
 
+    /// Adds Phong fragment `f` of sample `i` at screen-space barycentrics λ₁, λ₂, for an
+    /// unclipped triangle `tri` of a textured draw that does not perturb normals (the
+    /// batch's textured draw, if it has one): its texture coordinates, lookups and
+    /// reflectances are computed in the batch.
+    #[inline(always)]
+    fn push_textured(&mut self, i: usize, f: &Fragment<'a>, needs: &DrawNeeds, (l1, l2): (f32, f32), tri: &TriTex) {
+        debug_assert!(self.tex_draw.is_none_or(|d| std::ptr::eq(d, f.draw)));
+        self.push_uniform(i, f, needs, l1, l2);
+        let k = self.len - 1;
+        self.unshare(k);
+        self.textured.set(k, true);
+        self.tex_draw = Some(f.draw);
+        self.idx[k] = f.idx;
+        for v in 0..3 {
+            self.dl[v].set(k, tri.dl[v]);
+            self.attr[v].set(k, tri.attr[v]);
+            if let Some(a1) = &tri.attr1 {
+                self.attr1[v].set(k, a1[v]);
+            }
+        }
+        self.flat.set(k, tri.flat);
+    }
+
+    /// The reflectances of the textured lanes, from their draw's textures at their texture
+    /// positions, eight at a time (what [`ShadeContext::tex_point`] and
+    /// [`ShadeContext::surface_material`] compute per fragment); `b`: the lanes'
+    /// perspective-correct barycentrics.
+    fn texture(&mut self, ctx: &ShadeContext, b: &V3x8) {
+        let Some(draw) = self.tex_draw.take() else { return };
+        let planes = Planes8 { lambda: &self.lambda, inv_w: &self.inv_w, dl: &self.dl, flat: self.flat };
+        let m = draw.material;
+        let at = if m.mapping.generates() {
+            let (p, dpdx, dpdy) = interpolate8(&planes, &self.attr);
+            let (uv, footprint) = m.mapping.at8(&p, &dpdx, &dpdy);
+            TexPoint8::new(uv, footprint)
+        } else {
+            let uvs = self.attr.map(|a| V2x8 { x: a.x, y: a.y });
+            let (uv, duvdx, duvdy) = interpolate8(&planes, &uvs);
+            let mut at = TexPoint8::new(uv, Footprint8 { duvdx, duvdy });
+            if draw.mesh.uvs1.is_some() {
+                let (uv1, duvdx, duvdy) = interpolate8(&planes, &self.attr1);
+                (at.uv1, at.footprint1) = (uv1, Footprint8 { duvdx, duvdy });
+            }
+            at
+        };
+        let textured = self.textured;
+        let vc: [Vec3; LANES] = match draw.mesh.colors.as_deref() {
+            Some(c) => std::array::from_fn(|k| {
+                let ([i0, i1, i2], b) = (self.idx[k], b.get(k));
+                if textured.get(k) {
+                    c[i0] * b.x + c[i1] * b.y + c[i2] * b.z
+                } else {
+                    Vec3::ONE
+                }
+            }),
+            None => [Vec3::ONE; LANES],
+        };
+        let sm = ctx.texturing.surface8(m, &vc, &at);
+        for (k, sm) in sm.iter().enumerate().take(self.len) {
+            if textured.get(k) {
+                self.materials.set(k, sm);
+            }
+        }
+        self.textured = M8::NONE;
+    }
+
     /// Adds Phong fragment `f` (its b up to date) of sample `i`, with its textures looked up
     /// here.
     #[inline]
@@ -192,10 +320,14 @@ impl<'a> Batch<'a> {
         if let Some((_, m)) = self.shared.take() {
             self.materials = SurfaceMaterials::splat(&m);
         }
+        debug_assert!(self.textured.any() == self.tex_draw.is_some());
         // b = q / (q₀ + q₁ + q₂), q = λ · (1/w), as `Fragment::at` computes it.
         let q = self.lambda.mul3(self.inv_w);
         let sum = q.x + q.y + q.z;
         let b = self.has_b.select3(self.b, V3x8 { x: q.x / sum, y: q.y / sum, z: q.z / sum });
+        if self.textured.any() {
+            self.texture(ctx, &b);
+        }
         let (w, nv) = (&self.world, &self.normal);
         let p = w[0] * b.x + w[1] * b.y + w[2] * b.z;
         let normal = (nv[0] * b.x + nv[1] * b.y + nv[2] * b.z).normalize_or(Vec3::Z);
@@ -240,6 +372,10 @@ impl<'a> Batch<'a> {
     }
 }
 
+/// The triangle (item, reference) of a run of samples, its fragment, what its draw needs
+/// and what its textured lanes need.
+type Run<'a> = ((u32, u32), Fragment<'a>, DrawNeeds, Option<TriTex>);
+
 /// Shades every sample of `buf` into `out` (resized to the buffer's sample count): the
 /// colour of its visible surface, or what is behind an uncovered sample; Phong fragments in
 /// batches of eight when `batched`, else one at a time.
@@ -250,9 +386,9 @@ pub(super) fn shade_colors(ctx: &ShadeContext, buf: &SampleBuffer, out: &mut Vec
     out.resize(count, ctx.background);
     let env = ctx.environment.is_some();
     let mut batch = Batch::new();
-    // The triangle's part of the fragment and what its draw needs, looked up once per run
-    // of samples on one triangle.
-    let mut last: Option<((u32, u32), Fragment, DrawNeeds)> = None;
+    // The triangle's part of the fragment, what its draw needs and what textured lanes need
+    // of it, looked up once per run of samples on one triangle.
+    let mut last: Option<Run> = None;
     for i in 0..count {
         if buf.item[i] == EMPTY {
             if env {
@@ -262,17 +398,24 @@ pub(super) fn shade_colors(ctx: &ShadeContext, buf: &SampleBuffer, out: &mut Vec
         }
         let key = (buf.item[i], buf.tri[i]);
         let (l1, l2) = (buf.l1[i], buf.l2[i]);
-        let (f, needs) = match &mut last {
-            Some((k, f, needs)) if *k == key => (f, *needs),
+        let (f, needs, tri) = match &mut last {
+            Some((k, f, needs, tri)) if *k == key => (f, *needs, tri),
             slot => {
                 let f = ctx.locate(buf, i);
                 let needs = DrawNeeds::of(ctx, f.draw);
-                let (_, f, _) = slot.insert((key, f, needs));
-                (f, needs)
+                let tri = (needs.textured && f.corners.is_none()).then(|| TriTex::of(ctx, &f));
+                let (_, f, _, tri) = slot.insert((key, f, needs, tri));
+                (f, needs, tri)
             }
         };
-        if batched && needs.phong && needs.uniform.is_some() && !needs.reflects && f.corners.is_none() {
+        let whole = batched && needs.phong && !needs.reflects && f.corners.is_none();
+        if whole && needs.uniform.is_some() {
             batch.push_uniform(i, f, &needs, l1, l2);
+        } else if let (true, Some(tri)) = (whole, tri.as_ref()) {
+            if batch.tex_draw.is_some_and(|d| !std::ptr::eq(d, f.draw)) {
+                batch.flush(ctx, out);
+            }
+            batch.push_textured(i, f, &needs, (l1, l2), tri);
         } else {
             f.set_at(l1, l2);
             if batched && needs.phong {

@@ -32,6 +32,7 @@ mod bin;
 mod clip;
 pub(crate) mod edge;
 mod fragments;
+mod interpolate;
 mod order;
 mod passes;
 mod prepare;

@@ -10,9 +10,7 @@
 //! interpolation whose distortion the notes describe.
 //!
 //! Texture coordinates and their screen-space derivatives (the pixel's footprint, for MIP
-//! level selection) come from the same planes: with qᵢ = λᵢ/wᵢ and Q = Σqᵢ, an attribute is
-//! a = Σqᵢaᵢ/Q, so ∂a/∂x = Σ(∂qᵢ/∂x)(aᵢ − a)/Q, where ∂qᵢ/∂x = (1/wᵢ)∂λᵢ/∂x and the λ
-//! gradients are the edge-equation coefficients divided by twice the triangle's area.
+//! level selection) come from the same planes ([`super::interpolate`]).
 //!
 //! Then, by shading mode: flat takes the triangle's one colour, Gouraud interpolates the
 //! vertex colours, Phong interpolates the normal and evaluates the illumination here. Flat
@@ -20,6 +18,7 @@
 //! Phong applies every texture of the material to its reflectances.
 
 use super::bin::Item;
+use super::interpolate::interpolate;
 use super::setup::CLIPPED_FLAG;
 use super::shadow::illuminate;
 use super::tile::{SampleBuffer, BACK_FLAG, EMPTY};
@@ -87,65 +86,6 @@ impl EnvView {
 }
 
 pub use crate::film::PixelSample as Sample;
-
-/// What [`interpolate`] interpolates: texture coordinates and positions.
-trait Attribute:
-    Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<f32, Output = Self>
-{
-    const ZERO: Self;
-    fn finite(self) -> bool;
-}
-
-impl Attribute for Vec2 {
-    const ZERO: Self = Vec2::ZERO;
-    fn finite(self) -> bool {
-        self.is_finite()
-    }
-}
-
-impl Attribute for Vec3 {
-    const ZERO: Self = Vec3::ZERO;
-    fn finite(self) -> bool {
-        self.is_finite()
-    }
-}
-
-/// A vertex attribute (`orig`, at the original triangle's vertices) at the fragment, and its
-/// derivatives with respect to window x and y, from the rasterized triangle's planes (see
-/// the module docs); zero derivatives for a degenerate triangle, zero for non-finite values.
-#[inline]
-fn interpolate<T: Attribute>(f: &Fragment, orig: [T; 3]) -> (T, T, T) {
-    let at = |b: Vec3| orig[0] * b.x + orig[1] * b.y + orig[2] * b.z;
-    // The attribute at each vertex of the rasterized triangle.
-    let a = match f.corners {
-        Some(c) => c.map(at),
-        None => orig,
-    };
-    let [p0, p1, p2] = f.screen;
-    let area = (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
-    let q = f.lambda * Vec3::new(p0.z, p1.z, p2.z);
-    let sum = q.x + q.y + q.z;
-    let v = (a[0] * q.x + a[1] * q.y + a[2] * q.z) * (1.0 / sum);
-    if area == 0.0 || sum == 0.0 || !v.finite() {
-        return (if v.finite() { v } else { T::ZERO }, T::ZERO, T::ZERO);
-    }
-    // ∂λ/∂x and ∂λ/∂y of vertices 1 and 2; vertex 0's are minus their sum.
-    let dl1 = Vec2::new(p2.y - p0.y, -(p2.x - p0.x)) / area;
-    let dl2 = Vec2::new(-(p1.y - p0.y), p1.x - p0.x) / area;
-    let dl = [-dl1 - dl2, dl1, dl2];
-    let (mut dx, mut dy) = (T::ZERO, T::ZERO);
-    for k in 0..3 {
-        let w = f.screen[k].z / sum;
-        let d = a[k] - v;
-        dx = dx + d * (dl[k].x * w);
-        dy = dy + d * (dl[k].y * w);
-    }
-    if dx.finite() && dy.finite() {
-        (v, dx, dy)
-    } else {
-        (v, T::ZERO, T::ZERO)
-    }
-}
 
 /// A visible sample, located in its original triangle.
 #[derive(Clone, Copy)]
@@ -252,7 +192,7 @@ impl<'a> ShadeContext<'a> {
     /// ray tracer's hits on meshes without them) the barycentric corners (0, 0), (1, 0),
     /// (0, 1).
     #[inline]
-    fn corner_uvs(&self, f: &Fragment) -> [Vec2; 3] {
+    pub(super) fn corner_uvs(&self, f: &Fragment) -> [Vec2; 3] {
         match f.draw.mesh.uvs.as_deref() {
             Some(uvs) => f.idx.map(|k| uvs[k]),
             None => [Vec2::ZERO, Vec2::X, Vec2::Y],

@@ -16,7 +16,7 @@ pub mod textured;
 /// [`ShadingSettings`]; the rasterizer's stages evaluate it.
 pub use crate::scene::material::ShadingMode;
 pub use illumination::{illuminate, NoOcclusion, Occluder, SurfaceMaterial, SurfacePoint};
-pub use textured::{SceneTextures, TexPoint, Texturing};
+pub use textured::{SceneTextures, TexPoint, TexPoint8, Texturing};
 
 use crate::names::named_enum;
 

@@ -29,8 +29,10 @@
 //!   triangle before averaging them per vertex); meshes' stored tangents are not read.
 
 use super::illumination::SurfaceMaterial;
+use crate::math::lanes::{V2x8, LANES};
 use crate::math::{Vec2, Vec3, Vec4};
 use crate::scene::{AlphaMode, Environment, EnvironmentMap, Material, Texture, TextureSlot};
+use crate::texture::batch::{Footprint8, Rgba8};
 use crate::texture::filter::Source;
 use crate::texture::mip::MipChain;
 use crate::texture::sat::SummedAreaTable;
@@ -119,6 +121,48 @@ impl TexPoint {
     }
 }
 
+/// Eight lanes' [`TexPoint`]s (the rasterizer's batches).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TexPoint8 {
+    /// Texture coordinates.
+    pub uv: V2x8,
+    /// Screen-space derivatives of `uv`.
+    pub footprint: Footprint8,
+    /// The second set's coordinates.
+    pub uv1: V2x8,
+    /// Screen-space derivatives of `uv1`.
+    pub footprint1: Footprint8,
+}
+
+impl TexPoint8 {
+    /// Lanes with one texture-coordinate set (both sets alike).
+    #[inline]
+    pub fn new(uv: V2x8, footprint: Footprint8) -> Self {
+        Self { uv, footprint, uv1: uv, footprint1: footprint }
+    }
+
+    /// Lane `k`.
+    pub fn get(&self, k: usize) -> TexPoint {
+        TexPoint {
+            uv: self.uv.get(k),
+            footprint: self.footprint.get(k),
+            uv1: self.uv1.get(k),
+            footprint1: self.footprint1.get(k),
+        }
+    }
+}
+
+/// A material's texture values at one point, per slot (`None` where it has no texture, or,
+/// for the metallic-roughness slot, no metallic-roughness factors).
+#[derive(Clone, Copy, Debug, Default)]
+struct SlotValues {
+    diffuse: Option<Vec4>,
+    metallic_roughness: Option<Vec4>,
+    occlusion: Option<Vec4>,
+    specular: Option<Vec4>,
+    emission: Option<Vec4>,
+}
+
 impl SceneTextures {
     /// The textures of a scene; nothing is built yet.
     pub fn new(textures: &[Texture]) -> Self {
@@ -186,6 +230,22 @@ impl SceneTextures {
         source.sample(uv, footprint.transformed(slot.transform.matrix2), self.filter(i, setting))
     }
 
+    /// [`Self::lookup`] of eight lanes at once ([`crate::texture::batch`]), bit for bit.
+    #[inline]
+    pub fn lookup8(&self, slot: &TextureSlot, at: &TexPoint8, setting: TextureFilter) -> Rgba8 {
+        let i = slot.texture as usize;
+        let e = &self.entries[i];
+        let source = Source {
+            base: &e.texture.texels,
+            wrap: (e.texture.wrap_u, e.texture.wrap_v),
+            mips: e.mips.get(),
+            sat: e.sat.get(),
+        };
+        let (uv, footprint) = if slot.uv_set == 1 { (&at.uv1, &at.footprint1) } else { (&at.uv, &at.footprint) };
+        let (uv, footprint) = crate::texture::batch::transformed(&slot.transform, uv, footprint);
+        source.sample8(&uv, &footprint, self.filter(i, setting))
+    }
+
     /// The coverage the slot's texture gives at `at` (see [`crate::scene::TextureSlots::opacity`]): its
     /// alpha, or its first channel when it has no alpha.
     #[inline]
@@ -225,16 +285,60 @@ impl Texturing<'_> {
     /// position `at`.
     #[inline]
     pub fn surface(&self, material: &Material, vertex_color: Vec3, at: &TexPoint) -> SurfaceMaterial {
-        let mut sm = SurfaceMaterial::new(material, vertex_color);
+        let look = |s: &Option<TextureSlot>| s.as_ref().map(|s| self.textures.lookup(s, at, self.filter));
         let slots = &material.textures;
-        let base = slots.diffuse.as_ref().map(|s| self.textures.lookup(s, at, self.filter).truncate());
+        let values = SlotValues {
+            diffuse: look(&slots.diffuse),
+            metallic_roughness: if material.metallic_roughness.is_some() {
+                look(&slots.metallic_roughness)
+            } else {
+                None
+            },
+            occlusion: look(&slots.occlusion),
+            specular: look(&slots.specular),
+            emission: look(&slots.emission),
+        };
+        Self::surface_from(material, vertex_color, &values)
+    }
+
+    /// [`Self::surface`] of eight points at once (the rasterizer's batches; the lookups eight
+    /// at a time by [`SceneTextures::lookup8`]), bit for bit.
+    #[inline]
+    pub fn surface8(
+        &self,
+        material: &Material,
+        vertex_colors: &[Vec3; LANES],
+        at: &TexPoint8,
+    ) -> [SurfaceMaterial; LANES] {
+        let look = |s: &Option<TextureSlot>| s.as_ref().map(|s| self.textures.lookup8(s, at, self.filter));
+        let slots = &material.textures;
+        let diffuse = look(&slots.diffuse);
+        let metallic_roughness =
+            if material.metallic_roughness.is_some() { look(&slots.metallic_roughness) } else { None };
+        let (occlusion, specular, emission) = (look(&slots.occlusion), look(&slots.specular), look(&slots.emission));
+        let lane = |v: &Option<Rgba8>, k: usize| v.map(|c| Vec4::new(c[0].0[k], c[1].0[k], c[2].0[k], c[3].0[k]));
+        std::array::from_fn(|k| {
+            let values = SlotValues {
+                diffuse: lane(&diffuse, k),
+                metallic_roughness: lane(&metallic_roughness, k),
+                occlusion: lane(&occlusion, k),
+                specular: lane(&specular, k),
+                emission: lane(&emission, k),
+            };
+            Self::surface_from(material, vertex_colors[k], &values)
+        })
+    }
+
+    /// The reflectances of `material` at a point of vertex colour `vertex_color` whose texture
+    /// values are `v` (see the module docs).
+    #[inline(always)]
+    fn surface_from(material: &Material, vertex_color: Vec3, v: &SlotValues) -> SurfaceMaterial {
+        let mut sm = SurfaceMaterial::new(material, vertex_color);
+        let base = v.diffuse.map(Vec4::truncate);
         match &material.metallic_roughness {
             Some(f) => {
                 // glTF: roughness in G, metalness in B; the base colour as the loader's.
-                let t = match &slots.metallic_roughness {
-                    Some(s) => self.textures.lookup(s, at, self.filter),
-                    None => crate::math::Vec4::ONE,
-                };
+                let t = v.metallic_roughness.unwrap_or(Vec4::ONE);
                 let color = f.base_color * base.unwrap_or(Vec3::ONE) * vertex_color;
                 let e = empirical_from_metallic_roughness(color, f.metallic * t.z, f.roughness * t.y);
                 (sm.ambient, sm.diffuse, sm.specular, sm.shininess) = (e.diffuse, e.diffuse, e.specular, e.shininess);
@@ -246,15 +350,14 @@ impl Texturing<'_> {
                 }
             }
         }
-        if let Some(s) = &slots.occlusion {
-            let occlusion = self.textures.lookup(s, at, self.filter).x;
-            sm.ambient *= 1.0 + s.strength * (occlusion - 1.0);
+        if let (Some(s), Some(occlusion)) = (&material.textures.occlusion, v.occlusion) {
+            sm.ambient *= 1.0 + s.strength * (occlusion.x - 1.0);
         }
-        if let Some(s) = &slots.specular {
-            sm.specular *= self.textures.lookup(s, at, self.filter).truncate();
+        if let Some(c) = v.specular {
+            sm.specular *= c.truncate();
         }
-        if let Some(s) = &slots.emission {
-            sm.emission *= self.textures.lookup(s, at, self.filter).truncate();
+        if let Some(c) = v.emission {
+            sm.emission *= c.truncate();
         }
         sm
     }

@@ -81,14 +81,19 @@ impl Footprint {
     /// powers of two).
     pub fn lod(self, w: u32, h: u32) -> f32 {
         let scale = Vec2::new(w as f32, h as f32);
-        let m2 = (self.duvdx * scale).length_squared().max((self.duvdy * scale).length_squared());
-        if !m2.is_finite() {
-            0.0
-        } else if m2.is_normal() {
-            0.5 * crate::math::approx::log2_approx(m2)
-        } else {
-            0.5 * m2.log2()
-        }
+        lod_of_squared((self.duvdx * scale).length_squared().max((self.duvdy * scale).length_squared()))
+    }
+}
+
+/// λ = ½ log₂ m² for the squared footprint length m² in texels ([`Footprint::lod`]).
+#[inline(always)]
+pub(super) fn lod_of_squared(m2: f32) -> f32 {
+    if !m2.is_finite() {
+        0.0
+    } else if m2.is_normal() {
+        0.5 * crate::math::approx::log2_approx(m2)
+    } else {
+        0.5 * m2.log2()
     }
 }
 

@@ -22,7 +22,10 @@
 //! ∂θ/∂p grows as 1/r): u is 0 on the axis, and the footprint near a pole is clamped by the
 //! MIP pyramid's coarsest level, so the poles blur instead of sparkling.
 
+use super::batch::Footprint8;
 use super::filter::Footprint;
+use crate::math::approx::atan2_approx;
+use crate::math::lanes::{V2x8, V3x8, F8, LANES};
 use crate::math::{Vec2, Vec3};
 use crate::names::named_enum;
 
@@ -113,7 +116,7 @@ impl Mapping {
             }
             MappingKind::Cylindrical | MappingKind::Spherical => {
                 let r2 = q.x * q.x + q.y * q.y;
-                let theta = q.y.atan2(q.x);
+                let theta = atan2_approx(q.y, q.x);
                 let u = (if theta < 0.0 { theta + tau } else { theta }) / tau;
                 // ∂θ/∂a = −b/r², ∂θ/∂b = a/r².
                 let ju = if r2 > 0.0 { Vec3::new(-q.y / r2, q.x / r2, 0.0) / tau } else { Vec3::ZERO };
@@ -121,10 +124,10 @@ impl Mapping {
                     (Vec2::new(u, q.z / size.y), ju, Vec3::Z / size.y)
                 } else {
                     let len2 = r2 + q.z * q.z;
-                    let len = len2.sqrt();
-                    let lat = if len > 0.0 { (q.z / len).clamp(-1.0, 1.0).asin() } else { 0.0 };
-                    // ∂lat/∂q = (−h a, −h b, r²)/(r · |q|²).
+                    // asin(h/|q|), as the angle of (r, h) (0 at the centre).
                     let r = r2.sqrt();
+                    let lat = atan2_approx(q.z, r);
+                    // ∂lat/∂q = (−h a, −h b, r²)/(r · |q|²).
                     let jv = if r > 0.0 && len2 > 0.0 {
                         Vec3::new(-q.z * q.x, -q.z * q.y, r2) / (r * len2 * std::f32::consts::PI)
                     } else {
@@ -137,6 +140,61 @@ impl Mapping {
         };
         let fp = Footprint { duvdx: Vec2::new(ju.dot(dqx), jv.dot(dqx)), duvdy: Vec2::new(ju.dot(dqy), jv.dot(dqy)) };
         (uv, if fp.duvdx.is_finite() && fp.duvdy.is_finite() { fp } else { Footprint::default() })
+    }
+
+    /// [`Mapping::at`] of eight points at once (the rasterizer's fragment batches): the same
+    /// operations lane by lane, so the same bits; cube mapping lane by lane.
+    pub fn at8(&self, p: &V3x8, dpdx: &V3x8, dpdy: &V3x8) -> (V2x8, Footprint8) {
+        if matches!(self.kind, MappingKind::Uv | MappingKind::Cube) {
+            let (mut uv, mut fp) = (V2x8::ZERO, Footprint8::default());
+            for k in 0..LANES {
+                let (a, f) = self.at(p.get(k), dpdx.get(k), dpdy.get(k));
+                uv.set(k, a);
+                fp.set(k, f);
+            }
+            return (uv, fp);
+        }
+        let size = Vec2::new(
+            if self.size.x != 0.0 { self.size.x } else { 1.0 },
+            if self.size.y != 0.0 { self.size.y } else { 1.0 },
+        );
+        let frame = |v: &V3x8| match self.axis {
+            Axis::X => V3x8 { x: v.y, y: v.z, z: v.x },
+            Axis::Y => V3x8 { x: v.z, y: v.x, z: v.y },
+            Axis::Z => *v,
+        };
+        let (q, dqx, dqy) = (frame(p), frame(dpdx), frame(dpdy));
+        let (tau, pi, zero) = (std::f32::consts::TAU, std::f32::consts::PI, F8::ZERO);
+        let (uv, ju, jv) = if self.kind == MappingKind::Planar {
+            let (a, b, ja, jb) = match self.axis {
+                Axis::X | Axis::Z => (q.x, q.y, Vec3::X, Vec3::Y),
+                Axis::Y => (q.y, q.x, Vec3::Y, Vec3::X),
+            };
+            (V2x8 { x: a / size.x, y: b / size.y }, V3x8::splat(ja / size.x), V3x8::splat(jb / size.y))
+        } else {
+            let r2 = q.x * q.x + q.y * q.y;
+            let theta = q.y.zip(q.x, atan2_approx);
+            let u = theta.lt(zero).select(theta + tau, theta) / tau;
+            let ju = V3x8 { x: (-q.y / r2) / tau, y: (q.x / r2) / tau, z: F8::splat(0.0 / tau) };
+            let ju = r2.gt(zero).select3(ju, V3x8::ZERO);
+            if self.kind == MappingKind::Cylindrical {
+                (V2x8 { x: u, y: q.z / size.y }, ju, V3x8::splat(Vec3::Z / size.y))
+            } else {
+                let len2 = r2 + q.z * q.z;
+                let r = r2.sqrt();
+                let lat = q.z.zip(r, atan2_approx);
+                let den = r * len2 * pi;
+                let jv = V3x8 { x: -q.z * q.x / den, y: -q.z * q.y / den, z: r2 / den };
+                let jv = r.gt(zero).and(len2.gt(zero)).select3(jv, V3x8::ZERO);
+                (V2x8 { x: u, y: lat / pi + 0.5 }, ju, jv)
+            }
+        };
+        let fp = Footprint8 {
+            duvdx: V2x8 { x: ju.dot(dqx), y: jv.dot(dqx) },
+            duvdy: V2x8 { x: ju.dot(dqy), y: jv.dot(dqy) },
+        };
+        let ok = fp.duvdx.is_finite().and(fp.duvdy.is_finite());
+        (uv, Footprint8::select(ok, fp, Footprint8::default()))
     }
 }
 

@@ -8,11 +8,13 @@
 //! - [`wrap`]: repeat, clamp-to-edge, mirrored repeat.
 //! - [`filter`]: nearest, bilinear, MIP level selection, trilinear, summed-area box,
 //!   anisotropic; the pixel [`Footprint`].
+//! - [`batch`]: the same filters for eight lookups at once (the rasterizer's batches).
 //! - [`mip`]: the pyramid. [`sat`]: the summed-area table.
 //! - [`environment`]: directions to equirectangular and cube-map coordinates.
 //! - [`mapping`]: texture-coordinate generation (planar, cylindrical, spherical, cube).
 //! - [`procedural`]: checkerboard, grid and UV test pattern.
 
+pub mod batch;
 pub mod environment;
 pub mod filter;
 pub mod mapping;
