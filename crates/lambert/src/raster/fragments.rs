@@ -263,23 +263,15 @@ impl<'a> Batch<'a> {
             at
         };
         let textured = self.textured;
-        let vc: [Vec3; LANES] = match draw.mesh.colors.as_deref() {
-            Some(c) => std::array::from_fn(|k| {
+        let mut vc = V3x8::splat(Vec3::ONE);
+        if let Some(c) = draw.mesh.colors.as_deref() {
+            for k in (0..self.len).filter(|&k| textured.get(k)) {
                 let ([i0, i1, i2], b) = (self.idx[k], b.get(k));
-                if textured.get(k) {
-                    c[i0] * b.x + c[i1] * b.y + c[i2] * b.z
-                } else {
-                    Vec3::ONE
-                }
-            }),
-            None => [Vec3::ONE; LANES],
-        };
-        let sm = ctx.texturing.surface8(m, &vc, &at);
-        for (k, sm) in sm.iter().enumerate().take(self.len) {
-            if textured.get(k) {
-                self.materials.set(k, sm);
+                vc.set(k, c[i0] * b.x + c[i1] * b.y + c[i2] * b.z);
             }
         }
+        let sm = ctx.texturing.surface8(m, &vc, &at);
+        self.materials = SurfaceMaterials::select(textured, &sm, &self.materials);
         self.textured = M8::NONE;
     }
 

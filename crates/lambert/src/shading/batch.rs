@@ -54,6 +54,18 @@ impl SurfaceMaterials {
         }
     }
 
+    /// Per lane: `a`'s where `m` is set, else `b`'s.
+    #[inline(always)]
+    pub fn select(m: M8, a: &Self, b: &Self) -> Self {
+        Self {
+            ambient: m.select3(a.ambient, b.ambient),
+            diffuse: m.select3(a.diffuse, b.diffuse),
+            specular: m.select3(a.specular, b.specular),
+            shininess: m.select(a.shininess, b.shininess),
+            emission: m.select3(a.emission, b.emission),
+        }
+    }
+
     /// Sets lane `i`.
     #[inline(always)]
     pub fn set(&mut self, i: usize, m: &SurfaceMaterial) {

@@ -29,9 +29,10 @@
 //!   triangle before averaging them per vertex); meshes' stored tangents are not read.
 
 use super::illumination::SurfaceMaterial;
-use crate::math::lanes::{V2x8, LANES};
+use crate::math::lanes::{V2x8, V3x8, LANES};
 use crate::math::{Vec2, Vec3, Vec4};
 use crate::scene::{AlphaMode, Environment, EnvironmentMap, Material, Texture, TextureSlot};
+use crate::shading::batch::SurfaceMaterials;
 use crate::texture::batch::{Footprint8, Rgba8};
 use crate::texture::filter::Source;
 use crate::texture::mip::MipChain;
@@ -302,31 +303,49 @@ impl Texturing<'_> {
     }
 
     /// [`Self::surface`] of eight points at once (the rasterizer's batches; the lookups eight
-    /// at a time by [`SceneTextures::lookup8`]), bit for bit.
+    /// at a time by [`SceneTextures::lookup8`]), bit for bit: the same products lane by lane,
+    /// and the metallic-roughness conversion one lane at a time.
     #[inline]
-    pub fn surface8(
-        &self,
-        material: &Material,
-        vertex_colors: &[Vec3; LANES],
-        at: &TexPoint8,
-    ) -> [SurfaceMaterial; LANES] {
+    pub fn surface8(&self, material: &Material, vertex_colors: &V3x8, at: &TexPoint8) -> SurfaceMaterials {
         let look = |s: &Option<TextureSlot>| s.as_ref().map(|s| self.textures.lookup8(s, at, self.filter));
         let slots = &material.textures;
+        let rgb = |c: Rgba8| V3x8 { x: c[0], y: c[1], z: c[2] };
         let diffuse = look(&slots.diffuse);
-        let metallic_roughness =
-            if material.metallic_roughness.is_some() { look(&slots.metallic_roughness) } else { None };
         let (occlusion, specular, emission) = (look(&slots.occlusion), look(&slots.specular), look(&slots.emission));
-        let lane = |v: &Option<Rgba8>, k: usize| v.map(|c| Vec4::new(c[0].0[k], c[1].0[k], c[2].0[k], c[3].0[k]));
-        std::array::from_fn(|k| {
-            let values = SlotValues {
-                diffuse: lane(&diffuse, k),
-                metallic_roughness: lane(&metallic_roughness, k),
-                occlusion: lane(&occlusion, k),
-                specular: lane(&specular, k),
-                emission: lane(&emission, k),
-            };
-            Self::surface_from(material, vertex_colors[k], &values)
-        })
+        if material.metallic_roughness.is_some() {
+            let metallic_roughness = look(&slots.metallic_roughness);
+            let lane = |v: &Option<Rgba8>, k: usize| v.map(|c| Vec4::new(c[0].0[k], c[1].0[k], c[2].0[k], c[3].0[k]));
+            let mut out = SurfaceMaterials::default();
+            for k in 0..LANES {
+                let values = SlotValues {
+                    diffuse: lane(&diffuse, k),
+                    metallic_roughness: lane(&metallic_roughness, k),
+                    occlusion: lane(&occlusion, k),
+                    specular: lane(&specular, k),
+                    emission: lane(&emission, k),
+                };
+                out.set(k, &Self::surface_from(material, vertex_colors.get(k), &values));
+            }
+            return out;
+        }
+        // SurfaceMaterial::new, then `surface_from`'s products.
+        let mut m = SurfaceMaterials::splat(&SurfaceMaterial::new(material, Vec3::ONE));
+        m.ambient = V3x8::splat(material.ambient).mul3(*vertex_colors);
+        m.diffuse = V3x8::splat(material.diffuse).mul3(*vertex_colors);
+        if let Some(c) = diffuse.map(rgb) {
+            m.ambient = m.ambient.mul3(c);
+            m.diffuse = m.diffuse.mul3(c);
+        }
+        if let (Some(s), Some(o)) = (&slots.occlusion, occlusion) {
+            m.ambient = m.ambient * ((o[0] - 1.0) * s.strength + 1.0);
+        }
+        if let Some(c) = specular.map(rgb) {
+            m.specular = m.specular.mul3(c);
+        }
+        if let Some(c) = emission.map(rgb) {
+            m.emission = m.emission.mul3(c);
+        }
+        m
     }
 
     /// The reflectances of `material` at a point of vertex colour `vertex_color` whose texture

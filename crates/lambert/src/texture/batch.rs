@@ -81,13 +81,26 @@ fn bilinear8(t: &[&Texels; LANES], wrap: (WrapMode, WrapMode), uv: &V2x8) -> Rgb
     let y = ((F8::splat(1.0) - uv.y) * h - 0.5).map(sane);
     let (x0, y0) = (x.floor(), y.floor());
     let (alpha, beta) = (x - x0, y - y0);
-    // taps[tap][channel], lane by lane.
+    // taps[tap][channel], lane by lane; 8-bit RGBA (the common storage) decoded straight
+    // into the planes through the tables `fetch_n` uses.
     let mut taps = [[F8::ZERO; 4]; 4];
+    let alpha_table = Texels::unorm_table();
     for (k, t) in t.iter().enumerate() {
         let (xa, xb) = wrap_pair(wrap.0, x0.0[k] as i64, t.width());
         let (ya, yb) = wrap_pair(wrap.1, y0.0[k] as i64, t.height());
-        let c = t.fetch_n([(xa, ya), (xb, ya), (xa, yb), (xb, yb)]);
-        for (tap, c) in taps.iter_mut().zip(c) {
+        let at = [(xa, ya), (xb, ya), (xa, yb), (xb, yb)];
+        if let Some((texels, table)) = t.rgba8() {
+            let w = t.width() as usize;
+            for (tap, (x, y)) in taps.iter_mut().zip(at) {
+                let [r, g, b, a] = texels[y as usize * w + x as usize];
+                tap[0].0[k] = table[r as usize];
+                tap[1].0[k] = table[g as usize];
+                tap[2].0[k] = table[b as usize];
+                tap[3].0[k] = alpha_table[a as usize];
+            }
+            continue;
+        }
+        for (tap, c) in taps.iter_mut().zip(t.fetch_n(at)) {
             for (ch, v) in c.to_array().into_iter().enumerate() {
                 tap[ch].0[k] = v;
             }
@@ -166,37 +179,44 @@ mod tests {
 
     #[test]
     fn eight_lanes_filter_to_the_scalar_filters_bits() {
-        // A 61 × 32 sRGB texture (non-power-of-two and power-of-two axes), every filter and
-        // wrap mode, footprints from magnification to beyond the coarsest level.
+        // 61 × 32 textures (non-power-of-two and power-of-two axes) in sRGB RGBA8 (decoded
+        // straight into the lanes) and linear RGB8 (through `fetch_n`), every filter and wrap
+        // mode, footprints from magnification to beyond the coarsest level.
         let codes: Vec<[u8; 4]> =
             (0..61 * 32).map(|i| [(i * 7) as u8, (i * 13) as u8, (i / 7) as u8, (i * 3) as u8]).collect();
-        let t = Arc::new(Texels::new(61, 32, true, TexelData::Rgba8(codes)).unwrap());
-        let (mips, sat) = (MipChain::build(t.clone()), SummedAreaTable::build(&t));
-        let modes = [WrapMode::Repeat, WrapMode::Clamp, WrapMode::Mirror];
+        let rgb = codes.iter().map(|c| [c[0], c[1], c[2]]).collect();
+        let textures = [TexelData::Rgba8(codes), TexelData::Rgb8(rgb)]
+            .into_iter()
+            .enumerate()
+            .map(|(i, data)| Arc::new(Texels::new(61, 32, i == 0, data).unwrap()));
         let mut seed = 12345u32;
         let mut rnd = move || {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
             (seed >> 8) as f32 / (1 << 24) as f32
         };
-        for filter in TextureFilter::ALL.iter().copied().filter(|f| *f != TextureFilter::Auto) {
-            for (i, wrap) in modes.iter().flat_map(|a| modes.iter().map(move |b| (*a, *b))).enumerate() {
-                let src = Source { base: &t, wrap, mips: Some(&mips), sat: Some(&sat) };
-                for round in 0..20 {
-                    let (mut uv, mut fp) = (V2x8::ZERO, Footprint8::default());
-                    for k in 0..LANES {
-                        let scale = 10f32.powf(-3.0 + 3.5 * rnd());
-                        uv.set(k, Vec2::new(rnd() * 3.0 - 1.0, rnd() * 3.0 - 1.0));
-                        let d = Footprint {
-                            duvdx: Vec2::new(rnd() - 0.5, rnd() - 0.5) * scale,
-                            duvdy: Vec2::new(rnd() - 0.5, rnd() - 0.5) * scale,
-                        };
-                        fp.set(k, if (round + k + i) % 9 == 0 { Footprint::default() } else { d });
-                    }
-                    let got = src.sample8(&uv, &fp, filter);
-                    for k in 0..LANES {
-                        let want = src.sample(uv.get(k), fp.get(k), filter).to_array();
-                        let lane = [got[0].0[k], got[1].0[k], got[2].0[k], got[3].0[k]];
-                        assert_eq!(lane.map(f32::to_bits), want.map(f32::to_bits), "{filter} {wrap:?} lane {k}");
+        for t in textures {
+            let (mips, sat) = (MipChain::build(t.clone()), SummedAreaTable::build(&t));
+            let modes = [WrapMode::Repeat, WrapMode::Clamp, WrapMode::Mirror];
+            for filter in TextureFilter::ALL.iter().copied().filter(|f| *f != TextureFilter::Auto) {
+                for (i, wrap) in modes.iter().flat_map(|a| modes.iter().map(move |b| (*a, *b))).enumerate() {
+                    let src = Source { base: &t, wrap, mips: Some(&mips), sat: Some(&sat) };
+                    for round in 0..20 {
+                        let (mut uv, mut fp) = (V2x8::ZERO, Footprint8::default());
+                        for k in 0..LANES {
+                            let scale = 10f32.powf(-3.0 + 3.5 * rnd());
+                            uv.set(k, Vec2::new(rnd() * 3.0 - 1.0, rnd() * 3.0 - 1.0));
+                            let d = Footprint {
+                                duvdx: Vec2::new(rnd() - 0.5, rnd() - 0.5) * scale,
+                                duvdy: Vec2::new(rnd() - 0.5, rnd() - 0.5) * scale,
+                            };
+                            fp.set(k, if (round + k + i) % 9 == 0 { Footprint::default() } else { d });
+                        }
+                        let got = src.sample8(&uv, &fp, filter);
+                        for k in 0..LANES {
+                            let want = src.sample(uv.get(k), fp.get(k), filter).to_array();
+                            let lane = [got[0].0[k], got[1].0[k], got[2].0[k], got[3].0[k]];
+                            assert_eq!(lane.map(f32::to_bits), want.map(f32::to_bits), "{filter} {wrap:?} lane {k}");
+                        }
                     }
                 }
             }

@@ -186,6 +186,23 @@ impl Texels {
         }
     }
 
+    /// For 8-bit RGBA storage: the texels and the table their colour codes decode through
+    /// (sRGB or linear; alpha is always linear, [`Texels::unorm_table`]), for lookups that
+    /// decode straight into their own layout ([`super::batch`]).
+    #[inline(always)]
+    pub fn rgba8(&self) -> Option<(&[[u8; 4]], &'static [f32; 256])> {
+        match &self.data {
+            TexelData::Rgba8(v) => Some((v, if self.srgb { srgb_table() } else { unorm_table() })),
+            _ => None,
+        }
+    }
+
+    /// The linear values of the 256 linear 8-bit codes (c/255).
+    #[inline(always)]
+    pub fn unorm_table() -> &'static [f32; 256] {
+        unorm_table()
+    }
+
     /// Every texel, linear RGBA, row-major.
     pub fn to_linear(&self) -> Vec<Vec4> {
         (0..self.height).flat_map(|y| (0..self.width).map(move |x| (x, y))).map(|(x, y)| self.fetch(x, y)).collect()
