@@ -13,7 +13,7 @@
 use super::filter::{lod_of_squared, nearest, Footprint, Source, TextureFilter};
 use super::mip::MipChain;
 use super::texels::Texels;
-use super::wrap::{sane, wrap_pair, WrapMode};
+use super::wrap::{wrap_pair, WrapMode};
 use crate::math::lanes::{V2x8, F8, LANES, M8};
 use crate::math::{Affine2, Vec4};
 
@@ -72,27 +72,78 @@ pub fn transformed(t: &Affine2, uv: &V2x8, fp: &Footprint8) -> (V2x8, Footprint8
     (p, Footprint8 { duvdx: lin(&fp.duvdx), duvdy: lin(&fp.duvdy) })
 }
 
+/// Each lane's four bilinear taps (x₀, y₀), (x₀ + 1, y₀), (x₀, y₀ + 1), (x₀ + 1, y₀ + 1) as
+/// row-major texel indices into its texels `t[k]`, wrapped by `wrap` as
+/// [`wrap_pair`] wraps them. Repeat on power-of-two sizes (a mask) and clamp-to-edge run in
+/// lanes for coordinates below 2³⁰ in magnitude; anything else lane by lane.
+#[inline(always)]
+fn tap_indices(t: &[&Texels; LANES], wrap: (WrapMode, WrapMode), x0: F8, y0: F8) -> [[u32; LANES]; 4] {
+    let w: [u32; LANES] = std::array::from_fn(|k| t[k].width());
+    let h: [u32; LANES] = std::array::from_fn(|k| t[k].height());
+    let small = |v: F8| v.0.iter().all(|c| c.abs() < (1u32 << 30) as f32);
+    let lane_mode = |mode: WrapMode, n: &[u32; LANES]| match mode {
+        WrapMode::Repeat => n.iter().all(|n| n.is_power_of_two()),
+        WrapMode::Clamp => true,
+        WrapMode::Mirror => false,
+    };
+    let mut out = [[0u32; LANES]; 4];
+    if small(x0) && small(y0) && lane_mode(wrap.0, &w) && lane_mode(wrap.1, &h) {
+        let ((xa, xb), (ya, yb)) = (wrap_pair8(wrap.0, x0, &w), wrap_pair8(wrap.1, y0, &h));
+        for k in 0..LANES {
+            let (ra, rb) = (ya[k] * w[k], yb[k] * w[k]);
+            (out[0][k], out[1][k], out[2][k], out[3][k]) = (ra + xa[k], ra + xb[k], rb + xa[k], rb + xb[k]);
+        }
+        return out;
+    }
+    for k in 0..LANES {
+        let (xa, xb) = wrap_pair(wrap.0, x0.0[k] as i64, w[k]);
+        let (ya, yb) = wrap_pair(wrap.1, y0.0[k] as i64, h[k]);
+        (out[0][k], out[1][k], out[2][k], out[3][k]) = (ya * w[k] + xa, ya * w[k] + xb, yb * w[k] + xa, yb * w[k] + xb);
+    }
+    out
+}
+
+/// [`wrap_pair`] per lane for repeat on power-of-two sizes `n` (a mask) or clamp-to-edge,
+/// for texel coordinates `v` below 2³⁰ in magnitude.
+#[inline(always)]
+fn wrap_pair8(mode: WrapMode, v: F8, n: &[u32; LANES]) -> ([u32; LANES], [u32; LANES]) {
+    let (mut a, mut b) = ([0u32; LANES], [0u32; LANES]);
+    for k in 0..LANES {
+        let (i, last) = (v.0[k] as i32, n[k] as i32 - 1);
+        (a[k], b[k]) = if mode == WrapMode::Repeat {
+            let a = i & last;
+            (a as u32, ((a + 1) & last) as u32)
+        } else {
+            (i.clamp(0, last) as u32, (i + 1).clamp(0, last) as u32)
+        };
+    }
+    (a, b)
+}
+
+/// [`super::wrap::sane`] per lane, without branches.
+#[inline(always)]
+fn sane8(v: F8) -> F8 {
+    v.is_finite().select(v.zip(F8::splat(-1.0e12), f32::max).zip(F8::splat(1.0e12), f32::min), F8::ZERO)
+}
+
 /// [`super::filter::bilinear`] in each lane's texels `t[k]` at its (u, v).
 #[inline]
 fn bilinear8(t: &[&Texels; LANES], wrap: (WrapMode, WrapMode), uv: &V2x8) -> Rgba8 {
     let w = F8(std::array::from_fn(|k| t[k].width() as f32));
     let h = F8(std::array::from_fn(|k| t[k].height() as f32));
-    let x = (uv.x * w - 0.5).map(sane);
-    let y = ((F8::splat(1.0) - uv.y) * h - 0.5).map(sane);
+    let x = sane8(uv.x * w - 0.5);
+    let y = sane8((F8::splat(1.0) - uv.y) * h - 0.5);
     let (x0, y0) = (x.floor(), y.floor());
     let (alpha, beta) = (x - x0, y - y0);
+    let index = tap_indices(t, wrap, x0, y0);
     // taps[tap][channel], lane by lane; 8-bit RGBA (the common storage) decoded straight
     // into the planes through the tables `fetch_n` uses.
     let mut taps = [[F8::ZERO; 4]; 4];
     let alpha_table = Texels::unorm_table();
     for (k, t) in t.iter().enumerate() {
-        let (xa, xb) = wrap_pair(wrap.0, x0.0[k] as i64, t.width());
-        let (ya, yb) = wrap_pair(wrap.1, y0.0[k] as i64, t.height());
-        let at = [(xa, ya), (xb, ya), (xa, yb), (xb, yb)];
         if let Some((texels, table)) = t.rgba8() {
-            let w = t.width() as usize;
-            for (tap, (x, y)) in taps.iter_mut().zip(at) {
-                let [r, g, b, a] = texels[y as usize * w + x as usize];
+            for (tap, index) in taps.iter_mut().zip(&index) {
+                let [r, g, b, a] = texels[index[k] as usize];
                 tap[0].0[k] = table[r as usize];
                 tap[1].0[k] = table[g as usize];
                 tap[2].0[k] = table[b as usize];
@@ -100,6 +151,8 @@ fn bilinear8(t: &[&Texels; LANES], wrap: (WrapMode, WrapMode), uv: &V2x8) -> Rgb
             }
             continue;
         }
+        let w = t.width();
+        let at = index.map(|i| (i[k] % w, i[k] / w));
         for (tap, c) in taps.iter_mut().zip(t.fetch_n(at)) {
             for (ch, v) in c.to_array().into_iter().enumerate() {
                 tap[ch].0[k] = v;
@@ -185,10 +238,13 @@ mod tests {
         let codes: Vec<[u8; 4]> =
             (0..61 * 32).map(|i| [(i * 7) as u8, (i * 13) as u8, (i / 7) as u8, (i * 3) as u8]).collect();
         let rgb = codes.iter().map(|c| [c[0], c[1], c[2]]).collect();
-        let textures = [TexelData::Rgba8(codes), TexelData::Rgb8(rgb)]
-            .into_iter()
-            .enumerate()
-            .map(|(i, data)| Arc::new(Texels::new(61, 32, i == 0, data).unwrap()));
+        let pow2 = (0..64 * 32).map(|i| [(i * 5) as u8, (i * 11) as u8, (i / 3) as u8, (i * 7) as u8]).collect();
+        let textures = [
+            Texels::new(61, 32, true, TexelData::Rgba8(codes)),
+            Texels::new(61, 32, false, TexelData::Rgb8(rgb)),
+            Texels::new(64, 32, true, TexelData::Rgba8(pow2)),
+        ]
+        .map(|t| Arc::new(t.unwrap()));
         let mut seed = 12345u32;
         let mut rnd = move || {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
@@ -204,7 +260,9 @@ mod tests {
                         let (mut uv, mut fp) = (V2x8::ZERO, Footprint8::default());
                         for k in 0..LANES {
                             let scale = 10f32.powf(-3.0 + 3.5 * rnd());
-                            uv.set(k, Vec2::new(rnd() * 3.0 - 1.0, rnd() * 3.0 - 1.0));
+                            // Some lanes far out (past 2³⁰ texels: the lane-by-lane wrap).
+                            let far = if (round + k) % 11 == 0 { 3.0e7 } else { 1.0 };
+                            uv.set(k, Vec2::new(rnd() * 3.0 - 1.0, rnd() * 3.0 - 1.0) * far);
                             let d = Footprint {
                                 duvdx: Vec2::new(rnd() - 0.5, rnd() - 0.5) * scale,
                                 duvdy: Vec2::new(rnd() - 0.5, rnd() - 0.5) * scale,
