@@ -7,12 +7,16 @@
 //!   lookups at random positions each (criterion reports lookups per second).
 //! - `texture/coherent/<filter>`: a batch of 4,096 lookups along 64 rows of 64 neighbouring
 //!   pixels, as a rasterizer's tile asks for them (the same footprint; caches help).
+//! - `texture/lanes/<filter>`: the coherent tile's 4,096 lookups eight at a time
+//!   (`Source::sample8`, what the rasterizer's fragment batches call).
 //! - `texture/single/<filter>`: one lookup per iteration (the latency of one).
 //! - `texture/build/{mip,sat}`: the MIP pyramid and the summed-area table of the texture.
 //!
 //! Run: `cargo bench -p lambert-bench --bench texture`.
 
 use criterion::{Criterion, Throughput};
+use lambert::math::lanes::{V2x8, LANES};
+use lambert::texture::batch::Footprint8;
 use lambert::texture::filter::{Footprint, Source};
 use lambert::texture::mip::MipChain;
 use lambert::texture::sat::SummedAreaTable;
@@ -39,28 +43,38 @@ fn benches(c: &mut Criterion) {
     let texel = 1.0 / SIZE as f32;
     let fp = Footprint { duvdx: Vec2::new(4.0 * texel, 0.5 * texel), duvdy: Vec2::new(-0.3 * texel, 1.5 * texel) };
 
-    let mut group = c.benchmark_group("texture/lookup");
-    group.throughput(Throughput::Elements(LOOKUPS as u64));
-    group.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
-    for filter in TextureFilter::ALL.into_iter().filter(|f| *f != TextureFilter::Auto) {
-        group.bench_function(filter.name(), |b| {
-            b.iter(|| uvs.iter().fold(lambert::Vec4::ZERO, |acc, &uv| acc + source.sample(uv, fp, filter)))
-        });
-    }
-    group.finish();
-
+    // Every filter through `lookup`, `LOOKUPS` lookups per iteration.
+    let mut filters = |name: &str, lookup: &dyn Fn(TextureFilter) -> lambert::Vec4| {
+        let mut group = c.benchmark_group(name);
+        group.throughput(Throughput::Elements(LOOKUPS as u64));
+        group.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
+        for filter in TextureFilter::ALL.into_iter().filter(|f| *f != TextureFilter::Auto) {
+            group.bench_function(filter.name(), |b| b.iter(|| lookup(filter)));
+        }
+        group.finish();
+    };
+    let sum = |at: &[Vec2], filter| at.iter().fold(lambert::Vec4::ZERO, |acc, &uv| acc + source.sample(uv, fp, filter));
+    filters("texture/lookup", &|filter| sum(&uvs, filter));
     // A 64 × 64 tile of pixels, each 4 × 1.5 texels apart like the footprint.
     let tile: Vec<Vec2> =
         (0..LOOKUPS).map(|i| Vec2::new(0.3, 0.4) + fp.duvdx * (i % 64) as f32 + fp.duvdy * (i / 64) as f32).collect();
-    let mut group = c.benchmark_group("texture/coherent");
-    group.throughput(Throughput::Elements(LOOKUPS as u64));
-    group.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
-    for filter in TextureFilter::ALL.into_iter().filter(|f| *f != TextureFilter::Auto) {
-        group.bench_function(filter.name(), |b| {
-            b.iter(|| tile.iter().fold(lambert::Vec4::ZERO, |acc, &uv| acc + source.sample(uv, fp, filter)))
-        });
-    }
-    group.finish();
+    filters("texture/coherent", &|filter| sum(&tile, filter));
+    let lanes: Vec<V2x8> = tile
+        .chunks(LANES)
+        .map(|c| {
+            let mut v = V2x8::ZERO;
+            c.iter().enumerate().for_each(|(k, uv)| v.set(k, *uv));
+            v
+        })
+        .collect();
+    let mut fp8 = Footprint8::default();
+    (0..LANES).for_each(|k| fp8.set(k, fp));
+    filters("texture/lanes", &|filter| {
+        lanes.iter().fold(lambert::Vec4::ZERO, |acc, uv| {
+            let c = source.sample8(uv, &fp8, filter);
+            acc + lambert::Vec4::new(c[0].0[0], c[1].0[3], c[2].0[5], c[3].0[7])
+        })
+    });
 
     let mut group = c.benchmark_group("texture/single");
     group.throughput(Throughput::Elements(1));
