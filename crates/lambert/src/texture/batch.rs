@@ -57,7 +57,15 @@ impl Footprint8 {
             let (x, y) = (d.x * w, d.y * h);
             x * x + y * y
         };
-        len2(&self.duvdx).zip(len2(&self.duvdy), f32::max).map(lod_of_squared)
+        let m2 = len2(&self.duvdx).zip(len2(&self.duvdy), f32::max);
+        // `lod_of_squared` without its branches where every lane is normal or not finite
+        // (zero and subnormal footprints take libm's log₂, lane by lane).
+        let finite = m2.is_finite();
+        let normal = finite.and(m2.ge(F8::splat(f32::MIN_POSITIVE)));
+        if (!finite).or(normal) != M8::ALL {
+            return m2.map(lod_of_squared);
+        }
+        finite.select(m2.map(crate::math::approx::log2_approx) * 0.5, F8::ZERO)
     }
 }
 
@@ -172,7 +180,8 @@ fn trilinear8(mips: &MipChain, wrap: (WrapMode, WrapMode), uv: &V2x8, lambda: F8
     let levels = mips.levels();
     let last = levels.len() - 1;
     let top = last as f32;
-    let l = lambda.map(|l| if l.is_nan() { 0.0 } else { l.clamp(0.0, top) });
+    // λ clamped to the pyramid (NaN to 0), as `filter::trilinear`.
+    let l = lambda.ne(lambda).select(F8::ZERO, lambda.zip(F8::ZERO, f32::max).zip(F8::splat(top), f32::min));
     let l0 = l.floor();
     let f = l - l0;
     let a = bilinear8(&std::array::from_fn(|k| &*levels[l0.0[k] as usize]), wrap, uv);
