@@ -600,19 +600,26 @@ fn batched_textures_are_bit_identical_to_one_at_a_time() {
     for filter in ["auto", "nearest", "bilinear", "mip", "trilinear", "sat", "anisotropic"] {
         for affine in [false, true] {
             let mut s = loaded.settings.clone();
-            s.set("width", 96).unwrap();
-            s.set("height", 64).unwrap();
             s.set("texture_filter", filter).unwrap();
             s.set("perspective_correct", !affine).unwrap();
-            let batched = lambert::render(&prepared, &s).unwrap();
-            s.set("fragment_batch", false).unwrap();
-            let single = lambert::render(&prepared, &s).unwrap();
-            common::assert_bit_identical(&batched, &single, &format!("{filter}, affine {affine}"));
-            let lum: Vec<f32> = batched.color.pixels().iter().map(|c| c.x + c.y + c.z).collect();
-            let distinct = lum.iter().map(|l| (l * 64.0) as i32).collect::<std::collections::BTreeSet<_>>();
-            assert!(distinct.len() > 50, "{filter}: {} distinct levels", distinct.len());
+            batched_equals_single(&prepared, s, &format!("{filter}, affine {affine}"));
         }
     }
+}
+
+/// Renders `prepared` at 96 × 64 with `s` batched and one fragment at a time, asserts that
+/// the films (colour and AOVs) are bit-identical and that the image is not flat (lit,
+/// textured and shadowed where the scene says).
+fn batched_equals_single(prepared: &lambert::Prepared, mut s: lambert::RenderSettings, what: &str) {
+    s.set("width", 96).unwrap();
+    s.set("height", 64).unwrap();
+    let batched = lambert::render(prepared, &s).unwrap();
+    s.set("fragment_batch", false).unwrap();
+    let single = lambert::render(prepared, &s).unwrap();
+    common::assert_bit_identical(&batched, &single, what);
+    let lum: Vec<f32> = batched.color.pixels().iter().map(|c| c.x + c.y + c.z).collect();
+    let distinct = lum.iter().map(|l| (l * 64.0) as i32).collect::<std::collections::BTreeSet<_>>();
+    assert!(distinct.len() > 50, "{what}: {} distinct levels", distinct.len());
 }
 
 #[test]
@@ -621,29 +628,12 @@ fn batched_fragments_are_bit_identical_to_one_at_a_time() {
     let prepared = lambert::Prepared::new(loaded.scene).unwrap();
     for (specular, spp, aovs) in [("blinn", 1, false), ("phong", 4, true)] {
         let mut s = loaded.settings.clone();
-        s.set("width", 96).unwrap();
-        s.set("height", 64).unwrap();
         s.set("specular", specular).unwrap();
         s.set("spp", spp).unwrap();
         if aovs {
             s = common::with_aovs(&s, &[Aov::NormalWorld, Aov::Albedo]);
         }
-        let batched = lambert::render(&prepared, &s).unwrap();
-        s.set("fragment_batch", false).unwrap();
-        let single = lambert::render(&prepared, &s).unwrap();
-        let bits = |f: &lambert::Film| {
-            f.color.pixels().iter().flat_map(|c| c.to_array().map(f32::to_bits)).collect::<Vec<_>>()
-        };
-        assert_eq!(bits(&batched), bits(&single), "{specular}, {spp} spp: batched colours differ");
-        // The scene is lit, textured and shadowed where expected: not a flat image.
-        let lum: Vec<f32> = batched.color.pixels().iter().map(|c| c.x + c.y + c.z).collect();
-        let distinct = lum.iter().map(|l| (l * 64.0) as i32).collect::<std::collections::BTreeSet<_>>();
-        assert!(distinct.len() > 50, "{} distinct levels", distinct.len());
-        if aovs {
-            for aov in [Aov::NormalWorld, Aov::Albedo] {
-                assert_eq!(common::vector(&batched, aov).pixels(), common::vector(&single, aov).pixels());
-            }
-        }
+        batched_equals_single(&prepared, s, &format!("{specular}, {spp} spp"));
     }
 }
 

@@ -215,10 +215,9 @@ impl SceneTextures {
         (own, extra)
     }
 
-    /// The slot's texture at `at`, filtered by `setting` (resolved per texture).
-    #[inline]
-    pub fn lookup(&self, slot: &TextureSlot, at: &TexPoint, setting: TextureFilter) -> Vec4 {
-        let i = slot.texture as usize;
+    /// Texture `i`'s texels, wrap modes and built structures, and its filter under `setting`.
+    #[inline(always)]
+    fn source(&self, i: usize, setting: TextureFilter) -> (Source<'_>, TextureFilter) {
         let e = &self.entries[i];
         let source = Source {
             base: &e.texture.texels,
@@ -226,25 +225,25 @@ impl SceneTextures {
             mips: e.mips.get(),
             sat: e.sat.get(),
         };
+        (source, self.filter(i, setting))
+    }
+
+    /// The slot's texture at `at`, filtered by `setting` (resolved per texture).
+    #[inline]
+    pub fn lookup(&self, slot: &TextureSlot, at: &TexPoint, setting: TextureFilter) -> Vec4 {
+        let (source, filter) = self.source(slot.texture as usize, setting);
         let (uv, footprint) = at.set(slot.uv_set);
         let uv = slot.transform.transform_point2(uv);
-        source.sample(uv, footprint.transformed(slot.transform.matrix2), self.filter(i, setting))
+        source.sample(uv, footprint.transformed(slot.transform.matrix2), filter)
     }
 
     /// [`Self::lookup`] of eight lanes at once ([`crate::texture::batch`]), bit for bit.
     #[inline]
     pub fn lookup8(&self, slot: &TextureSlot, at: &TexPoint8, setting: TextureFilter) -> Rgba8 {
-        let i = slot.texture as usize;
-        let e = &self.entries[i];
-        let source = Source {
-            base: &e.texture.texels,
-            wrap: (e.texture.wrap_u, e.texture.wrap_v),
-            mips: e.mips.get(),
-            sat: e.sat.get(),
-        };
+        let (source, filter) = self.source(slot.texture as usize, setting);
         let (uv, footprint) = if slot.uv_set == 1 { (&at.uv1, &at.footprint1) } else { (&at.uv, &at.footprint) };
         let (uv, footprint) = crate::texture::batch::transformed(&slot.transform, uv, footprint);
-        source.sample8(&uv, &footprint, self.filter(i, setting))
+        source.sample8(&uv, &footprint, filter)
     }
 
     /// The coverage the slot's texture gives at `at` (see [`crate::scene::TextureSlots::opacity`]): its
