@@ -183,17 +183,16 @@ impl<'a> Batch<'a> {
         }
     }
 
-    /// Adds the triangle part of fragment `f` of sample `i` (its b may be stale), as lane
-    /// `k`.
+    /// Adds the triangle part of fragment `f` of sample `i` (its b may be stale; `verts`, its
+    /// vertices' world positions and normals), as lane `k`.
     #[inline(always)]
-    fn push_triangle(&mut self, i: usize, f: &Fragment<'a>, needs: &DrawNeeds) -> usize {
+    fn push_triangle(&mut self, i: usize, f: &Fragment<'a>, verts: &Verts, needs: &DrawNeeds) -> usize {
         let k = self.len;
         let draw = f.draw;
         self.sample[k] = i;
         for v in 0..3 {
-            let a = &draw.attr[f.idx[v]];
-            self.world[v].set(k, a.world);
-            self.normal[v].set(k, a.normal);
+            self.world[v].set(k, verts.world[v]);
+            self.normal[v].set(k, verts.normal[v]);
         }
         self.flip.set(k, f.back && draw.material.double_sided);
         self.frags[k] = if needs.reflects { Some(*f) } else { None };
@@ -205,8 +204,8 @@ impl<'a> Batch<'a> {
     /// unclipped triangle of a material whose reflectances are uniform: its b is computed in
     /// the batch.
     #[inline(always)]
-    fn push_uniform(&mut self, i: usize, f: &Fragment<'a>, needs: &DrawNeeds, l1: f32, l2: f32) {
-        let k = self.push_triangle(i, f, needs);
+    fn push_uniform(&mut self, i: usize, f: &Fragment<'a>, verts: &Verts, needs: &DrawNeeds, l1: f32, l2: f32) {
+        let k = self.push_triangle(i, f, verts, needs);
         let s = &f.screen;
         self.lambda.set(k, Vec3::new(1.0 - l1 - l2, l1, l2));
         self.inv_w.set(k, Vec3::new(s[0].z, s[1].z, s[2].z));
@@ -222,9 +221,17 @@ impl<'a> Batch<'a> {
     /// batch's textured draw, if it has one): its texture coordinates, lookups and
     /// reflectances are computed in the batch.
     #[inline(always)]
-    fn push_textured(&mut self, i: usize, f: &Fragment<'a>, needs: &DrawNeeds, (l1, l2): (f32, f32), tri: &TriTex) {
+    fn push_textured(
+        &mut self,
+        i: usize,
+        f: &Fragment<'a>,
+        verts: &Verts,
+        needs: &DrawNeeds,
+        (l1, l2): (f32, f32),
+        tri: &TriTex,
+    ) {
         debug_assert!(self.tex_draw.is_none_or(|d| std::ptr::eq(d, f.draw)));
-        self.push_uniform(i, f, needs, l1, l2);
+        self.push_uniform(i, f, verts, needs, l1, l2);
         let k = self.len - 1;
         self.unshare(k);
         self.textured.set(k, true);
@@ -278,8 +285,8 @@ impl<'a> Batch<'a> {
     /// Adds Phong fragment `f` (its b up to date) of sample `i`, with its textures looked up
     /// here.
     #[inline]
-    fn push(&mut self, ctx: &ShadeContext, i: usize, f: &Fragment<'a>, needs: &DrawNeeds) {
-        let k = self.push_triangle(i, f, needs);
+    fn push(&mut self, ctx: &ShadeContext, i: usize, f: &Fragment<'a>, verts: &Verts, needs: &DrawNeeds) {
+        let k = self.push_triangle(i, f, verts, needs);
         self.b.set(k, f.b);
         self.has_b.set(k, true);
         let mut given = false;
@@ -364,9 +371,23 @@ impl<'a> Batch<'a> {
     }
 }
 
-/// The triangle (item, reference) of a run of samples, its fragment, what its draw needs
-/// and what its textured lanes need.
-type Run<'a> = ((u32, u32), Fragment<'a>, DrawNeeds, Option<TriTex>);
+/// A triangle's vertices' world positions and normals (read once per run of samples).
+struct Verts {
+    world: [Vec3; 3],
+    normal: [Vec3; 3],
+}
+
+impl Verts {
+    #[inline(always)]
+    fn of(f: &Fragment) -> Self {
+        let a = f.idx.map(|k| &f.draw.attr[k]);
+        Self { world: a.map(|a| a.world), normal: a.map(|a| a.normal) }
+    }
+}
+
+/// The triangle (item, reference) of a run of samples, its fragment, what its draw needs,
+/// its vertices and what its textured lanes need.
+type Run<'a> = ((u32, u32), Fragment<'a>, DrawNeeds, Verts, Option<TriTex>);
 
 /// Shades every sample of `buf` into `out` (resized to the buffer's sample count): the
 /// colour of its visible surface, or what is behind an uncovered sample; Phong fragments in
@@ -390,28 +411,29 @@ pub(super) fn shade_colors(ctx: &ShadeContext, buf: &SampleBuffer, out: &mut Vec
         }
         let key = (buf.item[i], buf.tri[i]);
         let (l1, l2) = (buf.l1[i], buf.l2[i]);
-        let (f, needs, tri) = match &mut last {
-            Some((k, f, needs, tri)) if *k == key => (f, *needs, tri),
+        let (f, needs, verts, tri) = match &mut last {
+            Some((k, f, needs, verts, tri)) if *k == key => (f, *needs, &*verts, tri),
             slot => {
                 let f = ctx.locate(buf, i);
                 let needs = DrawNeeds::of(ctx, f.draw);
                 let tri = (needs.textured && f.corners.is_none()).then(|| TriTex::of(ctx, &f));
-                let (_, f, _, tri) = slot.insert((key, f, needs, tri));
-                (f, needs, tri)
+                let verts = Verts::of(&f);
+                let (_, f, _, verts, tri) = slot.insert((key, f, needs, verts, tri));
+                (f, needs, &*verts, tri)
             }
         };
         let whole = batched && needs.phong && !needs.reflects && f.corners.is_none();
         if whole && needs.uniform.is_some() {
-            batch.push_uniform(i, f, &needs, l1, l2);
+            batch.push_uniform(i, f, verts, &needs, l1, l2);
         } else if let (true, Some(tri)) = (whole, tri.as_ref()) {
             if batch.tex_draw.is_some_and(|d| !std::ptr::eq(d, f.draw)) {
                 batch.flush(ctx, out);
             }
-            batch.push_textured(i, f, &needs, (l1, l2), tri);
+            batch.push_textured(i, f, verts, &needs, (l1, l2), tri);
         } else {
             f.set_at(l1, l2);
             if batched && needs.phong {
-                batch.push(ctx, i, f, &needs);
+                batch.push(ctx, i, f, verts, &needs);
             } else {
                 out[i] = ctx.color(f).0;
                 continue;
