@@ -33,7 +33,7 @@
 //! | Texture; Mapping objects to texture (planar, cylindrical, spherical) | per-vertex (s, t) decals, or coordinates generated per sample from the object-space point; seams and poles | [`crate::texture::mapping`] |
 //! | Cube mapping | a 3 × 2 atlas of faces for objects; six faces for environments | [`crate::texture::mapping`], [`crate::texture::environment`] |
 //! | Wrapping | repeat, clamp-to-edge, mirrored repeat | [`crate::texture::wrap`] |
-//! | Linear interpolation of u and v … distortion | perspective-correct (s, t), and the `perspective_correct = false` setting that shows the affine distortion | `raster/shade.rs` |
+//! | Linear interpolation of u and v … distortion | perspective-correct (s, t), and the `perspective_correct = false` setting that shows the affine distortion | `raster/interpolate.rs`, `raster/shade.rs` |
 //! | Magnification | nearest; bilinear (α, β) | [`crate::texture::filter`] |
 //! | Minification; MIP Mapping; Finding MIP Level | the pyramid (1/3 overhead), λ = log₂ m from the rasterizer's plane equations and the ray tracer's ray differentials; ⌊λ⌋ and trilinear | [`crate::texture::mip`], [`crate::texture::filter`], `trace/hit.rs` |
 //! | anisotropic filtering: the summed-area table | T(x₁, y₁) − T(x₀, y₁) − T(x₁, y₀) + T(x₀, y₀), exact in integers | [`crate::texture::sat`] |
