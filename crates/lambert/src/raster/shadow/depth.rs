@@ -241,6 +241,15 @@ fn draw(
 ) {
     let [x0, x1, x2] = t.x.map(f64::from);
     let [v0, v1, v2] = t.y.map(f64::from);
+    // The texel centres in the bounding box first: most triangles of a dense mesh cover
+    // none, and need no edge or depth planes.
+    let lo_x = (x0.min(x1).min(x2) - 0.5).ceil().max(0.0);
+    let hi_x = (x0.max(x1).max(x2) - 0.5).floor().min(size as f64 - 1.0);
+    let lo_y = (v0.min(v1).min(v2) - 0.5).ceil().max(y0 as f64);
+    let hi_y = (v0.max(v1).max(v2) - 0.5).floor().min(y1 as f64 - 1.0);
+    if !(lo_x <= hi_x && lo_y <= hi_y) {
+        return;
+    }
     let area = (x1 - x0) * (v2 - v0) - (x2 - x0) * (v1 - v0);
     if area == 0.0 || !area.is_finite() {
         return;
@@ -256,13 +265,6 @@ fn draw(
     let [a0, a1, a2] = t.a.map(f64::from);
     let ax = ((a1 - a0) * (v2 - v0) - (a2 - a0) * (v1 - v0)) / area;
     let ay = ((a2 - a0) * (x1 - x0) - (a1 - a0) * (x2 - x0)) / area;
-    let lo_x = (x0.min(x1).min(x2) - 0.5).ceil().max(0.0);
-    let hi_x = (x0.max(x1).max(x2) - 0.5).floor().min(size as f64 - 1.0);
-    let lo_y = (v0.min(v1).min(v2) - 0.5).ceil().max(y0 as f64);
-    let hi_y = (v0.max(v1).max(v2) - 0.5).floor().min(y1 as f64 - 1.0);
-    if lo_x > hi_x || lo_y > hi_y {
-        return;
-    }
     let (ix0, ix1) = (lo_x as usize, hi_x as usize);
     for y in lo_y as u32..=hi_y as u32 {
         let cy = y as f64 + 0.5;
