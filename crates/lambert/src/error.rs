@@ -93,6 +93,10 @@ pub enum Error {
         /// What went wrong.
         message: String,
     },
+    /// A render was stopped by its [`crate::Progress::cancelled`] (a Ctrl-C, a closed
+    /// window); it produced no film.
+    #[error("the render was cancelled")]
+    Cancelled,
 }
 
 impl Error {

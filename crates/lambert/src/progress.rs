@@ -1,10 +1,19 @@
-//! Progress reports of long renders: a leaf module, so every renderer can report without
-//! importing the entry point.
+//! Progress reports of long renders, and their cancellation: a leaf module, so every
+//! renderer can report without importing the entry point.
+//!
+//! Cancellation is cooperative: the renderers ask [`Progress::cancelled`] before each tile
+//! and skip the rest once it says yes, and the render then returns [`crate::Error::Cancelled`]
+//! (a frame stops within one tile per worker, not within one pixel).
 
-/// Reports progress of a long render, from any worker thread.
+/// Reports progress of a long render, from any worker thread, and says whether to stop.
 pub trait Progress: Sync {
     /// `done` of `total` work units are finished.
     fn advance(&self, done: u64, total: u64);
+
+    /// Whether the render should stop (checked before every tile; the default never stops).
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Reports nothing.

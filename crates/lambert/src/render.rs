@@ -15,7 +15,8 @@ use crate::Result;
 /// Renders `scene` with `settings`, through the settings' camera.
 ///
 /// # Errors
-/// Invalid settings (see [`RenderSettings::validate`]) or a missing camera.
+/// Invalid settings (see [`RenderSettings::validate`]) or a missing camera;
+/// [`crate::Error::Cancelled`] when the progress reporter cancelled the render.
 pub fn render(scene: &Prepared, settings: &RenderSettings) -> Result<Film> {
     render_with_progress(scene, settings, &Silent)
 }
@@ -109,6 +110,10 @@ fn render_view_reusing(
                 crate::trace::render::render(&ts, &frame, &whitted)
             }
         };
+        // A cancelled render skipped tiles: its film is incomplete, and no result.
+        if progress.cancelled() {
+            return Err(crate::Error::Cancelled);
+        }
         stats.extend(&film.stats);
         film.stats = stats;
         Ok(film)

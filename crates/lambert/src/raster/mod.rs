@@ -278,6 +278,9 @@ pub(crate) fn render(
         || (SampleBuffer::new(0, 0, 1, depth.format), Vec::new()),
         |(buf, colors), (ty, (color_band, mut sample_band))| {
             for tx in 0..grid.cols {
+                if progress.cancelled() {
+                    continue; // The render returns Error::Cancelled (render.rs).
+                }
                 let t = ty * grid.cols as usize + tx as usize;
                 let (x0, y0) = (tx * TILE, ty as u32 * TILE);
                 let (w, h) = (TILE.min(film_settings.width - x0), TILE.min(film_settings.height - y0));

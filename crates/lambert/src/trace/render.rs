@@ -76,6 +76,9 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
             let mut colors = vec![Vec3::ZERO; (y1 - y0) * width];
             let mut samples = vec![PixelSample::background(Vec3::ZERO); if want_aovs { colors.len() } else { 0 }];
             for x0 in (0..width).step_by(TILE) {
+                if frame.progress.cancelled() {
+                    continue; // The render returns Error::Cancelled (render.rs).
+                }
                 let pixels: Vec<(usize, usize)> =
                     (y0..y1).flat_map(|y| (x0..(x0 + TILE).min(width)).map(move |x| (x, y))).collect();
                 let offsets: Vec<Cow<[[f32; 2]]>> = pixels.iter().map(|&(x, y)| offsets_of(x, y)).collect();

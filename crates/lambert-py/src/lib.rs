@@ -1,0 +1,43 @@
+//! Python bindings of the Lambert CPU rendering engine: the module `lambert._lambert`, which
+//! the pure-Python package `lambert` (`python/lambert/`) re-exports.
+//!
+//! Thin glue, one file per concept: [`scene`] (loading, dicts, building in code, the
+//! prepared scene), [`camera`], [`render`] (settings, the render, its result), [`errors`]
+//! (Rust errors and panics as Python exceptions) and [`convert`] (Python values as the
+//! engine's inputs). Nothing here renders: every algorithm is the engine's.
+
+mod camera;
+mod convert;
+mod errors;
+mod render;
+mod scene;
+
+use pyo3::prelude::*;
+
+/// The engine's module.
+#[pymodule]
+fn _lambert(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<scene::PyScene>()?;
+    m.add_class::<camera::PyCamera>()?;
+    m.add_class::<render::PyRenderResult>()?;
+    m.add_function(wrap_pyfunction!(scene::load, m)?)?;
+    m.add_function(wrap_pyfunction!(render::render, m)?)?;
+    m.add_function(wrap_pyfunction!(settings, m)?)?;
+    m.add("NO_ID", lambert::NO_ID)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
+
+/// Every render setting as ``(key, default, values, meaning)``, as ``lambert settings`` lists
+/// them: the keys of ``render(**settings)``, the scene file's ``[render]`` table and
+/// ``lambert render --set``.
+///
+/// >>> [k for k, *_ in lambert.settings()][:3]
+/// ['renderer', 'width', 'height']
+#[pyfunction]
+fn settings() -> Vec<(String, String, String, String)> {
+    lambert::KEYS
+        .iter()
+        .map(|k| (k.name.to_string(), k.default_value().to_string(), k.values.to_string(), k.help.to_string()))
+        .collect()
+}

@@ -1,0 +1,57 @@
+"""Ctrl-C stops a long render within a second."""
+
+import _thread
+import threading
+import time
+
+import pytest
+
+import lambert
+
+
+def long_scene():
+    return lambert.Scene.from_dict({
+        "camera": [{"eye": [0, 0, 4], "look_at": [0, 0, 0]}],
+        "material": [{"name": "mirror", "reflectivity": 0.8}],
+        "light": [{"type": "point", "position": [2, 3, 4]}],
+        "object": [{"shape": "sphere", "radius": 1, "material": "mirror"},
+                   {"shape": "plane", "translate": [0, -1, 0]}],
+    })
+
+
+def test_keyboard_interrupt_stops_a_render_within_a_second():
+    s = long_scene()
+    lambert.render(s, width=8, height=8, renderer="raytrace")  # prepared before timing
+    # Uninterrupted, this render would take minutes: 1600 × 1200 pixels × 256 samples.
+    sent = []
+
+    def interrupt():
+        time.sleep(0.5)
+        sent.append(time.monotonic())
+        _thread.interrupt_main()
+
+    threading.Thread(target=interrupt, daemon=True).start()
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        lambert.render(s, width=1600, height=1200, renderer="raytrace", spp=256)
+    stopped = time.monotonic()
+    assert sent, "the render ended before the interrupt"
+    assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after Ctrl-C"
+    assert stopped - start < 3.0
+    # The scene renders again afterwards.
+    assert lambert.render(s, width=8, height=8, renderer="raytrace").color.shape == (8, 8, 3)
+
+
+def test_keyboard_interrupt_stops_a_raster_render():
+    s = long_scene()
+    sent = []
+
+    def interrupt():
+        time.sleep(0.5)
+        sent.append(time.monotonic())
+        _thread.interrupt_main()
+
+    threading.Thread(target=interrupt, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        lambert.render(s, width=4096, height=4096, spp=64)
+    assert sent and time.monotonic() - sent[0] < 1.0
