@@ -18,7 +18,7 @@ use pyo3::types::PyDict;
 /// ``intrinsics``, ``pose`` + ``pose_convention``, ``name``.
 ///
 /// >>> cam = lambert.Camera(eye=[0, 0, 5], look_at=[0, 0, 0], fov_deg=90)
-/// >>> [round(v, 6) for v in cam.eye], [round(v, 6) for v in cam.forward]
+/// >>> [round(v, 6) + 0.0 for v in cam.eye], [round(v, 6) + 0.0 for v in cam.forward]
 /// ([0.0, 0.0, 5.0], [0.0, 0.0, -1.0])
 /// >>> K = cam.K(200, 100)   # 90° vertical: fy = height / 2
 /// >>> round(float(K[1, 1]), 3), round(float(K[0, 2]), 3), round(float(K[1, 2]), 3)

@@ -127,9 +127,8 @@ pub fn render(
         Some(c) => {
             if let Ok(c) = c.downcast::<PyCamera>() {
                 View::Given(c.borrow().camera.clone())
-            } else if let Ok(i) = c.extract::<i64>() {
-                set("camera", c).map_err(|e| e.clone_ref(py))?;
-                let _ = i;
+            } else if c.extract::<i64>().is_ok() {
+                set("camera", c)?;
                 View::Scene
             } else if let Ok(name) = c.extract::<String>() {
                 let found = scene.borrow().scene().cameras.iter().position(|x| x.name == name);

@@ -17,7 +17,7 @@ def docstrings():
         yield name, getattr(obj, "__doc__", None)
         if inspect.isclass(obj):
             for member, value in vars(obj).items():
-                yield f"{name}.{member}", getattr(value, "__doc__", None)
+                yield f"{name}.{member}", getattr(getattr(obj, member), "__doc__", None)
 
 
 def test_docstring_examples_run():

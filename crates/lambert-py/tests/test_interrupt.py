@@ -22,7 +22,7 @@ def long_scene():
 def test_keyboard_interrupt_stops_a_render_within_a_second():
     s = long_scene()
     lambert.render(s, width=8, height=8, renderer="raytrace")  # prepared before timing
-    # Uninterrupted, this render would take minutes: 1600 × 1200 pixels × 256 samples.
+    # Uninterrupted, this render would take minutes: 1600 × 1200 pixels × 64 samples.
     sent = []
 
     def interrupt():
@@ -32,9 +32,13 @@ def test_keyboard_interrupt_stops_a_render_within_a_second():
 
     threading.Thread(target=interrupt, daemon=True).start()
     start = time.monotonic()
+    seen = []
     with pytest.raises(KeyboardInterrupt):
-        lambert.render(s, width=1600, height=1200, renderer="raytrace", spp=256)
+        lambert.render(s, width=1600, height=1200, renderer="raytrace", spp=64,
+                       progress=lambda done, total: seen.append((done, total)))
     stopped = time.monotonic()
+    # It was stopped, not finished: most rows were never rendered.
+    assert not seen or max(seen)[0] < max(seen)[1] / 2, max(seen)
     assert sent, "the render ended before the interrupt"
     assert stopped - sent[0] < 1.0, f"stopped {stopped - sent[0]:.2f} s after Ctrl-C"
     assert stopped - start < 3.0
@@ -52,6 +56,8 @@ def test_keyboard_interrupt_stops_a_raster_render():
         _thread.interrupt_main()
 
     threading.Thread(target=interrupt, daemon=True).start()
+    seen = []
     with pytest.raises(KeyboardInterrupt):
-        lambert.render(s, width=4096, height=4096, spp=64)
+        lambert.render(s, width=2048, height=2048, spp=64, progress=lambda done, total: seen.append((done, total)))
     assert sent and time.monotonic() - sent[0] < 1.0
+    assert not seen or max(seen)[0] < max(seen)[1] / 2, max(seen)

@@ -20,9 +20,12 @@ def test_the_second_render_builds_nothing():
     assert s.is_prepared
     second = lambert.render(s, width=16, height=12, renderer="raytrace", spp=2)
     assert first.stats[ACCEL_BUILT] > 0 and second.stats[ACCEL_BUILT] == 0
-    r1 = lambert.render(s, width=16, height=12)
-    r2 = lambert.render(s, width=16, height=12)
-    assert r1.stats[RASTER_BUILT] > 0 and r2.stats[RASTER_BUILT] == 0
+    # The rasterizer tessellates analytic shapes once (meshes with normals need nothing).
+    sphere = lambert.Scene.from_dict({"camera": [{"eye": [0, 0, 4], "look_at": [0, 0, 0]}],
+                                      "object": [{"shape": "sphere", "radius": 1}]})
+    r1 = lambert.render(sphere, width=16, height=12)
+    r2 = lambert.render(sphere, width=16, height=12, spp=2)
+    assert r1.stats[RASTER_BUILT] == 1 and r2.stats[RASTER_BUILT] == 0
 
 
 def test_a_change_re_prepares_transparently():

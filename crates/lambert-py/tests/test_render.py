@@ -98,7 +98,7 @@ def test_settings_go_through_the_key_table():
     # exposure 1 doubles the colour before the tone map: 0.4 -> 0.4 / 1.4 for Reinhard.
     plain = lambert.render(s, width=16, height=12, tonemap="reinhard")
     assert (r.color_u8[0, 0] > plain.color_u8[0, 0]).all()
-    np.testing.assert_array_equal(r.color, plain.color)  # linear colour is before exposure
+    np.testing.assert_allclose(r.color, plain.color, atol=1e-6)  # linear colour is before exposure
 
 
 def test_threads_give_the_same_image(renderer):

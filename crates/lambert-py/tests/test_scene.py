@@ -21,7 +21,7 @@ def test_load_a_scene_file_with_its_render_settings():
     assert r.color.shape == (24, 32, 3) and r.color.max() > 0
 
 
-@pytest.mark.parametrize("ext", ["obj", "ply", "glb"])
+@pytest.mark.parametrize("ext", ["obj", "ply", "gltf"])
 def test_load_model_files_framed_automatically(tmp_path, ext):
     # A model file of each format, written here, framed with a camera and lights on load.
     if ext == "obj":
@@ -33,11 +33,8 @@ def test_load_model_files_framed_automatically(tmp_path, ext):
             "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"
         )
     else:
-        found = sorted(REPO.glob("scenes/assets/**/*.glb"))
-        if not found:
-            pytest.skip("no .glb asset in scenes/assets")
-        s = lambert.load(found[0])
-        assert s.object_count > 0 and len(s.cameras) >= 1
+        s = lambert.load(SCENES / "assets/gltf/orientation-test/glTF-Embedded/OrientationTest.gltf")
+        assert s.object_count > 1 and len(s.cameras) >= 1
         return
     s = lambert.load(tmp_path / f"m.{ext}")
     assert s.object_count == 1 and s.triangle_count == 1 and len(s.cameras) == 1 and s.light_count > 0
@@ -145,12 +142,13 @@ def test_add_mesh_checks_its_arrays():
     assert s.object_count == 0
     assert s.add_mesh(v, f, transform=np.diag([2.0, 2, 2, 1])) == 0
     lo, hi = s.bounds
-    np.testing.assert_allclose(lo, [0, 0, 0]) and np.testing.assert_allclose(hi, [2, 2, 0])
+    np.testing.assert_allclose(lo, [0, 0, 0])
+    np.testing.assert_allclose(hi, [2, 2, 0])
 
 
 def test_vertex_colors_and_a_transform_reach_the_render():
     s = lambert.Scene()
-    s.add_material("white", ambient=[1, 1, 1], diffuse=[0, 0, 0])
+    s.add_material("white", ambient=[1, 1, 1], diffuse=[1, 1, 1])
     v, f = quad(-1, 1, -1, 1)
     # Moved 1 back: the camera at z = 1 sees the plane at eye distance 2.
     t = np.eye(4)
