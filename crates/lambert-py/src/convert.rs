@@ -106,7 +106,7 @@ pub fn rows<'py>(obj: &Bound<'py, PyAny>, name: &str, columns: usize, dtype: &st
     if shape.len() != 2 || shape[1] != columns {
         return Err(PyValueError::new_err(format!("{name}: expected shape (N, {columns}), got {shape:?}")));
     }
-    Ok(numpy.call_method1("ascontiguousarray", (array,))?)
+    numpy.call_method1("ascontiguousarray", (array,))
 }
 
 /// `obj` as rows of `N` f32 (`N` = 2 or 3), converted from float64.

@@ -1,5 +1,5 @@
 //! Eight filtered lookups at once, for the rasterizer's batches of eight fragments
-//! ([`crate::raster`]'s fragment stage, as llvmpipe samples textures for eight fragments per
+//! (`crate::raster`'s fragment stage, as llvmpipe samples textures for eight fragments per
 //! instruction stream).
 //!
 //! The level selection (λ from the footprint), the texel coordinates, the bilinear weights

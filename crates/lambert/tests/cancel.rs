@@ -1,0 +1,60 @@
+//! Cancellation: a render whose `Progress::cancelled` says yes stops at its next tile and
+//! returns `Error::Cancelled`, for both renderers; one that never says yes is unchanged.
+
+use lambert::{Error, Prepared, Progress};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Cancels once `after` progress reports are in, counting the tiles it let start.
+struct CancelAfter {
+    after: u64,
+    reports: AtomicU64,
+    started: AtomicU64,
+}
+
+impl CancelAfter {
+    fn new(after: u64) -> Self {
+        Self { after, reports: AtomicU64::new(0), started: AtomicU64::new(0) }
+    }
+}
+
+impl Progress for CancelAfter {
+    fn advance(&self, _: u64, _: u64) {
+        self.reports.fetch_add(1, Ordering::Relaxed);
+    }
+    fn cancelled(&self) -> bool {
+        let stop = self.reports.load(Ordering::Relaxed) >= self.after;
+        if !stop {
+            self.started.fetch_add(1, Ordering::Relaxed);
+        }
+        stop
+    }
+}
+
+fn scene() -> (Prepared, lambert::RenderSettings) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/shading_phong.toml");
+    let lambert::Loaded { scene, mut settings, .. } = lambert::load(&path).unwrap();
+    settings.set("width", 256).unwrap();
+    settings.set("height", 256).unwrap();
+    settings.set("threads", 1).unwrap();
+    (Prepared::new(scene).unwrap(), settings)
+}
+
+#[test]
+fn a_cancelled_render_stops_early_and_returns_cancelled() {
+    let (prepared, mut settings) = scene();
+    // The rasterizer reports each 64 × 64 tile, the ray tracer each band of 4 rows (64 tiles
+    // of 4 × 4 at this width).
+    for (renderer, tiles_per_report, tiles) in [("raster", 1, 16), ("raytrace", 64, 4096)] {
+        settings.set("renderer", renderer).unwrap();
+        let p = CancelAfter::new(2);
+        let e = lambert::render_with_progress(&prepared, &settings, &p).unwrap_err();
+        assert!(matches!(e, Error::Cancelled), "{renderer}: {e}");
+        // One worker: the tiles of the first two reports started, none after them.
+        assert_eq!(p.started.load(Ordering::Relaxed), 2 * tiles_per_report, "{renderer}");
+        // Not cancelling renders every tile (and the render asks once more at the end).
+        let p = CancelAfter::new(u64::MAX);
+        let film = lambert::render_with_progress(&prepared, &settings, &p).unwrap();
+        assert_eq!(film.width(), 256);
+        assert_eq!(p.started.load(Ordering::Relaxed), tiles + 1, "{renderer}");
+    }
+}
