@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package's tests: a venv of its own (target/py-venv) with maturin, numpy and
+# The Python package's tests: a venv of its own (target/py-venv) with maturin, numpy, trimesh and
 # pytest from PyPI, the wheel built by maturin (profile `python`: optimized, no debug info)
 # and installed into it, then pytest over crates/lambert-py/tests (which also runs every
 # docstring example as a doctest).
@@ -10,7 +10,7 @@ VENV=target/py-venv
 if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
 fi
-"$VENV/bin/python" -m pip install -q --disable-pip-version-check "maturin>=1.5,<2" "numpy>=1.21" pytest
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check "maturin>=1.5,<2" "numpy>=1.21" pytest trimesh
 rm -rf target/py-wheels
 "$VENV/bin/maturin" build --quiet --profile python -m crates/lambert-py/Cargo.toml -o target/py-wheels
 "$VENV/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps target/py-wheels/lambert-*.whl

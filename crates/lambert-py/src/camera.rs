@@ -4,7 +4,8 @@
 
 use crate::convert;
 use crate::errors::{guarded, IntoPy};
-use lambert::{Intrinsics, Mat4, PoseConvention};
+use lambert::camera::Viewport;
+use lambert::{Intrinsics, Mat4, PoseConvention, Vec3};
 use numpy::{PyArray2, ToPyArray};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -114,6 +115,61 @@ impl PyCamera {
             c @ PoseConvention::OpenCv => Intrinsics::from_camera(&self.camera, 1, 1, c).py()?.1,
         };
         Ok(array4(py, m))
+    }
+
+    /// Window coordinates ``(x_w, y_w, z_w)`` of world points ``(N, 3)`` in an image of
+    /// ``width × height``: pixels from the top-left corner (pixel (i, j) spans
+    /// [i, i + 1) × [j, j + 1), its centre at (i + ½, j + ½)) and the z-buffer value
+    /// z_w = (z_ndc + 1) / 2, as the renderers map them (``depth`` AOV). Points on or
+    /// behind the eye plane (clip w ≤ 0) give NaN rows.
+    ///
+    /// >>> cam = lambert.Camera(eye=[0, 0, 1], look_at=[0, 0, 0], fov_deg=90, near=0.1, far=10)
+    /// >>> [round(float(v), 4) for v in cam.project([[0, 0, 0]], 40, 30)[0]]
+    /// [20.0, 15.0, 0.9091]
+    fn project<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        width: u32,
+        height: u32,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let points = convert::float_rows::<3>(points, "points")?;
+        let viewport = Viewport::new(width.max(1), height.max(1));
+        let clip_from_world = self.camera.clip_from_world(viewport.aspect());
+        let rows: Vec<[f32; 3]> = points
+            .iter()
+            .map(|&p| {
+                let c = clip_from_world * Vec3::from(p).extend(1.0);
+                if c.w > 0.0 {
+                    viewport.window_from_ndc(c.truncate() / c.w).to_array()
+                } else {
+                    [f32::NAN; 3]
+                }
+            })
+            .collect();
+        Ok(numpy::ndarray::Array2::from_shape_fn((rows.len(), 3), |(r, c)| rows[r][c]).to_pyarray(py))
+    }
+
+    /// World points of window coordinates ``(x_w, y_w, z_w)`` ``(N, 3)`` (the inverse of
+    /// :meth:`project`; z_w is the ``depth`` AOV's value at the pixel).
+    fn unproject<'py>(
+        &self,
+        py: Python<'py>,
+        window: &Bound<'py, PyAny>,
+        width: u32,
+        height: u32,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let window = convert::float_rows::<3>(window, "window")?;
+        let viewport = Viewport::new(width.max(1), height.max(1));
+        let world_from_clip = self.camera.clip_from_world(viewport.aspect()).inverse();
+        let rows: Vec<[f32; 3]> = window
+            .iter()
+            .map(|&w| {
+                let p = world_from_clip * viewport.ndc_from_window(Vec3::from(w)).extend(1.0);
+                (p.truncate() / p.w).to_array()
+            })
+            .collect();
+        Ok(numpy::ndarray::Array2::from_shape_fn((rows.len(), 3), |(r, c)| rows[r][c]).to_pyarray(py))
     }
 
     /// The eye point, world space.

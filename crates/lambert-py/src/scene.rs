@@ -174,6 +174,15 @@ impl PyScene {
         Ok(Self::from_loaded(loaded, base))
     }
 
+    /// A scene of a ``trimesh.Trimesh`` or ``trimesh.Scene`` (trimesh is optional): one
+    /// object per mesh instance with the scene graph's transforms, vertex normals, UVs,
+    /// vertex colours (sRGB to linear) and each material's base colour (texture images are
+    /// not converted). No camera or light is added: call :meth:`frame` for the automatic ones.
+    #[staticmethod]
+    fn from_trimesh<'py>(py: Python<'py>, mesh_or_scene: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("lambert._trimesh")?.call_method1("from_trimesh", (mesh_or_scene,))
+    }
+
     /// Adds a triangle mesh as a new object and returns the object's index.
     ///
     /// ``vertices`` is (N, 3) floats, ``faces`` (M, 3) vertex indices (counter-clockwise

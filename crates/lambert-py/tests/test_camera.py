@@ -48,3 +48,23 @@ def test_bad_cameras_are_value_errors():
         lambert.Camera.from_K(np.eye(3), np.eye(4), 8, 8, convention="directx")
     with pytest.raises(ValueError, match="orthographic"):
         lambert.Camera(eye=[0, 0, 1], look_at=[0, 0, 0], projection="orthographic").K(8, 8)
+
+
+def test_project_matches_the_render_and_unproject_inverts_it():
+    s = two_quads(cover=False)  # quads over |x|, |y| <= 0.5 at z = 0
+    cam = lambert.Camera(eye=[0.2, -0.1, 1.5], look_at=[0, 0, 0], fov_deg=60, near=0.1, far=10)
+    r = lambert.render(s, cam, width=40, height=30, aovs=["object_id", "depth"])
+    corners = np.array([[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]])
+    w = cam.project(corners, 40, 30)
+    seen = r.object_id != lambert.NO_ID
+    cols, rows = np.where(seen.any(axis=0))[0], np.where(seen.any(axis=1))[0]
+    # The rendered extent lies within the projected corners' box, to a pixel.
+    assert abs(cols.min() - w[:, 0].min()) <= 1 and abs(cols.max() + 1 - w[:, 0].max()) <= 1
+    assert abs(rows.min() - w[:, 1].min()) <= 1 and abs(rows.max() + 1 - w[:, 1].max()) <= 1
+    np.testing.assert_allclose(cam.unproject(w, 40, 30), corners, atol=1e-4)
+    # A pixel centre and its depth give the point on the quad.
+    j, i = 15, 20
+    p = cam.unproject([[i + 0.5, j + 0.5, r.depth[j, i]]], 40, 30)[0]
+    assert abs(p[2]) < 1e-3
+    # A point behind the camera has no window position.
+    assert np.isnan(cam.project([[0.2, -0.1, 3]], 40, 30)).all()
