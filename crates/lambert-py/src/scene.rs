@@ -398,9 +398,10 @@ impl PyScene {
 /// field for a malformed one, ``OSError`` for other I/O errors.
 #[pyfunction]
 #[pyo3(signature = (path, allow_paths = None))]
-pub fn load(path: PathBuf, allow_paths: Option<Vec<PathBuf>>) -> PyResult<PyScene> {
+pub fn load(py: Python<'_>, path: PathBuf, allow_paths: Option<Vec<PathBuf>>) -> PyResult<PyScene> {
     let options = lambert::LoadOptions { allow_paths: allow_paths.unwrap_or_default() };
-    let loaded = guarded(|| lambert::load_with(&path, &options).py())?;
+    // (Large models take a while: other Python threads run meanwhile.)
+    let loaded = guarded(|| py.allow_threads(|| lambert::load_with(&path, &options)).py())?;
     let base = path.parent().map(PathBuf::from).unwrap_or_else(|| PathBuf::from("."));
     Ok(PyScene::from_loaded(loaded, base))
 }
