@@ -159,7 +159,7 @@ pub fn render(
             return Err(PyTypeError::new_err("progress: expected a callable progress(done, total)"));
         }
     }
-    let prepared = scene.borrow_mut().prepared(py)?;
+    let prepared = PyScene::prepared(scene)?;
     let reporter = Reporter {
         cancel: AtomicBool::new(false),
         callback: progress.filter(|p| !p.is_none()).map(|p| p.clone().unbind()),

@@ -74,15 +74,24 @@ impl PyScene {
         &self.settings
     }
 
-    /// The prepared scene, made (with the GIL released) on first use after a change.
-    pub fn prepared(&mut self, py: Python<'_>) -> PyResult<Arc<Prepared>> {
-        if let Some(p) = &self.prepared {
-            return Ok(p.clone());
-        }
-        let scene = self.scene.clone();
-        let prepared = guarded(|| py.allow_threads(|| Prepared::shared(scene)).py())?;
+    /// The prepared scene, made (with the GIL released, and the scene not borrowed, so other
+    /// threads may render it meanwhile) on first use after a change.
+    pub fn prepared(this: &Bound<'_, Self>) -> PyResult<Arc<Prepared>> {
+        let scene = {
+            let s = this.borrow();
+            if let Some(p) = &s.prepared {
+                return Ok(p.clone());
+            }
+            s.scene.clone()
+        };
+        let shared = scene.clone();
+        let prepared = guarded(|| this.py().allow_threads(|| Prepared::shared(shared)).py())?;
         let prepared = Arc::new(prepared);
-        self.prepared = Some(prepared.clone());
+        // Kept unless the scene changed meanwhile (a change copies it: `scene` shares it).
+        let mut s = this.borrow_mut();
+        if Arc::ptr_eq(&s.scene, &scene) {
+            s.prepared = Some(prepared.clone());
+        }
         Ok(prepared)
     }
 

@@ -3,6 +3,8 @@ memory growth over many renders."""
 
 import math
 import resource
+import threading
+import time
 
 import numpy as np
 
@@ -69,3 +71,29 @@ def test_200_views_of_one_prepared_scene_do_not_grow_memory():
     growth = _rss_kib() - before
     # One 64×48 film with two AOVs is ~60 KiB: a leak of a film per view would be 12 MiB.
     assert growth < 4 * 1024, f"RSS grew by {growth} KiB over 200 renders"
+
+
+def test_threads_render_one_scene_at_once_with_the_gil_released():
+    s = two_quads(cover=False)
+    cams = [lambert.Camera(eye=[x, 0.2, 2], look_at=[0, 0, 0]) for x in (-0.6, -0.2, 0.2, 0.6)]
+    results, errors = [None] * 4, []
+
+    def work(i):
+        try:
+            results[i] = lambert.render(s, cams[i], width=96, height=72, renderer="raytrace", spp=16).color
+        except Exception as e:  # noqa: BLE001 - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+    ticks, start = 0, time.monotonic()
+    for t in threads:
+        t.start()
+    while any(t.is_alive() for t in threads):
+        ticks += 1  # Python keeps running while the renders do
+        time.sleep(0.001)
+    assert not errors, errors
+    elapsed = time.monotonic() - start
+    for i in range(4):
+        alone = lambert.render(s, cams[i], width=96, height=72, renderer="raytrace", spp=16).color
+        assert np.array_equal(results[i], alone)
+    assert elapsed < 0.05 or ticks > 5
