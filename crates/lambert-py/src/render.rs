@@ -380,7 +380,7 @@ impl PyRenderResult {
     }
 
     /// What the render measured and built, by the names ``lambert render --stats`` prints
-    /// (``"acceleration structures built"``, ``"raster ms"``, ...), as floats.
+    /// (``"acceleration structures built"``, ``"raster and shade ms"``, ...), as floats.
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -398,7 +398,7 @@ impl PyRenderResult {
 
     /// Writes the image through the engine's writers, by extension: ``.png`` (exposure,
     /// tone map, sRGB; each AOV beside it as ``<stem>.<aov>.exr``) or ``.exr`` (linear
-    /// float, AOVs as layers). Returns the paths written, the colour file first.
+    /// float, AOVs as layers). Returns the paths written (``pathlib.Path``), the colour file first.
     fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<Vec<PathBuf>> {
         guarded(|| py.allow_threads(|| self.write(&path, false)).py())
     }
