@@ -3,13 +3,16 @@
 //!
 //! - [`illumination`]: I_total = I_ambient + I_diffuse + I_specular over all lights, with
 //!   Phong or Blinn specular.
-//! - [`textured`]: a material's textures looked up and filtered at a surface point.
+//! - [`scene_textures`]: the scene's textures with their filters' structures, and the
+//!   lookups at a texture position.
+//! - [`textured`]: a material's textures applied at a surface point.
 //! - [`ShadingMode`]: where the rasterizer evaluates it (flat, Gouraud, Phong; chosen per
 //!   material, so it is defined with the material model).
 
 pub mod batch;
 pub mod illumination;
 pub mod optics;
+pub mod scene_textures;
 pub mod textured;
 
 /// The shading method is chosen per material (the scene model's), with a default in
