@@ -11,6 +11,8 @@ pub trait Progress: Sync {
     fn advance(&self, done: u64, total: u64);
 
     /// Whether the render should stop (checked before every tile; the default never stops).
+    /// Once it has answered yes it must keep answering yes: the render's last check is what
+    /// turns the skipped tiles into [`crate::Error::Cancelled`].
     fn cancelled(&self) -> bool {
         false
     }
