@@ -73,28 +73,95 @@ pub enum HeatScale {
     Log,
 }
 
-/// What a render produces: the image size and the extra outputs (keys `width`, `height`,
-/// `aovs`).
+/// What a render produces: the image size, the part of it to render, and the extra outputs
+/// (keys `width`, `height`, `crop`, `aovs`).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FilmSettings {
     /// Image width, pixels.
     pub width: u32,
     /// Image height, pixels.
     pub height: u32,
+    /// Render only this window of the image (the film is the window's size); `None`: all
+    /// of it.
+    pub crop: Option<Crop>,
     /// Extra outputs, in output order.
     pub aovs: Vec<Aov>,
 }
 
+/// A window of the image, in pixels from its top-left corner (key `crop`,
+/// `[x, y, width, height]`).
+///
+/// A cropped render is the window of the whole image's render, bit for bit, colour and
+/// every AOV: the camera, the sample positions and the random numbers are those of the
+/// whole image, and the renderers work through the same tiles (every tile the window
+/// touches, whole, keeping only the window's pixels). So a big image can be rendered in
+/// pieces, on one machine or many, and pasted together ([`Film::paste`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Crop {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+}
+
+impl Crop {
+    /// One past the right column.
+    pub fn x1(&self) -> u32 {
+        self.x + self.width
+    }
+
+    /// One past the bottom row.
+    pub fn y1(&self) -> u32 {
+        self.y + self.height
+    }
+
+    /// Whether `(x, y)` lies in the window.
+    pub fn contains(&self, x: u32, y: u32) -> bool {
+        (self.x..self.x1()).contains(&x) && (self.y..self.y1()).contains(&y)
+    }
+}
+
 impl Default for FilmSettings {
     fn default() -> Self {
-        Self { width: 640, height: 480, aovs: Vec::new() }
+        Self { width: 640, height: 480, crop: None, aovs: Vec::new() }
     }
 }
 
 impl FilmSettings {
-    /// Width over height.
+    /// Width over height (of the whole image: a crop does not change the camera).
     pub fn aspect(&self) -> f32 {
         self.width as f32 / self.height as f32
+    }
+
+    /// The window rendered: the crop, or the whole image.
+    pub fn region(&self) -> Crop {
+        self.crop.unwrap_or(Crop { x: 0, y: 0, width: self.width, height: self.height })
+    }
+
+    /// Checks that the crop lies inside the image.
+    ///
+    /// # Errors
+    /// A crop past the image's right or bottom edge, naming the setting `crop`.
+    pub fn check_crop(&self) -> crate::Result<()> {
+        match self.crop {
+            Some(c)
+                if u64::from(c.x) + u64::from(c.width) > u64::from(self.width)
+                    || u64::from(c.y) + u64::from(c.height) > u64::from(self.height) =>
+            {
+                Err(crate::Error::invalid(
+                    "crop",
+                    format!(
+                        "[{}, {}, {}, {}] reaches past the {}×{} image",
+                        c.x, c.y, c.width, c.height, self.width, self.height
+                    ),
+                ))
+            }
+            _ => Ok(()),
+        }
     }
 }
 
@@ -185,13 +252,14 @@ pub struct Film {
 }
 
 impl Film {
-    /// A film of `width × height` from row-major colours and, when the settings ask for AOVs,
-    /// one [`PixelSample`] per pixel (empty otherwise).
+    /// A film of the settings' region (the crop, or the whole image) from row-major colours
+    /// and, when the settings ask for AOVs, one [`PixelSample`] per pixel (empty otherwise).
     ///
     /// # Panics
-    /// When a buffer does not hold `width × height` pixels (a renderer bug).
+    /// When a buffer does not hold the region's pixels (a renderer bug).
     pub fn from_samples(settings: &FilmSettings, color: Vec<Vec3>, samples: Vec<PixelSample>) -> Film {
-        let (w, h) = (settings.width, settings.height);
+        let region = settings.region();
+        let (w, h) = (region.width, region.height);
         let color = Image::from_vec(w, h, color).expect("one colour per pixel");
         let aovs = if samples.is_empty() {
             Vec::new()
@@ -221,6 +289,42 @@ impl Film {
                 .collect()
         };
         Film { color, aovs, stats: RenderStats::default(), log: Vec::new() }
+    }
+
+    /// An empty film of `width × height` holding `aovs`, every pixel the documented
+    /// background (black colour), for [`Film::paste`] to fill.
+    pub fn blank(width: u32, height: u32, aovs: &[Aov]) -> Film {
+        let settings = FilmSettings { width, height, crop: None, aovs: aovs.to_vec() };
+        let n = width as usize * height as usize;
+        let samples = if aovs.is_empty() { Vec::new() } else { vec![PixelSample::background(Vec3::ZERO); n] };
+        Film::from_samples(&settings, vec![Vec3::ZERO; n], samples)
+    }
+
+    /// Copies `part` (a render of the window of this film's image at `(x, y)`, the `crop`
+    /// setting) into this film: colour and every AOV. The parts of an image rendered apart,
+    /// pasted together, are the whole image's render bit for bit. Statistics and log
+    /// messages are not merged (they describe each part's render).
+    ///
+    /// # Errors
+    /// When `part` reaches past this film or does not hold the same AOVs in the same order.
+    pub fn paste(&mut self, part: &Film, x: u32, y: u32) -> crate::Result<()> {
+        let names = |f: &Film| f.aovs.iter().map(|(a, _)| a.name()).collect::<Vec<_>>();
+        if names(self) != names(part) {
+            return Err(crate::Error::invalid(
+                "aovs",
+                format!("a part holds the AOVs {:?}, the film {:?}", names(part), names(self)),
+            ));
+        }
+        self.color.paste(&part.color, x, y)?;
+        for ((aov, to), (_, from)) in self.aovs.iter_mut().zip(&part.aovs) {
+            match (to, from) {
+                (AovImage::Scalar(t), AovImage::Scalar(f)) => t.paste(f, x, y)?,
+                (AovImage::Vector(t), AovImage::Vector(f)) => t.paste(f, x, y)?,
+                (AovImage::Id(t), AovImage::Id(f)) => t.paste(f, x, y)?,
+                _ => return Err(crate::Error::invalid(aov.name(), "a part holds this AOV in another pixel type")),
+            }
+        }
+        Ok(())
     }
 
     /// The AOV `aov`, if it was rendered.

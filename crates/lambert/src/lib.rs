@@ -63,7 +63,7 @@ mod trace;
 
 pub use camera::{Camera, Intrinsics, PoseConvention, Projection};
 pub use error::{Error, FileLoc, Result};
-pub use film::{Aov, AovImage, Film, FilmSettings, HeatScale, PixelSample, NO_ID};
+pub use film::{Aov, AovImage, Crop, Film, FilmSettings, HeatScale, PixelSample, NO_ID};
 pub use geometry::{Aabb, Mesh, Ray, Shape};
 pub use image::{Image, OutputSettings};
 pub use load::auto::{complete as complete_scene, frame_bounds, DEFAULT_ASPECT};

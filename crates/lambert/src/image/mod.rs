@@ -72,6 +72,30 @@ impl<T: Clone> Image<T> {
     pub fn new(width: u32, height: u32, value: T) -> Self {
         Self { width, height, data: vec![value; width as usize * height as usize] }
     }
+
+    /// Copies `part` into this image with its top-left corner at (x, y).
+    ///
+    /// # Errors
+    /// When `part` reaches past this image's right or bottom edge.
+    pub fn paste(&mut self, part: &Image<T>, x: u32, y: u32) -> Result<()> {
+        if u64::from(x) + u64::from(part.width) > u64::from(self.width)
+            || u64::from(y) + u64::from(part.height) > u64::from(self.height)
+        {
+            return Err(Error::invalid(
+                "image",
+                format!(
+                    "a {}×{} part at ({x}, {y}) reaches past the {}×{} image",
+                    part.width, part.height, self.width, self.height
+                ),
+            ));
+        }
+        let (w, x) = (part.width as usize, x as usize);
+        for (row, src) in part.data.chunks_exact(w.max(1)).enumerate() {
+            let at = (y as usize + row) * self.width as usize + x;
+            self.data[at..at + w].clone_from_slice(src);
+        }
+        Ok(())
+    }
 }
 
 impl<T> Image<T> {

@@ -250,11 +250,16 @@ pub(crate) fn render(
     let count_writes = film_settings.aovs.contains(&Aov::Overdraw);
     let blend_items = passes::blend_order(&draws, &items, viewer);
     let done = AtomicU64::new(0);
-    let total = grid.count() as u64;
+    // The tiles of the window rendered (the crop, or the whole image): the whole image's
+    // tiles that it touches, so a crop is rendered as the same tiles as the whole image.
+    let region = film_settings.region();
+    let (cols, rows) = (region.x / TILE..region.x1().div_ceil(TILE), region.y / TILE..region.y1().div_ceil(TILE));
+    let total = (cols.len() * rows.len()) as u64;
 
-    // The image is split into bands one tile high, which are disjoint slices of the film;
-    // each band's tiles are rendered in turn by one worker and resolved straight into it.
-    let (width, height) = (film_settings.width as usize, film_settings.height as usize);
+    // The film (the window) is split into bands, one per row of tiles, which are disjoint
+    // slices of it; each band's tiles are rendered in turn by one worker and resolved
+    // straight into it.
+    let (width, height) = (region.width as usize, region.height as usize);
     // The colour buffer, in an earlier frame's memory when the caller gave it back
     // (`render_into`): no new pages for the system to zero. Every pixel is written when its
     // tile resolves, so a buffer of the right size is not cleared first.
@@ -268,21 +273,26 @@ pub(crate) fn render(
     } else {
         vec![Sample::background(scene.background); width * height]
     };
-    let band = width * TILE as usize;
+    // The film rows of each band: tile row ty covers image rows ty·TILE .. (ty + 1)·TILE.
+    let band_rows: Vec<usize> = rows
+        .clone()
+        .map(|ty| ((ty + 1) * TILE).min(region.y1()) as usize - (ty * TILE).max(region.y) as usize)
+        .collect();
+    let color_bands = split_rows(&mut color, width, &band_rows);
     let sample_bands: Vec<Option<&mut [Sample]>> = if aov_samples.is_empty() {
-        (0..grid.rows).map(|_| None).collect()
+        band_rows.iter().map(|_| None).collect()
     } else {
-        aov_samples.chunks_mut(band).map(Some).collect()
+        split_rows(&mut aov_samples, width, &band_rows).into_iter().map(Some).collect()
     };
-    color.par_chunks_mut(band).zip(sample_bands).enumerate().for_each_init(
+    color_bands.into_par_iter().zip(sample_bands).zip(rows).for_each_init(
         || (SampleBuffer::new(0, 0, 1, depth.format), Vec::new()),
-        |(buf, colors), (ty, (color_band, mut sample_band))| {
-            for tx in 0..grid.cols {
+        |(buf, colors), ((color_band, mut sample_band), ty)| {
+            for tx in cols.clone() {
                 if progress.cancelled() {
                     continue; // The render returns Error::Cancelled (render.rs).
                 }
-                let t = ty * grid.cols as usize + tx as usize;
-                let (x0, y0) = (tx * TILE, ty as u32 * TILE);
+                let t = ty as usize * grid.cols as usize + tx as usize;
+                let (x0, y0) = (tx * TILE, ty * TILE);
                 let (w, h) = (TILE.min(film_settings.width - x0), TILE.min(film_settings.height - y0));
                 let offsets: Vec<[i32; 2]> = if shared {
                     shared_offsets.clone()
@@ -309,8 +319,13 @@ pub(crate) fn render(
                 passes::draw_tile(&raster, buf, &draws, &items, t, &sctx);
                 fragments::shade_colors(&sctx, buf, colors, settings.fragment_batch);
                 passes::blend_tile(&raster, buf, (&draws, &items, &blend_items), t, &sctx, colors);
-                let out =
-                    Resolved { color: color_band, samples: sample_band.as_deref_mut(), stride: width, x0: x0 as usize };
+                let out = Resolved {
+                    color: color_band,
+                    samples: sample_band.as_deref_mut(),
+                    stride: width,
+                    dx: x0 as isize - region.x as isize,
+                    dy: y0 as isize - y0.max(region.y) as isize,
+                };
                 resolve(&sctx, buf, &offsets, shared, out, colors);
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress.advance(d, total);
@@ -425,30 +440,66 @@ fn scene_depth(scene: &crate::scene::Scene, camera: &crate::camera::Camera) -> (
     })
 }
 
-/// Where a tile's resolved pixels go: its band of the film.
+/// `buf` (rows of `width` pixels) cut into consecutive bands of `rows[i]` rows.
+fn split_rows<'a, T>(mut buf: &'a mut [T], width: usize, rows: &[usize]) -> Vec<&'a mut [T]> {
+    let mut bands = Vec::with_capacity(rows.len());
+    for &r in rows {
+        let (band, rest) = std::mem::take(&mut buf).split_at_mut(r * width);
+        bands.push(band);
+        buf = rest;
+    }
+    bands
+}
+
+/// Where a tile's resolved pixels go: its band of the film. The tile's pixel (x, y) is the
+/// band's pixel (x + dx, y + dy); those outside the band (a crop's edge) are not resolved.
 struct Resolved<'a> {
     color: &'a mut [Vec3],
     samples: Option<&'a mut [Sample]>,
     stride: usize,
-    x0: usize,
+    dx: isize,
+    dy: isize,
+}
+
+impl Resolved<'_> {
+    /// The tile's columns and rows that land in the band, of a `tw × th` tile.
+    fn window(&self, tw: usize, th: usize) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+        let band_rows = (self.color.len() / self.stride.max(1)) as isize;
+        let span = |d: isize, n: usize, len: isize| (-d).max(0) as usize..((len - d).max(0) as usize).min(n);
+        (span(self.dx, tw, self.stride as isize), span(self.dy, th, band_rows))
+    }
+
+    /// The index in the band of the tile's pixel (x, y), which lies in [`Resolved::window`].
+    fn at(&self, x: usize, y: usize) -> usize {
+        (y as isize + self.dy) as usize * self.stride + (x as isize + self.dx) as usize
+    }
 }
 
 /// Averages each pixel's samples of a tile into the film: the colour (`colors`, the
 /// samples' shaded colours with blended surfaces composited), and the per-pixel AOV values
 /// when AOVs are wanted (always those of the samples' own opaque or masked surfaces).
-fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared: bool, out: Resolved, colors: &[Vec3]) {
+fn resolve(
+    ctx: &ShadeContext,
+    buf: &SampleBuffer,
+    offsets: &[[i32; 2]],
+    shared: bool,
+    mut out: Resolved,
+    colors: &[Vec3],
+) {
     let color_of = |i: usize| colors[i];
     let spp = buf.spp as usize;
     let (tw, th) = (buf.width as usize, buf.height as usize);
     let inv = 1.0 / spp as f32;
-    let Some(samples) = out.samples else {
-        for y in 0..th {
-            let row = &mut out.color[y * out.stride + out.x0..y * out.stride + out.x0 + tw];
+    let (xs, ys) = out.window(tw, th);
+    let Some(samples) = out.samples.take() else {
+        for y in ys {
+            let start = out.at(xs.start, y);
+            let row = &mut out.color[start..start + xs.len()];
             if spp == 1 {
-                row.copy_from_slice(&colors[y * tw..(y + 1) * tw]);
+                row.copy_from_slice(&colors[y * tw + xs.start..y * tw + xs.end]);
                 continue;
             }
-            for (x, c) in row.iter_mut().enumerate() {
+            for (x, c) in xs.clone().zip(row.iter_mut()) {
                 let pix = y * tw + x;
                 *c = (0..spp).fold(Vec3::ZERO, |acc, s| acc + color_of(pix * spp + s)) * inv;
             }
@@ -463,8 +514,8 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
         (0..offs.len()).min_by_key(|&s| d(&offs[s])).unwrap_or(0)
     };
     let shared_rep = nearest_centre(&offsets[..spp.min(offsets.len())]);
-    for y in 0..th {
-        for x in 0..tw {
+    for y in ys {
+        for x in xs.clone() {
             let pix = y * tw + x;
             let rep = if shared { shared_rep } else { nearest_centre(&offsets[pix * spp..pix * spp + spp]) };
             let mut acc = Sample::background(Vec3::ZERO);
@@ -486,7 +537,7 @@ fn resolve(ctx: &ShadeContext, buf: &SampleBuffer, offsets: &[[i32; 2]], shared:
             acc.n_camera = nc * inv;
             acc.albedo = albedo * inv;
             acc.overdraw = overdraw * inv;
-            let o = y * out.stride + out.x0 + x;
+            let o = out.at(x, y);
             out.color[o] = acc.color;
             samples[o] = acc;
         }

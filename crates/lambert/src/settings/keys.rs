@@ -3,7 +3,7 @@
 
 use super::value::{Value, Values};
 use super::RenderSettings;
-use crate::film::Aov;
+use crate::film::{Aov, Crop};
 use crate::image::tonemap::ToneMap;
 use crate::names::did_you_mean;
 use crate::raster::shadow::{MAX_PCF, MAX_SIZE as MAX_SHADOW_SIZE};
@@ -96,6 +96,24 @@ pub const KEYS: &[Key] = &[
             Ok(())
         },
         get: |s| s.film.height.into(),
+    },
+    Key {
+        name: "crop",
+        values: Values::Ints { len: 4, min: 0, max: crate::image::MAX_DIMENSION as i64 },
+        help: "render only the window [x, y, width, height] of the image (pixels from the top left), bit for bit as it is in the whole image's render; [] for all of it",
+        set: |s, v| {
+            let max = crate::image::MAX_DIMENSION as i64;
+            s.film.crop = match v.ints::<4>(0, max)? {
+                None => None,
+                Some([_, _, w, h]) if w == 0 || h == 0 => return Err(format!("an empty window ({v})")),
+                Some([x, y, w, h]) => Some(Crop { x: to_u32(x), y: to_u32(y), width: to_u32(w), height: to_u32(h) }),
+            };
+            Ok(())
+        },
+        get: |s| match s.film.crop {
+            None => Value::List(Vec::new()),
+            Some(c) => vec![c.x, c.y, c.width, c.height].into(),
+        },
     },
     Key {
         name: "spp",

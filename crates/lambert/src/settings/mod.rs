@@ -135,13 +135,15 @@ impl RenderSettings {
         Ok((keys::key(key)?.get)(self))
     }
 
-    /// Checks what no single key can: the pixel count and `reversed_z` with `depth_format`
+    /// Checks what no single key can: the pixel count, the crop inside the image, and
+    /// `reversed_z` with `depth_format`
     /// (and, for settings whose fields were written directly, every range).
     ///
     /// # Errors
     /// Names the setting.
     pub fn validate(&self) -> Result<()> {
         crate::image::check_size(self.film.width, self.film.height)?;
+        self.film.check_crop()?;
         if self.raster.depth.reversed_z && self.raster.depth.format != DepthFormat::Float32 {
             return Err(Error::invalid("reversed_z", "needs depth_format = \"float32\" (fixed point gains nothing)"));
         }

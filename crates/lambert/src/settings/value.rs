@@ -76,6 +76,22 @@ impl Value {
         }
     }
 
+    /// A list of `N` integers in `min..=max`; `None` for the empty list.
+    pub(super) fn ints<const N: usize>(&self, min: i64, max: i64) -> std::result::Result<Option<[i64; N]>, String> {
+        let Value::List(items) = self else { return Err(self.expected(&format!("a list of {N} integers"))) };
+        if items.is_empty() {
+            return Ok(None);
+        }
+        if items.len() != N {
+            return Err(format!("expected {N} integers or [], found {} ({self})", items.len()));
+        }
+        let mut out = [0; N];
+        for (o, i) in out.iter_mut().zip(items) {
+            *o = i.int(min, max)?;
+        }
+        Ok(Some(out))
+    }
+
     pub(super) fn float(&self) -> std::result::Result<f32, String> {
         let v = match self {
             Value::Float(f) => *f as f32,
@@ -173,6 +189,15 @@ pub enum Values {
         /// The largest value.
         max: i64,
     },
+    /// A list of `len` integers in `min..=max`, or the empty list for none.
+    Ints {
+        /// How many.
+        len: usize,
+        /// The smallest value.
+        min: i64,
+        /// The largest value.
+        max: i64,
+    },
     /// A finite number.
     Float,
     /// `true` or `false`.
@@ -186,6 +211,7 @@ impl std::fmt::Display for Values {
             Values::Names(n) => f.write_str(&quoted(n)),
             Values::List(n) => write!(f, "list of {}", quoted(n)),
             Values::Int { min, max } => write!(f, "integer {min}..={max}"),
+            Values::Ints { len, min, max } => write!(f, "list of {len} integers {min}..={max}, or []"),
             Values::Float => f.write_str("number"),
             Values::Bool => f.write_str("true | false"),
         }

@@ -51,6 +51,11 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
         camera_from_world: camera.camera_from_world().matrix(),
     };
     let (width, height) = (film_settings.width as usize, film_settings.height as usize);
+    // The window rendered (the crop, or the whole image), through the whole image's 4×4
+    // tiles that it touches: a crop's packets are the whole image's, so are its hits.
+    let region = film_settings.region();
+    let (rx, ry) = (region.x as usize..region.x1() as usize, region.y as usize..region.y1() as usize);
+    let out_width = rx.len();
     let spp = sampling.spp;
     let shared = sampling.pattern == SamplePattern::RotatedGrid || spp == 1;
     let shared_offsets = snapped(sample_offsets(sampling.pattern, spp, sampling.seed, 0, 0));
@@ -68,14 +73,16 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
             Cow::Owned(snapped(sample_offsets(sampling.pattern, spp, sampling.seed, x as u32, y as u32)))
         }
     };
-    let bands: Vec<(Vec<Vec3>, Vec<PixelSample>, TraceStats)> = (0..height.div_ceil(TILE))
+    let bands: Vec<(Vec<Vec3>, Vec<PixelSample>, TraceStats)> = (ry.start / TILE..ry.end.div_ceil(TILE))
         .into_par_iter()
         .map(|band| {
             let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
+            // The band's rows in the window.
+            let (wy0, wy1) = (y0.max(ry.start), y1.min(ry.end));
             let mut band_stats = TraceStats::default();
-            let mut colors = vec![Vec3::ZERO; (y1 - y0) * width];
+            let mut colors = vec![Vec3::ZERO; (wy1 - wy0) * out_width];
             let mut samples = vec![PixelSample::background(Vec3::ZERO); if want_aovs { colors.len() } else { 0 }];
-            for x0 in (0..width).step_by(TILE) {
+            for x0 in (rx.start / TILE * TILE..rx.end).step_by(TILE) {
                 if frame.progress.cancelled() {
                     continue; // The render returns Error::Cancelled (render.rs).
                 }
@@ -145,7 +152,10 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                     }
                 }
                 for ((&(x, y), a), o) in pixels.iter().zip(acc).zip(&offsets) {
-                    let at = (y - y0) * width + x;
+                    if !rx.contains(&x) || !ry.contains(&y) {
+                        continue; // Traced for its packet only.
+                    }
+                    let at = (y - wy0) * out_width + (x - rx.start);
                     let (color, sample) = a.resolve(o.len());
                     colors[at] = color;
                     if want_aovs {
@@ -153,15 +163,16 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                     }
                 }
             }
-            let d = done.fetch_add((y1 - y0) as u64, Ordering::Relaxed) + (y1 - y0) as u64;
-            frame.progress.advance(d, height as u64);
+            let rows = (wy1 - wy0) as u64;
+            let d = done.fetch_add(rows, Ordering::Relaxed) + rows;
+            frame.progress.advance(d, ry.len() as u64);
             (colors, samples, band_stats)
         })
         .collect();
 
     let mut total = TraceStats::default();
-    let mut color = Vec::with_capacity(width * height);
-    let mut samples = Vec::with_capacity(if want_aovs { width * height } else { 0 });
+    let mut color = Vec::with_capacity(out_width * ry.len());
+    let mut samples = Vec::with_capacity(if want_aovs { out_width * ry.len() } else { 0 });
     for (c, s, st) in bands {
         color.extend(c);
         samples.extend(s);
