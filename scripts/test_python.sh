@@ -10,7 +10,7 @@ VENV=target/py-venv
 if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
 fi
-"$VENV/bin/python" -m pip install -q --disable-pip-version-check "maturin>=1.5,<2" "numpy>=1.21" pytest trimesh
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check "maturin>=1.5,<2" "numpy>=1.21" pytest trimesh "ray>=2.9" imageio pillow
 rm -rf target/py-wheels
 "$VENV/bin/maturin" build --quiet --profile python -m crates/lambert-py/Cargo.toml -o target/py-wheels
 "$VENV/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps target/py-wheels/lambert-*.whl

@@ -4,12 +4,13 @@
 
 use crate::convert;
 use crate::errors::{guarded, IntoPy};
+use crate::pickle;
 use lambert::camera::Viewport;
 use lambert::{Intrinsics, Mat4, PoseConvention, Vec3};
 use numpy::{PyArray2, ToPyArray};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 /// A camera: where it is (a world-from-camera pose; it looks down its −z axis) and how it
 /// projects (perspective, frustum, orthographic).
@@ -194,6 +195,25 @@ impl PyCamera {
     /// (OpenGL clip space, w = −z_eye).
     fn clip_from_world<'py>(&self, py: Python<'py>, aspect: f32) -> Bound<'py, PyArray2<f32>> {
         array4(py, self.camera.clip_from_world(aspect))
+    }
+
+    /// Pickling (cameras are sent to Ray workers with the frames they render).
+    ///
+    /// >>> import pickle
+    /// >>> c = lambert.Camera(eye=[1, 2, 3], look_at=[0, 0, 0], fov_deg=35)
+    /// >>> pickle.loads(pickle.dumps(c)).eye == c.eye
+    /// True
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let bytes = pickle::encode(pickle::Kind::Camera, &slf.borrow().camera)?;
+        Ok((slf.get_type().getattr("_from_bytes")?, (PyBytes::new(slf.py(), &bytes),)))
+    }
+
+    /// The camera of a pickle made by ``__reduce__``.
+    #[staticmethod]
+    fn _from_bytes(data: &[u8]) -> PyResult<Self> {
+        let camera: lambert::Camera = pickle::decode(pickle::Kind::Camera, data)?;
+        camera.projection.validate().py()?;
+        Ok(Self { camera })
     }
 
     fn __repr__(&self) -> String {

@@ -95,6 +95,20 @@ pub fn to_setting(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<lambert::Value>
     })
 }
 
+/// A render-setting value as Python: bool, int, float, str or a list of them.
+pub fn from_setting<'py>(py: Python<'py>, v: &lambert::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        lambert::Value::Bool(b) => pyo3::types::PyBool::new(py, *b).to_owned().into_any(),
+        lambert::Value::Int(i) => i.into_pyobject(py)?.into_any(),
+        lambert::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        lambert::Value::Str(s) => s.into_pyobject(py)?.into_any(),
+        lambert::Value::List(items) => {
+            pyo3::types::PyList::new(py, items.iter().map(|i| from_setting(py, i)).collect::<PyResult<Vec<_>>>()?)?
+                .into_any()
+        }
+    })
+}
+
 /// `obj` as an `N × columns` float64 array (any array-like: numpy arrays of any dtype, nested
 /// lists); `name` names the argument in errors.
 pub fn rows<'py>(obj: &Bound<'py, PyAny>, name: &str, columns: usize, dtype: &str) -> PyResult<Bound<'py, PyAny>> {

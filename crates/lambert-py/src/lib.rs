@@ -9,6 +9,7 @@
 mod camera;
 mod convert;
 mod errors;
+mod pickle;
 mod render;
 mod scene;
 
@@ -23,6 +24,7 @@ fn _lambert(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scene::load, m)?)?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(settings, m)?)?;
+    m.add_function(wrap_pyfunction!(parse_setting, m)?)?;
     m.add("NO_ID", lambert::NO_ID)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
@@ -40,4 +42,15 @@ fn settings() -> Vec<(String, String, String, String)> {
         .iter()
         .map(|k| (k.name.to_string(), k.default_value().to_string(), k.values.to_string(), k.help.to_string()))
         .collect()
+}
+
+/// A setting's value from its text as ``--set key=value`` writes it: a TOML literal
+/// (``4``, ``true``, ``"phong"``, ``["depth"]``) or else the text itself as a string, as the
+/// CLI reads it.
+///
+/// >>> lambert.parse_setting("4"), lambert.parse_setting("phong"), lambert.parse_setting("[0, 0, 8, 8]")
+/// (4, 'phong', [0, 0, 8, 8])
+#[pyfunction]
+fn parse_setting<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    convert::from_setting(py, &lambert::Value::parse(text))
 }

@@ -10,6 +10,7 @@
 use crate::camera::PyCamera;
 use crate::convert;
 use crate::errors::{guarded, panicked, IntoPy};
+use crate::pickle;
 use crate::scene::PyScene;
 use lambert::{Aov, AovImage, Film, OutputSettings, RenderSettings};
 use numpy::{PyArray1, PyArrayMethods};
@@ -202,6 +203,13 @@ pub fn render(
     }
     let film = outcome.map_err(panicked)?.py()?;
     Ok(PyRenderResult { film, output: s.output })
+}
+
+/// A pickled result.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct PickledResult<'a> {
+    film: std::borrow::Cow<'a, Film>,
+    output: OutputSettings,
 }
 
 /// What a render produced: linear float colour, the requested AOVs, statistics.
@@ -419,6 +427,57 @@ impl PyRenderResult {
             .py()
         })?;
         Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// Pickling (Ray returns a worker's piece of an image this way): the film, colour and
+    /// every AOV, with its statistics and the output settings. A pickle of another Lambert
+    /// version is refused.
+    ///
+    /// >>> import pickle
+    /// >>> s = lambert.Scene.from_dict({"camera": [{"eye": [0, 0, 4], "look_at": [0, 0, 0]}],
+    /// ...                              "object": [{"shape": "sphere"}]})
+    /// >>> r = lambert.render(s, width=16, height=12, aovs=["object_id"])
+    /// >>> q = pickle.loads(pickle.dumps(r))
+    /// >>> bool((q.color == r.color).all() and (q.object_id == r.object_id).all())
+    /// True
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let this = slf.borrow();
+        let payload = PickledResult { film: std::borrow::Cow::Borrowed(&this.film), output: this.output };
+        let bytes = pickle::encode(pickle::Kind::Result, &payload)?;
+        Ok((slf.get_type().getattr("_from_bytes")?, (PyBytes::new(slf.py(), &bytes),)))
+    }
+
+    /// The result of a pickle made by ``__reduce__``.
+    #[staticmethod]
+    fn _from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
+        let p: PickledResult = py.allow_threads(|| pickle::decode(pickle::Kind::Result, data))?;
+        Ok(Self { film: p.film.into_owned(), output: p.output })
+    }
+
+    /// The ``width × height`` image of ``parts``: ``(x, y, result)`` triples, each the render
+    /// of the window at ``(x, y)`` (the ``crop`` setting), pasted by the engine
+    /// (``Film::paste``). Statistics are summed over the parts, log messages kept once each.
+    /// Pixels no part covers hold the background of every output (black colour). Used by
+    /// ``lambert.distributed``.
+    #[staticmethod]
+    fn _assemble(width: u32, height: u32, parts: Vec<(u32, u32, PyRef<'_, Self>)>) -> PyResult<Self> {
+        lambert::image::check_size(width, height).py()?;
+        let first = parts.first().ok_or_else(|| pyo3::exceptions::PyValueError::new_err("no parts to assemble"))?;
+        let aovs: Vec<Aov> = first.2.film.aovs.iter().map(|(a, _)| *a).collect();
+        let output = first.2.output;
+        let mut film = Film::blank(width, height, &aovs);
+        for (x, y, part) in &parts {
+            film.paste(&part.film, *x, *y).py()?;
+            for (stat, v) in part.film.stats.iter() {
+                film.stats.set(stat, film.stats.get(stat).unwrap_or(0.0) + v);
+            }
+            for line in &part.film.log {
+                if !film.log.contains(line) {
+                    film.log.push(line.clone());
+                }
+            }
+        }
+        Ok(Self { film, output })
     }
 
     fn __repr__(&self) -> String {

@@ -12,10 +12,11 @@
 use crate::camera::PyCamera;
 use crate::convert;
 use crate::errors::{guarded, IntoPy};
+use crate::pickle;
 use lambert::{Geometry, MaterialId, Mesh, Prepared, RenderSettings, Scene, Transform, Vec2, Vec3};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -386,6 +387,85 @@ impl PyScene {
         lambert::complete_scene(self.scene_mut());
     }
 
+    /// The settings a render of this scene uses: its file's ``[render]`` table with
+    /// ``overrides`` (the keys of :func:`lambert.render`), checked as a render checks them,
+    /// as a dict of every key.
+    ///
+    /// >>> s = lambert.Scene.from_dict({"render": {"width": 64, "height": 48}})
+    /// >>> d = s.render_settings(spp=4)
+    /// >>> d["width"], d["height"], d["spp"], d["crop"]
+    /// (64, 48, 4, [])
+    #[pyo3(signature = (**overrides))]
+    fn render_settings<'py>(
+        &self,
+        py: Python<'py>,
+        overrides: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let mut s = self.settings.clone();
+        if let Some(kw) = overrides {
+            for (k, v) in kw.iter() {
+                let key: String = k.extract()?;
+                if !v.is_none() {
+                    s.set(&key, convert::to_setting(&v, &key)?).py()?;
+                }
+            }
+        }
+        s.validate().py()?;
+        let d = PyDict::new(py);
+        for k in lambert::KEYS {
+            d.set_item(k.name, convert::from_setting(py, &s.get(k.name).py()?)?)?;
+        }
+        Ok(d)
+    }
+
+    /// Pickling (Ray ships scenes to its workers this way, through its object store): the
+    /// scene model itself, textures included, with the file's render settings, so a worker
+    /// needs none of the files it came from. The prepared scene is not sent: each process
+    /// prepares on its first render. Unpickling checks the scene as a loader would, and
+    /// refuses a pickle of another Lambert version.
+    ///
+    /// >>> import pickle
+    /// >>> s = lambert.Scene.from_dict({"object": [{"shape": "sphere"}], "render": {"spp": 4}})
+    /// >>> t = pickle.loads(pickle.dumps(s))
+    /// >>> t.object_count, t.triangle_count == s.triangle_count
+    /// (1, True)
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let this = slf.borrow();
+        let settings: Vec<(String, String)> = lambert::KEYS
+            .iter()
+            .filter_map(|k| {
+                let v = this.settings.get(k.name).ok()?;
+                (v != k.default_value()).then(|| (k.name.to_string(), v.to_string()))
+            })
+            .collect();
+        let payload = Pickled {
+            scene: std::borrow::Cow::Borrowed(&*this.scene),
+            settings,
+            base: this.base.to_string_lossy().into_owned(),
+            warnings: std::borrow::Cow::Borrowed(&this.warnings),
+        };
+        let bytes = guarded(|| pickle::encode(pickle::Kind::Scene, &payload))?;
+        Ok((slf.get_type().getattr("_from_bytes")?, (PyBytes::new(slf.py(), &bytes),)))
+    }
+
+    /// The scene of a pickle made by ``__reduce__``.
+    #[staticmethod]
+    fn _from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
+        let p: Pickled = guarded(|| py.allow_threads(|| pickle::decode(pickle::Kind::Scene, data)))?;
+        p.scene.validate().py()?;
+        let mut settings = RenderSettings::default();
+        for (k, v) in &p.settings {
+            settings.set(k, lambert::Value::parse(v)).py()?;
+        }
+        Ok(Self {
+            scene: Arc::new(p.scene.into_owned()),
+            settings,
+            base: PathBuf::from(p.base),
+            prepared: None,
+            warnings: p.warnings.into_owned(),
+        })
+    }
+
     fn __repr__(&self) -> String {
         let s = &self.scene;
         format!(
@@ -397,6 +477,16 @@ impl PyScene {
             s.cameras.len()
         )
     }
+}
+
+/// A pickled scene: the scene model, the non-default settings as `key = value` text (the
+/// one settings path), the folder of relative references, the loader's warnings.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Pickled<'a> {
+    scene: std::borrow::Cow<'a, Scene>,
+    settings: Vec<(String, String)>,
+    base: String,
+    warnings: std::borrow::Cow<'a, [String]>,
 }
 
 /// Loads a scene file (``.toml``) or a model file (``.obj``, ``.gltf``, ``.glb``, ``.ply``,

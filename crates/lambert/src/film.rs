@@ -166,7 +166,7 @@ impl FilmSettings {
 }
 
 /// The pixels of one AOV.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum AovImage {
     /// One float per pixel (depth, z_eye, distance).
     Scalar(Image<f32>),
@@ -236,8 +236,9 @@ impl PixelSample {
     }
 }
 
-/// A rendered image with its AOVs.
-#[derive(Clone, Debug)]
+/// A rendered image with its AOVs. Films serialize with serde, as scenes do (for sending a
+/// piece of an image between processes of one Lambert version).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Film {
     /// Linear RGB radiance.
     pub color: Image<Vec3>,

@@ -80,7 +80,7 @@ named_enum! {
 }
 
 /// The statistics of one render, in pipeline order.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RenderStats {
     entries: Vec<(Stat, f64)>,
 }

@@ -17,6 +17,6 @@ Everything renders in the Rust engine, with the GIL released; this package only 
 the extension module ``lambert._lambert``.
 """
 
-from ._lambert import NO_ID, Camera, Result, Scene, __version__, load, render, settings
+from ._lambert import NO_ID, Camera, Result, Scene, __version__, load, parse_setting, render, settings
 
-__all__ = ["NO_ID", "Camera", "Result", "Scene", "__version__", "load", "render", "settings"]
+__all__ = ["NO_ID", "Camera", "Result", "Scene", "__version__", "load", "parse_setting", "render", "settings"]

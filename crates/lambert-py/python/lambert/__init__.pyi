@@ -4,5 +4,6 @@ from ._lambert import Result as Result
 from ._lambert import Scene as Scene
 from ._lambert import __version__ as __version__
 from ._lambert import load as load
+from ._lambert import parse_setting as parse_setting
 from ._lambert import render as render
 from ._lambert import settings as settings

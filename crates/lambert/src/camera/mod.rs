@@ -26,7 +26,7 @@ use crate::math::{Mat4, Transform, Vec3};
 use crate::{Error, Result};
 
 /// A camera: where it is (a rigid pose) and how it projects.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Camera {
     /// A name, for `info` and for choosing among the scene's cameras.
     pub name: String,

@@ -22,7 +22,7 @@ use crate::math::{Mat4, Vec4};
 use crate::{Error, Result};
 
 /// How a camera projects eye space to clip space.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Projection {
     /// Symmetric perspective from a vertical field of view; the horizontal extent follows
     /// from the image aspect ratio.

@@ -6,7 +6,7 @@ use crate::{Error, Result};
 
 /// A triangle mesh with optional per-vertex attributes. All attribute arrays, when present,
 /// have one entry per position. Triangles are counter-clockwise when seen from the front.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Mesh {
     /// A name (from the file), for messages and `info`.
     pub name: String,

@@ -7,7 +7,7 @@ use crate::{Error, Result};
 use std::f32::consts::{PI, TAU};
 
 /// A shape in its object space (instances place it in the world).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Shape {
     /// A sphere.
     Sphere {

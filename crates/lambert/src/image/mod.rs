@@ -18,7 +18,7 @@ use crate::{Error, Result};
 
 /// How a film becomes display values in 8-bit outputs (keys `exposure`, `tonemap`); linear
 /// outputs (EXR) ignore them.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OutputSettings {
     /// Exposure in stops: colour × 2^exposure before tone mapping.
     pub exposure: f32,
@@ -31,11 +31,28 @@ pub struct OutputSettings {
 pub const MAX_DIMENSION: u32 = 32768;
 
 /// A 2D array of pixels, row-major, row 0 at the top.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "ImageParts<T>", bound(deserialize = "T: serde::Deserialize<'de>"))]
 pub struct Image<T> {
     width: u32,
     height: u32,
     data: Vec<T>,
+}
+
+/// An [`Image`] as serialized, checked by [`Image::from_vec`] when deserialized.
+#[derive(serde::Deserialize)]
+struct ImageParts<T> {
+    width: u32,
+    height: u32,
+    data: Vec<T>,
+}
+
+impl<T> TryFrom<ImageParts<T>> for Image<T> {
+    type Error = Error;
+
+    fn try_from(p: ImageParts<T>) -> Result<Self> {
+        Image::from_vec(p.width, p.height, p.data)
+    }
 }
 
 /// The most pixels an image may have by default (2^26, e.g. 8192 × 8192); the limit in force

@@ -7,7 +7,7 @@
 use glam::{Mat3, Mat4, Quat, Vec3, Vec4};
 
 /// A 4×4 transform and its inverse.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Transform {
     m: Mat4,
     inv: Mat4,

@@ -8,7 +8,7 @@
 use crate::math::Vec3;
 
 /// Distance attenuation 1 / (constant + linear·d + quadratic·d²) (OpenGL's model).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Attenuation {
     /// Constant term.
     pub constant: f32,
@@ -31,7 +31,7 @@ impl Attenuation {
 }
 
 /// A light source.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Light {
     /// Ambient light: I_ambient = surface_a × light_a, independent of position.
     Ambient {

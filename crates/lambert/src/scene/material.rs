@@ -41,7 +41,7 @@ pub type TextureId = u32;
 
 /// A texture slot: which texture, and the affine map applied to the surface's (u, v) before
 /// the lookup (KHR_texture_transform, MTL `-o`/`-s`): uv' = A·uv + b.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TextureSlot {
     /// The texture.
     pub texture: TextureId,
@@ -65,7 +65,7 @@ impl TextureSlot {
 
 /// The textures a material may reference. Loaders fill these; the texturing pipeline
 /// samples them.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TextureSlots {
     /// Multiplies the diffuse (and ambient) colour.
     pub diffuse: Option<TextureSlot>,
@@ -93,7 +93,7 @@ pub struct TextureSlots {
 
 /// How a displaced material's geometry is tessellated and moved (with the height map of
 /// [`TextureSlots::displacement`]; see `geometry/displace.rs`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Displacement {
     /// The height that does not move a vertex.
     pub midlevel: f32,
@@ -106,7 +106,7 @@ pub struct Displacement {
 /// The glTF metallic-roughness parameters a material's empirical terms come from (see
 /// [`crate::shading::textured::empirical_from_metallic_roughness`]), kept so that a
 /// metallic-roughness texture can be converted per texel.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MetallicRoughness {
     /// `baseColorFactor` (linear RGB, alpha dropped).
     pub base_color: Vec3,
@@ -138,7 +138,7 @@ pub struct MetallicRoughness {
 /// | `shading` | the render setting | flat, gouraud or phong for this material |
 /// | `double_sided` | true | shade back faces with the flipped normal |
 /// | `depth_bias_factor`, `depth_bias_units` | 0 | polygon offset of this material, added to the render setting's (negative pulls towards the viewer: decals) |
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Material {
     /// A name, for messages and `info`.
     pub name: String,

@@ -28,7 +28,7 @@ pub type MeshId = u32;
 pub type MaterialId = u32;
 
 /// What an object is made of.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Geometry {
     /// A triangle mesh of the scene.
     Mesh(MeshId),
@@ -37,7 +37,7 @@ pub enum Geometry {
 }
 
 /// One placed piece of geometry: an instance.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Object {
     /// A name, for messages and `info`.
     pub name: String,
@@ -50,7 +50,12 @@ pub struct Object {
 }
 
 /// A scene.
-#[derive(Clone, Debug, Default)]
+///
+/// Scenes serialize with serde (every type of the scene model does), to send one between
+/// processes of the same Lambert version (the Python package pickles scenes for Ray
+/// workers); that form is not a file format and may change between versions. Run
+/// [`Scene::validate`] on a scene from outside before rendering it.
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Scene {
     /// Triangle meshes, object space.
     pub meshes: Vec<Mesh>,
@@ -72,7 +77,7 @@ pub struct Scene {
 }
 
 /// An environment map's images.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum EnvironmentMap {
     /// One equirectangular (latitude/longitude) image.
     Equirect(TextureId),
@@ -81,7 +86,7 @@ pub enum EnvironmentMap {
 }
 
 /// The light arriving from far away, by direction ([`crate::texture::environment`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Environment {
     /// The images.
     pub map: EnvironmentMap,

@@ -6,7 +6,7 @@ use crate::texture::{Texels, TextureFilter};
 use std::sync::Arc;
 
 /// A texture image.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Texture {
     /// A name (usually the file it came from).
     pub name: String,

@@ -62,7 +62,7 @@ named_enum! {
 }
 
 /// A material's texture-coordinate generation.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Mapping {
     /// Which mapping.
     pub kind: MappingKind,

@@ -12,7 +12,7 @@ use crate::math::Vec4;
 use std::sync::OnceLock;
 
 /// The texels of one image (or one MIP level), row 0 at the top.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum TexelData {
     /// One 8-bit grey channel (heights, masks, grey photos).
     L8(Vec<u8>),
@@ -29,13 +29,31 @@ pub enum TexelData {
 }
 
 /// A texture image: its size, texels and how 8-bit colour codes decode.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "TexelParts")]
 pub struct Texels {
     width: u32,
     height: u32,
     /// Whether the 8-bit colour channels hold sRGB codes (decoded at lookup).
     srgb: bool,
     data: TexelData,
+}
+
+/// [`Texels`] as serialized, checked by [`Texels::new`] when deserialized.
+#[derive(serde::Deserialize)]
+struct TexelParts {
+    width: u32,
+    height: u32,
+    srgb: bool,
+    data: TexelData,
+}
+
+impl TryFrom<TexelParts> for Texels {
+    type Error = crate::Error;
+
+    fn try_from(p: TexelParts) -> crate::Result<Self> {
+        Texels::new(p.width, p.height, p.srgb, p.data)
+    }
 }
 
 /// The linear values of the 256 sRGB codes.

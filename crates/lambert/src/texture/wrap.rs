@@ -4,7 +4,7 @@
 //! straddle an edge wrap texel by texel.
 
 /// How texture coordinates outside [0, 1] are treated, per axis.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum WrapMode {
     /// Repeat the texture (fractional part).
     #[default]
