@@ -110,3 +110,26 @@ def test_scenes_and_results_pickle_to_equal_renders(showcase):
         lambert.Scene._from_bytes(b"LMBS\x05" + b"9.9.9" + b"\x00")
     with pytest.raises(ValueError, match="not a pickled"):
         lambert.Scene._from_bytes(pickle.dumps(showcase)[:40])
+
+
+def test_the_lambert_ray_command_writes_the_local_image(tmp_path):
+    import subprocess
+    import sys
+
+    from lambert import ray_cli
+
+    out = tmp_path / "tiled.png"
+    argv = [str(SHOWCASE), "-o", str(out), "--tiles", "3x2", "--width", "96", "--height", "64", "--set", "spp=4",
+            "--set", "sample_pattern=stratified", "--renderer", "raytrace", "-q"]
+    assert ray_cli.main(argv) == 0
+    local = tmp_path / "local.png"
+    lambert.render(lambert.load(SHOWCASE), width=96, height=64, spp=4, sample_pattern="stratified",
+                   renderer="raytrace").save(local)
+    assert out.read_bytes() == local.read_bytes()
+    assert ray_cli.main([str(SHOWCASE), "-o", str(tmp_path / "x.png"), "--set", "widht=3", "-q"]) == 1
+    assert not (tmp_path / "x.png").exists()
+    # The console script is installed with the package.
+    script = pathlib.Path(sys.executable).with_name("lambert-ray")
+    assert script.exists(), script
+    help_text = subprocess.run([str(script), "--help"], capture_output=True, text=True, check=True).stdout
+    assert "--address" in help_text and "--tiles" in help_text
