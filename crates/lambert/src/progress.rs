@@ -11,10 +11,42 @@ pub trait Progress: Sync {
     fn advance(&self, done: u64, total: u64);
 
     /// Whether the render should stop (checked before every tile; the default never stops).
-    /// Once it has answered yes it must keep answering yes: the render's last check is what
-    /// turns the skipped tiles into [`crate::Error::Cancelled`].
+    /// The first yes is final: the render skips every later tile and returns
+    /// [`crate::Error::Cancelled`], even if the reporter would answer no again.
     fn cancelled(&self) -> bool {
         false
+    }
+}
+
+/// The reporter a render runs with: the caller's, with its first "stop" made final, so a
+/// render that skipped tiles always returns [`crate::Error::Cancelled`] and never an
+/// incomplete film, whatever the caller's reporter says afterwards.
+pub(crate) struct Latched<'a> {
+    inner: &'a dyn Progress,
+    stopped: std::sync::atomic::AtomicBool,
+}
+
+impl<'a> Latched<'a> {
+    pub(crate) fn new(inner: &'a dyn Progress) -> Self {
+        Self { inner, stopped: std::sync::atomic::AtomicBool::new(false) }
+    }
+}
+
+impl Progress for Latched<'_> {
+    fn advance(&self, done: u64, total: u64) {
+        self.inner.advance(done, total);
+    }
+
+    fn cancelled(&self) -> bool {
+        use std::sync::atomic::Ordering;
+        if self.stopped.load(Ordering::Relaxed) {
+            return true;
+        }
+        let stop = self.inner.cancelled();
+        if stop {
+            self.stopped.store(true, Ordering::Relaxed);
+        }
+        stop
     }
 }
 

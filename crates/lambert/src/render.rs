@@ -70,6 +70,8 @@ fn render_view_reusing(
 ) -> Result<Film> {
     settings.validate()?;
     camera.projection.validate()?;
+    let latched = crate::progress::Latched::new(progress);
+    let progress: &dyn Progress = &latched;
     let view = scene.view(camera);
     let camera = &view;
     let pool = thread_pool(settings.threads)?;

@@ -58,3 +58,30 @@ fn a_cancelled_render_stops_early_and_returns_cancelled() {
         assert_eq!(p.started.load(Ordering::Relaxed), tiles + 1, "{renderer}");
     }
 }
+
+/// Says stop once, at its `at`-th question, and never again.
+struct StopOnce {
+    at: u64,
+    asked: AtomicU64,
+}
+
+impl Progress for StopOnce {
+    fn advance(&self, _: u64, _: u64) {}
+    fn cancelled(&self) -> bool {
+        self.asked.fetch_add(1, Ordering::Relaxed) == self.at
+    }
+}
+
+#[test]
+fn the_first_stop_is_final() {
+    // A reporter that changes its mind cannot make the render return an incomplete film.
+    let (prepared, mut settings) = scene();
+    for renderer in ["raster", "raytrace"] {
+        settings.set("renderer", renderer).unwrap();
+        let p = StopOnce { at: 1, asked: AtomicU64::new(0) };
+        let e = lambert::render_with_progress(&prepared, &settings, &p).unwrap_err();
+        assert!(matches!(e, Error::Cancelled), "{renderer}: {e}");
+        // Asked before the first two tiles only: the second answer was final.
+        assert_eq!(p.asked.load(Ordering::Relaxed), 2, "{renderer}");
+    }
+}
