@@ -1,6 +1,6 @@
-"""The docstring examples of the package and of every class, method and function of the
-extension module, run as doctests (pytest's --doctest-modules does not look inside
-extension modules)."""
+"""The docstring examples of the package, of every class, method and function of the
+extension module and of the package's Python functions (``lambert.turntable``), run as
+doctests (pytest's --doctest-modules does not look inside extension modules)."""
 
 import doctest
 import inspect
@@ -18,6 +18,10 @@ def docstrings():
         if inspect.isclass(obj):
             for member, value in vars(obj).items():
                 yield f"{name}.{member}", getattr(getattr(obj, member), "__doc__", None)
+    # The functions written in Python, exported beside the extension module's.
+    for name in lambert.__all__:
+        if not hasattr(ext, name):
+            yield name, getattr(lambert, name).__doc__
 
 
 def test_docstring_examples_run():
@@ -34,5 +38,6 @@ def test_docstring_examples_run():
     assert failed == 0, f"{failed} of {attempted} doctest examples failed"
     # The examples that must exist (a docstring that lost its example fails here).
     for name in ["lambert", "Scene", "Scene.from_dict", "Scene.add_material", "Scene.add_light",
-                 "Scene.add_camera", "render", "Camera", "Camera.from_K", "settings"]:
+                 "Scene.add_camera", "render", "Camera", "Camera.from_K", "settings",
+                 "turntable"]:
         assert name in ran, f"no doctest in {name}"

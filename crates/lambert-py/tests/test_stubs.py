@@ -35,3 +35,14 @@ def test_the_stubs_match_the_module():
         obj = getattr(ext, name)
         if inspect.isclass(obj):
             assert public(members) == public(vars(obj)), name
+
+
+def test_the_package_stubs_list_its_exports():
+    path = pathlib.Path(lambert.__file__).with_name("__init__.pyi")
+    names = set()
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.ImportFrom) and node.module == "_lambert":
+            names |= {a.asname for a in node.names if a.asname == a.name}
+        elif isinstance(node, ast.FunctionDef):
+            names.add(node.name)
+    assert names == set(lambert.__all__)

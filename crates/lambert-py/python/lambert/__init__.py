@@ -13,10 +13,11 @@ scene model), from Python.
 >>> round(float(result.distance[24, 32]), 2)   # the eye is 4 from the centre, 3 from the sphere
 3.0
 
-Everything renders in the Rust engine, with the GIL released; this package only re-exports
-the extension module ``lambert._lambert``.
+Everything renders in the Rust engine, with the GIL released; this package re-exports the
+extension module ``lambert._lambert`` and adds thin Python glue over it (``turntable``).
 """
 
 from ._lambert import NO_ID, Camera, Result, Scene, __version__, load, render, settings
+from .turntable import turntable
 
-__all__ = ["NO_ID", "Camera", "Result", "Scene", "__version__", "load", "render", "settings"]
+__all__ = ["NO_ID", "Camera", "Result", "Scene", "__version__", "load", "render", "settings", "turntable"]
