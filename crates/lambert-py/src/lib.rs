@@ -2,7 +2,7 @@
 //! the pure-Python package `lambert` (`python/lambert/`) re-exports.
 //!
 //! Thin glue, one file per concept: [`scene`] (loading, dicts, building in code, the
-//! prepared scene), [`camera`], [`render`] (settings, the render, its result), [`errors`]
+//! prepared scene), [`camera`], [`render`] (settings, the render), [`result`] (its outputs as numpy arrays), [`errors`]
 //! (Rust errors and panics as Python exceptions) and [`convert`] (Python values as the
 //! engine's inputs). Nothing here renders: every algorithm is the engine's.
 
@@ -11,6 +11,7 @@ mod convert;
 mod errors;
 mod pickle;
 mod render;
+mod result;
 mod scene;
 
 use pyo3::prelude::*;
@@ -20,11 +21,12 @@ use pyo3::prelude::*;
 fn _lambert(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyScene>()?;
     m.add_class::<camera::PyCamera>()?;
-    m.add_class::<render::PyRenderResult>()?;
+    m.add_class::<result::PyRenderResult>()?;
     m.add_function(wrap_pyfunction!(scene::load, m)?)?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(settings, m)?)?;
     m.add_function(wrap_pyfunction!(parse_setting, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic, m)?)?;
     m.add("NO_ID", lambert::NO_ID)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
@@ -53,4 +55,11 @@ fn settings() -> Vec<(String, String, String, String)> {
 #[pyfunction]
 fn parse_setting<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     convert::from_setting(py, &lambert::Value::parse(text))
+}
+
+/// Panics inside the engine's guard, as an engine bug would (for the tests of how panics
+/// reach Python: a ``RuntimeError``, never a crashed interpreter).
+#[pyfunction]
+fn _panic(message: &str) -> PyResult<()> {
+    errors::guarded(|| -> PyResult<()> { panic!("{message}") })
 }

@@ -50,7 +50,7 @@ def _rss_kib():
         return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
-def test_200_views_of_one_prepared_scene_do_not_grow_memory():
+def test_1000_views_of_one_prepared_scene_do_not_grow_memory():
     s = two_quads(cover=False)
 
     def views(n, renderer):
@@ -66,11 +66,11 @@ def test_200_views_of_one_prepared_scene_do_not_grow_memory():
     views(20, "raster")
     views(20, "raytrace")  # warm up: thread pools, allocator arenas
     before = _rss_kib()
-    views(100, "raster")
-    views(100, "raytrace")
+    views(500, "raster")
+    views(500, "raytrace")
     growth = _rss_kib() - before
-    # One 64×48 film with two AOVs is ~60 KiB: a leak of a film per view would be 12 MiB.
-    assert growth < 4 * 1024, f"RSS grew by {growth} KiB over 200 renders"
+    # One 64×48 film with two AOVs is ~60 KiB: a leak of a film per view would be 60 MiB.
+    assert growth < 4 * 1024, f"RSS grew by {growth} KiB over 1000 renders"
 
 
 def test_threads_render_one_scene_at_once_with_the_gil_released():
