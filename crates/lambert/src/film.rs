@@ -236,6 +236,125 @@ impl PixelSample {
     }
 }
 
+/// One AOV's value at a pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum AovValue {
+    Scalar(f32),
+    Vector(Vec3),
+    Id(u32),
+}
+
+impl PixelSample {
+    /// The value of `aov` this sample holds (the one definition of which field is which
+    /// output).
+    #[inline]
+    pub(crate) fn value(&self, aov: Aov) -> AovValue {
+        match aov {
+            Aov::Depth => AovValue::Scalar(self.depth),
+            Aov::ZEye => AovValue::Scalar(self.z_eye),
+            Aov::Distance => AovValue::Scalar(self.distance),
+            Aov::NormalWorld => AovValue::Vector(self.n_world),
+            Aov::NormalCamera => AovValue::Vector(self.n_camera),
+            Aov::Albedo => AovValue::Vector(self.albedo),
+            Aov::ObjectId => AovValue::Id(self.object),
+            Aov::MaterialId => AovValue::Id(self.material),
+            Aov::PrimitiveId => AovValue::Id(self.primitive),
+            Aov::Overdraw => AovValue::Scalar(self.overdraw),
+            Aov::DepthPrecision => AovValue::Scalar(self.depth_precision),
+            Aov::TraversalCost => AovValue::Scalar(self.traversal_cost),
+            Aov::MipLevel => AovValue::Scalar(self.mip_level),
+        }
+    }
+}
+
+/// The AOV images of a film being rendered: one image per requested AOV (nothing for the
+/// outputs not asked for), filled from [`PixelSample`]s, in disjoint bands of rows by
+/// parallel workers ([`AovPlanes::bands`]).
+pub(crate) struct AovPlanes {
+    width: u32,
+    height: u32,
+    planes: Vec<(Aov, AovImage)>,
+}
+
+/// One band of rows of every AOV image, for one worker to write.
+pub(crate) struct AovRows<'a> {
+    planes: Vec<(Aov, AovSlice<'a>)>,
+}
+
+/// Rows of one AOV image.
+enum AovSlice<'a> {
+    Scalar(&'a mut [f32]),
+    Vector(&'a mut [Vec3]),
+    Id(&'a mut [u32]),
+}
+
+impl AovPlanes {
+    /// `aovs`' images of `width × height`, every pixel its background.
+    pub(crate) fn new(aovs: &[Aov], width: u32, height: u32) -> Self {
+        let bg = PixelSample::background(Vec3::ZERO);
+        let planes = aovs
+            .iter()
+            .map(|&a| {
+                let img = match bg.value(a) {
+                    AovValue::Scalar(v) => AovImage::Scalar(Image::new(width, height, v)),
+                    AovValue::Vector(v) => AovImage::Vector(Image::new(width, height, v)),
+                    AovValue::Id(v) => AovImage::Id(Image::new(width, height, v)),
+                };
+                (a, img)
+            })
+            .collect();
+        Self { width, height, planes }
+    }
+
+    /// Whether no AOV was asked for.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.planes.is_empty()
+    }
+
+    /// The images cut into consecutive bands of `rows[i]` rows.
+    pub(crate) fn bands(&mut self, rows: &[usize]) -> Vec<AovRows<'_>> {
+        let w = self.width as usize;
+        let mut bands: Vec<AovRows> = rows.iter().map(|_| AovRows { planes: Vec::new() }).collect();
+        for (aov, img) in &mut self.planes {
+            let slices: Vec<AovSlice> = match img {
+                AovImage::Scalar(i) => split_rows(i.pixels_mut(), w, rows).into_iter().map(AovSlice::Scalar).collect(),
+                AovImage::Vector(i) => split_rows(i.pixels_mut(), w, rows).into_iter().map(AovSlice::Vector).collect(),
+                AovImage::Id(i) => split_rows(i.pixels_mut(), w, rows).into_iter().map(AovSlice::Id).collect(),
+            };
+            for (band, slice) in bands.iter_mut().zip(slices) {
+                band.planes.push((*aov, slice));
+            }
+        }
+        bands
+    }
+}
+
+impl AovRows<'_> {
+    /// Writes sample `s` as pixel `i` of the band (row-major in the band).
+    #[inline]
+    pub(crate) fn set(&mut self, i: usize, s: &PixelSample) {
+        for (aov, plane) in &mut self.planes {
+            match (plane, s.value(*aov)) {
+                (AovSlice::Scalar(p), AovValue::Scalar(v)) => p[i] = v,
+                (AovSlice::Vector(p), AovValue::Vector(v)) => p[i] = v,
+                (AovSlice::Id(p), AovValue::Id(v)) => p[i] = v,
+                _ => unreachable!("an AOV's image has its value's type (AovPlanes::new)"),
+            }
+        }
+    }
+}
+
+/// `buf` (rows of `width` pixels) cut into consecutive bands of `rows[i]` rows.
+pub(crate) fn split_rows<'a, T>(mut buf: &'a mut [T], width: usize, rows: &[usize]) -> Vec<&'a mut [T]> {
+    let mut bands = Vec::with_capacity(rows.len());
+    for &r in rows {
+        let (band, rest) = std::mem::take(&mut buf).split_at_mut(r * width);
+        bands.push(band);
+        buf = rest;
+    }
+    bands
+}
+
 /// A rendered image with its AOVs. Films serialize with serde, as scenes do (for sending a
 /// piece of an image between processes of one Lambert version).
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -254,42 +373,15 @@ pub struct Film {
 
 impl Film {
     /// A film of the settings' region (the crop, or the whole image) from row-major colours
-    /// and, when the settings ask for AOVs, one [`PixelSample`] per pixel (empty otherwise).
+    /// and the AOV images a renderer filled.
     ///
     /// # Panics
-    /// When a buffer does not hold the region's pixels (a renderer bug).
-    pub fn from_samples(settings: &FilmSettings, color: Vec<Vec3>, samples: Vec<PixelSample>) -> Film {
+    /// When the buffers do not hold the region's pixels (a renderer bug).
+    pub(crate) fn new(settings: &FilmSettings, color: Vec<Vec3>, aovs: AovPlanes) -> Film {
         let region = settings.region();
-        let (w, h) = (region.width, region.height);
-        let color = Image::from_vec(w, h, color).expect("one colour per pixel");
-        let aovs = if samples.is_empty() {
-            Vec::new()
-        } else {
-            let im = Image::from_vec(w, h, samples).expect("one sample per pixel");
-            settings
-                .aovs
-                .iter()
-                .map(|&a| {
-                    let img = match a {
-                        Aov::Depth => AovImage::Scalar(im.map(|s| s.depth)),
-                        Aov::ZEye => AovImage::Scalar(im.map(|s| s.z_eye)),
-                        Aov::Distance => AovImage::Scalar(im.map(|s| s.distance)),
-                        Aov::NormalWorld => AovImage::Vector(im.map(|s| s.n_world)),
-                        Aov::NormalCamera => AovImage::Vector(im.map(|s| s.n_camera)),
-                        Aov::Albedo => AovImage::Vector(im.map(|s| s.albedo)),
-                        Aov::ObjectId => AovImage::Id(im.map(|s| s.object)),
-                        Aov::MaterialId => AovImage::Id(im.map(|s| s.material)),
-                        Aov::PrimitiveId => AovImage::Id(im.map(|s| s.primitive)),
-                        Aov::Overdraw => AovImage::Scalar(im.map(|s| s.overdraw)),
-                        Aov::DepthPrecision => AovImage::Scalar(im.map(|s| s.depth_precision)),
-                        Aov::TraversalCost => AovImage::Scalar(im.map(|s| s.traversal_cost)),
-                        Aov::MipLevel => AovImage::Scalar(im.map(|s| s.mip_level)),
-                    };
-                    (a, img)
-                })
-                .collect()
-        };
-        Film { color, aovs, stats: RenderStats::default(), log: Vec::new() }
+        let color = Image::from_vec(region.width, region.height, color).expect("one colour per pixel");
+        assert_eq!((aovs.width, aovs.height), (region.width, region.height), "AOVs of the film's size");
+        Film { color, aovs: aovs.planes, stats: RenderStats::default(), log: Vec::new() }
     }
 
     /// An empty film of `width × height` holding `aovs`, every pixel the documented
@@ -297,8 +389,7 @@ impl Film {
     pub fn blank(width: u32, height: u32, aovs: &[Aov]) -> Film {
         let settings = FilmSettings { width, height, crop: None, aovs: aovs.to_vec() };
         let n = width as usize * height as usize;
-        let samples = if aovs.is_empty() { Vec::new() } else { vec![PixelSample::background(Vec3::ZERO); n] };
-        Film::from_samples(&settings, vec![Vec3::ZERO; n], samples)
+        Film::new(&settings, vec![Vec3::ZERO; n], AovPlanes::new(aovs, width, height))
     }
 
     /// Copies `part` (a render of the window of this film's image at `(x, y)`, the `crop`

@@ -167,3 +167,30 @@ fn every_renderer_setting_is_covered() {
     // Every AOV is compared.
     assert_eq!(all_aovs().len(), Aov::NAMES.len());
 }
+
+/// An output does not depend on which others are asked for: each AOV rendered alone (the
+/// rasterizer then skips the work only other outputs need) equals it rendered among all of
+/// them, and the colour equals the colour of a render without AOVs, bit for bit.
+#[test]
+fn each_aov_alone_equals_it_among_all() {
+    let scene = test_scene_at(Vec3::ZERO);
+    for renderer in [Renderer::Raster, Renderer::Raytrace] {
+        let mut base =
+            RenderSettings::default().with("spp", 4).and_then(|s| s.with("sample_pattern", "stratified")).unwrap();
+        base.renderer = renderer;
+        (base.film.width, base.film.height) = (96, 80);
+        let mut all = base.clone();
+        all.film.aovs = all_aovs();
+        let everything = common::render(&scene, &all).unwrap();
+        let plain = common::render(&scene, &base).unwrap();
+        let same_colour = Film { color: plain.color.clone(), ..everything.clone() };
+        assert_bit_identical(&everything, &same_colour, &format!("{renderer:?}: colour without AOVs"));
+        for (k, aov) in all_aovs().into_iter().enumerate() {
+            let mut one = base.clone();
+            one.film.aovs = vec![aov];
+            let alone = common::render(&scene, &one).unwrap();
+            let among = Film { aovs: vec![everything.aovs[k].clone()], ..everything.clone() };
+            assert_bit_identical(&among, &alone, &format!("{renderer:?}: {aov:?} alone"));
+        }
+    }
+}

@@ -44,7 +44,7 @@ mod vertex;
 pub(crate) mod visibility;
 pub(crate) mod zbuffer;
 
-use crate::film::{Aov, Film};
+use crate::film::{split_rows, Aov, AovPlanes, AovRows, Film};
 use crate::frame::Frame;
 use crate::math::Vec3;
 use crate::sampling::{sample_offsets, SamplePattern};
@@ -245,6 +245,7 @@ pub(crate) fn render(
             world_from_clip: clip_from_world.inverse().as_mat4(),
             size: (film_settings.width as f32, film_settings.height as f32),
         }),
+        needs: shade::AovNeeds::of(&film_settings.aovs),
     };
 
     let count_writes = film_settings.aovs.contains(&Aov::Overdraw);
@@ -268,25 +269,21 @@ pub(crate) fn render(
         color.clear();
         color.resize(width * height, scene.background);
     }
-    let mut aov_samples: Vec<Sample> = if film_settings.aovs.is_empty() {
-        Vec::new()
-    } else {
-        vec![Sample::background(scene.background); width * height]
-    };
+    let mut aovs = AovPlanes::new(&film_settings.aovs, region.width, region.height);
     // The film rows of each band: tile row ty covers image rows ty·TILE .. (ty + 1)·TILE.
     let band_rows: Vec<usize> = rows
         .clone()
         .map(|ty| ((ty + 1) * TILE).min(region.y1()) as usize - (ty * TILE).max(region.y) as usize)
         .collect();
     let color_bands = split_rows(&mut color, width, &band_rows);
-    let sample_bands: Vec<Option<&mut [Sample]>> = if aov_samples.is_empty() {
+    let aov_bands: Vec<Option<AovRows>> = if aovs.is_empty() {
         band_rows.iter().map(|_| None).collect()
     } else {
-        split_rows(&mut aov_samples, width, &band_rows).into_iter().map(Some).collect()
+        aovs.bands(&band_rows).into_iter().map(Some).collect()
     };
-    color_bands.into_par_iter().zip(sample_bands).zip(rows).for_each_init(
+    color_bands.into_par_iter().zip(aov_bands).zip(rows).for_each_init(
         || (SampleBuffer::new(0, 0, 1, depth.format), Vec::new()),
-        |(buf, colors), ((color_band, mut sample_band), ty)| {
+        |(buf, colors), ((color_band, mut aov_band), ty)| {
             for tx in cols.clone() {
                 if progress.cancelled() {
                     continue; // The render returns Error::Cancelled (render.rs).
@@ -321,7 +318,7 @@ pub(crate) fn render(
                 passes::blend_tile(&raster, buf, (&draws, &items, &blend_items), t, &sctx, colors);
                 let out = Resolved {
                     color: color_band,
-                    samples: sample_band.as_deref_mut(),
+                    aovs: aov_band.as_mut(),
                     stride: width,
                     dx: x0 as isize - region.x as isize,
                     dy: y0 as isize - y0.max(region.y) as isize,
@@ -334,7 +331,7 @@ pub(crate) fn render(
     );
 
     laps.lap(&mut stats, Stat::RasterShadeMs);
-    let mut film = Film::from_samples(film_settings, color, aov_samples);
+    let mut film = Film::new(film_settings, color, aovs);
     laps.lap(&mut stats, Stat::FilmMs);
     film.stats = stats;
     film.log = log;
@@ -440,28 +437,17 @@ fn scene_depth(scene: &crate::scene::Scene, camera: &crate::camera::Camera) -> (
     })
 }
 
-/// `buf` (rows of `width` pixels) cut into consecutive bands of `rows[i]` rows.
-fn split_rows<'a, T>(mut buf: &'a mut [T], width: usize, rows: &[usize]) -> Vec<&'a mut [T]> {
-    let mut bands = Vec::with_capacity(rows.len());
-    for &r in rows {
-        let (band, rest) = std::mem::take(&mut buf).split_at_mut(r * width);
-        bands.push(band);
-        buf = rest;
-    }
-    bands
-}
-
 /// Where a tile's resolved pixels go: its band of the film. The tile's pixel (x, y) is the
 /// band's pixel (x + dx, y + dy); those outside the band (a crop's edge) are not resolved.
-struct Resolved<'a> {
+struct Resolved<'a, 'b> {
     color: &'a mut [Vec3],
-    samples: Option<&'a mut [Sample]>,
+    aovs: Option<&'a mut AovRows<'b>>,
     stride: usize,
     dx: isize,
     dy: isize,
 }
 
-impl Resolved<'_> {
+impl Resolved<'_, '_> {
     /// The tile's columns and rows that land in the band, of a `tw × th` tile.
     fn window(&self, tw: usize, th: usize) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
         let band_rows = (self.color.len() / self.stride.max(1)) as isize;
@@ -491,7 +477,7 @@ fn resolve(
     let (tw, th) = (buf.width as usize, buf.height as usize);
     let inv = 1.0 / spp as f32;
     let (xs, ys) = out.window(tw, th);
-    let Some(samples) = out.samples.take() else {
+    let Some(aovs) = out.aovs.take() else {
         for y in ys {
             let start = out.at(xs.start, y);
             let row = &mut out.color[start..start + xs.len()];
@@ -518,6 +504,15 @@ fn resolve(
         for x in xs.clone() {
             let pix = y * tw + x;
             let rep = if shared { shared_rep } else { nearest_centre(&offsets[pix * spp..pix * spp + spp]) };
+            let o = out.at(x, y);
+            if !ctx.needs.every_sample {
+                // Only the central sample's outputs are asked for: shade it alone.
+                let c = (0..spp).fold(Vec3::ZERO, |acc, s| acc + colors[pix * spp + s]);
+                let acc = Sample { color: c * inv, ..ctx.shade(buf, pix * spp + rep, colors[pix * spp + rep]) };
+                out.color[o] = acc.color;
+                aovs.set(o, &acc);
+                continue;
+            }
             let mut acc = Sample::background(Vec3::ZERO);
             let (mut c, mut nw, mut nc, mut albedo) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
             let mut overdraw = 0.0;
@@ -537,9 +532,8 @@ fn resolve(
             acc.n_camera = nc * inv;
             acc.albedo = albedo * inv;
             acc.overdraw = overdraw * inv;
-            let o = out.at(x, y);
             out.color[o] = acc.color;
-            samples[o] = acc;
+            aovs.set(o, &acc);
         }
     }
 }

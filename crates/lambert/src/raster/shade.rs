@@ -60,6 +60,35 @@ pub struct ShadeContext<'a> {
     pub shadows: Option<&'a super::shadow::ShadowMaps>,
     /// The environment map, when the scene has one.
     pub environment: Option<EnvView>,
+    /// What the requested AOVs need computed at a sample.
+    pub needs: AovNeeds,
+}
+
+/// What the requested AOVs need computed at a sample besides its depth, position and ids
+/// (what is not asked for is left at its background value, and costs nothing).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct AovNeeds {
+    /// The shading normal (`normal_world`, `normal_camera`): interpolation, bump and normal
+    /// maps.
+    pub normal: bool,
+    /// The textured surface (`albedo`, `mip_level`): texture lookups.
+    pub surface: bool,
+    /// Every sample of a pixel, not only the one nearest its centre: the outputs that are
+    /// averages over the pixel's samples (normals, albedo, overdraw).
+    pub every_sample: bool,
+}
+
+impl AovNeeds {
+    /// What `aovs` need.
+    pub fn of(aovs: &[crate::film::Aov]) -> Self {
+        use crate::film::Aov::*;
+        let any = |set: &[crate::film::Aov]| aovs.iter().any(|a| set.contains(a));
+        Self {
+            normal: any(&[NormalWorld, NormalCamera]),
+            surface: any(&[Albedo, MipLevel]),
+            every_sample: any(&[NormalWorld, NormalCamera, Albedo, Overdraw]),
+        }
+    }
 }
 
 /// The environment map as the rasterizer sees it: behind every uncovered sample, and in
@@ -226,7 +255,7 @@ impl<'a> ShadeContext<'a> {
         let (draw, b) = (f.draw, f.b);
         let vs = f.idx.map(|k| &draw.attr[k]);
         let flip = f.back && draw.material.double_sided;
-        let p = vs[0].world * b.x + vs[1].world * b.y + vs[2].world * b.z;
+        let p = Self::position(f);
         let mut n = match draw.mode {
             ShadingMode::Flat => {
                 let n =
@@ -251,6 +280,13 @@ impl<'a> ShadeContext<'a> {
             n = self.perturbed(f, n, flip, at);
         }
         (n, p, flip, at)
+    }
+
+    /// The fragment's world-space position.
+    #[inline]
+    pub(super) fn position(f: &Fragment) -> Vec3 {
+        let (b, vs) = (f.b, f.idx.map(|k| &f.draw.attr[k]));
+        vs[0].world * b.x + vs[1].world * b.y + vs[2].world * b.z
     }
 
     /// The interpolated vertex colour of a fragment (white for a mesh without colours).
@@ -415,21 +451,27 @@ impl<'a> ShadeContext<'a> {
             return Sample { overdraw, ..Sample::background(color) };
         }
         let f = self.locate(buf, i);
-        let (normal, p, _, _) = self.normal_at(&f);
+        let (normal, p) = if self.needs.normal {
+            let (n, p, _, _) = self.normal_at(&f);
+            (n, p)
+        } else {
+            (Vec3::ZERO, Self::position(&f))
+        };
         let draw = f.draw;
-        let vc = Self::vertex_color(&f);
         let p_eye = self.camera_from_world.transform_point3(p);
         let depth = if self.reversed {
             super::zbuffer::key_depth_reversed(buf.depth[i])
         } else {
             key_depth(self.format, buf.depth[i])
         };
-        let (albedo, mip_level) = if Texturing::reads(draw.material) {
+        let (albedo, mip_level) = if !self.needs.surface {
+            (Vec3::ZERO, f32::NEG_INFINITY)
+        } else if Texturing::reads(draw.material) {
             let at = self.tex_point(&f);
-            let sm = self.texturing.surface(draw.material, vc, &at);
+            let sm = self.texturing.surface(draw.material, Self::vertex_color(&f), &at);
             (sm.diffuse, self.texturing.lod(draw.material, &at).map_or(f32::NEG_INFINITY, |l| l.max(0.0)))
         } else {
-            (draw.material.diffuse * vc, f32::NEG_INFINITY)
+            (draw.material.diffuse * Self::vertex_color(&f), f32::NEG_INFINITY)
         };
         Sample {
             color,

@@ -27,7 +27,7 @@ use super::camera::CameraRays;
 use super::hit::{Hit, RayDifferential};
 use super::integrator::{Integrator, SampleContext};
 use super::scene::{TraceScene, TraceStats};
-use crate::film::{Aov, Film, PixelSample};
+use crate::film::{Aov, AovPlanes, Film, PixelSample};
 use crate::frame::Frame;
 use crate::geometry::Ray;
 use crate::math::{Mat4, Vec3};
@@ -172,10 +172,17 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
 
     let mut total = TraceStats::default();
     let mut color = Vec::with_capacity(out_width * ry.len());
-    let mut samples = Vec::with_capacity(if want_aovs { out_width * ry.len() } else { 0 });
-    for (c, s, st) in bands {
+    let mut aovs = AovPlanes::new(&film_settings.aovs, region.width, region.height);
+    if want_aovs {
+        let band_rows: Vec<usize> = bands.iter().map(|(c, _, _)| c.len() / out_width).collect();
+        for (rows, (_, samples, _)) in aovs.bands(&band_rows).iter_mut().zip(&bands) {
+            for (i, s) in samples.iter().enumerate() {
+                rows.set(i, s);
+            }
+        }
+    }
+    for (c, _, st) in bands {
         color.extend(c);
-        samples.extend(s);
         total += st;
     }
     let mut stats = RenderStats::default();
@@ -185,7 +192,7 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
     stats.set(Stat::ObjectTests, total.object_tests as f64);
     stats.set(Stat::VolumeTests, total.volume_tests as f64);
     stats.set(Stat::VolumeRejects, total.volume_rejects as f64);
-    let mut film = Film::from_samples(film_settings, color, samples);
+    let mut film = Film::new(film_settings, color, aovs);
     film.stats = stats;
     film
 }
