@@ -199,9 +199,8 @@ impl PyRenderResult {
     #[getter]
     fn color_u8<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let o = self.output;
-        let data: Vec<u8> = self.with_color(py, |pixels| {
-            pixels.iter().flat_map(|&c| lambert::image::tonemap::to_srgb8(c, o.exposure, o.tonemap)).collect()
-        })?;
+        let rgb = self.with_color(py, |pixels| lambert::image::tonemap::to_srgb8_all(pixels, o.exposure, o.tonemap))?;
+        let data: Vec<u8> = bytemuck::allocation::cast_vec(rgb);
         Ok(PyArray1::from_vec(py, data).reshape([self.height as usize, self.width as usize, 3])?.into_any())
     }
 

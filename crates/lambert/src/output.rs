@@ -37,7 +37,7 @@ use crate::image::io::exr::{
 };
 use crate::image::io::png::encode_png;
 use crate::image::io::stage::{parent_folder, Staged};
-use crate::image::tonemap::to_srgb8;
+use crate::image::tonemap::to_srgb8_all;
 use crate::image::{check_size, Image, OutputSettings};
 use crate::math::Vec3;
 use crate::{Error, Result};
@@ -112,7 +112,8 @@ pub fn write_film(path: &Path, film: &Film, settings: &OutputSettings) -> Result
     let mut staged = Staged::default();
     match OutputFormat::from_path(path)? {
         OutputFormat::Png => {
-            let rgb8 = film.color.map(|&c| to_srgb8(c, settings.exposure, settings.tonemap));
+            let rgb8 = to_srgb8_all(film.color.pixels(), settings.exposure, settings.tonemap);
+            let rgb8 = Image::from_vec(film.width(), film.height(), rgb8)?;
             staged.stage(path, |tmp| encode_png(tmp, path, &rgb8))?;
             for (aov, image) in &film.aovs {
                 let aov_path = aov_sibling_path(path, *aov);
@@ -294,6 +295,7 @@ mod tests {
     use crate::film::NO_ID;
     use crate::image::io::stage::testing::{no_temp_files_in, temp_dir};
     use crate::image::io::{read_image, read_image_encoded, Encoding};
+    use crate::image::tonemap::to_srgb8;
     use std::fs;
 
     fn test_film() -> Film {

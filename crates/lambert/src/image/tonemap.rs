@@ -55,12 +55,83 @@ pub fn srgb_decode(c: f32) -> f32 {
     }
 }
 
+/// The 8-bit code of a display value v ∈ [0, 1]: sRGB-encoded, scaled to 255 and rounded
+/// (the definition; [`encode8`] computes it without the power function).
+#[inline]
+fn quantize(v: f32) -> u8 {
+    (srgb_encode(v) * 255.0 + 0.5) as u8
+}
+
+/// Buckets of display values by their float bits: 2¹⁶ consecutive floats each, so a bucket is
+/// 1/128 of an octave; the sRGB code steps up at most once inside one.
+const BUCKET_SHIFT: u32 = 16;
+
+/// Per bucket of [0, 1): the code at its first float, and the value inside it where the code
+/// steps up by one (+∞ when it does not), found once from [`quantize`] itself.
+struct Steps {
+    base: Vec<u8>,
+    step: Vec<f32>,
+}
+
+fn steps() -> &'static Steps {
+    static STEPS: std::sync::OnceLock<Steps> = std::sync::OnceLock::new();
+    STEPS.get_or_init(|| {
+        let buckets = (1.0f32.to_bits() >> BUCKET_SHIFT) as usize;
+        let mut base = Vec::with_capacity(buckets);
+        let mut step = Vec::with_capacity(buckets);
+        for b in 0..buckets as u32 {
+            let (first, last) = (b << BUCKET_SHIFT, ((b + 1) << BUCKET_SHIFT) - 1);
+            let code = quantize(f32::from_bits(first));
+            base.push(code);
+            // Non-negative floats order as their bits: the first one of a higher code.
+            if quantize(f32::from_bits(last)) == code {
+                step.push(f32::INFINITY);
+                continue;
+            }
+            let (mut lo, mut hi) = (first, last);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if quantize(f32::from_bits(mid)) > code {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            step.push(f32::from_bits(lo));
+        }
+        Steps { base, step }
+    })
+}
+
+/// [`quantize`] of a display value without the power function: the code of its bucket of
+/// float bits, plus one past the bucket's step. The same codes as [`quantize`] for every
+/// float (checked over every f32 in [0, 1] by a test): NaN and values ≤ 0 give 0, values
+/// ≥ 1 give 255.
+#[inline]
+pub fn encode8(v: f32) -> u8 {
+    if !(v > 0.0) {
+        return 0;
+    }
+    if v >= 1.0 {
+        return 255;
+    }
+    let t = steps();
+    let b = (v.to_bits() >> BUCKET_SHIFT) as usize;
+    t.base[b] + u8::from(v >= t.step[b])
+}
+
 /// Exposure, tone map and sRGB encoding of one linear colour to 8-bit values.
 #[inline]
 pub fn to_srgb8(c: Vec3, exposure: f32, tonemap: ToneMap) -> [u8; 3] {
     let scale = exposure.exp2();
-    let q = |v: f32| (srgb_encode(tonemap.apply(v * scale)) * 255.0 + 0.5) as u8;
+    let q = |v: f32| encode8(tonemap.apply(v * scale));
     [q(c.x), q(c.y), q(c.z)]
+}
+
+/// [`to_srgb8`] of every pixel, in parallel.
+pub fn to_srgb8_all(pixels: &[Vec3], exposure: f32, tonemap: ToneMap) -> Vec<[u8; 3]> {
+    use rayon::prelude::*;
+    pixels.par_iter().with_min_len(4096).map(|&c| to_srgb8(c, exposure, tonemap)).collect()
 }
 
 #[cfg(test)]
@@ -74,6 +145,21 @@ mod tests {
             assert!((srgb_decode(srgb_encode(c)) - c).abs() < 1e-5);
         }
         assert_eq!(to_srgb8(Vec3::new(0.0, 1.0, 0.214_041_14), 0.0, ToneMap::Clamp), [0, 255, 128]);
+    }
+
+    #[test]
+    fn the_step_search_gives_the_codes_of_every_float_in_0_1() {
+        use rayon::prelude::*;
+        // Every f32 in [0, 1] (1.07·10⁹ of them), and values past both ends.
+        let end = 1.0f32.to_bits();
+        let bad = (0..=end / 65536).into_par_iter().find_map_any(|chunk| {
+            let lo = chunk * 65536;
+            (lo..=(lo + 65535).min(end)).map(f32::from_bits).find(|&v| encode8(v) != quantize(v))
+        });
+        assert_eq!(bad, None);
+        for v in [-0.0, -1.0, 1.0 + f32::EPSILON, 2.0, f32::INFINITY, f32::NAN] {
+            assert_eq!(encode8(v), quantize(v), "{v}");
+        }
     }
 
     #[test]
