@@ -3,7 +3,7 @@
 //! arrays. Only the shape of the data is converted here; what it means is checked by the
 //! engine.
 
-use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -180,4 +180,55 @@ pub fn faces(obj: &Bound<'_, PyAny>, name: &str, vertices: usize) -> PyResult<Ve
 /// The Python type name of `obj`, for messages.
 pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
+}
+
+/// An image array (H × W, or H × W × C with C = 1 to 4; row 0 at the top) as texels: uint8
+/// stays 8-bit (sRGB codes when `srgb`, as colour textures are; linear otherwise), floats
+/// become linear float RGB(A) (one or two channels as grey).
+pub fn texels(obj: &Bound<'_, PyAny>, name: &str, srgb: bool) -> PyResult<lambert::texture::Texels> {
+    use lambert::texture::TexelData;
+    let np = obj.py().import("numpy")?;
+    let shape: Vec<usize> = obj.getattr("shape")?.extract()?;
+    let (h, w, c) = match shape[..] {
+        [h, w] => (h, w, 1),
+        [h, w, c] if (1..=4).contains(&c) => (h, w, c),
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "{name}: expected an H × W or H × W × (1..4) image, got shape {shape:?}"
+            )))
+        }
+    };
+    let too_big = |_| PyValueError::new_err(format!("{name}: a {w} × {h} image is too large"));
+    let (wu, hu) = (u32::try_from(w).map_err(too_big)?, u32::try_from(h).map_err(too_big)?);
+    let kind: String = obj.getattr("dtype")?.getattr("kind")?.extract()?;
+    let itemsize: usize = obj.getattr("dtype")?.getattr("itemsize")?.extract()?;
+    let contiguous = |dtype: &str| np.call_method1("ascontiguousarray", (obj, dtype));
+    let data = if kind == "u" && itemsize == 1 {
+        let a = contiguous("uint8")?;
+        let a = a.downcast::<numpy::PyArrayDyn<u8>>()?.readonly();
+        let bytes = a.as_slice()?;
+        match c {
+            1 => TexelData::L8(bytes.to_vec()),
+            2 => TexelData::La8(bytes.chunks_exact(2).map(|p| [p[0], p[1]]).collect()),
+            3 => TexelData::Rgb8(bytes.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect()),
+            _ => TexelData::Rgba8(bytes.chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]]).collect()),
+        }
+    } else if kind == "f" {
+        let a = contiguous("float32")?;
+        let a = a.downcast::<numpy::PyArrayDyn<f32>>()?.readonly();
+        let v = a.as_slice()?;
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(PyValueError::new_err(format!("{name}: the image has non-finite values")));
+        }
+        match c {
+            1 | 2 => TexelData::Rgb32F(v.chunks_exact(c).map(|p| [p[0]; 3]).collect()),
+            3 => TexelData::Rgb32F(v.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect()),
+            _ => TexelData::Rgba32F(v.chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]]).collect()),
+        }
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected a uint8 or float image, got dtype {kind}{itemsize}"
+        )));
+    };
+    lambert::texture::Texels::new(wu, hu, srgb, data).map_err(|e| PyValueError::new_err(format!("{name}: {e}")))
 }

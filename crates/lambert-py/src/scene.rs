@@ -186,8 +186,9 @@ impl PyScene {
 
     /// A scene of a ``trimesh.Trimesh`` or ``trimesh.Scene`` (trimesh is optional): one
     /// object per mesh instance with the scene graph's transforms, vertex normals, UVs,
-    /// vertex colours (sRGB to linear) and each material's base colour (texture images are
-    /// not converted). No camera or light is added: call :meth:`frame` for the automatic ones.
+    /// vertex colours (sRGB to linear), each material's base colour and its colour texture
+    /// image (on meshes with UVs). No camera or light is added: call :meth:`frame` for the
+    /// automatic ones.
     #[staticmethod]
     fn from_trimesh<'py>(py: Python<'py>, mesh_or_scene: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         py.import("lambert._trimesh")?.call_method1("from_trimesh", (mesh_or_scene,))
@@ -268,20 +269,49 @@ impl PyScene {
 
     /// Adds a material with the scene file's ``[[material]]`` keys (``diffuse``,
     /// ``specular``, ``shininess``, ``reflectivity``, ``ior``, textures, ...), checked by the
-    /// scene file's code, and returns its index. Names are unique.
+    /// scene file's code, and returns its index. Names are unique. A ``*_texture`` key takes
+    /// a file name, a procedural pattern dict, or an image array (H × W [× 1..4], row 0 at
+    /// the top): uint8 stays 8-bit (sRGB for the colour slots ``diffuse``, ``specular``,
+    /// ``emission``; linear data otherwise), floats are linear.
     ///
     /// >>> lambert.Scene().add_material("x", difuse=[1, 0, 0])
     /// Traceback (most recent call last):
     /// ...
     /// ValueError: ...difuse...
     #[pyo3(signature = (name, **keys))]
-    fn add_material(&mut self, name: String, keys: Option<&Bound<'_, PyDict>>) -> PyResult<usize> {
+    fn add_material(&mut self, py: Python<'_>, name: String, keys: Option<&Bound<'_, PyDict>>) -> PyResult<usize> {
         if self.scene.materials.iter().any(|m| m.name == name) {
             return Err(PyValueError::new_err(format!("material '{name}' already exists")));
         }
-        let mut table = convert::kwargs_table(keys, "material")?;
-        table.insert("name".into(), toml::Value::String(name));
-        let small = self.load_table("material", table)?;
+        // Textures given as arrays: the scene file's code reads the material with a
+        // one-texel placeholder in their slot (so the slot gets the material's wrap, filter
+        // and transform), whose texels the array's then replace.
+        let ndarray = py.import("numpy")?.getattr("ndarray")?;
+        let (rest, mut arrays) = (PyDict::new(py), Vec::new());
+        for (k, v) in keys.map(|kw| kw.iter()).into_iter().flatten() {
+            let key: String = k.extract()?;
+            if key.ends_with("_texture") && v.is_instance(&ndarray)? {
+                arrays.push((key, v));
+            } else {
+                rest.set_item(k, v)?;
+            }
+        }
+        let mut table = convert::kwargs_table(Some(&rest), "material")?;
+        for (key, _) in &arrays {
+            let placeholder: toml::Table = toml::from_str("pattern = \"checker\"\nsize = 1\ncells = 1").expect("valid");
+            table.insert(key.clone(), toml::Value::Table(placeholder));
+        }
+        table.insert("name".into(), toml::Value::String(name.clone()));
+        let mut small = self.load_table("material", table)?;
+        for (key, array) in arrays {
+            let slot = texture_slot(&small.materials[0].textures, &key)
+                .ok_or_else(|| PyValueError::new_err(format!("material.{key}: not a texture slot")))?;
+            let srgb = ["diffuse_texture", "specular_texture", "emission_texture"].contains(&key.as_str());
+            let texels = convert::texels(&array, &format!("material.{key}"), srgb)?;
+            let texture = &mut small.textures[slot as usize];
+            texture.texels = Arc::new(texels);
+            texture.name = format!("{name}.{key}");
+        }
         let index = self.scene.materials.len();
         self.scene_mut().append(small, Transform::IDENTITY);
         Ok(index)
@@ -477,6 +507,21 @@ impl PyScene {
             s.cameras.len()
         )
     }
+}
+
+/// The texture of the slot a material key names (`diffuse_texture`, ...).
+fn texture_slot(t: &lambert::TextureSlots, key: &str) -> Option<u32> {
+    let slot = match key {
+        "diffuse_texture" => t.diffuse,
+        "specular_texture" => t.specular,
+        "emission_texture" => t.emission,
+        "normal_texture" => t.normal,
+        "bump_texture" => t.bump,
+        "opacity_texture" => t.opacity,
+        "displacement_texture" => t.displacement,
+        _ => None,
+    };
+    slot.map(|s| s.texture)
 }
 
 /// A pickled scene: the scene model, the non-default settings as `key = value` text (the
