@@ -109,7 +109,7 @@ fn steps() -> &'static Steps {
 /// ≥ 1 give 255.
 #[inline]
 pub fn encode8(v: f32) -> u8 {
-    if !(v > 0.0) {
+    if v.is_nan() || v <= 0.0 {
         return 0;
     }
     if v >= 1.0 {
