@@ -214,23 +214,32 @@ fn shadowed_renders_are_the_same_for_any_thread_count() {
 }
 
 #[test]
-fn spot_and_point_maps_are_kept_across_frames_and_directional_ones_are_not() {
-    for (light, kept) in [(LAMP, 1.0), (SPOT, 1.0), (SUN, 0.0)] {
+fn maps_are_kept_across_frames_directional_ones_for_their_view() {
+    for light in [LAMP, SPOT, SUN] {
         let loaded = scene(light, true);
         let prepared = Prepared::new(loaded.scene.clone()).unwrap();
-        let frame = |set: &[(&str, &str)]| {
+        let settings = |set: &[(&str, &str)]| {
             let mut s = RenderSettings { renderer: Renderer::Raster, ..common::settings(80, 60) };
             for (k, v) in [("shadow_maps", "true")].iter().chain(set) {
                 s.set_assignment(&format!("{k}={v}")).unwrap();
             }
-            lambert::render(&prepared, &s).unwrap()
+            s
         };
+        let frame = |set: &[(&str, &str)]| lambert::render(&prepared, &settings(set)).unwrap();
         let (first, second) = (frame(&[]), frame(&[]));
         assert_eq!(first.stats.get(Stat::ShadowMapsReused), Some(0.0), "{light}: first frame");
-        assert_eq!(second.stats.get(Stat::ShadowMapsReused), Some(kept), "{light}: second frame");
+        assert_eq!(second.stats.get(Stat::ShadowMapsReused), Some(1.0), "{light}: second frame");
         common::assert_bit_identical(&first, &second, light);
+        // A window of the same view (a tile rendered apart) reuses the map too.
+        let tile = frame(&[("crop", "[10, 20, 30, 20]")]);
+        assert_eq!(tile.stats.get(Stat::ShadowMapsReused), Some(1.0), "{light}: a tile");
         // Other map settings are other maps.
         let resized = frame(&[("shadow_map_size", "512")]);
         assert_eq!(resized.stats.get(Stat::ShadowMapsReused), Some(0.0), "{light}: another size");
+        // Another view: a directional light's map is fitted to it, the others' are kept.
+        let camera = common::camera(Vec3::new(1.5, 2.5, 5.0), Vec3::ZERO);
+        let moved = lambert::render_view(&prepared, &settings(&[]), &camera, &lambert::Silent).unwrap();
+        let kept = if light == SUN { 0.0 } else { 1.0 };
+        assert_eq!(moved.stats.get(Stat::ShadowMapsReused), Some(kept), "{light}: another view");
     }
 }

@@ -27,7 +27,8 @@
 //!
 //! Spot and point lights' maps do not depend on the camera: they are kept in a
 //! [`MapCache`] (the prepared scene's) and reused by every later frame of the same light and
-//! map settings; directional maps, fitted to each view, are rendered per frame.
+//! map settings; directional maps, fitted to each view, are kept for the last few views
+//! (the tiles of one image rendered apart share one).
 
 mod depth;
 pub mod view;
@@ -100,11 +101,18 @@ pub struct ShadowMaps {
 /// should not keep every variant's texels).
 const CACHE_ENTRIES: usize = 16;
 
-/// View-independent maps (spot and point lights') of one scene, by the light and every
-/// setting and input their texels depend on, kept across frames.
+/// The most view-dependent maps (directional lights', fitted to a view) a [`MapCache`]
+/// keeps: those of the last few views, so the tiles of one image rendered apart (the
+/// `crop` setting) and renders repeating a view share one map.
+const VIEW_ENTRIES: usize = 4;
+
+/// The maps of one scene kept across frames, by the light and every setting and input their
+/// texels depend on: view-independent ones (spot and point lights'), and directional ones of
+/// the last few views.
 #[derive(Default)]
 pub struct MapCache {
     maps: Mutex<HashMap<String, Arc<LightMaps>>>,
+    views: Mutex<std::collections::VecDeque<(String, Arc<LightMaps>)>>,
 }
 
 impl MapCache {
@@ -120,6 +128,27 @@ impl MapCache {
             cache.clear();
         }
         cache.insert(key, Arc::clone(&maps));
+        maps
+    }
+
+    /// As [`MapCache::get_or_render`], for the maps of one view (kept for the last
+    /// [`VIEW_ENTRIES`] keys).
+    fn get_or_render_view(
+        &self,
+        key: String,
+        reused: &mut usize,
+        render: impl FnOnce() -> LightMaps,
+    ) -> Arc<LightMaps> {
+        if let Some((_, m)) = self.views.lock().unwrap_or_else(|e| e.into_inner()).iter().find(|(k, _)| *k == key) {
+            *reused += 1;
+            return Arc::clone(m);
+        }
+        let maps = Arc::new(render());
+        let mut views = self.views.lock().unwrap_or_else(|e| e.into_inner());
+        if views.len() >= VIEW_ENTRIES {
+            views.pop_front();
+        }
+        views.push_back((key, Arc::clone(&maps)));
         maps
     }
 }
@@ -143,50 +172,53 @@ impl ShadowMaps {
         let diag = bounds.extent().length();
         let render = |v: View| Map { depth: depth::render(&v, casters), view: v };
         let mut reused = 0;
-        let lights =
-            lights
-                .iter()
-                .enumerate()
-                .map(|(i, light)| {
-                    if bounds.is_empty() {
-                        return None;
+        let lights = lights
+            .iter()
+            .enumerate()
+            .map(|(i, light)| {
+                if bounds.is_empty() {
+                    return None;
+                }
+                // Casters are kept from a small fraction of the scene's size in front of a
+                // light on (depth is stored linearly, so this costs no precision).
+                let near = |p: Vec3| {
+                    let d = (p.clamp(bounds.min, bounds.max) - p).length();
+                    (1e-4 * diag).max(1e-3 * d).max(f32::MIN_POSITIVE)
+                };
+                let cube = |p: Vec3| {
+                    let faces = view::cube(p, (settings.size / 2).max(1), near(p));
+                    LightMaps::Cube(Box::new(faces.map(render)))
+                };
+                let key = || format!("{i} {light:?} {} {margin} {casters_key}", settings.size);
+                match *light {
+                    Light::Ambient { .. } => None,
+                    Light::Directional { direction, .. } => {
+                        // Fitted to the view: the view's frustum is part of the key.
+                        let corners = frustum.map(|c| c.to_array().map(f32::to_bits));
+                        Some(cache.get_or_render_view(format!("{} {corners:?}", key()), &mut reused, || {
+                            LightMaps::One(render(view::directional(direction, bounds, frustum, settings.size, margin)))
+                        }))
                     }
-                    // Casters are kept from a small fraction of the scene's size in front of a
-                    // light on (depth is stored linearly, so this costs no precision).
-                    let near = |p: Vec3| {
-                        let d = (p.clamp(bounds.min, bounds.max) - p).length();
-                        (1e-4 * diag).max(1e-3 * d).max(f32::MIN_POSITIVE)
-                    };
-                    let cube = |p: Vec3| {
-                        let faces = view::cube(p, (settings.size / 2).max(1), near(p));
-                        LightMaps::Cube(Box::new(faces.map(render)))
-                    };
-                    let key = || format!("{i} {light:?} {} {margin} {casters_key}", settings.size);
-                    match *light {
-                        Light::Ambient { .. } => None,
-                        Light::Directional { direction, .. } => Some(Arc::new(LightMaps::One(render(
-                            view::directional(direction, bounds, frustum, settings.size, margin),
-                        )))),
-                        Light::Spot { position, direction, outer_angle, .. }
-                            if outer_angle <= view::MAX_SPOT_HALF_ANGLE =>
-                        {
-                            Some(cache.get_or_render(key(), &mut reused, || {
-                                LightMaps::One(render(view::perspective(
-                                    position,
-                                    direction,
-                                    outer_angle,
-                                    settings.size,
-                                    margin,
-                                    near(position),
-                                )))
-                            }))
-                        }
-                        Light::Spot { position, .. } | Light::Point { position, .. } => {
-                            Some(cache.get_or_render(key(), &mut reused, || cube(position)))
-                        }
+                    Light::Spot { position, direction, outer_angle, .. }
+                        if outer_angle <= view::MAX_SPOT_HALF_ANGLE =>
+                    {
+                        Some(cache.get_or_render(key(), &mut reused, || {
+                            LightMaps::One(render(view::perspective(
+                                position,
+                                direction,
+                                outer_angle,
+                                settings.size,
+                                margin,
+                                near(position),
+                            )))
+                        }))
                     }
-                })
-                .collect();
+                    Light::Spot { position, .. } | Light::Point { position, .. } => {
+                        Some(cache.get_or_render(key(), &mut reused, || cube(position)))
+                    }
+                }
+            })
+            .collect();
         Self { lights, settings: *settings, reused }
     }
 
