@@ -2,7 +2,8 @@
 //! worker thread with the GIL released, Ctrl-C and progress callbacks through
 //! `lambert::Progress`; what it returns is `lambert.Result` (`result.rs`).
 //!
-//! The calling thread waits for the render without the GIL and, every
+//! The render runs on the engine's worker pool (`lambert::spawn_on_pool`); the calling
+//! thread waits for it without the GIL and, every
 //! [`SIGNAL_CHECK`], takes it to run Python's signal handlers: a `KeyboardInterrupt` (or an
 //! exception raised by the progress callback) cancels the render, which stops at its next
 //! tile and returns `lambert::Error::Cancelled`; the Python exception is then raised.
@@ -17,7 +18,7 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 /// How often a waiting render runs Python's signal handlers (Ctrl-C).
@@ -159,44 +160,46 @@ pub fn render(
         }
     }
     let prepared = PyScene::prepared(scene)?;
-    let reporter = Reporter {
+    let reporter = Arc::new(Reporter {
         cancel: AtomicBool::new(false),
         callback: progress.filter(|p| !p.is_none()).map(|p| p.clone().unbind()),
         error: Mutex::new(None),
-    };
-    let interrupted = std::cell::RefCell::new(None::<PyErr>);
-    let outcome = std::thread::scope(|scope| {
-        let (tx, rx) = std::sync::mpsc::channel();
-        let (prepared, s, view, reporter) = (&*prepared, &s, &view, &reporter);
-        scope.spawn(move || {
-            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match view {
-                View::Scene => lambert::render_with_progress(prepared, s, reporter),
-                View::Given(camera) => lambert::render_view(prepared, s, camera, reporter),
-            }));
-            // (The receiver waits until this is sent.)
-            let _ = tx.send(result);
-        });
-        let rx = Mutex::new(rx);
-        loop {
-            let waited = py.allow_threads(|| rx.lock().unwrap_or_else(|p| p.into_inner()).recv_timeout(SIGNAL_CHECK));
-            match waited {
-                Ok(result) => break result,
-                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
-                    if let Err(e) = py.check_signals() {
-                        interrupted.borrow_mut().get_or_insert(e);
-                        reporter.cancel.store(true, Ordering::Relaxed);
-                    }
-                }
-                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
-                    break Err(Box::new("the render thread ended without a result"));
+    });
+    // The render runs on the engine's worker pool (no thread of its own: no hand-off), while
+    // this thread waits without the GIL and runs Python's signal handlers now and then.
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (threads, job_settings, job_reporter) = (s.threads, s.clone(), Arc::clone(&reporter));
+    lambert::spawn_on_pool(threads, move || {
+        let (prepared, s, reporter) = (&*prepared, &job_settings, &*job_reporter);
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match &view {
+            View::Scene => lambert::render_with_progress(prepared, s, reporter),
+            View::Given(camera) => lambert::render_view(prepared, s, camera, reporter),
+        }));
+        // (The receiver waits until this is sent.)
+        let _ = tx.send(result);
+    })
+    .py()?;
+    let rx = Mutex::new(rx);
+    let mut interrupted = None::<PyErr>;
+    let outcome = loop {
+        let waited = py.allow_threads(|| rx.lock().unwrap_or_else(|p| p.into_inner()).recv_timeout(SIGNAL_CHECK));
+        match waited {
+            Ok(result) => break result,
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    interrupted.get_or_insert(e);
+                    reporter.cancel.store(true, Ordering::Relaxed);
                 }
             }
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                break Err(Box::new("the render thread ended without a result"));
+            }
         }
-    });
-    if let Some(e) = interrupted.into_inner() {
+    };
+    if let Some(e) = interrupted {
         return Err(e);
     }
-    if let Some(e) = reporter.error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+    if let Some(e) = reporter.error.lock().unwrap_or_else(|p| p.into_inner()).take() {
         return Err(e);
     }
     let film = outcome.map_err(panicked)?.py()?;

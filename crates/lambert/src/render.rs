@@ -122,6 +122,19 @@ fn render_view_reusing(
     })
 }
 
+/// Runs `job` on the worker pool that renders with `threads` threads (0: one per core) and
+/// returns without waiting for it. A render started inside `job` with the same `threads`
+/// runs on that pool directly, with no hand-off between threads: for callers that keep
+/// their own thread free while a frame renders (the Python package runs Python's signal
+/// handlers meanwhile, for Ctrl-C). A panic in `job` aborts the process: catch it inside.
+///
+/// # Errors
+/// When the pool cannot be created (`threads`).
+pub fn spawn_on_pool(threads: usize, job: impl FnOnce() + Send + 'static) -> Result<()> {
+    thread_pool(threads)?.spawn(job);
+    Ok(())
+}
+
 /// The worker pool of `threads` threads (0: one per core), created on first use and kept for
 /// every later render with that count: creating threads costs more than rendering a
 /// thumbnail, and dataset generation renders thousands of them.
