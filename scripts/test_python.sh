@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The Python package's tests: a venv of its own (target/py-venv) with maturin, numpy, trimesh and
-# pytest from PyPI, the wheel built by maturin (profile `python`: optimized, no debug info)
+# The Python package's tests: a venv of its own (target/py-venv) with maturin, numpy, trimesh,
+# Ray (the distributed tests start a local Ray of two CPUs), imageio (turntables) and pytest
+# from PyPI, the wheel built by maturin (profile `python`: optimized, no debug info)
 # and installed into it, then pytest over crates/lambert-py/tests (which also runs every
 # docstring example as a doctest).
 #   bash scripts/test_python.sh [pytest args]
