@@ -103,10 +103,10 @@ fn steps() -> &'static Steps {
     })
 }
 
-/// [`quantize`] of a display value without the power function: the code of its bucket of
-/// float bits, plus one past the bucket's step. The same codes as [`quantize`] for every
-/// float (checked over every f32 in [0, 1] by a test): NaN and values ≤ 0 give 0, values
-/// ≥ 1 give 255.
+/// The 8-bit code of a display value: ⌊srgb_encode(v) · 255 + ½⌋, without the power
+/// function: the code of its bucket of float bits, plus one past the bucket's step. The same
+/// codes as that formula for every float (checked over every f32 in [0, 1] by a test): NaN
+/// and values ≤ 0 give 0, values ≥ 1 give 255.
 #[inline]
 pub fn encode8(v: f32) -> u8 {
     if v.is_nan() || v <= 0.0 {
