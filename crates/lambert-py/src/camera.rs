@@ -212,7 +212,7 @@ impl PyCamera {
     #[staticmethod]
     fn _from_bytes(data: &[u8]) -> PyResult<Self> {
         let camera: lambert::Camera = pickle::decode(pickle::Kind::Camera, data)?;
-        camera.projection.validate().py()?;
+        camera.validate().py()?;
         Ok(Self { camera })
     }
 

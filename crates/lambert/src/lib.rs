@@ -61,7 +61,7 @@ mod stats;
 pub mod texture;
 mod trace;
 
-pub use camera::{Camera, Intrinsics, PoseConvention, Projection};
+pub use camera::{Camera, Intrinsics, PoseConvention, Projection, ThinLens};
 pub use error::{Error, FileLoc, Result};
 pub use film::{Aov, AovImage, Crop, Film, FilmSettings, HeatScale, PixelSample, NO_ID};
 pub use geometry::{Aabb, Mesh, Ray, Shape};

@@ -69,7 +69,7 @@ fn render_view_reusing(
     recycled: Vec<crate::Vec3>,
 ) -> Result<Film> {
     settings.validate()?;
-    camera.projection.validate()?;
+    camera.validate()?;
     let latched = crate::progress::Latched::new(progress);
     let progress: &dyn Progress = &latched;
     let view = scene.view(camera);

@@ -12,13 +12,17 @@
 //! - [`projection`]: perspective (field of view or general frustum) and orthographic matrices.
 //! - [`viewport`]: NDC to window coordinates.
 //! - [`intrinsics`]: pinhole K-matrix cameras (OpenCV or OpenGL poses), both ways.
+//! - [`lens`]: the thin lens of depth of field (the ray tracer's; the rasterizer draws
+//!   through the pinhole).
 
 pub mod intrinsics;
+pub mod lens;
 pub mod projection;
 pub mod viewing;
 pub mod viewport;
 
 pub use intrinsics::{Intrinsics, PoseConvention};
+pub use lens::ThinLens;
 pub use projection::Projection;
 pub use viewport::Viewport;
 
@@ -34,6 +38,10 @@ pub struct Camera {
     pub world_from_camera: Transform,
     /// The projection.
     pub projection: Projection,
+    /// A thin lens for depth of field (the ray tracer's), `None` for a pinhole; needs a
+    /// perspective projection.
+    #[serde(default)]
+    pub lens: Option<ThinLens>,
 }
 
 impl Camera {
@@ -43,7 +51,7 @@ impl Camera {
     /// When eye == look-at, or `up` is parallel to the view direction (see [`viewing::look_at`]).
     pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, projection: Projection) -> Result<Self> {
         let camera_from_world = viewing::look_at(eye, target, up)?;
-        Ok(Self { name: String::new(), world_from_camera: camera_from_world.inverse(), projection })
+        Ok(Self { name: String::new(), world_from_camera: camera_from_world.inverse(), projection, lens: None })
     }
 
     /// A camera from a world-from-camera pose (OpenGL axes: looking down −z).
@@ -53,7 +61,22 @@ impl Camera {
     pub fn from_pose(world_from_camera: Mat4, projection: Projection) -> Result<Self> {
         let t = Transform::from_matrix(world_from_camera)
             .ok_or_else(|| Error::invalid("camera pose", "matrix is singular or not finite"))?;
-        Ok(Self { name: String::new(), world_from_camera: t, projection })
+        Ok(Self { name: String::new(), world_from_camera: t, projection, lens: None })
+    }
+
+    /// Checks the projection and the lens (a lens needs a perspective projection).
+    ///
+    /// # Errors
+    /// Names the camera's key.
+    pub fn validate(&self) -> Result<()> {
+        self.projection.validate()?;
+        if let Some(lens) = &self.lens {
+            lens.validate()?;
+            if !self.projection.is_perspective() {
+                return Err(Error::invalid("camera.aperture_radius", "a lens needs a perspective projection"));
+            }
+        }
+        Ok(())
     }
 
     /// Eye (camera) space from world space: the viewing matrix V.

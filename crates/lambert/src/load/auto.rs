@@ -62,7 +62,12 @@ pub fn frame_bounds(bounds: Aabb, aspect: f32) -> Camera {
     let mut camera = Camera::look_at(eye, center, Vec3::Y, projection).unwrap_or_else(|_| {
         // Unreachable in practice (the view direction is fixed and not parallel to +y); keep a
         // camera looking down −z from the same distance.
-        Camera { name: String::new(), world_from_camera: Transform::translate(center + Vec3::Z * distance), projection }
+        Camera {
+            name: String::new(),
+            world_from_camera: Transform::translate(center + Vec3::Z * distance),
+            projection,
+            lens: None,
+        }
     });
     camera.name = "auto".into();
     camera

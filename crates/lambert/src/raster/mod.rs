@@ -217,6 +217,13 @@ pub(crate) fn render(
         shadows,
     };
     let mut log = Vec::new();
+    if camera.lens.is_some() {
+        log.push(
+            "depth of field: the rasterizer draws through the pinhole; the camera's lens (aperture_radius, \
+             f_number) needs the ray tracer (--renderer raytrace)"
+                .to_string(),
+        );
+    }
     let sequence =
         order::sequence(prepared, &settings.visibility, camera, vp.aspect(), &draws, bsp, &mut stats, &mut log)?;
     laps.lap(&mut stats, Stat::DrawingOrderMs);

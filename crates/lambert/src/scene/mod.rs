@@ -274,7 +274,7 @@ impl Scene {
             }
         }
         for c in &self.cameras {
-            c.projection.validate()?;
+            c.validate()?;
         }
         if let Some(env) = &self.environment {
             let ids: &[TextureId] = match &env.map {

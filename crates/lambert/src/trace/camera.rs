@@ -31,6 +31,7 @@ pub struct CameraRays {
     perspective: bool,
     width: f32,
     height: f32,
+    lens: Option<crate::camera::ThinLens>,
 }
 
 impl CameraRays {
@@ -46,7 +47,36 @@ impl CameraRays {
             perspective: camera.projection.is_perspective(),
             width: width as f32,
             height: height as f32,
+            lens: camera.lens.filter(|_| camera.projection.is_perspective()),
         }
+    }
+
+    /// Whether rays leave a lens rather than one point ([`CameraRays::lens_ray`]).
+    pub fn has_lens(&self) -> bool {
+        self.lens.is_some()
+    }
+
+    /// The ray through window position (x, y) leaving the lens at `disk` (a point of the
+    /// unit disk, scaled by the aperture radius), towards where the pinhole ray meets the
+    /// focal plane ([`crate::camera::lens`]); its range spans the near to the far plane as
+    /// [`CameraRays::ray`]'s does. Without a lens, the pinhole ray.
+    #[inline]
+    pub fn lens_ray(&self, x: f32, y: f32, disk: crate::math::Vec2) -> (Ray, f32, f32) {
+        let Some(lens) = self.lens else { return self.ray(x, y) };
+        let [l, r, b, t] = self.bounds;
+        let xe = ((r - l) * (2.0 * x / self.width - 1.0) + r + l) * 0.5;
+        let ye = ((t - b) * (1.0 - 2.0 * y / self.height) + t + b) * 0.5;
+        // The pinhole ray's point on the focal plane z = −F, and the lens point on z = 0.
+        let focus = Vec3::new(xe, ye, -self.near) * (lens.focal_distance / self.near);
+        let at = Vec3::new(disk.x * lens.aperture_radius, disk.y * lens.aperture_radius, 0.0);
+        let d = focus - at;
+        let dw = self.world_from_camera.transform_vector3(d);
+        let len = dw.length();
+        // d.z < 0: the parameter of the plane z = −n along d is n/(−d.z), times ‖M d‖ for a
+        // unit direction.
+        let per_depth = len / -d.z;
+        let origin = self.world_from_camera.transform_point3(at);
+        (Ray::new(origin, dw / len), self.near * per_depth, self.far * per_depth)
     }
 
     /// The unit-direction ray through window position (x, y) and its parameter range

@@ -65,7 +65,8 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
 
     // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one sample
     // index at a time), unless the traversal-cost output asks for each ray's own cost.
-    let packets = !film_settings.aovs.contains(&Aov::TraversalCost);
+    // (A lens's rays leave different points: they are traced one by one.)
+    let packets = !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens();
     let offsets_of = |x: usize, y: usize| -> Cow<[[f32; 2]]> {
         if shared {
             Cow::Borrowed(&shared_offsets)
@@ -102,7 +103,12 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                     for (p, (&(x, y), o)) in pixels.iter().zip(&offsets).enumerate() {
                         if let Some(o) = o.get(s) {
                             let at = [x as f32 + o[0], y as f32 + o[1]];
-                            let (ray, tmin, tmax) = rays.ray(at[0], at[1]);
+                            let (ray, tmin, tmax) = if rays.has_lens() {
+                                let u = lens_sample(sampling.seed, x as u32, y as u32, s as u32);
+                                rays.lens_ray(at[0], at[1], u)
+                            } else {
+                                rays.ray(at[0], at[1])
+                            };
                             (tile_rays[n], spans.tmin[n], spans.tmax[n], idx[n]) = (ray, tmin, tmax, p);
                             positions[n] = at;
                             n += 1;
@@ -196,6 +202,19 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
     film.stats = stats;
     film
 }
+
+/// The lens point (on the unit disk) of sample `s` of pixel (x, y): a pure function of
+/// the seed, the pixel and the sample index (polar mapping of two uniform numbers: the
+/// notes' jittered lens point).
+fn lens_sample(seed: u64, x: u32, y: u32, s: u32) -> crate::math::Vec2 {
+    let mut rng = crate::sampling::Rng::new(&[seed, u64::from(x), u64::from(y), u64::from(s), LENS_STREAM]);
+    let (u, v) = (rng.next_f32(), rng.next_f32());
+    let (r, phi) = (u.sqrt(), std::f32::consts::TAU * v);
+    crate::math::Vec2::new(r * phi.cos(), r * phi.sin())
+}
+
+/// The key of the lens's random numbers (distinct from the sample positions').
+const LENS_STREAM: u64 = 0x4C45_4E53; // "LENS"
 
 /// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
 /// (`raster::edge::SUBPIXEL_BITS` = 8 fractional bits, truncated), so both pipelines

@@ -2,13 +2,14 @@
 //! viewing transformation, [`crate::camera::viewing`]) or by a world-from-camera `pose`
 //! matrix in OpenCV or OpenGL axes, and *projects* either with a `projection`
 //! (perspective, frustum, orthographic) or with pinhole `intrinsics` (a K matrix, see
-//! [`crate::camera::intrinsics`]).
+//! [`crate::camera::intrinsics`]), through a pinhole or a thin lens (`aperture_radius` or
+//! `f_number`, `focal_distance`: the ray tracer's depth of field, [`crate::camera::lens`]).
 
 use super::schema::At;
 use super::schema::{CameraDef, PoseConventionDef, ProjectionKind};
 use super::{finite3, Builder};
-use crate::camera::{Camera, Intrinsics, PoseConvention, Projection};
-use crate::math::{Mat3, Mat4, Vec4};
+use crate::camera::{Camera, Intrinsics, PoseConvention, Projection, ThinLens};
+use crate::math::{Mat3, Mat4, Vec3, Vec4};
 use crate::Result;
 
 /// Default vertical field of view, degrees.
@@ -147,11 +148,72 @@ impl Builder<'_> {
                     err(Some(key), e.to_string())
                 })?
             };
+            camera.lens = lens(c, &camera, &err)?;
             camera.name = c.name.clone().unwrap_or_else(|| format!("camera{i}"));
             self.scene.cameras.push(camera);
         }
         Ok(())
     }
+}
+
+/// Full-frame 35 mm film's height, in metres: the sensor `f_number` assumes when the camera
+/// gives no `focal_length` (the focal length is then the one that gives its field of view).
+const SENSOR_HEIGHT_M: f32 = 0.024;
+
+/// The camera's thin lens: `aperture_radius`, or `f_number` (with `focal_length`, else the
+/// focal length of the field of view on a 24 mm sensor in a scene in metres), focused at
+/// `focal_distance` (default: the distance along the view axis to `look_at`).
+fn lens(
+    c: &CameraDef,
+    camera: &Camera,
+    err: &dyn Fn(Option<&str>, String) -> crate::Error,
+) -> Result<Option<ThinLens>> {
+    let (radius, n) = (c.aperture_radius, c.f_number);
+    if radius.is_none() && n.is_none() {
+        for (key, present) in
+            [("focal_distance", c.focal_distance.is_some()), ("focal_length", c.focal_length.is_some())]
+        {
+            if present {
+                return Err(err(Some(key), format!("`{key}` needs `aperture_radius` or `f_number`")));
+            }
+        }
+        return Ok(None);
+    }
+    if radius.is_some() && n.is_some() {
+        return Err(err(Some("f_number"), "give `aperture_radius` or `f_number`, not both".into()));
+    }
+    let Projection::Perspective { vfov_deg, .. } = camera.projection else {
+        let key = if radius.is_some() { "aperture_radius" } else { "f_number" };
+        return Err(err(Some(key), "a lens needs projection \"perspective\"".into()));
+    };
+    let focal_distance = match (c.focal_distance, c.look_at) {
+        (Some(f), _) => f,
+        (None, Some(target)) => (camera.camera_from_world().point(Vec3::from(target))).z.abs(),
+        (None, None) => return Err(err(Some("focal_distance"), "a lens needs `focal_distance` (or `look_at`)".into())),
+    };
+    let lens = match (radius, n) {
+        (Some(r), _) => ThinLens { aperture_radius: r, focal_distance },
+        (None, Some(n)) => {
+            if !(n.is_finite() && n > 0.0) {
+                return Err(err(Some("f_number"), format!("{n} must be finite and > 0")));
+            }
+            let length = c.focal_length.unwrap_or(0.5 * SENSOR_HEIGHT_M / (0.5 * vfov_deg.to_radians()).tan());
+            ThinLens::from_f_number(length, n, focal_distance)
+        }
+        (None, None) => unreachable!("checked above"),
+    };
+    lens.validate().map_err(|e| {
+        let msg = e.to_string();
+        let key = if msg.contains("focal_distance") {
+            "focal_distance"
+        } else if radius.is_some() {
+            "aperture_radius"
+        } else {
+            "focal_length"
+        };
+        err(Some(key), msg)
+    })?;
+    Ok(Some(lens))
 }
 
 /// Checks that a pose is a rotation plus a translation (no scale, shear, mirror or

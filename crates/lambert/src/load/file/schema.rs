@@ -221,6 +221,10 @@ pub(super) struct CameraDef {
     pub intrinsics: Option<IntrinsicsDef>,
     pub near: Option<f32>,
     pub far: Option<f32>,
+    pub aperture_radius: Option<f32>,
+    pub f_number: Option<f32>,
+    pub focal_length: Option<f32>,
+    pub focal_distance: Option<f32>,
 }
 
 /// `texture_wrap = ...`.
