@@ -1,13 +1,31 @@
-//! Sampling: a seeded, counter-based random number generator and sample patterns.
+//! Sampling: where every random number of a render comes from, and how uniform numbers
+//! become the distributions the renderers integrate over.
 //!
-//! Every random choice is a pure function of (seed, pixel, sample index), so an image is
-//! bit-identical whatever the thread count or tile order.
+//! Every random choice is a pure function of (seed, pixel, sample index, dimension), so an
+//! image is bit-identical whatever the thread count or tile order, and tiles rendered apart
+//! (other processes, other machines) agree.
+//!
+//! - [`rng`]: a counter-based PCG32 generator keyed by such a tuple.
+//! - [`pattern`]: antialiasing sample positions within a pixel (rotated grid, stratified).
+//! - [`sobol`]: per-dimension sample generators behind the [`Sampler`] enum: Owen-scrambled,
+//!   per-pixel-shuffled Sobol points (low discrepancy), independent random numbers, and
+//!   jittered strata; [`SamplerKind`] names them.
+//! - [`warp`]: maps from [0, 1)² to the disk, sphere, hemisphere, cosine hemisphere,
+//!   spherical cap, triangle and the Phong and Blinn–Phong lobes, each with its density and
+//!   inverse, and the orthonormal [`warp::Frame`] that carries their local directions to world
+//!   space. `tests/warps.rs` checks each density by a chi-square test.
 
 pub mod pattern;
 pub mod rng;
+#[allow(dead_code, reason = "the generators of the sampling integrators (issue 12), which are not wired in yet")]
+pub mod sobol;
+#[allow(dead_code, reason = "the warps of the sampling integrators (issue 12), which are not wired in yet")]
+pub mod warp;
 
 pub use pattern::{sample_offsets, SamplePattern};
 pub use rng::Rng;
+#[allow(unused_imports, reason = "the sampling integrators (issue 12) are not wired in yet")]
+pub use sobol::Sampler;
 
 /// The most samples per pixel (`spp`).
 pub const MAX_SPP: u32 = 64;
@@ -26,5 +44,34 @@ pub struct SamplingSettings {
 impl Default for SamplingSettings {
     fn default() -> Self {
         Self { spp: 1, pattern: SamplePattern::RotatedGrid, seed: 0 }
+    }
+}
+
+crate::names::named_enum! {
+    /// Which generator draws the Monte Carlo sample values (a name for a future setting;
+    /// see [`Sampler`]).
+    #[derive(Default)]
+    #[allow(dead_code, reason = "no setting selects it yet (issue 12)")]
+    pub enum SamplerKind: "sampler" {
+        /// Owen-scrambled Sobol points with a per-pixel shuffle ([`Sampler::Sobol`]).
+        #[default]
+        Sobol = "sobol",
+        /// Independent uniform random numbers ([`Sampler::Random`]).
+        Random = "random",
+        /// Jittered strata, one per sample of the pixel ([`Sampler::Stratified`]).
+        Stratified = "stratified",
+    }
+}
+
+#[allow(dead_code, reason = "no setting selects it yet (issue 12)")]
+impl SamplerKind {
+    /// The generator of this kind for `spp` samples per pixel (the number of strata of
+    /// [`Sampler::Stratified`]; clamped to at least 1).
+    pub fn sampler(self, spp: u32) -> Sampler {
+        match self {
+            SamplerKind::Sobol => Sampler::Sobol,
+            SamplerKind::Random => Sampler::Random,
+            SamplerKind::Stratified => Sampler::Stratified { spp: spp.max(1) },
+        }
     }
 }
