@@ -262,34 +262,24 @@ fn binned(w: Warp, pdf_override: Option<Box<dyn Fn(Vec3) -> f32>>) -> Binned {
 /// `max_depth` levels.
 fn simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, eps: f64, max_depth: u32) -> f64 {
     const MIN_DEPTH: u32 = 2;
-    #[allow(clippy::too_many_arguments, reason = "the recursion carries the cached evaluations")]
-    fn step(
-        f: &dyn Fn(f64) -> f64,
-        a: f64,
-        b: f64,
-        fa: f64,
-        fm: f64,
-        fb: f64,
-        whole: f64,
-        eps: f64,
-        depth: u32,
-    ) -> f64 {
+    /// One level: `seg` is [a, b, f(a), f((a+b)/2), f(b), the Simpson estimate, tolerance].
+    fn step(f: &dyn Fn(f64) -> f64, seg: [f64; 7], depth: u32, max_depth: u32) -> f64 {
+        let [a, b, fa, fm, fb, whole, eps] = seg;
         let m = 0.5 * (a + b);
-        let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
-        let (flm, frm) = (f(lm), f(rm));
+        let (flm, frm) = (f(0.5 * (a + m)), f(0.5 * (m + b)));
         let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
         let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
         let delta = left + right - whole;
-        if depth >= MAX_DEPTH || (depth >= MIN_DEPTH && delta.abs() <= 15.0 * eps) {
+        if depth >= max_depth || (depth >= MIN_DEPTH && delta.abs() <= 15.0 * eps) {
             left + right + delta / 15.0
         } else {
-            step(f, a, m, fa, flm, fm, left, 0.5 * eps, depth + 1)
-                + step(f, m, b, fm, frm, fb, right, 0.5 * eps, depth + 1)
+            step(f, [a, m, fa, flm, fm, left, 0.5 * eps], depth + 1, max_depth)
+                + step(f, [m, b, fm, frm, fb, right, 0.5 * eps], depth + 1, max_depth)
         }
     }
     let m = 0.5 * (a + b);
     let (fa, fm, fb) = (f(a), f(m), f(b));
-    step(f, a, b, fa, fm, fb, (b - a) / 6.0 * (fa + 4.0 * fm + fb), eps, 0)
+    step(f, [a, b, fa, fm, fb, (b - a) / 6.0 * (fa + 4.0 * fm + fb), eps], 0, max_depth)
 }
 
 /// ∫∫ f(s, t) over [s0, s1] × [t0, t1] by nested adaptive Simpson. The inner integrals may
