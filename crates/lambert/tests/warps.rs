@@ -55,10 +55,13 @@ const PIXEL: [u32; 2] = [7, 11];
 // The warps under test
 // -------------------------------------------------------------------------------------------
 
+/// A density of directions.
+type DirectionPdf = Box<dyn Fn(Vec3) -> f32>;
+
 /// A warp to directions, binned over θ ∈ [0, theta_max] and φ ∈ [0, 2π).
 struct Directions {
     warp: Box<dyn Fn(Vec2) -> Vec3>,
-    pdf: Box<dyn Fn(Vec3) -> f32>,
+    pdf: DirectionPdf,
     inverse: Box<dyn Fn(Vec3) -> Vec2>,
     /// The largest polar angle of the warp's domain.
     theta_max: f64,
@@ -208,7 +211,7 @@ fn direction(theta: f64, phi: f64) -> Vec3 {
 /// Bins `w` as the chi-square test does; `pdf_override` replaces the warp's density (to check
 /// that a wrong density fails). Directions: (θ, φ) with density p(ω) sin θ over 32 × 64 bins;
 /// the disk: (r, φ) with density p r over 32 × 64 bins; the triangle: (b₀, b₁) over 40 × 40.
-fn binned(w: Warp, pdf_override: Option<Box<dyn Fn(Vec3) -> f32>>) -> Binned {
+fn binned(w: Warp, pdf_override: Option<DirectionPdf>) -> Binned {
     match w {
         Warp::Directions(d) => {
             let pdf = pdf_override.unwrap_or(d.pdf);
@@ -502,7 +505,7 @@ fn chi2_blinn_phong() {
 /// size of a normalization slip such as n+1 for n+2).
 #[test]
 fn chi2_rejects_a_wrong_pdf() {
-    let wrong: [(&str, Box<dyn Fn(Vec3) -> f32>); 2] = [
+    let wrong: [(&str, DirectionPdf); 2] = [
         ("cosine_hemisphere", Box::new(warp::hemisphere_pdf)),
         ("phong_broad", Box::new(|d| warp::phong_pdf(d, BROAD + 1.0))),
     ];
@@ -667,7 +670,7 @@ fn frame_carries_the_cosine_lobe_to_the_normal() {
     let mut mean_cos = 0.0f64;
     let count = 10_000;
     for i in 0..count {
-        let d = frame.to_world(warp::cosine_hemisphere(Sampler::Sobol.sample_2d(1, [0, 0], i, 0)));
+        let d = frame.world_from_local(warp::cosine_hemisphere(Sampler::Sobol.sample_2d(1, [0, 0], i, 0)));
         assert!(d.dot(n) >= -1e-6 && (d.length() - 1.0).abs() < 1e-5);
         mean_cos += f64::from(d.dot(n));
     }

@@ -11,7 +11,7 @@
 //!
 //! The Sobol point of index i in dimension j is x = ⊕ₖ iₖ vⱼ,ₖ (XOR of the direction numbers
 //! vⱼ,ₖ for the set bits iₖ of i). Dimension 0 is the van der Corput sequence; dimensions
-//! 1..8 use the direction numbers of S. Joe and F. Y. Kuo, "Constructing Sobol sequences
+//! 1 to 7 use the direction numbers of S. Joe and F. Y. Kuo, "Constructing Sobol sequences
 //! with better two-dimensional projections" (2008), file `new-joe-kuo-6.21201`, whose
 //! (s, a, mᵢ) are typed in below and expanded by their recurrence at compile time.
 //! Dimensions 0 and 1 together are a (0, 2)-sequence: every aligned block of 2ᵐ points has
@@ -44,14 +44,14 @@
 use super::rng::{mix64, Rng};
 use crate::math::Vec2;
 
-/// The number of Sobol dimensions with direction numbers here (0..8).
+/// The number of Sobol dimensions with direction numbers here (0 to 7).
 pub const SOBOL_DIMENSIONS: u32 = 8;
 
 /// How many Sobol dimensions form one padded group of [`Sampler::Sobol`] (see the module
 /// docs): dimension d reads Sobol dimension d mod 4 with an index shuffle per group ⌊d/4⌋.
 pub const PADDING_DIMENSIONS: u32 = 4;
 
-/// Joe–Kuo's (s, a, m₁..mₛ) for Sobol dimensions 1..8 (their d = 2..8): s is the degree of
+/// Joe–Kuo's (s, a, m₁..mₛ) for Sobol dimensions 1 to 7 (their d = 2 to 8): s is the degree of
 /// the primitive polynomial, a its inner coefficients (most significant first), mᵢ the
 /// initial odd direction integers.
 const JOE_KUO: [(usize, u32, [u32; 5]); 7] = [
@@ -99,7 +99,7 @@ const fn direction_numbers() -> [[u32; 32]; SOBOL_DIMENSIONS as usize] {
     v
 }
 
-/// The direction numbers of Sobol dimensions 0..8.
+/// The direction numbers of Sobol dimensions 0 to 7.
 static DIRECTIONS: [[u32; 32]; SOBOL_DIMENSIONS as usize] = direction_numbers();
 
 /// The unscrambled Sobol point of `index` in `dimension` (< [`SOBOL_DIMENSIONS`]), as a
@@ -247,7 +247,7 @@ pub fn stratified_sample(seed: u64, pixel: [u32; 2], index: u32, dimension: u32,
     let cell = permute(within, spp, key);
     let (rows, cols) = grid(spp);
     // Even dimension: the column (x); odd dimension: the row (y).
-    let (stratum, strata) = if dimension % 2 == 0 { (cell % cols, cols) } else { (cell / cols, rows) };
+    let (stratum, strata) = if dimension.is_multiple_of(2) { (cell % cols, cols) } else { (cell / cols, rows) };
     let jitter = Rng::new(&[TAG_JITTER, seed, p, u64::from(index), u64::from(dimension)]).next_f32();
     // (stratum + jitter)/strata can round up to 1.0 for large strata counts; keep it below.
     ((stratum as f32 + jitter) / strata as f32).min(1.0 - f32::EPSILON / 2.0)

@@ -122,13 +122,13 @@ impl Frame {
 
     /// A local direction (x along t̂, y along b̂, z along n̂) in world space.
     #[inline]
-    pub fn to_world(&self, local: Vec3) -> Vec3 {
+    pub fn world_from_local(self, local: Vec3) -> Vec3 {
         self.t * local.x + self.b * local.y + self.n * local.z
     }
 
-    /// A world direction in local coordinates (the transpose of [`Frame::to_world`]).
+    /// A world direction in local coordinates (the transpose of [`Frame::world_from_local`]).
     #[inline]
-    pub fn to_local(&self, world: Vec3) -> Vec3 {
+    pub fn local_from_world(self, world: Vec3) -> Vec3 {
         Vec3::new(world.dot(self.t), world.dot(self.b), world.dot(self.n))
     }
 }
@@ -416,8 +416,8 @@ mod tests {
             assert!(f.t.dot(f.b).abs() < 1e-6 && f.t.dot(f.n).abs() < 1e-6 && f.b.dot(f.n).abs() < 1e-6);
             assert!(f.t.cross(f.b).distance(f.n) < 1e-5, "right-handed");
             let v = Vec3::new(0.2, -0.7, 0.4);
-            assert!(f.to_local(f.to_world(v)).distance(v) < 1e-6);
-            assert!(f.to_world(Vec3::Z).distance(n) < 1e-6);
+            assert!(f.local_from_world(f.world_from_local(v)).distance(v) < 1e-6);
+            assert!(f.world_from_local(Vec3::Z).distance(n) < 1e-6);
         }
     }
 
