@@ -53,7 +53,7 @@ mod prepared;
 mod progress;
 mod raster;
 mod render;
-mod sampling;
+pub mod sampling;
 mod scene;
 mod settings;
 pub mod shading;

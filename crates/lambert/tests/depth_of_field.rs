@@ -92,7 +92,7 @@ fn a_point_off_the_focal_plane_blurs_to_the_predicted_circle_of_confusion() {
         let s = f64::from(RADIUS_PER_DEPTH * lens.focal_distance) * scale;
         let predicted = ((c * c + s * s) / 2.0 + 1.0 / 6.0).sqrt();
         assert!(
-            (rms / predicted - 1.0).abs() < 0.05,
+            (rms / predicted - 1.0).abs() < 0.03,
             "depth {depth}: RMS radius {rms:.3} px, predicted {predicted:.3}"
         );
         if depth != 5.0 {

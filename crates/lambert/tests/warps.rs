@@ -15,26 +15,10 @@
 //! p-values close to 1; the random sampler's p-values are uniform on (0, 1) when the warp is
 //! right.
 //!
-//! The sampling module is private to the crate (the renderers use it; nothing is re-exported
-//! yet), so this test compiles its source files into the test crate by path, with
-//! `lambert::math` standing in for `crate::math`; the modules' own unit tests therefore run
-//! here a second time.
 
-use lambert::math; // `crate::math` of the included modules
 use lambert::math::{Vec2, Vec3};
-
-// The modules at the crate root, as `super::rng` in `sobol.rs` expects.
-#[allow(dead_code, reason = "the test uses only part of the included modules")]
-#[path = "../src/sampling/rng.rs"]
-mod rng;
-#[allow(dead_code, reason = "the test uses only part of the included modules")]
-#[path = "../src/sampling/sobol.rs"]
-mod sobol;
-#[allow(dead_code, reason = "the test uses only part of the included modules")]
-#[path = "../src/sampling/warp.rs"]
-mod warp;
-
-use sobol::Sampler;
+use lambert::sampling::sobol::Sampler;
+use lambert::sampling::warp;
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 

@@ -17,14 +17,11 @@
 
 pub mod pattern;
 pub mod rng;
-#[allow(dead_code, reason = "the generators of the sampling integrators (issue 12), which are not wired in yet")]
 pub mod sobol;
-#[allow(dead_code, reason = "the warps of the sampling integrators (issue 12), which are not wired in yet")]
 pub mod warp;
 
 pub use pattern::{sample_offsets, SamplePattern};
 pub use rng::Rng;
-#[allow(unused_imports, reason = "the sampling integrators (issue 12) are not wired in yet")]
 pub use sobol::Sampler;
 
 /// The most samples per pixel (`spp`).
@@ -51,7 +48,6 @@ crate::names::named_enum! {
     /// Which generator draws the Monte Carlo sample values (a name for a future setting;
     /// see [`Sampler`]).
     #[derive(Default)]
-    #[allow(dead_code, reason = "no setting selects it yet (issue 12)")]
     pub enum SamplerKind: "sampler" {
         /// Owen-scrambled Sobol points with a per-pixel shuffle ([`Sampler::Sobol`]).
         #[default]
@@ -63,7 +59,6 @@ crate::names::named_enum! {
     }
 }
 
-#[allow(dead_code, reason = "no setting selects it yet (issue 12)")]
 impl SamplerKind {
     /// The generator of this kind for `spp` samples per pixel (the number of strata of
     /// [`Sampler::Stratified`]; clamped to at least 1).

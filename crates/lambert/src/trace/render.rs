@@ -203,18 +203,17 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
     film
 }
 
-/// The lens point (on the unit disk) of sample `s` of pixel (x, y): a pure function of
-/// the seed, the pixel and the sample index (polar mapping of two uniform numbers: the
-/// notes' jittered lens point).
+/// The lens point (on the unit disk) of sample `s` of pixel (x, y): the pixel's Owen-scrambled
+/// Sobol points in dimensions 0 and 1 (a pure function of the seed, the pixel and the sample
+/// index, and well stratified over a pixel's samples: the notes' jittered lens point),
+/// mapped to the disk by the concentric map.
 fn lens_sample(seed: u64, x: u32, y: u32, s: u32) -> crate::math::Vec2 {
-    let mut rng = crate::sampling::Rng::new(&[seed, u64::from(x), u64::from(y), u64::from(s), LENS_STREAM]);
-    let (u, v) = (rng.next_f32(), rng.next_f32());
-    let (r, phi) = (u.sqrt(), std::f32::consts::TAU * v);
-    crate::math::Vec2::new(r * phi.cos(), r * phi.sin())
+    use crate::sampling::{warp, Sampler};
+    warp::disk(Sampler::Sobol.sample_2d(seed, [x, y], s, LENS_DIMENSION))
 }
 
-/// The key of the lens's random numbers (distinct from the sample positions').
-const LENS_STREAM: u64 = 0x4C45_4E53; // "LENS"
+/// The first of the two sample dimensions of the lens.
+const LENS_DIMENSION: u32 = 0;
 
 /// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
 /// (`raster::edge::SUBPIXEL_BITS` = 8 fractional bits, truncated), so both pipelines
