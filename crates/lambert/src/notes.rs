@@ -40,6 +40,8 @@
 //! | Environmental Mapping | normal → reflection vector → index into the map; the one-point caveat | [`crate::texture::environment`], `raster/shade.rs`, [`crate::shading::textured`] |
 //! | Bump Mapping | the height function's partial derivatives perturb the normal (and tangent-space normal maps, in the mesh's or MikkTSpace's frame) | [`crate::shading::textured`], `scene/tangents.rs` |
 //! | Shadow Maps | a depth render from each light (orthographic for directional lights, fitted to what the view sees; perspective for spots; a cube for point lights), the point's depth compared with the map's, constant and slope-scaled bias, percentage-closer filtering; the shading code's [`crate::shading::Occluder`] | `raster/shadow/` |
+//! | Distributed Ray Tracing: depth of field | a thin lens ([`crate::camera::ThinLens`]: aperture radius and focal distance, or f-number), jittered lens points, rays through the focal-plane point | `camera/lens.rs`, `trace/camera.rs` |
+//! | Distributed Ray Tracing: sampling | warps to the disk, sphere, hemispheres, spherical cap, triangle, Phong and Blinn lobes with their pdfs (chi-square tested); Owen-scrambled Sobol, random and stratified samplers | `sampling/warp.rs`, `sampling/sobol.rs` |
 //! | Displacement Mapping | tessellation (uniform, or edge-length-driven red-green refinement) and vertices moved along their normals by the height map, before either renderer sees the mesh | `geometry/displace.rs`, `scene/displacement.rs` |
 //!
 //! The notes' remaining headings — distributed ray
