@@ -62,6 +62,14 @@ pub struct RenderArgs {
     /// Index of the scene camera to render through (setting `camera`).
     #[arg(long)]
     pub camera: Option<usize>,
+    /// Depth of field (the ray tracer's): the render camera's thin-lens aperture radius, in
+    /// scene units; 0 for a pinhole. See `aperture_radius` in docs/scene-format.md.
+    #[arg(long, value_name = "RADIUS")]
+    pub aperture: Option<f32>,
+    /// The eye depth in focus, in scene units (default: the camera's lens's, else the depth of
+    /// the scene's centre).
+    #[arg(long, value_name = "DEPTH")]
+    pub focal_distance: Option<f32>,
     /// A folder whose files the scene may name besides its own folder (repeatable; `/`
     /// allows every file). Without it, textures, models, material libraries and buffers must
     /// lie below the scene file's folder.
@@ -97,7 +105,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
     apply_args(&mut settings, &args).with_context(|| format!("render settings for {}", args.scene.display()))?;
     // No output, given or derived (AOV files, heat maps), may be a file the scene was read from.
     check_not_inputs(&film_paths(&output, &settings.film.aovs)?, &loaded.sources)?;
-    let scene = about_file(lambert::Prepared::new(loaded.scene), "loading", &args.scene)?;
+    let mut scene = loaded.scene;
+    apply_lens(&mut scene, settings.camera, &args)?;
+    let scene = about_file(lambert::Prepared::new(scene), "loading", &args.scene)?;
     let loaded_in = started.elapsed();
 
     let progress = Bar::new(args.quiet);
@@ -133,6 +143,34 @@ pub fn run(args: RenderArgs) -> Result<()> {
             rendered_in.as_secs_f64(),
         );
     }
+    Ok(())
+}
+
+/// `--aperture` and `--focal-distance` on the render camera's lens.
+fn apply_lens(scene: &mut lambert::Scene, camera: usize, args: &RenderArgs) -> Result<()> {
+    if args.aperture.is_none() && args.focal_distance.is_none() {
+        return Ok(());
+    }
+    let centre = scene.bounds().center();
+    let cam =
+        scene.cameras.get_mut(camera).ok_or_else(|| anyhow::anyhow!("--aperture: the scene has no camera {camera}"))?;
+    let current = cam.lens;
+    let radius = match args.aperture.or(current.map(|l| l.aperture_radius)) {
+        Some(r) => r,
+        None => anyhow::bail!("--focal-distance needs --aperture (the camera has no lens)"),
+    };
+    if radius == 0.0 {
+        cam.lens = None;
+        return Ok(());
+    }
+    let focal_distance = args
+        .focal_distance
+        .or(current.map(|l| l.focal_distance))
+        .unwrap_or_else(|| cam.camera_from_world().point(centre).z.abs());
+    let lens = lambert::ThinLens { aperture_radius: radius, focal_distance };
+    lens.validate().map_err(|e| anyhow::anyhow!("--aperture / --focal-distance: {e}"))?;
+    cam.lens = Some(lens);
+    cam.validate().map_err(|e| anyhow::anyhow!("--aperture: {e}"))?;
     Ok(())
 }
 

@@ -368,3 +368,28 @@ fn files_outside_the_scene_folder_need_allow_path() {
     let o = lambert(dir.path(), &[&render[..], &["--allow-path", "nowhere"]].concat());
     assert_error(&o, 2, &["nowhere"]);
 }
+
+#[test]
+fn aperture_flags_give_the_camera_a_lens() {
+    let dir = workdir();
+    let run = |extra: &[&str], out: &str| {
+        let mut args = vec!["render", "quad.obj", "--renderer", "raytrace", "--width", "48", "--height", "36", "-q"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["-o", out]);
+        lambert(dir.path(), &args)
+    };
+    for (extra, out) in [(&[][..], "pinhole.png"), (&["--aperture", "0.3", "--focal-distance", "9"][..], "blurred.png")]
+    {
+        let o = run(extra, out);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let read = |f: &str| std::fs::read(dir.path().join(f)).unwrap();
+    assert_ne!(read("pinhole.png"), read("blurred.png"), "the lens blurs the quad's edges");
+    // Focused on the scene's centre by default; a zero aperture is the pinhole.
+    assert!(run(&["--aperture", "0.3"], "centre.png").status.success());
+    assert!(run(&["--aperture", "0"], "zero.png").status.success());
+    assert_eq!(read("pinhole.png"), read("zero.png"));
+    assert_error(&run(&["--focal-distance", "3"], "x.png"), 2, &["--focal-distance needs --aperture"]);
+    assert_error(&run(&["--aperture=-1"], "x.png"), 2, &["aperture_radius"]);
+    assert!(!dir.path().join("x.png").exists());
+}
