@@ -46,6 +46,8 @@ pub struct PyScene {
     base: PathBuf,
     prepared: Option<Arc<Prepared>>,
     warnings: Vec<String>,
+    /// The files the scene was read from (no output may overwrite them).
+    sources: Vec<PathBuf>,
 }
 
 impl PyScene {
@@ -56,6 +58,7 @@ impl PyScene {
             base,
             prepared: None,
             warnings: loaded.warnings,
+            sources: loaded.sources,
         }
     }
 
@@ -448,6 +451,25 @@ impl PyScene {
         Ok(d)
     }
 
+    /// Checks, before rendering, that ``path`` (and the AOV files a PNG writes beside it for
+    /// ``aovs``) can be written and is none of the files the scene was read from, as
+    /// ``lambert render`` does; raises ``ValueError`` or ``OSError`` naming the path.
+    ///
+    /// >>> lambert.Scene().check_output("out.txt")
+    /// Traceback (most recent call last):
+    /// ...
+    /// ValueError: ...out.txt...
+    #[pyo3(signature = (path, aovs = None))]
+    fn check_output(&self, path: PathBuf, aovs: Option<Vec<String>>) -> PyResult<()> {
+        let aovs: Vec<lambert::Aov> = aovs
+            .unwrap_or_default()
+            .iter()
+            .map(|a| a.parse().map_err(|e: lambert::UnknownName| PyValueError::new_err(format!("invalid aovs: {e}"))))
+            .collect::<PyResult<_>>()?;
+        lambert::output::check_output_path(&path).py()?;
+        lambert::output::check_not_inputs(&lambert::output::film_paths(&path, &aovs).py()?, &self.sources).py()
+    }
+
     /// Pickling (Ray ships scenes to its workers this way, through its object store): the
     /// scene model itself, textures included, with the file's render settings, so a worker
     /// needs none of the files it came from. The prepared scene is not sent: each process
@@ -493,6 +515,7 @@ impl PyScene {
             base: PathBuf::from(p.base),
             prepared: None,
             warnings: p.warnings.into_owned(),
+            sources: Vec::new(),
         })
     }
 

@@ -128,6 +128,16 @@ def test_the_lambert_ray_command_writes_the_local_image(tmp_path):
     assert out.read_bytes() == local.read_bytes()
     assert ray_cli.main([str(SHOWCASE), "-o", str(tmp_path / "x.png"), "--set", "widht=3", "-q"]) == 1
     assert not (tmp_path / "x.png").exists()
+    # No output over an input: the showcase's own texture is refused, untouched, before rendering.
+    texture = SHOWCASE.parent / "assets/meshes/spot/spot_texture.png"
+    before = texture.read_bytes()
+    assert ray_cli.main([str(SHOWCASE), "-o", str(texture), "--width", "16", "--height", "12", "-q"]) == 1
+    assert texture.read_bytes() == before
+    with pytest.raises(ValueError, match="would overwrite the input file"):
+        lambert.load(SHOWCASE).check_output(texture)
+    with pytest.raises(ValueError, match="would overwrite the input file"):
+        lambert.load(SHOWCASE).check_output(tmp_path / "x.png", aovs=["depth"]) or \
+            lambert.load(SHOWCASE).check_output(texture, aovs=["depth"])
     # The console script is installed with the package.
     script = pathlib.Path(sys.executable).with_name("lambert-ray")
     assert script.exists(), script

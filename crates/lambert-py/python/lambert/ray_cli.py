@@ -69,6 +69,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                 settings[key] = getattr(args, key)
         scene = _lambert.load(args.scene, allow_paths=args.allow_path or None)
         output = pathlib.Path(args.output or pathlib.Path(args.scene).name.split(".")[0] + ".png")
+        # As `lambert render`: a writable output that is none of the scene's files, before rendering.
+        scene.check_output(output, scene.render_settings(**settings)["aovs"])
         start = time.perf_counter()
         result = distributed.render(scene, tiles=args.tiles, address=args.address,
                                     cpus_per_task=args.cpus_per_task, **settings)
