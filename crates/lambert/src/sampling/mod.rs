@@ -70,3 +70,19 @@ impl SamplerKind {
         }
     }
 }
+
+/// The sample dimensions of one camera sample, fixed across the renderers and integrators so
+/// that no two uses of a pixel's random numbers share a dimension: dimensions
+/// `dimension::PIXEL..dimension::INTEGRATOR` belong to the camera, and each integrator draws
+/// its own from [`dimension::INTEGRATOR`] up.
+pub mod dimension {
+    /// The sample position in the pixel (two dimensions), for patterns drawn from a
+    /// [`super::Sampler`] and for filter importance sampling.
+    pub const PIXEL: u32 = 0;
+    /// The point on the lens (two dimensions).
+    pub const LENS: u32 = 2;
+    /// The time in the shutter interval (one dimension).
+    pub const TIME: u32 = 4;
+    /// The first dimension an integrator may use.
+    pub const INTEGRATOR: u32 = 5;
+}

@@ -209,11 +209,8 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
 /// mapped to the disk by the concentric map.
 fn lens_sample(seed: u64, x: u32, y: u32, s: u32) -> crate::math::Vec2 {
     use crate::sampling::{warp, Sampler};
-    warp::disk(Sampler::Sobol.sample_2d(seed, [x, y], s, LENS_DIMENSION))
+    warp::disk(Sampler::Sobol.sample_2d(seed, [x, y], s, crate::sampling::dimension::LENS))
 }
-
-/// The first of the two sample dimensions of the lens.
-const LENS_DIMENSION: u32 = 0;
 
 /// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
 /// (`raster::edge::SUBPIXEL_BITS` = 8 fractional bits, truncated), so both pipelines
