@@ -184,6 +184,7 @@ fn describe_light(l: &Light) -> String {
             outer_angle.to_degrees(),
             v3(*color)
         ),
+        Light::Area { object } => format!("area: object {object}"),
     }
 }
 

@@ -43,6 +43,7 @@ mod film;
 mod frame;
 mod geometry;
 pub mod image;
+pub mod lighting;
 pub mod limits;
 mod load;
 pub mod math;

@@ -1,9 +1,17 @@
-//! Light sources (notes: "Illumination"): ambient, directional, point and spot.
+//! Light sources (notes: "Illumination"): ambient, directional, point and spot, and area
+//! lights (notes: "Distributed ray tracing", soft shadows).
 //!
-//! Every light has a linear RGB `color` and a scalar `intensity`; its contribution is
+//! Every delta light has a linear RGB `color` and a scalar `intensity`; its contribution is
 //! color × intensity (× attenuation for point and spot lights). Directions follow the
 //! naming rule of the crate: a directional light's `direction` is the way its light
 //! *travels*; shading uses `to_light` = −direction.
+//!
+//! Units: the empirical model's I_diffuse = surface_d · L · (n̂·l̂) takes L as what a white
+//! surface facing the light reflects, so a directional light of intensity E delivers
+//! irradiance π E (and a point light of intensity I has radiant intensity π I). The path
+//! tracer uses the same convention, so a diffuse surface lit by delta lights looks the same
+//! in every renderer. An area light is an object whose material emits: its
+//! [`crate::scene::Material::emission`] is the radiance leaving the front of its surface.
 
 use crate::math::Vec3;
 
@@ -82,6 +90,15 @@ pub enum Light {
         /// Cut-off distance; ∞ if unset.
         range: f32,
     },
+    /// An area light: object `object` of the scene, whose material's `emission` is the
+    /// radiance leaving the front side of its surface (the side its geometric normal faces;
+    /// both sides of a sphere's outside). Spheres, disks, quads, boxes and triangle meshes can
+    /// be lights; the ray tracers sample points on them for soft shadows, and the rasterizer
+    /// lights with a point light at the object's centre.
+    Area {
+        /// Index of the emitting object in [`crate::scene::Scene::objects`].
+        object: u32,
+    },
 }
 
 impl Light {
@@ -92,6 +109,7 @@ impl Light {
             Light::Directional { .. } => "directional",
             Light::Point { .. } => "point",
             Light::Spot { .. } => "spot",
+            Light::Area { .. } => "area",
         }
     }
 }

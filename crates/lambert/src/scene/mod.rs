@@ -193,6 +193,7 @@ impl Scene {
         let direction = |d: crate::math::Vec3| world_from_src.vector(d).normalize_or(d);
         dst.lights.extend(src.lights.into_iter().map(|l| match l {
             Light::Ambient { .. } => l,
+            Light::Area { object } => Light::Area { object: object + first as u32 },
             Light::Directional { direction: d, color, intensity } => {
                 Light::Directional { direction: direction(d), color, intensity }
             }
@@ -273,6 +274,19 @@ impl Scene {
                 }
             }
         }
+        for (i, l) in self.lights.iter().enumerate() {
+            if let Light::Area { object } = *l {
+                let Some(o) = self.objects.get(object as usize) else {
+                    return Err(Error::invalid(format!("light {i}.object"), format!("object {object} does not exist")));
+                };
+                if let Geometry::Shape(Shape::Plane { .. }) = o.geometry {
+                    return Err(Error::invalid(
+                        format!("light {i}.object"),
+                        format!("object '{}' is an infinite plane, which cannot be an area light", o.name),
+                    ));
+                }
+            }
+        }
         for c in &self.cameras {
             c.validate()?;
         }
@@ -331,7 +345,7 @@ impl Scene {
         for l in &mut s.lights {
             match l {
                 Light::Point { position, .. } | Light::Spot { position, .. } => *position -= origin,
-                Light::Ambient { .. } | Light::Directional { .. } => {}
+                Light::Ambient { .. } | Light::Directional { .. } | Light::Area { .. } => {}
             }
         }
         for c in &mut s.cameras {

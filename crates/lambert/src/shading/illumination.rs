@@ -87,7 +87,7 @@ impl Occluder for NoOcclusion {
 #[inline(always)]
 pub fn incident(light: &Light, p: Vec3) -> Option<(Vec3, f32, Vec3)> {
     match light {
-        Light::Ambient { .. } => None,
+        Light::Ambient { .. } | Light::Area { .. } => None,
         &Light::Directional { direction, color, intensity } => Some((-direction, f32::INFINITY, color * intensity)),
         &Light::Point { position, color, intensity, attenuation, range } => {
             let d = position - p;

@@ -191,7 +191,7 @@ impl ShadowMaps {
                 };
                 let key = || format!("{i} {light:?} {} {margin} {casters_key}", settings.size);
                 match *light {
-                    Light::Ambient { .. } => None,
+                    Light::Ambient { .. } | Light::Area { .. } => None,
                     Light::Directional { direction, .. } => {
                         // Fitted to the view: the view's frustum is part of the key.
                         let corners = frustum.map(|c| c.to_array().map(f32::to_bits));
