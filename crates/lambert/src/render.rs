@@ -108,8 +108,14 @@ fn render_view_reusing(
                     settings: settings.trace,
                     texturing,
                     alpha: crate::trace::alpha::any(ts.scene()),
+                    area_lights: Some(crate::lighting::Lights::new(ts.scene())).filter(|l| !l.is_empty()),
                 };
                 crate::trace::render::render(&ts, &frame, &whitted)
+            }
+            Renderer::Path => {
+                let ts = scene.trace(&settings.trace, &mut stats);
+                let path = crate::trace::integrator::path::Path::new(&ts, settings.shading, settings.trace, texturing);
+                crate::trace::render::render(&ts, &frame, &path)
             }
         };
         // A cancelled render skipped tiles: its film is incomplete, and no result.

@@ -61,6 +61,8 @@ pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Loaded> {
                     ),
                 ));
             }
+            // Emissive surfaces (OBJ `Ke`, glTF emission) light the scene as area lights.
+            scene.add_emissive_lights();
             auto::complete(&mut scene);
             let settings = crate::settings::RenderSettings::default();
             Ok(Loaded { scene, settings, sources: files.sources, warnings: files.warnings })

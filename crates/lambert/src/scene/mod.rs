@@ -220,6 +220,25 @@ impl Scene {
         first..dst.objects.len()
     }
 
+    /// Makes every object whose material emits (a non-zero `emission`, such as OBJ `Ke` or
+    /// glTF `emissiveFactor`) an area light, unless it is one already or an infinite plane;
+    /// returns how many it added. Model files get this when loaded on their own; scene files
+    /// name their area lights.
+    pub fn add_emissive_lights(&mut self) -> usize {
+        let lit: std::collections::HashSet<u32> =
+            self.lights.iter().filter_map(|l| if let Light::Area { object } = l { Some(*object) } else { None }).collect();
+        let mut added = 0;
+        for (i, o) in self.objects.iter().enumerate() {
+            let emits = self.materials.get(o.material as usize).is_some_and(|m| m.emission.max_element() > 0.0);
+            let plane = matches!(o.geometry, Geometry::Shape(Shape::Plane { .. }));
+            if emits && !plane && !lit.contains(&(i as u32)) {
+                self.lights.push(Light::Area { object: i as u32 });
+                added += 1;
+            }
+        }
+        added
+    }
+
     /// Checks every cross-reference and every mesh, shape, material and camera.
     ///
     /// # Errors

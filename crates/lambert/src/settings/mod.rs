@@ -39,8 +39,11 @@ named_enum! {
         /// The z-buffer rasterizer (with the painter's algorithm and BSP trees as options).
         #[default]
         Raster = "raster",
-        /// The Whitted ray tracer.
+        /// The Whitted ray tracer, with the distributions of distributed ray tracing (area
+        /// lights, glossy reflection, depth of field).
         Raytrace = "raytrace",
+        /// The path tracer (global illumination).
+        Path = "path",
     }
 }
 

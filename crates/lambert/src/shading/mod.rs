@@ -10,6 +10,7 @@
 //!   material, so it is defined with the material model).
 
 pub mod batch;
+pub mod bsdf;
 pub mod illumination;
 pub mod optics;
 pub mod scene_textures;

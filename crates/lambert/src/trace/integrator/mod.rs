@@ -4,7 +4,10 @@
 //!
 //! - [`whitted`]: Whitted-style recursive ray tracing (shadow rays, mirror reflection,
 //!   refraction with Fresnel weights).
+//! - [`path`]: path tracing with next-event estimation, multiple importance sampling and
+//!   Russian roulette.
 
+pub mod path;
 pub mod whitted;
 
 use super::hit::Hit;

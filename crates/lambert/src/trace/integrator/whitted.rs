@@ -159,9 +159,51 @@ fn directional(f: impl Fn(Vec3) -> Option<Vec3>, d: Vec3, dd: Vec3) -> Vec3 {
     }
 }
 
-/// What is left of one primary ray's budget.
+/// What is left of one primary ray's budget, and which camera sample it belongs to (for
+/// the random numbers of area lights and glossy lobes).
 struct RayTree {
     rays_left: u32,
+    seed: u64,
+    pixel: [u32; 2],
+    sample: u32,
+}
+
+impl RayTree {
+    /// The sampler's value in dimension `k` of a ray at `depth`.
+    #[inline]
+    fn u(&self, depth: u32, k: u32) -> f32 {
+        let d = crate::sampling::dimension::INTEGRATOR + depth * DIMENSIONS_PER_BOUNCE + k;
+        crate::sampling::Sampler::Sobol.sample(self.seed, self.pixel, self.sample, d)
+    }
+
+    #[inline]
+    fn u2(&self, depth: u32, k: u32) -> crate::math::Vec2 {
+        crate::math::Vec2::new(self.u(depth, k), self.u(depth, k + 1))
+    }
+}
+
+/// Sample dimensions a bounce of the distributed tracer draws: the glossy reflection (2) and
+/// translucent refraction (2) lobes, then three per area light (which emitter, where on it).
+const DIMENSIONS_PER_BOUNCE: u32 = 64;
+
+/// The Phong exponent of the lobe a glossiness g ∈ (0, 1] spreads reflected and refracted
+/// rays into: 2/g² − 2 (the Blinn exponent of a Beckmann surface of roughness g), so g → 0 is
+/// the mirror and g = 1 the cosine-like lobe of exponent 0.
+pub fn glossy_exponent(glossiness: f32) -> f32 {
+    let g = glossiness.clamp(1e-4, 1.0);
+    2.0 / (g * g) - 2.0
+}
+
+/// A direction in the Phong lobe of exponent `exponent` about the unit `ideal`, kept on the
+/// side of the surface (geometric normal `ng`) that `ideal` is on; `ideal` itself when the
+/// sample falls on the other side.
+fn glossy_direction(ideal: Vec3, exponent: f32, u: crate::math::Vec2, ng: Vec3) -> Vec3 {
+    let d = crate::sampling::warp::Frame::from_normal(ideal).world_from_local(crate::sampling::warp::phong(u, exponent));
+    if d.dot(ng).signum() == ideal.dot(ng).signum() {
+        d
+    } else {
+        ideal
+    }
 }
 
 /// The Whitted integrator over a built [`TraceScene`].
@@ -177,6 +219,8 @@ pub struct Whitted<'a> {
     /// Whether any material uses its coverage ([`crate::trace::alpha::any`]): rays then
     /// pass masked-out surfaces and blend through blended ones.
     pub alpha: bool,
+    /// The scene's area lights, sampled for soft shadows (`None` when it has none).
+    pub area_lights: Option<crate::lighting::Lights>,
 }
 
 /// Shadow rays as the shading module's [`Occluder`].
@@ -230,12 +274,68 @@ impl Integrator for Whitted<'_> {
     }
 
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3 {
-        let mut tree = RayTree { rays_left: MAX_TREE_RAYS };
+        let mut tree = RayTree { rays_left: MAX_TREE_RAYS, seed: ctx.seed, pixel: ctx.pixel, sample: ctx.sample };
         self.shade(hit, ray, Branch::primary(ctx.differential), &mut tree, ctx.stats)
     }
 }
 
 impl Whitted<'_> {
+    /// The light of the area lights at `hit` (notes: "Distributed ray tracing", soft
+    /// shadows): per light one point, jittered over the pixel's samples, with a shadow ray;
+    /// the empirical model's terms towards it with the intensity L_e / (π p_ω) of that
+    /// point (L_e the emitted radiance, p_ω its density per solid angle), so the diffuse term
+    /// is k_d E / π for the light's irradiance E, as the path tracer's.
+    #[allow(clippy::too_many_arguments)]
+    fn area_light(
+        &self,
+        lights: &crate::lighting::Lights,
+        hit: &Hit,
+        ray: &Ray,
+        sp: &SurfacePoint,
+        sm: &SurfaceMaterial,
+        depth: u32,
+        tree: &RayTree,
+        stats: &mut TraceStats,
+    ) -> Vec3 {
+        let mut color = Vec3::ZERO;
+        for k in 0..lights.areas.len() {
+            let base = 4 + 3 * (k as u32 % 20);
+            let Some(s) = lights.sample_area(k, sp.position, tree.u(depth, base), tree.u2(depth, base + 1)) else {
+                continue;
+            };
+            let ndl = sp.normal.dot(s.to_light);
+            if ndl <= 0.0 || s.radiance == Vec3::ZERO || !(s.pdf > 0.0) {
+                continue;
+            }
+            let cell = Cell::new(*stats);
+            let shadow = ShadowRays {
+                scene: self.scene,
+                alpha: self.alpha.then_some(&self.texturing),
+                hit,
+                to_viewer: -ray.dir,
+                stats: &cell,
+            };
+            let vis = shadow.visibility(usize::MAX, sp.position, s.to_light, s.distance * (1.0 - 1e-4));
+            *stats = cell.get();
+            if vis <= 0.0 {
+                continue;
+            }
+            let mut c = sm.diffuse * ndl;
+            if sm.specular != Vec3::ZERO {
+                c += sm.specular
+                    * crate::shading::illumination::specular_factor(
+                        self.shading.specular,
+                        sp.normal,
+                        s.to_light,
+                        sp.to_eye,
+                        sm.shininess,
+                    );
+            }
+            color += c * s.radiance * (vis / (std::f32::consts::PI * s.pdf));
+        }
+        color
+    }
+
     /// The radiance arriving along the secondary ray `ray` of `branch`.
     fn trace(&self, ray: &Ray, branch: Branch, tree: &mut RayTree, stats: &mut TraceStats) -> Vec3 {
         tree.rays_left -= 1;
@@ -319,6 +419,9 @@ impl Whitted<'_> {
             },
         );
         *stats = cell.get();
+        if let Some(lights) = &self.area_lights {
+            color += self.area_light(lights, hit, ray, &sp, &sm, depth, tree, stats);
+        }
         let (kr, kt) = (material.reflectivity, material.transparency);
         if depth >= self.settings.max_depth || (kr <= 0.0 && kt <= 0.0) {
             return color;
@@ -344,6 +447,12 @@ impl Whitted<'_> {
             match refract(ray.dir, nf, n1, n2) {
                 Some(t_dir) => {
                     let t_dir = t_dir.normalize_or(ray.dir);
+                    // Translucency: refracted rays spread in a lobe about the ideal direction.
+                    let t_dir = if material.glossiness > 0.0 {
+                        glossy_direction(t_dir, glossy_exponent(material.glossiness), tree.u2(depth, 2), ng)
+                    } else {
+                        t_dir
+                    };
                     let f = if self.settings.fresnel { fresnel_dielectric(-ray.dir.dot(nf), n1, n2) } else { 0.0 };
                     reflect_weight += kt * f;
                     let trans_weight = kt * (1.0 - f);
@@ -368,6 +477,12 @@ impl Whitted<'_> {
         }
         if reflect_weight > 0.0 && Self::spawn(weight * reflect_weight, tree) {
             let r_dir = reflect(ray.dir, nf).normalize_or(-ray.dir);
+            // Glossy reflection: reflected rays spread in a lobe about the mirror direction.
+            let r_dir = if material.glossiness > 0.0 {
+                glossy_direction(r_dir, glossy_exponent(material.glossiness), tree.u2(depth, 0), ng)
+            } else {
+                r_dir
+            };
             let r = Ray::new(hit.offset_origin(r_dir), r_dir);
             // r = d − 2(d·n)n ⇒ ∂r = ∂d − 2[(∂d·n + d·∂n) n + (d·n) ∂n] (pbrt's rule; ∂n from
             // the surface's curvature, turned to the side the normal faces).
