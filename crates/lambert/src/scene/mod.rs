@@ -225,8 +225,11 @@ impl Scene {
     /// returns how many it added. Model files get this when loaded on their own; scene files
     /// name their area lights.
     pub fn add_emissive_lights(&mut self) -> usize {
-        let lit: std::collections::HashSet<u32> =
-            self.lights.iter().filter_map(|l| if let Light::Area { object } = l { Some(*object) } else { None }).collect();
+        let lit: std::collections::HashSet<u32> = self
+            .lights
+            .iter()
+            .filter_map(|l| if let Light::Area { object } = l { Some(*object) } else { None })
+            .collect();
         let mut added = 0;
         for (i, o) in self.objects.iter().enumerate() {
             let emits = self.materials.get(o.material as usize).is_some_and(|m| m.emission.max_element() > 0.0);

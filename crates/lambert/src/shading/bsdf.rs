@@ -77,7 +77,8 @@ impl Bsdf {
     ) -> Self {
         let local = (m.diffuse + m.specular).max_element().max(0.0);
         let scale = 1.0 / (local + kr.max(0.0) + kt.max(0.0)).max(1.0);
-        let (kd, ks, kr, kt) = (m.diffuse.max(Vec3::ZERO) * scale, m.specular.max(Vec3::ZERO) * scale, kr * scale, kt * scale);
+        let (kd, ks, kr, kt) =
+            (m.diffuse.max(Vec3::ZERO) * scale, m.specular.max(Vec3::ZERO) * scale, kr * scale, kt * scale);
         let lum = crate::lighting::luminance;
         let mut p = [lum(kd).max(0.0), lum(ks).max(0.0), kr.max(0.0), kt.max(0.0) * lum(filter).max(0.05)];
         let sum: f32 = p.iter().sum();
@@ -190,7 +191,9 @@ impl Bsdf {
                         let h = self.frame.world_from_local(warp::blinn_phong_half(u, self.exponent));
                         reflect(-wo, h)
                     }
-                    SpecularModel::Phong => Frame::from_normal(reflect(-wo, n)).world_from_local(warp::phong(u, self.exponent)),
+                    SpecularModel::Phong => {
+                        Frame::from_normal(reflect(-wo, n)).world_from_local(warp::phong(u, self.exponent))
+                    }
                 }
             };
             let pdf = self.pdf(wo, wi);
@@ -267,7 +270,14 @@ mod tests {
 
     #[test]
     fn white_diffuse_reflects_everything_and_the_estimators_agree() {
-        let b = Bsdf::new(&material(1.0, 0.0, 1.0), SpecularModel::Blinn, (0.0, 0.0, Vec3::ONE), Vec3::Z, Vec3::Z, (1.0, 1.5));
+        let b = Bsdf::new(
+            &material(1.0, 0.0, 1.0),
+            SpecularModel::Blinn,
+            (0.0, 0.0, Vec3::ONE),
+            Vec3::Z,
+            Vec3::Z,
+            (1.0, 1.5),
+        );
         let wo = Vec3::new(0.3, 0.1, 1.0).normalize();
         let (s, u) = albedo(&b, wo);
         assert!((s - 1.0).abs() < 1e-3 && (u - 1.0).abs() < 0.01, "{s} {u}");
@@ -290,14 +300,28 @@ mod tests {
     #[test]
     fn energy_is_scaled_down_when_the_terms_add_up_past_one() {
         // k_d 0.8 + k_s 0.5 + k_r 0.4 sums to 1.7: everything is scaled by 1/1.7.
-        let b = Bsdf::new(&material(0.8, 0.5, 20.0), SpecularModel::Blinn, (0.4, 0.0, Vec3::ONE), Vec3::Z, Vec3::Z, (1.0, 1.5));
+        let b = Bsdf::new(
+            &material(0.8, 0.5, 20.0),
+            SpecularModel::Blinn,
+            (0.4, 0.0, Vec3::ONE),
+            Vec3::Z,
+            Vec3::Z,
+            (1.0, 1.5),
+        );
         let (s, _) = albedo(&b, Vec3::Z);
         assert!(s <= 1.0 + 1e-3, "{s}");
     }
 
     #[test]
     fn glass_splits_by_fresnel_and_mirrors_reflect() {
-        let glass = Bsdf::new(&material(0.0, 0.0, 1.0), SpecularModel::Blinn, (0.0, 1.0, Vec3::ONE), Vec3::Z, Vec3::Z, (1.0, 1.5));
+        let glass = Bsdf::new(
+            &material(0.0, 0.0, 1.0),
+            SpecularModel::Blinn,
+            (0.0, 1.0, Vec3::ONE),
+            Vec3::Z,
+            Vec3::Z,
+            (1.0, 1.5),
+        );
         let wo = Vec3::Z;
         let (mut refl, mut trans) = (0, 0);
         for i in 0..10_000 {
@@ -312,7 +336,14 @@ mod tests {
         }
         let f = refl as f32 / 10_000.0;
         assert!((f - 0.04).abs() < 0.002, "F(0) of 1.5 is 0.04, got {f} ({trans} transmitted)");
-        let mirror = Bsdf::new(&material(0.0, 0.0, 1.0), SpecularModel::Blinn, (1.0, 0.0, Vec3::ONE), Vec3::Z, Vec3::Z, (1.0, 1.5));
+        let mirror = Bsdf::new(
+            &material(0.0, 0.0, 1.0),
+            SpecularModel::Blinn,
+            (1.0, 0.0, Vec3::ONE),
+            Vec3::Z,
+            Vec3::Z,
+            (1.0, 1.5),
+        );
         let wo = Vec3::new(1.0, 0.0, 1.0).normalize();
         let s = mirror.sample(wo, 0.5, Vec2::splat(0.5)).unwrap();
         assert!((s.wi - Vec3::new(-1.0, 0.0, 1.0).normalize()).length() < 1e-5 && s.weight == Vec3::ONE);

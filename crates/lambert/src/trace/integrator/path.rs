@@ -68,21 +68,18 @@ pub struct Path<'a> {
 
 impl<'a> Path<'a> {
     /// The path tracer for `scene` (builds the light structures).
-    pub fn new(scene: &'a TraceScene, shading: ShadingSettings, settings: TraceSettings, texturing: Texturing<'a>) -> Self {
+    pub fn new(
+        scene: &'a TraceScene,
+        shading: ShadingSettings,
+        settings: TraceSettings,
+        texturing: Texturing<'a>,
+    ) -> Self {
         let s = scene.scene();
         let environment = s.environment.as_ref().map(|env| {
             let t = &texturing;
             EnvironmentLight::new(|d| t.environment(env, d, Vec3::ZERO, Vec3::ZERO))
         });
-        Self {
-            scene,
-            shading,
-            settings,
-            texturing,
-            lights: Lights::new(s),
-            environment,
-            alpha: alpha::any(s),
-        }
+        Self { scene, shading, settings, texturing, lights: Lights::new(s), environment, alpha: alpha::any(s) }
     }
 }
 

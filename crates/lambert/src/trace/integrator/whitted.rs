@@ -198,7 +198,8 @@ pub fn glossy_exponent(glossiness: f32) -> f32 {
 /// side of the surface (geometric normal `ng`) that `ideal` is on; `ideal` itself when the
 /// sample falls on the other side.
 fn glossy_direction(ideal: Vec3, exponent: f32, u: crate::math::Vec2, ng: Vec3) -> Vec3 {
-    let d = crate::sampling::warp::Frame::from_normal(ideal).world_from_local(crate::sampling::warp::phong(u, exponent));
+    let d =
+        crate::sampling::warp::Frame::from_normal(ideal).world_from_local(crate::sampling::warp::phong(u, exponent));
     if d.dot(ng).signum() == ideal.dot(ng).signum() {
         d
     } else {
