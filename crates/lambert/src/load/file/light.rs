@@ -1,6 +1,8 @@
 //! `[[light]]` tables: ambient, directional, point and spot lights (notes:
-//! "Illumination"). Each `type` takes only its own fields; `direction` is the way the light
-//! travels (a sun overhead has direction [0, −1, 0]).
+//! "Illumination") and area lights. Each `type` takes only its own fields; `direction` is the
+//! way the light travels (a sun overhead has direction [0, −1, 0]). An area light names an
+//! object (`object = "lamp"`: the object of that name, or every object under it when it is
+//! a node or a model file); the object's material's `emission` is the radiance it emits.
 
 use super::schema::At;
 use super::schema::{LightDef, LightKind};
@@ -28,11 +30,13 @@ impl Builder<'_> {
                 LightKind::Directional => "directional",
                 LightKind::Point => "point",
                 LightKind::Spot => "spot",
+                LightKind::Area => "area",
             };
 
             // Fields each type takes.
             let allowed: &[&str] = match l.kind {
                 LightKind::Ambient => &["color", "intensity"],
+                LightKind::Area => &["object"],
                 LightKind::Directional => &["color", "intensity", "direction"],
                 LightKind::Point => &["color", "intensity", "position", "attenuation", "range"],
                 LightKind::Spot => &[
@@ -55,6 +59,7 @@ impl Builder<'_> {
                 ("range", l.range.is_some()),
                 ("inner_angle_deg", l.inner_angle_deg.is_some()),
                 ("outer_angle_deg", l.outer_angle_deg.is_some()),
+                ("object", l.object.is_some()),
             ];
             if let Some((k, _)) = present.iter().find(|(k, p)| *p && !allowed.contains(k)) {
                 let msg = format!("a {kind} light has no field `{k}` (it takes {})", allowed.join(", "));
@@ -103,6 +108,8 @@ impl Builder<'_> {
             };
 
             let light = match l.kind {
+                // After the objects exist: see `area_lights`.
+                LightKind::Area => continue,
                 LightKind::Ambient => Light::Ambient { color, intensity },
                 LightKind::Directional => Light::Directional { direction: direction()?, color, intensity },
                 LightKind::Point => Light::Point {
@@ -137,6 +144,47 @@ impl Builder<'_> {
                 }
             };
             self.scene.lights.push(light);
+        }
+        Ok(())
+    }
+
+    /// Adds the `[[light]]`s of type `area`, once the objects they name exist.
+    pub(super) fn area_lights(&mut self, defs: &[At<LightDef>]) -> Result<()> {
+        for (i, def) in defs.iter().enumerate() {
+            let l = def.get_ref();
+            if l.kind != LightKind::Area {
+                continue;
+            }
+            let span = def.span();
+            let label = format!("light[{i}]");
+            let Some(name) = &l.object else {
+                return Err(self.ctx.error(&span, None, &label, "an area light needs `object`, the name of an emitting object"));
+            };
+            let under = format!("{name}/");
+            let found: Vec<usize> = (0..self.scene.objects.len())
+                .filter(|&k| {
+                    let n = &self.scene.objects[k].name;
+                    n == name || n.starts_with(&under)
+                })
+                .collect();
+            if found.is_empty() {
+                let names: Vec<&str> = self.scene.objects.iter().take(12).map(|o| o.name.as_str()).collect();
+                let msg = format!("no object is named \"{name}\" (objects: {})", names.join(", "));
+                return Err(self.ctx.error(&span, Some("object"), &label, msg));
+            }
+            for k in found {
+                let o = &self.scene.objects[k];
+                if let crate::scene::Geometry::Shape(crate::geometry::Shape::Plane { .. }) = o.geometry {
+                    let msg = format!("object \"{}\" is an infinite plane, which cannot be an area light", o.name);
+                    return Err(self.ctx.error(&span, Some("object"), &label, msg));
+                }
+                let emits = self.scene.materials.get(o.material as usize).is_some_and(|m| m.emission.max_element() > 0.0);
+                if !emits {
+                    let msg = format!("object \"{}\" is an area light but its material emits nothing (set `emission`)", o.name);
+                    return Err(self.ctx.error(&span, Some("object"), &label, msg));
+                }
+                self.scene.lights.push(Light::Area { object: k as u32 });
+            }
         }
         Ok(())
     }

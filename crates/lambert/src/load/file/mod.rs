@@ -123,6 +123,7 @@ fn build(ctx: &Ctx, doc: schema::SceneDoc, files: Files) -> Result<Loaded> {
     b.cameras(&doc.camera)?;
     b.lights(&doc.light)?;
     b.objects(&doc.object)?;
+    b.area_lights(&doc.light)?;
     if let Some(env) = &doc.environment {
         b.environment(env)?;
     }

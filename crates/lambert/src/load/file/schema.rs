@@ -305,6 +305,7 @@ pub(super) enum LightKind {
     Directional,
     Point,
     Spot,
+    Area,
 }
 
 /// `[[light]]`.
@@ -329,6 +330,8 @@ pub(super) struct LightDef {
     pub inner_angle_deg: Option<f32>,
     #[serde(default)]
     pub outer_angle_deg: Option<f32>,
+    #[serde(default)]
+    pub object: Option<String>,
 }
 
 /// `shape = ...`.
