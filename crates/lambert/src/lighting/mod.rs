@@ -166,6 +166,55 @@ impl Lights {
         lights
     }
 
+    /// The delta light that stands for area light `light` (an index of [`Lights::areas`]) in
+    /// the rasterizer, which has no area sampling: a spot light at the area-weighted centre of
+    /// a flat light, just in front of it, aimed along its normal with a 90° cone (the
+    /// smoothstep falloff stands in for the cosine of a Lambertian emitter), and a point
+    /// light at the centre of a closed one (a sphere or box). Its intensity L A⊥ / π is what
+    /// the emitter sends along its axis in Lambert's units (A⊥ the projected area: A for a
+    /// flat light, A / 4 for a sphere), so a surface far from the light receives what the
+    /// ray tracers give it.
+    pub fn stand_in(&self, light: usize) -> Light {
+        let a = &self.areas[light];
+        let emitters = &self.emitters[a.emitters.clone()];
+        let centre = |e: &Emitter| match e.shape {
+            EmitterShape::Sphere { center, .. } | EmitterShape::Ellipse { center, .. } => center,
+            EmitterShape::Ellipsoid { world_from_object, center, .. } => world_from_object.transform_point3(center),
+            EmitterShape::Triangle { p0, e1, e2 } => p0 + (e1 + e2) / 3.0,
+            EmitterShape::Parallelogram { corner, eu, ev } => corner + (eu + ev) * 0.5,
+        };
+        let normal = |e: &Emitter| match e.shape {
+            EmitterShape::Sphere { .. } | EmitterShape::Ellipsoid { .. } => Vec3::ZERO,
+            EmitterShape::Triangle { e1, e2, .. } => e1.cross(e2) * 0.5,
+            EmitterShape::Parallelogram { eu, ev, .. } => eu.cross(ev),
+            EmitterShape::Ellipse { a, b, .. } => a.cross(b) * std::f32::consts::PI,
+        };
+        let area = a.area.max(f32::MIN_POSITIVE);
+        let position = emitters.iter().map(|e| centre(e) * e.area).sum::<Vec3>() / area;
+        let facing: Vec3 = emitters.iter().map(normal).sum();
+        let radiance = emitters.iter().map(|e| e.radiance * e.area).sum::<Vec3>() / area;
+        let flat = facing.length() > 0.5 * area;
+        let projected = if flat { facing.length() } else { area / 4.0 };
+        let size = (area / std::f32::consts::PI).sqrt();
+        let (color, intensity) = (radiance, projected / std::f32::consts::PI);
+        let attenuation = crate::scene::Attenuation::INVERSE_SQUARE;
+        if flat {
+            let direction = facing.normalize();
+            Light::Spot {
+                position: position + direction * (1e-2 * size),
+                direction,
+                inner_angle: 0.0,
+                outer_angle: std::f32::consts::FRAC_PI_2,
+                color,
+                intensity,
+                attenuation,
+                range: f32::INFINITY,
+            }
+        } else {
+            Light::Point { position, color, intensity, attenuation, range: f32::INFINITY }
+        }
+    }
+
     /// Whether the scene has no area light.
     pub fn is_empty(&self) -> bool {
         self.emitters.is_empty()

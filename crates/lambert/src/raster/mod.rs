@@ -152,7 +152,7 @@ pub(crate) fn render(
         clip_from_world,
         window,
         viewer,
-        lights: &scene.lights,
+        lights: prepared.lights(),
         specular: frame.shading.specular,
         shadows,
     };
@@ -210,13 +210,20 @@ pub(crate) fn render(
     let tctx = bin::TriangleContext {
         window,
         grid,
-        lights: &scene.lights,
+        lights: prepared.lights(),
         viewer,
         specular: frame.shading.specular,
         span,
         shadows,
     };
     let mut log = Vec::new();
+    if scene.lights.iter().any(|l| matches!(l, crate::scene::Light::Area { .. })) {
+        log.push(
+            "area lights: the rasterizer lights with a spot or point light at each area light's centre (hard \
+             shadows); soft shadows need the ray tracer (--renderer raytrace or path)"
+                .to_string(),
+        );
+    }
     if camera.lens.is_some() {
         log.push(
             "depth of field: the rasterizer draws through the pinhole; the camera's lens (aperture_radius, \
@@ -236,7 +243,7 @@ pub(crate) fn render(
     let sctx = ShadeContext {
         draws: &draws,
         items: &items,
-        lights: &scene.lights,
+        lights: prepared.lights(),
         viewer,
         specular: frame.shading.specular,
         camera_from_world: camera.camera_from_world().matrix(),
@@ -366,6 +373,7 @@ fn shadow_maps(
         })
         .collect();
     let casters: Vec<shadow::Caster> = (0..scene.objects.len())
+        .filter(|&i| !prepared.emits(i))
         .map(|i| {
             let mesh = prepared.mesh(i);
             shadow::Caster {
@@ -387,7 +395,7 @@ fn shadow_maps(
     // The alpha tests read textures through the frame's filter: cached maps depend on it.
     let casters_key = if tests.iter().any(Option::is_some) { format!("{:?}", texturing.filter) } else { String::new() };
     let cache = (prepared.shadow_cache(), casters_key.as_str());
-    shadow::ShadowMaps::build(&scene.lights, &casters, &scene.bounds(), &frustum, settings, cache)
+    shadow::ShadowMaps::build(prepared.lights(), &casters, &scene.bounds(), &frustum, settings, cache)
 }
 
 /// A shadow caster's alpha test (see [`cutout`]).

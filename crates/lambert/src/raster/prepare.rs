@@ -17,6 +17,12 @@ pub(crate) struct RasterScene {
     /// Spot and point lights' shadow maps, kept across frames (they do not depend on the
     /// camera).
     shadow_cache: super::shadow::MapCache,
+    /// The lights the rasterizer draws with: the scene's, with each area light replaced by
+    /// its delta stand-in ([`crate::lighting::Lights::stand_in`]).
+    lights: Vec<crate::scene::Light>,
+    /// Per object: whether it is an area light (its stand-in sits inside or on it, so it
+    /// casts no shadow map).
+    emits: Vec<bool>,
 }
 
 impl RasterScene {
@@ -44,7 +50,34 @@ impl RasterScene {
                 Geometry::Mesh(id) => completed[*id as usize].clone(),
             })
             .collect();
-        Self { scene, made, made_count, shadow_cache: Default::default() }
+        let area = crate::lighting::Lights::new(&scene);
+        let mut emits = vec![false; scene.objects.len()];
+        let mut k = 0;
+        let lights = scene
+            .lights
+            .iter()
+            .filter_map(|l| match *l {
+                crate::scene::Light::Area { object } => {
+                    // (`Lights` keeps the scene's order and skips repeated objects.)
+                    let i = area.areas.iter().skip(k).position(|a| a.object == object)? + k;
+                    k = i + 1;
+                    emits[object as usize] = true;
+                    Some(area.stand_in(i))
+                }
+                _ => Some(l.clone()),
+            })
+            .collect();
+        Self { scene, made, made_count, shadow_cache: Default::default(), lights, emits }
+    }
+
+    /// The lights the rasterizer draws with (area lights by their stand-ins).
+    pub(crate) fn lights(&self) -> &[crate::scene::Light] {
+        &self.lights
+    }
+
+    /// Whether object `i` is an area light.
+    pub(crate) fn emits(&self, i: usize) -> bool {
+        self.emits[i]
     }
 
     /// The scene.

@@ -158,7 +158,12 @@ impl Builder<'_> {
             let span = def.span();
             let label = format!("light[{i}]");
             let Some(name) = &l.object else {
-                return Err(self.ctx.error(&span, None, &label, "an area light needs `object`, the name of an emitting object"));
+                return Err(self.ctx.error(
+                    &span,
+                    None,
+                    &label,
+                    "an area light needs `object`, the name of an emitting object",
+                ));
             };
             let under = format!("{name}/");
             let found: Vec<usize> = (0..self.scene.objects.len())
@@ -178,9 +183,13 @@ impl Builder<'_> {
                     let msg = format!("object \"{}\" is an infinite plane, which cannot be an area light", o.name);
                     return Err(self.ctx.error(&span, Some("object"), &label, msg));
                 }
-                let emits = self.scene.materials.get(o.material as usize).is_some_and(|m| m.emission.max_element() > 0.0);
+                let emits =
+                    self.scene.materials.get(o.material as usize).is_some_and(|m| m.emission.max_element() > 0.0);
                 if !emits {
-                    let msg = format!("object \"{}\" is an area light but its material emits nothing (set `emission`)", o.name);
+                    let msg = format!(
+                        "object \"{}\" is an area light but its material emits nothing (set `emission`)",
+                        o.name
+                    );
                     return Err(self.ctx.error(&span, Some("object"), &label, msg));
                 }
                 self.scene.lights.push(Light::Area { object: k as u32 });
