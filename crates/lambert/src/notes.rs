@@ -42,6 +42,9 @@
 //! | Shadow Maps | a depth render from each light (orthographic for directional lights, fitted to what the view sees; perspective for spots; a cube for point lights), the point's depth compared with the map's, constant and slope-scaled bias, percentage-closer filtering; the shading code's [`crate::shading::Occluder`] | `raster/shadow/` |
 //! | Distributed Ray Tracing: depth of field | a thin lens ([`crate::camera::ThinLens`]: aperture radius and focal distance, or f-number), jittered lens points, rays through the focal-plane point | `camera/lens.rs`, `trace/camera.rs` |
 //! | Distributed Ray Tracing: sampling | warps to the disk, sphere, hemispheres, spherical cap, triangle, Phong and Blinn lobes with their pdfs (chi-square tested); Owen-scrambled Sobol, random and stratified samplers | `sampling/warp.rs`, `sampling/sobol.rs` |
+//! | Distributed Ray Tracing: soft shadows | area lights ([`crate::scene::Light::Area`]: spheres, disks, quads, boxes, emissive meshes), one jittered point per light and pixel sample ([`crate::lighting::Lights`]), the visible fraction attenuating the light | [`crate::lighting`], `trace/integrator/whitted.rs` |
+//! | Distributed Ray Tracing: glossy reflection, translucency | reflected and refracted rays drawn from a Phong lobe about the ideal direction, set by the material's glossiness | `trace/integrator/whitted.rs` |
+//! | (beyond the notes) path tracing | the diffuse interreflection the notes leave out: next-event estimation, multiple importance sampling, Russian roulette, an energy-conserving form of the empirical material ([`crate::shading::bsdf`]) | `trace/integrator/path.rs` |
 //! | Displacement Mapping | tessellation (uniform, or edge-length-driven red-green refinement) and vertices moved along their normals by the height map, before either renderer sees the mesh | `geometry/displace.rs`, `scene/displacement.rs` |
 //!
 //! The notes' remaining headings — distributed ray
