@@ -98,6 +98,7 @@ fn crops_of_the_test_scene_are_windows_of_the_whole() {
     check(&scene, &s.clone().with("visibility", "painter").unwrap(), "raster painter");
     check(&scene, &s.clone().with("visibility", "bsp").unwrap(), "raster bsp");
     check(&scene, &s.clone().with("renderer", "raytrace").unwrap(), "raytrace");
+    check(&scene, &s.clone().with("renderer", "path").unwrap().with("max_depth", 3).unwrap(), "path");
     let mut one = s.clone().with("renderer", "raytrace").unwrap().with("spp", 1).unwrap();
     one.film.aovs.clear();
     check(&scene, &one, "raytrace spp 1, packets, no AOVs");

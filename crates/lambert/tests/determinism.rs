@@ -141,6 +141,28 @@ fn trace_case(accel: AccelKind, width: u32, height: u32) {
     }
 }
 
+/// The test scene with a sphere area light over it, for the integrators that sample lights.
+fn with_area_light() -> Scene {
+    let mut scene = test_scene_at(Vec3::ZERO);
+    let lamp = scene.add_material(lambert::Material { emission: Vec3::splat(6.0), ..lambert::Material::default() });
+    let bulb = lambert::Shape::Sphere { center: Vec3::new(0.5, 3.0, 1.0), radius: 0.4 };
+    scene.add_object("bulb", lambert::Geometry::Shape(bulb), lambert::Transform::IDENTITY, lamp);
+    scene.lights.push(lambert::Light::Area { object: scene.objects.len() as u32 - 1 });
+    scene
+}
+
+#[test]
+fn path_tracer_and_soft_shadows_are_bit_identical_for_1_2_and_8_threads() {
+    let scene = with_area_light();
+    for renderer in [Renderer::Path, Renderer::Raytrace] {
+        let mut s = common::rt(64, 64).with("spp", 4).unwrap().with("max_depth", 4).unwrap();
+        s.renderer = renderer;
+        let what = format!("{renderer:?} with an area light");
+        let film = same_for_every_thread_count(&scene, &common::with_aovs(&s, &all_aovs()), &what);
+        saw_the_scene(&film, &what);
+    }
+}
+
 #[test]
 fn raytrace_bvh_is_bit_identical_for_1_2_and_8_threads() {
     trace_case(AccelKind::Bvh, 96, 96);
@@ -160,7 +182,7 @@ fn raytrace_list_is_bit_identical_for_1_2_and_8_threads() {
 #[test]
 fn every_renderer_setting_is_covered() {
     // A new renderer, visibility method or accelerator needs its test above.
-    assert_eq!(Renderer::ALL.len(), 2);
+    assert_eq!(Renderer::ALL.len(), 3);
     assert_eq!(lambert::VisibilityKind::ALL.len(), 3);
     assert_eq!(AccelKind::ALL.len(), 3);
     assert_eq!(SamplePattern::ALL.len(), 2);

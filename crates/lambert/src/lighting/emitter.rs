@@ -135,8 +135,15 @@ impl Emitter {
                 let d = d2.sqrt();
                 let sin2 = r2 / d2;
                 let cos_max = (1.0 - sin2).max(0.0).sqrt();
+                // Uniform in the cone, written with 1 − cos θ_max = sin²/(1 + cos) so that a
+                // far, small sphere (cos θ_max rounding to 1) keeps its precision.
+                let one_minus_cos = sin2 / (1.0 + cos_max);
+                let x = u.x * one_minus_cos; // 1 − cos θ
+                let sin_theta = (x * (2.0 - x)).max(0.0).sqrt();
+                let (sp, cp) = (2.0 * std::f32::consts::PI * u.y).sin_cos();
+                let local = Vec3::new(cp * sin_theta, sp * sin_theta, 1.0 - x);
                 let frame = warp::Frame::from_normal(to_center / d);
-                let w = frame.world_from_local(warp::cap(u, cos_max));
+                let w = frame.world_from_local(local);
                 // The cone's direction meets the sphere (nearest root); at the cone's rim, the
                 // tangent point.
                 let b = w.dot(to_center);
@@ -144,7 +151,6 @@ impl Emitter {
                 let t = b - disc.sqrt();
                 let point = from + w * t;
                 let normal = (point - center).normalize_or(-w);
-                let one_minus_cos = sin2 / (1.0 + cos_max);
                 let pdf = 1.0 / (2.0 * std::f32::consts::PI * one_minus_cos);
                 Some(EmitterSample { point, normal, to_light: w, distance: t, pdf, radiance: self.radiance })
             }
@@ -249,6 +255,15 @@ mod tests {
         let expected = 2.0 * std::f32::consts::PI * (1.0 - cos_max);
         let got = solid_angle(&e, Vec3::ZERO, 4096);
         assert!((got - expected).abs() < 1e-4 * expected.max(1.0), "{got} vs {expected}");
+    }
+
+    #[test]
+    fn a_far_small_sphere_is_sampled_without_losing_its_cone() {
+        // sin² θ_max = 10⁻¹⁰: cos θ_max rounds to 1 in f32.
+        let e = Emitter::new(EmitterShape::Sphere { center: Vec3::new(0.0, 1e5, 0.0), radius: 1.0 }, Vec3::ONE, 0);
+        let expected = std::f32::consts::PI * 1e-10; // 2π (1 − cos θ_max) ≈ π sin² θ_max
+        let got = solid_angle(&e, Vec3::ZERO, 256);
+        assert!((got - expected).abs() < 1e-3 * expected, "{got} vs {expected}");
     }
 
     #[test]

@@ -21,8 +21,9 @@
 //! by camera rays (and through mirrors and glass) but lights nothing; the environment map
 //! lights the scene.
 //!
-//! Random numbers: bounce b of a sample uses the sampler's dimensions
-//! [`crate::sampling::dimension::INTEGRATOR`] + [`DIMENSIONS_PER_BOUNCE`] · b onwards, so a
+//! Random numbers: bounce b of a sample uses [`DIMENSIONS_PER_BOUNCE`] of the sampler's
+//! dimensions from the first multiple of 4 at or above
+//! [`crate::sampling::dimension::INTEGRATOR`] plus [`DIMENSIONS_PER_BOUNCE`] · b, so a
 //! pixel is a pure function of the seed, the pixel and the sample index. Dielectrics track the
 //! media a path is in as the Whitted tracer does ([`super::whitted::Media`]).
 
@@ -44,9 +45,22 @@ use crate::trace::TraceSettings;
 /// Bounces before Russian roulette may end a path.
 pub const RR_DEPTH: u32 = 3;
 
-/// Sample dimensions each bounce draws: light choice (1), light point (2), environment
-/// direction (2), lobe choice (1), BSDF direction (2), roulette (1), alpha (1).
-pub const DIMENSIONS_PER_BOUNCE: u32 = 10;
+/// Sample dimensions each bounce draws, in three groups of four (the Sobol sampler's padded
+/// groups, whose first two dimensions are jointly stratified): BSDF direction (2), lobe
+/// choice, roulette; light point (2), light choice, alpha; environment direction (2).
+pub const DIMENSIONS_PER_BOUNCE: u32 = 12;
+
+/// The first dimension of bounce 0: the integrator's first group of four.
+const FIRST_DIMENSION: u32 = crate::sampling::dimension::INTEGRATOR.next_multiple_of(4);
+
+// Offsets within a bounce's dimensions.
+const BSDF_DIR: u32 = 0;
+const LOBE: u32 = 2;
+const ROULETTE: u32 = 3;
+const LIGHT_POINT: u32 = 4;
+const LIGHT_CHOICE: u32 = 6;
+const ALPHA: u32 = 7;
+const ENV_DIR: u32 = 8;
 
 /// The path-tracing integrator over a built [`TraceScene`].
 pub struct Path<'a> {
@@ -104,7 +118,7 @@ struct Dims<'c, 'a> {
 impl Dims<'_, '_> {
     #[inline]
     fn get(&self, bounce: u32, k: u32) -> f32 {
-        let d = crate::sampling::dimension::INTEGRATOR + DIMENSIONS_PER_BOUNCE * bounce + k;
+        let d = FIRST_DIMENSION + DIMENSIONS_PER_BOUNCE * bounce + k;
         crate::sampling::Sampler::Sobol.sample(self.ctx.seed, self.ctx.pixel, self.ctx.sample, d)
     }
 
@@ -174,7 +188,7 @@ impl Path<'_> {
             // Blended surfaces: stochastic coverage (the path passes with probability 1 − α).
             if material.alpha_mode == AlphaMode::Blend && passes < 64 {
                 let a = alpha::alpha_at(scene, &self.texturing, &h, &ray, &differential).clamp(0.0, 1.0);
-                if dims.get(bounce, 9) >= a {
+                if dims.get(bounce, ALPHA) >= a {
                     passes += 1;
                     hit = alpha::beyond(self.scene, &ray, &h, f32::INFINITY, stats);
                     hit = self.visible(&ray, hit, &differential, stats);
@@ -225,7 +239,7 @@ impl Path<'_> {
             if bsdf.has_smooth() {
                 l += beta * self.direct(&h, wo, &bsdf, &dims, bounce, stats);
             }
-            let Some(s) = bsdf.sample(wo, dims.get(bounce, 5), dims.get2(bounce, 6)) else { break };
+            let Some(s) = bsdf.sample(wo, dims.get(bounce, LOBE), dims.get2(bounce, BSDF_DIR)) else { break };
             beta *= s.weight;
             if s.transmitted {
                 media = inside;
@@ -233,7 +247,7 @@ impl Path<'_> {
             prev = Previous { point: h.point, pdf: s.pdf, delta: s.delta };
             if bounce >= RR_DEPTH {
                 let q = beta.max_element().min(1.0);
-                if dims.get(bounce, 8) >= q {
+                if dims.get(bounce, ROULETTE) >= q {
                     break;
                 }
                 beta /= q;
@@ -297,7 +311,8 @@ impl Path<'_> {
             l += f * n.dot(wi) * radiance * (std::f32::consts::PI * vis);
         }
         if !self.lights.is_empty() {
-            if let Some(s) = self.lights.sample(h.point, dims.get(bounce, 0), dims.get2(bounce, 1)) {
+            if let Some(s) = self.lights.sample(h.point, dims.get(bounce, LIGHT_CHOICE), dims.get2(bounce, LIGHT_POINT))
+            {
                 let f = bsdf.eval(wo, s.to_light);
                 if f != Vec3::ZERO && s.radiance != Vec3::ZERO && s.pdf > 0.0 {
                     let vis = self.unoccluded(h, s.to_light, s.distance * (1.0 - 1e-4), stats);
@@ -309,7 +324,7 @@ impl Path<'_> {
             }
         }
         if let (Some(env), Some(light)) = (&scene.environment, &self.environment) {
-            if let Some((wi, pdf)) = light.sample(dims.get2(bounce, 3)) {
+            if let Some((wi, pdf)) = light.sample(dims.get2(bounce, ENV_DIR)) {
                 let f = bsdf.eval(wo, wi);
                 if f != Vec3::ZERO && pdf > 0.0 {
                     let vis = self.unoccluded(h, wi, f32::INFINITY, stats);

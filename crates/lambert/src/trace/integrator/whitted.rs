@@ -172,7 +172,7 @@ impl RayTree {
     /// The sampler's value in dimension `k` of a ray at `depth`.
     #[inline]
     fn u(&self, depth: u32, k: u32) -> f32 {
-        let d = crate::sampling::dimension::INTEGRATOR + depth * DIMENSIONS_PER_BOUNCE + k;
+        let d = crate::sampling::dimension::INTEGRATOR.next_multiple_of(4) + depth * DIMENSIONS_PER_BOUNCE + k;
         crate::sampling::Sampler::Sobol.sample(self.seed, self.pixel, self.sample, d)
     }
 
@@ -182,8 +182,10 @@ impl RayTree {
     }
 }
 
-/// Sample dimensions a bounce of the distributed tracer draws: the glossy reflection (2) and
-/// translucent refraction (2) lobes, then three per area light (which emitter, where on it).
+/// Sample dimensions a bounce of the distributed tracer draws (from the integrator's first
+/// group of four): the glossy reflection (2) and translucent refraction (2) lobes, then a
+/// group of four per area light (where on it (2), which emitter), for up to 15 lights (more
+/// reuse them).
 const DIMENSIONS_PER_BOUNCE: u32 = 64;
 
 /// The Phong exponent of the lobe a glossiness g ∈ (0, 1] spreads reflected and refracted
@@ -300,8 +302,8 @@ impl Whitted<'_> {
     ) -> Vec3 {
         let mut color = Vec3::ZERO;
         for k in 0..lights.areas.len() {
-            let base = 4 + 3 * (k as u32 % 20);
-            let Some(s) = lights.sample_area(k, sp.position, tree.u(depth, base), tree.u2(depth, base + 1)) else {
+            let base = 4 + 4 * (k as u32 % 15);
+            let Some(s) = lights.sample_area(k, sp.position, tree.u(depth, base + 2), tree.u2(depth, base)) else {
                 continue;
             };
             let ndl = sp.normal.dot(s.to_light);
