@@ -35,6 +35,10 @@ pub struct RenderArgs {
     /// Antialiasing samples per pixel (setting `spp`).
     #[arg(long)]
     pub spp: Option<u32>,
+    /// Ray tracer: render progressively for this many seconds, then stop (setting
+    /// `time_limit`; `--spp` is then the most samples; needs `--set sample_pattern=sobol`).
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f32>,
     /// Seed of every random choice (setting `seed`).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -138,7 +142,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
             film.width(),
             film.height(),
             scene.scene().triangle_count(),
-            settings.sampling.spp,
+            film.stats.get(lambert::Stat::SamplesPerPixel).map_or(settings.sampling.spp, |n| n as u32),
             loaded_in.as_secs_f64(),
             rendered_in.as_secs_f64(),
         );
@@ -189,10 +193,11 @@ fn apply_args(settings: &mut RenderSettings, args: &RenderArgs) -> lambert::Resu
     for assignment in &args.sets {
         settings.set_assignment(assignment)?;
     }
-    let flags: [(&str, Option<Value>); 10] = [
+    let flags: [(&str, Option<Value>); 11] = [
         ("width", args.width.map(Value::from)),
         ("height", args.height.map(Value::from)),
         ("spp", args.spp.map(Value::from)),
+        ("time_limit", args.time_limit.map(Value::from)),
         ("seed", args.seed.map(Value::from)),
         ("threads", args.threads.map(Value::from)),
         ("camera", args.camera.map(Value::from)),

@@ -41,6 +41,14 @@ named_enum! {
         /// the notes' λ = log₂ m, 0 where the texture is magnified; −∞ where no texture is
         /// seen (black in the heat map written next to a PNG).
         MipLevel = "mip_level",
+        /// The number of samples the pixel averages (`spp`, or the count a time-limited
+        /// render reached); background 0 is never seen (every pixel is sampled).
+        SampleCount = "sample_count",
+        /// Ray tracer: the variance of the pixel's colour estimate per RGB channel, s²/n
+        /// (the unbiased sample variance of the samples' weighted colours over their count,
+        /// see `trace::pixels`); 0 with fewer than 2 samples, and 0 from the rasterizer
+        /// (which does not estimate it).
+        Variance = "variance",
     }
 }
 
@@ -49,7 +57,7 @@ impl Aov {
     /// output, and whether that map is on a log scale.
     pub fn heat_map(self) -> Option<HeatScale> {
         match self {
-            Aov::Overdraw | Aov::TraversalCost | Aov::MipLevel => Some(HeatScale::Linear),
+            Aov::Overdraw | Aov::TraversalCost | Aov::MipLevel | Aov::SampleCount => Some(HeatScale::Linear),
             Aov::DepthPrecision => Some(HeatScale::Log),
             Aov::Depth
             | Aov::ZEye
@@ -59,7 +67,8 @@ impl Aov {
             | Aov::Albedo
             | Aov::ObjectId
             | Aov::MaterialId
-            | Aov::PrimitiveId => None,
+            | Aov::PrimitiveId
+            | Aov::Variance => None,
         }
     }
 }
@@ -212,6 +221,10 @@ pub struct PixelSample {
     pub traversal_cost: f32,
     /// MIP level of the first colour texture (−∞ for none).
     pub mip_level: f32,
+    /// Samples averaged (of a pixel; 1 for one sample).
+    pub sample_count: f32,
+    /// Variance of the pixel's colour estimate per channel (0 for one sample).
+    pub variance: Vec3,
 }
 
 impl PixelSample {
@@ -232,6 +245,8 @@ impl PixelSample {
             depth_precision: f32::INFINITY,
             traversal_cost: 0.0,
             mip_level: f32::NEG_INFINITY,
+            sample_count: 0.0,
+            variance: Vec3::ZERO,
         }
     }
 }
@@ -263,6 +278,8 @@ impl PixelSample {
             Aov::DepthPrecision => AovValue::Scalar(self.depth_precision),
             Aov::TraversalCost => AovValue::Scalar(self.traversal_cost),
             Aov::MipLevel => AovValue::Scalar(self.mip_level),
+            Aov::SampleCount => AovValue::Scalar(self.sample_count),
+            Aov::Variance => AovValue::Vector(self.variance),
         }
     }
 }

@@ -77,7 +77,7 @@ pub use raster::visibility::{PainterSettings, Visibility, VisibilityKind};
 pub use raster::zbuffer::{DepthFormat, DepthSettings};
 pub use raster::RasterSettings;
 pub use render::{render, render_into, render_view, render_with_progress, spawn_on_pool};
-pub use sampling::{Rng, SamplePattern, SamplingSettings, MAX_SPP};
+pub use sampling::{FilterKind, FilterSettings, Rng, SamplePattern, SamplerKind, SamplingSettings, MAX_SPP};
 pub use scene::{
     AlphaMode, Attenuation, Displacement, Environment, EnvironmentMap, Geometry, Light, Material, MaterialId, MeshId,
     MetallicRoughness, Object, Scene, Texture, TextureId, TextureSlot, TextureSlots, WrapMode,

@@ -66,6 +66,9 @@ named_enum! {
         AccelBytes = "acceleration bytes",
         /// Ray tracer: tracing and shading time.
         TraceShadeMs = "trace and shade ms",
+        /// Ray tracer: the samples every pixel took (`spp`, or the count a render with a
+        /// `time_limit` reached).
+        SamplesPerPixel = "samples per pixel",
         /// Ray tracer: accelerator nodes (grid cells) visited.
         NodesVisited = "accelerator nodes visited",
         /// Ray tracer: primitive intersection tests.

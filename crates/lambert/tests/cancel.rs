@@ -42,9 +42,9 @@ fn scene() -> (Prepared, lambert::RenderSettings) {
 #[test]
 fn a_cancelled_render_stops_early_and_returns_cancelled() {
     let (prepared, mut settings) = scene();
-    // The rasterizer reports each 64 × 64 tile, the ray tracer each band of 4 rows (64 tiles
-    // of 4 × 4 at this width).
-    for (renderer, tiles_per_report, tiles) in [("raster", 1, 16), ("raytrace", 64, 4096)] {
+    // The rasterizer reports each 64 × 64 tile, the ray tracer each 4 × 4 tile (its samples
+    // × pixels).
+    for (renderer, tiles_per_report, tiles) in [("raster", 1, 16), ("raytrace", 1, 4096)] {
         settings.set("renderer", renderer).unwrap();
         let p = CancelAfter::new(2);
         let e = lambert::render_with_progress(&prepared, &settings, &p).unwrap_err();

@@ -98,6 +98,10 @@ fn crops_of_the_test_scene_are_windows_of_the_whole() {
     check(&scene, &s.clone().with("visibility", "painter").unwrap(), "raster painter");
     check(&scene, &s.clone().with("visibility", "bsp").unwrap(), "raster bsp");
     check(&scene, &s.clone().with("renderer", "raytrace").unwrap(), "raytrace");
+    // Filtered: each pixel's samples reach past it (Gaussian radius 1.5) but are its own.
+    let filtered = s.clone().with("renderer", "raytrace").and_then(|s| s.with("sample_pattern", "sobol")).unwrap();
+    check(&scene, &filtered.clone().with("filter", "gaussian").unwrap(), "raytrace gaussian filter, sobol");
+    check(&scene, &filtered.with("filter", "mitchell").unwrap(), "raytrace mitchell filter, sobol");
     let mut one = s.clone().with("renderer", "raytrace").unwrap().with("spp", 1).unwrap();
     one.film.aovs.clear();
     check(&scene, &one, "raytrace spp 1, packets, no AOVs");

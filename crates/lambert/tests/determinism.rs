@@ -17,7 +17,9 @@ use lambert::{AccelKind, Aov, BoundingVolumeKind, Film, RenderSettings, Renderer
 const THREADS: [usize; 3] = [1, 2, 8];
 
 /// The sampling settings every renderer is checked with: one central sample, the rotated
-/// grid (the same in every pixel), and stratified jitter (seeded per pixel and sample).
+/// grid (the same in every pixel), Sobol points (per pixel) through the Mitchell filter
+/// (negative weights) with the random sampler, the regular grid through the tent, and
+/// stratified jitter (seeded per pixel and sample).
 fn sampling_variants() -> Vec<(&'static str, RenderSettings)> {
     let base = RenderSettings::default();
     vec![
@@ -29,6 +31,23 @@ fn sampling_variants() -> Vec<(&'static str, RenderSettings)> {
                 .with("spp", 5)
                 .and_then(|s| s.with("sample_pattern", "stratified"))
                 .and_then(|s| s.with("seed", 7))
+                .unwrap(),
+        ),
+        (
+            "spp 4 sobol, mitchell filter, random sampler",
+            base.clone()
+                .with("spp", 4)
+                .and_then(|s| s.with("sample_pattern", "sobol"))
+                .and_then(|s| s.with("filter", "mitchell"))
+                .and_then(|s| s.with("sampler", "random"))
+                .unwrap(),
+        ),
+        (
+            "spp 4 grid, tent filter",
+            base.clone()
+                .with("spp", 4)
+                .and_then(|s| s.with("filter", "tent"))
+                .and_then(|s| s.with("sample_pattern", "grid"))
                 .unwrap(),
         ),
         (
@@ -163,7 +182,7 @@ fn every_renderer_setting_is_covered() {
     assert_eq!(Renderer::ALL.len(), 2);
     assert_eq!(lambert::VisibilityKind::ALL.len(), 3);
     assert_eq!(AccelKind::ALL.len(), 3);
-    assert_eq!(SamplePattern::ALL.len(), 2);
+    assert_eq!(SamplePattern::ALL.len(), 5);
     // Every AOV is compared.
     assert_eq!(all_aovs().len(), Aov::NAMES.len());
 }

@@ -26,7 +26,11 @@
 //! Antialiasing outputs: colour, normals and albedo are averages over the pixel's samples
 //! (background samples count as the background colour, or zero for normals and albedo);
 //! depth, z_eye, distance and the ids are never averaged: they are the values of the
-//! pixel's sample nearest to its centre.
+//! pixel's sample nearest to its centre. The samples are MSAA points inside the pixel and
+//! are resolved with the box over the pixel whatever the `filter` setting: a wider filter
+//! would need samples of the neighbouring pixels, which the tiles do not keep, so a render
+//! with another filter logs one note saying so (the ray tracer filters, by filter
+//! importance sampling). `spp` is at most [`MAX_MSAA_SPP`] (each sample is stored).
 
 mod bin;
 mod clip;
@@ -47,7 +51,7 @@ pub(crate) mod zbuffer;
 use crate::film::{split_rows, Aov, AovPlanes, AovRows, Film};
 use crate::frame::Frame;
 use crate::math::Vec3;
-use crate::sampling::{sample_offsets, SamplePattern};
+use crate::sampling::sample_offsets;
 use crate::shading::ShadingMode;
 use crate::stats::{Laps, RenderStats, Stat};
 use crate::Result;
@@ -63,6 +67,10 @@ use tile::{SampleBuffer, TileRaster};
 use vertex::{Draw, VertexContext, Viewer, WindowMap};
 use visibility::Visibility;
 use zbuffer::DepthSettings;
+
+/// The rasterizer's most samples per pixel (`spp`): MSAA keeps every sample of a tile, and
+/// renders them in one pass (no progressive rendering).
+pub const MAX_MSAA_SPP: u32 = 64;
 
 /// The rasterizer's settings (keys `cull_backfaces`, the z-buffer's, `visibility` and the
 /// visibility methods', `bsp_max_growth`).
@@ -195,7 +203,7 @@ pub(crate) fn render(
 
     laps.lap(&mut stats, Stat::VertexMs);
     let spp = sampling.spp;
-    let shared = sampling.pattern == SamplePattern::RotatedGrid || spp == 1;
+    let shared = sampling.pattern.is_shared(spp);
     let to_fixed = |o: [f32; 2]| [(o[0] * FIXED_ONE as f32) as i32, (o[1] * FIXED_ONE as f32) as i32];
     let shared_offsets: Vec<[i32; 2]> =
         sample_offsets(sampling.pattern, spp, sampling.seed, 0, 0).into_iter().map(to_fixed).collect();
@@ -223,6 +231,14 @@ pub(crate) fn render(
              f_number) needs the ray tracer (--renderer raytrace)"
                 .to_string(),
         );
+    }
+    if !sampling.filter.is_pixel_box() {
+        log.push(format!(
+            "filter: the rasterizer resolves its MSAA samples with the box over the pixel; the {} filter \
+             (radius {}) needs the ray tracer (--renderer raytrace)",
+            sampling.filter.kind.name(),
+            sampling.filter.radius()
+        ));
     }
     let sequence =
         order::sequence(prepared, &settings.visibility, camera, vp.aspect(), &draws, bsp, &mut stats, &mut log)?;
@@ -515,7 +531,11 @@ fn resolve(
             if !ctx.needs.every_sample {
                 // Only the central sample's outputs are asked for: shade it alone.
                 let c = (0..spp).fold(Vec3::ZERO, |acc, s| acc + colors[pix * spp + s]);
-                let acc = Sample { color: c * inv, ..ctx.shade(buf, pix * spp + rep, colors[pix * spp + rep]) };
+                let acc = Sample {
+                    color: c * inv,
+                    sample_count: spp as f32,
+                    ..ctx.shade(buf, pix * spp + rep, colors[pix * spp + rep])
+                };
                 out.color[o] = acc.color;
                 aovs.set(o, &acc);
                 continue;
@@ -539,6 +559,7 @@ fn resolve(
             acc.n_camera = nc * inv;
             acc.albedo = albedo * inv;
             acc.overdraw = overdraw * inv;
+            acc.sample_count = spp as f32;
             out.color[o] = acc.color;
             aovs.set(o, &acc);
         }

@@ -488,6 +488,8 @@ impl<'a> ShadeContext<'a> {
             primitive: f.prim,
             traversal_cost: 0.0,
             mip_level,
+            sample_count: 1.0,
+            variance: Vec3::ZERO,
         }
     }
 }

@@ -6,7 +6,11 @@
 //! (other processes, other machines) agree.
 //!
 //! - [`rng`]: a counter-based PCG32 generator keyed by such a tuple.
-//! - [`pattern`]: antialiasing sample positions within a pixel (rotated grid, stratified).
+//! - [`pattern`]: antialiasing sample positions within a pixel (rotated grid, stratified,
+//!   regular grid, Sobol, random).
+//! - [`filter`]: pixel reconstruction filters (box, tent, Gaussian, Mitchell–Netravali),
+//!   applied by filter importance sampling: the pattern's points warped to the filter's
+//!   distribution, each sample weighted by f/pdf.
 //! - [`sobol`]: per-dimension sample generators behind the [`Sampler`] enum: Owen-scrambled,
 //!   per-pixel-shuffled Sobol points (low discrepancy), independent random numbers, and
 //!   jittered strata; [`SamplerKind`] names them.
@@ -15,38 +19,63 @@
 //!   inverse, and the orthonormal [`warp::Frame`] that carries their local directions to world
 //!   space. `tests/warps.rs` checks each density by a chi-square test.
 
+pub mod filter;
 pub mod pattern;
 pub mod rng;
 pub mod sobol;
 pub mod warp;
 
+pub use filter::{Filter, FilterKind, FilterSample, FilterSettings};
 pub use pattern::{sample_offsets, SamplePattern};
 pub use rng::Rng;
 pub use sobol::Sampler;
 
-/// The most samples per pixel (`spp`).
-pub const MAX_SPP: u32 = 64;
+/// The most samples per pixel (`spp`) of the ray tracer; the rasterizer's MSAA takes at most
+/// 64 (`raster::MAX_MSAA_SPP`).
+pub const MAX_SPP: u32 = 65536;
 
-/// How each pixel is sampled (keys `spp`, `sample_pattern`, `seed`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How each pixel is sampled (keys `spp`, `sample_pattern`, `sampler`, `filter`,
+/// `filter_radius`, `seed`).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SamplingSettings {
     /// Samples per pixel, 1 ..= [`MAX_SPP`].
     pub spp: u32,
     /// Where the samples lie.
     pub pattern: SamplePattern,
+    /// Which generator draws the integrators' (and the lens's) sample values.
+    pub sampler: SamplerKind,
+    /// The pixel reconstruction filter.
+    pub filter: FilterSettings,
+    /// Ray tracer: stop adding samples once this many seconds are predicted to pass (0: no
+    /// limit; `spp` is then the most samples). Needs an open-ended pattern and sampler.
+    pub time_limit: f32,
     /// Seed of every random choice.
     pub seed: u64,
 }
 
 impl Default for SamplingSettings {
     fn default() -> Self {
-        Self { spp: 1, pattern: SamplePattern::RotatedGrid, seed: 0 }
+        Self {
+            spp: 1,
+            pattern: SamplePattern::RotatedGrid,
+            sampler: SamplerKind::Sobol,
+            filter: FilterSettings::default(),
+            time_limit: 0.0,
+            seed: 0,
+        }
+    }
+}
+
+impl SamplingSettings {
+    /// The generator of the settings' sampler for their `spp`.
+    pub fn sampler(&self) -> Sampler {
+        self.sampler.sampler(self.spp)
     }
 }
 
 crate::names::named_enum! {
-    /// Which generator draws the Monte Carlo sample values (a name for a future setting;
-    /// see [`Sampler`]).
+    /// Which generator draws the Monte Carlo sample values (setting `sampler`; see
+    /// [`Sampler`]).
     #[derive(Default)]
     pub enum SamplerKind: "sampler" {
         /// Owen-scrambled Sobol points with a per-pixel shuffle ([`Sampler::Sobol`]).

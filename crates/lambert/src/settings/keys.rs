@@ -11,7 +11,8 @@ use crate::raster::visibility::bsp::{PartitionChoice, MAX_CANDIDATES, MAX_GROWTH
 use crate::raster::visibility::painter::PainterKey;
 use crate::raster::visibility::VisibilityKind;
 use crate::raster::zbuffer::DepthFormat;
-use crate::sampling::{SamplePattern, MAX_SPP};
+use crate::sampling::filter::MAX_RADIUS as MAX_FILTER_RADIUS;
+use crate::sampling::{FilterKind, SamplePattern, SamplerKind, MAX_SPP};
 use crate::settings::Renderer;
 use crate::shading::{ShadingMode, SpecularModel};
 use crate::texture::TextureFilter;
@@ -118,7 +119,7 @@ pub const KEYS: &[Key] = &[
     Key {
         name: "spp",
         values: int(1, MAX_SPP as i64),
-        help: "antialiasing samples per pixel",
+        help: "antialiasing samples per pixel (the ray tracer's most, with time_limit; the rasterizer takes at most 64)",
         set: |s, v| {
             s.sampling.spp = to_u32(v.int(1, MAX_SPP as i64)?);
             Ok(())
@@ -134,6 +135,54 @@ pub const KEYS: &[Key] = &[
             Ok(())
         },
         get: |s| s.sampling.pattern.name().into(),
+    },
+    Key {
+        name: "sampler",
+        values: Values::Names(SamplerKind::NAMES),
+        help: "generator of the integrators' and the lens's sample values: sobol (Owen-scrambled), random, stratified",
+        set: |s, v| {
+            s.sampling.sampler = v.name()?;
+            Ok(())
+        },
+        get: |s| s.sampling.sampler.name().into(),
+    },
+    Key {
+        name: "filter",
+        values: Values::Names(FilterKind::NAMES),
+        help: "pixel reconstruction filter (ray tracer; filter importance sampling): box, tent, gaussian (σ = 0.5), mitchell (B = C = 1/3)",
+        set: |s, v| {
+            s.sampling.filter.kind = v.name()?;
+            Ok(())
+        },
+        get: |s| s.sampling.filter.kind.name().into(),
+    },
+    Key {
+        name: "filter_radius",
+        values: Values::Float,
+        help: "the filter's radius in pixels (at most 8); 0 for the filter's default: box 0.5, tent 1, gaussian 1.5, mitchell 2",
+        set: |s, v| {
+            let r = non_negative(v.float()?)?;
+            if r > MAX_FILTER_RADIUS {
+                return Err(format!("{r} is more than {MAX_FILTER_RADIUS} pixels"));
+            }
+            s.sampling.filter.radius = r;
+            Ok(())
+        },
+        get: |s| s.sampling.filter.radius.into(),
+    },
+    Key {
+        name: "time_limit",
+        values: Values::Float,
+        help: "ray tracer: seconds to render for (progressive passes of 1, 1, 2, 4, ... samples; stops before a pass predicted to overrun, or at spp); 0 for no limit; needs sample_pattern sobol or random",
+        set: |s, v| {
+            let t = non_negative(v.float()?)?;
+            if !t.is_finite() {
+                return Err(format!("{t} is not a number of seconds"));
+            }
+            s.sampling.time_limit = t;
+            Ok(())
+        },
+        get: |s| s.sampling.time_limit.into(),
     },
     Key {
         name: "seed",

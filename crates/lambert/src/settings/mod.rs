@@ -147,11 +147,47 @@ impl RenderSettings {
         if self.raster.depth.reversed_z && self.raster.depth.format != DepthFormat::Float32 {
             return Err(Error::invalid("reversed_z", "needs depth_format = \"float32\" (fixed point gains nothing)"));
         }
+        self.check_sampling()?;
         // Fields written directly skip `set`'s checks: run every key's value through it again.
         // Setting a key to its own value changes nothing, so one scratch copy serves them all.
         let mut scratch = self.clone();
         for k in KEYS {
             (k.set)(&mut scratch, &(k.get)(self)).map_err(|reason| Error::invalid(k.name, reason))?;
+        }
+        Ok(())
+    }
+
+    /// The sampling settings that depend on the renderer: the rasterizer's MSAA limit, and
+    /// what a time-limited render needs (the ray tracer, a pattern and sampler whose sample i
+    /// does not depend on the sample count).
+    fn check_sampling(&self) -> Result<()> {
+        let s = &self.sampling;
+        let max = crate::raster::MAX_MSAA_SPP;
+        if self.renderer == Renderer::Raster && s.spp > max {
+            return Err(Error::invalid(
+                "spp",
+                format!("{} is more than the rasterizer's {max} MSAA samples per pixel (renderer = \"raster\"); the ray tracer takes up to {}", s.spp, crate::sampling::MAX_SPP),
+            ));
+        }
+        if s.time_limit > 0.0 {
+            if self.renderer == Renderer::Raster {
+                return Err(Error::invalid(
+                    "time_limit",
+                    "the rasterizer renders all its samples in one pass; time-limited rendering needs renderer = \"raytrace\"",
+                ));
+            }
+            if !s.pattern.is_open_ended() {
+                return Err(Error::invalid(
+                    "time_limit",
+                    format!("needs an open-ended sample_pattern (sobol or random), whose samples do not depend on spp; not '{}'", s.pattern.name()),
+                ));
+            }
+            if s.sampler == crate::sampling::SamplerKind::Stratified {
+                return Err(Error::invalid(
+                    "time_limit",
+                    "needs sampler sobol or random: the stratified sampler's strata depend on spp",
+                ));
+            }
         }
         Ok(())
     }
@@ -280,8 +316,30 @@ mod tests {
         s.raster.depth.format = DepthFormat::Fixed24;
         assert!(s.validate().unwrap_err().to_string().contains("reversed_z"));
         let mut s = RenderSettings::default();
-        s.sampling.spp = 1000;
+        s.sampling.spp = 100_000;
         assert!(s.validate().unwrap_err().to_string().contains("spp"));
+        let mut s = RenderSettings::default();
+        s.sampling.spp = 1000;
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("spp") && e.contains("rasterizer's 64"), "{e}");
+        s.renderer = Renderer::Raytrace;
+        s.validate().unwrap();
+        s.set("time_limit", 2.5).unwrap();
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("time_limit") && e.contains("sobol or random") && e.contains("rotated-grid"), "{e}");
+        s.set("sample_pattern", "sobol").unwrap();
+        s.validate().unwrap();
+        s.set("sampler", "stratified").unwrap();
+        assert!(s.validate().unwrap_err().to_string().contains("strata"));
+        s.set("sampler", "random").unwrap();
+        s.renderer = Renderer::Raster;
+        s.sampling.spp = 4;
+        assert!(s.validate().unwrap_err().to_string().contains("renderer = \"raytrace\""));
+        let e = RenderSettings::default().set("filter", "lanczos").unwrap_err().to_string();
+        assert!(e.contains("filter") && e.contains("box, tent, gaussian, mitchell"), "{e}");
+        let e = RenderSettings::default().set("filter_radius", 9.0).unwrap_err().to_string();
+        assert!(e.contains("filter_radius") && e.contains("more than 8"), "{e}");
+        assert!(RenderSettings::default().set("time_limit", -1.0).is_err());
         let mut s = RenderSettings::default();
         s.output.exposure = f32::NAN;
         assert!(s.validate().unwrap_err().to_string().contains("exposure"));

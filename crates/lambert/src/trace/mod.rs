@@ -17,6 +17,7 @@ pub(crate) mod camera;
 pub(crate) mod hit;
 pub(crate) mod integrator;
 pub mod intersect;
+mod pixels;
 pub(crate) mod render;
 pub(crate) mod scene;
 

@@ -26,173 +26,118 @@ use super::accel::packet::{Spans, SIZE as PACKET, TILE};
 use super::camera::CameraRays;
 use super::hit::{Hit, RayDifferential};
 use super::integrator::{Integrator, SampleContext};
+use super::pixels::{AovSum, ColorSum};
 use super::scene::{TraceScene, TraceStats};
 use crate::film::{Aov, AovPlanes, Film, PixelSample};
 use crate::frame::Frame;
 use crate::geometry::Ray;
-use crate::math::{Mat4, Vec3};
-use crate::sampling::{sample_offsets, SamplePattern};
+use crate::math::{Mat4, Vec2, Vec3};
+use crate::sampling::pattern::open_offsets;
+use crate::sampling::{dimension, sample_offsets, warp, Filter, Sampler};
 use crate::scene::Scene;
 use crate::shading::{TexPoint, Texturing};
 use crate::stats::{RenderStats, Stat};
 use crate::texture::Footprint;
 use rayon::prelude::*;
 use std::borrow::Cow;
+use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Renders one frame of `scene` through `integrator`; the statistics of the frame go to the
 /// film (those of the acceleration build are the caller's).
+///
+/// Without a time limit every band of four rows takes all its samples at once and is
+/// resolved (no per-pixel state outlives the band). With `time_limit`, the frame is
+/// rendered in passes of sample indices 0, 1, 2..4, 4..8, … (doubling, so the counts reached
+/// are powers of two, where Sobol points are best stratified) over the whole window, with
+/// every pixel's sums kept between passes; before each pass after the first, the pass's time
+/// is predicted as its sample count times the mean time per sample so far, and the render
+/// stops when that would overrun the budget (or when `spp` is reached). Every pixel then has
+/// the same count n, and the image is the render with `spp` = n, bit for bit.
 pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrator: &I) -> Film {
     let clock = std::time::Instant::now();
     let (camera, film_settings, sampling) = (frame.camera, frame.film, frame.sampling);
     let rays = CameraRays::new(camera, film_settings.width, film_settings.height);
-    let view = View {
-        clip_from_world: camera.clip_from_world(film_settings.aspect()),
-        camera_from_world: camera.camera_from_world().matrix(),
-    };
     let (width, height) = (film_settings.width as usize, film_settings.height as usize);
     // The window rendered (the crop, or the whole image), through the whole image's 4×4
     // tiles that it touches: a crop's packets are the whole image's, so are its hits.
     let region = film_settings.region();
     let (rx, ry) = (region.x as usize..region.x1() as usize, region.y as usize..region.y1() as usize);
-    let out_width = rx.len();
     let spp = sampling.spp;
-    let shared = sampling.pattern == SamplePattern::RotatedGrid || spp == 1;
-    let shared_offsets = snapped(sample_offsets(sampling.pattern, spp, sampling.seed, 0, 0));
-    let want_aovs = !film_settings.aovs.is_empty();
-    let alpha = super::alpha::any(scene.scene());
-    let done = AtomicU64::new(0);
-
-    // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one sample
-    // index at a time), unless the traversal-cost output asks for each ray's own cost.
-    // (A lens's rays leave different points: they are traced one by one.)
-    let packets = !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens();
-    let offsets_of = |x: usize, y: usize| -> Cow<[[f32; 2]]> {
-        if shared {
-            Cow::Borrowed(&shared_offsets)
-        } else {
-            Cow::Owned(snapped(sample_offsets(sampling.pattern, spp, sampling.seed, x as u32, y as u32)))
-        }
+    let filter = Filter::new(&sampling.filter);
+    let mut tracer = Tracer {
+        scene,
+        frame,
+        integrator,
+        view: View {
+            clip_from_world: camera.clip_from_world(film_settings.aspect()),
+            camera_from_world: camera.camera_from_world().matrix(),
+        },
+        // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one
+        // sample index at a time), unless the traversal-cost output asks for each ray's own
+        // cost. (A lens's rays leave different points: they are traced one by one.)
+        packets: !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens(),
+        rays,
+        size: (width, height),
+        window: (rx.clone(), ry.clone()),
+        want_aovs: !film_settings.aovs.is_empty(),
+        alpha: super::alpha::any(scene.scene()),
+        sampler: sampling.sampler(),
+        pixel_box: sampling.filter.is_pixel_box(),
+        filter,
+        shared: Vec::new(),
+        done: AtomicU64::new(0),
+        total: u64::from(spp) * rx.len() as u64 * ry.len() as u64,
     };
-    let bands: Vec<(Vec<Vec3>, Vec<PixelSample>, TraceStats)> = (ry.start / TILE..ry.end.div_ceil(TILE))
-        .into_par_iter()
-        .map(|band| {
-            let (y0, y1) = (band * TILE, ((band + 1) * TILE).min(height));
-            // The band's rows in the window.
-            let (wy0, wy1) = (y0.max(ry.start), y1.min(ry.end));
-            let mut band_stats = TraceStats::default();
-            let mut colors = vec![Vec3::ZERO; (wy1 - wy0) * out_width];
-            let mut samples = vec![PixelSample::background(Vec3::ZERO); if want_aovs { colors.len() } else { 0 }];
-            for x0 in (rx.start / TILE * TILE..rx.end).step_by(TILE) {
-                if frame.progress.cancelled() {
-                    continue; // The render returns Error::Cancelled (render.rs).
-                }
-                let pixels: Vec<(usize, usize)> =
-                    (y0..y1).flat_map(|y| (x0..(x0 + TILE).min(width)).map(move |x| (x, y))).collect();
-                let offsets: Vec<Cow<[[f32; 2]]>> = pixels.iter().map(|&(x, y)| offsets_of(x, y)).collect();
-                let mut acc = vec![PixelSum::default(); pixels.len()];
-                let central: Vec<usize> = offsets.iter().map(|o| nearest_centre(o)).collect();
-                let most = offsets.iter().map(|o| o.len()).max().unwrap_or(0);
-                for s in 0..most {
-                    // This sample's rays of the tile's pixels.
-                    let mut idx = [0usize; PACKET];
-                    let mut spans = Spans::uniform(0.0, 0.0);
-                    let mut tile_rays = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
-                    let mut positions = [[0.0f32; 2]; PACKET];
-                    let mut n = 0;
-                    for (p, (&(x, y), o)) in pixels.iter().zip(&offsets).enumerate() {
-                        if let Some(o) = o.get(s) {
-                            let at = [x as f32 + o[0], y as f32 + o[1]];
-                            let (ray, tmin, tmax) = if rays.has_lens() {
-                                let u = lens_sample(sampling.seed, x as u32, y as u32, s as u32);
-                                rays.lens_ray(at[0], at[1], u)
-                            } else {
-                                rays.ray(at[0], at[1])
-                            };
-                            (tile_rays[n], spans.tmin[n], spans.tmax[n], idx[n]) = (ray, tmin, tmax, p);
-                            positions[n] = at;
-                            n += 1;
-                        }
-                    }
-                    let order: [usize; PACKET] = std::array::from_fn(|i| i);
-                    let mut hits = [None; PACKET];
-                    let traced = packets
-                        && scene.intersect_packet(&tile_rays[..n], &order[..n], &spans, &mut hits, &mut band_stats);
-                    for k in 0..n {
-                        let (p, ray) = (idx[k], &tile_rays[k]);
-                        let (hit, cost) = if traced {
-                            (hits[k].take(), 0.0)
-                        } else {
-                            let mut primary = TraceStats::default();
-                            let hit = scene.intersect(ray, spans.tmin[k], spans.tmax[k], &mut primary);
-                            band_stats += primary;
-                            (hit, primary.cost() as f32)
-                        };
-                        let (x, y) = pixels[p];
-                        let [px, py] = positions[k];
-                        let differential = rays.differential(px, py);
-                        let hit = if alpha {
-                            let (texturing, tmax) = (&frame.texturing, spans.tmax[k]);
-                            super::alpha::visible(
-                                scene,
-                                texturing,
-                                ray,
-                                &differential,
-                                (hit, tmax),
-                                false,
-                                &mut band_stats,
-                            )
-                        } else {
-                            hit
-                        };
-                        let mut ctx = SampleContext {
-                            pixel: [x as u32, y as u32],
-                            sample: s as u32,
-                            seed: sampling.seed,
-                            stats: &mut band_stats,
-                            differential,
-                        };
-                        let primary = Primary { ray, hit, cost, tmax: spans.tmax[k] };
-                        let smp = primary_sample(integrator, scene, frame, &view, primary, &mut ctx);
-                        acc[p].add(smp, s == central[p]);
-                    }
-                }
-                for ((&(x, y), a), o) in pixels.iter().zip(acc).zip(&offsets) {
-                    if !rx.contains(&x) || !ry.contains(&y) {
-                        continue; // Traced for its packet only.
-                    }
-                    let at = (y - wy0) * out_width + (x - rx.start);
-                    let (color, sample) = a.resolve(o.len());
-                    colors[at] = color;
-                    if want_aovs {
-                        samples[at] = sample;
-                    }
-                }
+    if sampling.pattern.is_shared(spp) {
+        tracer.shared = tracer.positions(sample_offsets(sampling.pattern, spp, sampling.seed, 0, 0));
+    }
+    let tracer = &tracer;
+    let bands = ry.start / TILE..ry.end.div_ceil(TILE);
+    let (resolved, reached): (Vec<Resolved>, u32) = if sampling.time_limit > 0.0 {
+        let budget = f64::from(sampling.time_limit);
+        let mut state: Vec<Band> = bands.map(|b| tracer.band(b)).collect();
+        let mut reached = 0;
+        while reached < spp && !frame.progress.cancelled() {
+            let n = reached.max(1).min(spp - reached);
+            let elapsed = clock.elapsed().as_secs_f64();
+            if reached > 0 && elapsed + elapsed / f64::from(reached) * f64::from(n) > budget {
+                break; // This pass is predicted to overrun the time limit.
             }
-            let rows = (wy1 - wy0) as u64;
-            let d = done.fetch_add(rows, Ordering::Relaxed) + rows;
-            frame.progress.advance(d, ry.len() as u64);
-            (colors, samples, band_stats)
-        })
-        .collect();
+            state.par_iter_mut().for_each(|b| tracer.trace(b, reached..reached + n));
+            reached += n;
+        }
+        (state.into_par_iter().map(|b| tracer.resolve(b)).collect(), reached)
+    } else {
+        let resolved = bands
+            .into_par_iter()
+            .map(|b| {
+                let mut band = tracer.band(b);
+                tracer.trace(&mut band, 0..spp);
+                tracer.resolve(band)
+            })
+            .collect();
+        (resolved, spp)
+    };
 
     let mut total = TraceStats::default();
-    let mut color = Vec::with_capacity(out_width * ry.len());
+    let mut color = Vec::with_capacity(rx.len() * ry.len());
     let mut aovs = AovPlanes::new(&film_settings.aovs, region.width, region.height);
-    if want_aovs {
-        let band_rows: Vec<usize> = bands.iter().map(|(c, _, _)| c.len() / out_width).collect();
-        for (rows, (_, samples, _)) in aovs.bands(&band_rows).iter_mut().zip(&bands) {
-            for (i, s) in samples.iter().enumerate() {
+    if tracer.want_aovs {
+        let band_rows: Vec<usize> = resolved.iter().map(|r| r.colors.len() / rx.len()).collect();
+        for (rows, r) in aovs.bands(&band_rows).iter_mut().zip(&resolved) {
+            for (i, s) in r.samples.iter().enumerate() {
                 rows.set(i, s);
             }
         }
     }
-    for (c, _, st) in bands {
-        color.extend(c);
-        total += st;
+    for r in resolved {
+        color.extend(r.colors);
+        total += r.stats;
     }
     let mut stats = RenderStats::default();
     stats.set(Stat::TraceShadeMs, clock.elapsed().as_secs_f64() * 1e3);
+    stats.set(Stat::SamplesPerPixel, f64::from(reached));
     stats.set(Stat::NodesVisited, total.traversal.nodes_visited as f64);
     stats.set(Stat::PrimitiveTests, total.traversal.prims_tested as f64);
     stats.set(Stat::ObjectTests, total.object_tests as f64);
@@ -203,73 +148,231 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
     film
 }
 
-/// The lens point (on the unit disk) of sample `s` of pixel (x, y): the pixel's Owen-scrambled
-/// Sobol points in dimensions 0 and 1 (a pure function of the seed, the pixel and the sample
-/// index, and well stratified over a pixel's samples: the notes' jittered lens point),
-/// mapped to the disk by the concentric map.
-fn lens_sample(seed: u64, x: u32, y: u32, s: u32) -> crate::math::Vec2 {
-    use crate::sampling::{warp, Sampler};
-    warp::disk(Sampler::Sobol.sample_2d(seed, [x, y], s, crate::sampling::dimension::LENS))
+/// What every band's work reads: the scene, the frame, the camera rays, the window, the
+/// sample positions shared by every pixel (for patterns that are) and the progress count.
+struct Tracer<'a, I> {
+    scene: &'a TraceScene,
+    frame: &'a Frame<'a>,
+    integrator: &'a I,
+    view: View,
+    packets: bool,
+    rays: CameraRays,
+    /// The whole image's size.
+    size: (usize, usize),
+    /// The columns and rows rendered.
+    window: (Range<usize>, Range<usize>),
+    want_aovs: bool,
+    alpha: bool,
+    sampler: Sampler,
+    filter: Filter,
+    /// Whether the filter is the box over the pixel (the pattern's points, unit weights).
+    pixel_box: bool,
+    /// Every pixel's sample positions, when the pattern is shared (else empty).
+    shared: Vec<Position>,
+    /// Samples × pixels of the window traced so far, and in all.
+    done: AtomicU64,
+    total: u64,
+}
+
+/// One sample's position in its pixel (from the pixel's top-left corner, snapped to
+/// [`SAMPLE_GRID`]), its filter weight, and its squared distance from the pixel centre in
+/// sample-grid units (which sample's depth and ids the pixel reports).
+#[derive(Clone, Copy)]
+struct Position {
+    at: [f32; 2],
+    weight: f32,
+    centre_distance: i64,
+}
+
+/// A band of four rows of the tiles the window touches, and its pixels' sums.
+struct Band {
+    rows: Range<usize>,
+    columns: Range<usize>,
+    color: Vec<ColorSum>,
+    aov: Vec<AovSum>,
+    stats: TraceStats,
+}
+
+/// A band's pixels of the window: colours, AOV records (when asked for) and its counters.
+struct Resolved {
+    colors: Vec<Vec3>,
+    samples: Vec<PixelSample>,
+    stats: TraceStats,
+}
+
+impl<I: Integrator> Tracer<'_, I> {
+    /// Band `band` (rows 4·band ..), every sum zero.
+    fn band(&self, band: usize) -> Band {
+        let (width, height) = self.size;
+        let rows = band * TILE..((band + 1) * TILE).min(height);
+        let columns = self.window.0.start / TILE * TILE..self.window.0.end.next_multiple_of(TILE).min(width);
+        let n = rows.len() * columns.len();
+        let aov = if self.want_aovs { vec![AovSum::default(); n] } else { Vec::new() };
+        Band { rows, columns, color: vec![ColorSum::default(); n], aov, stats: TraceStats::default() }
+    }
+
+    /// The positions of pattern points `offsets` (in [0, 1)²): the points themselves for the
+    /// pixel box, else warped through the filter (centred on the pixel), with the weights.
+    fn positions(&self, offsets: Vec<[f32; 2]>) -> Vec<Position> {
+        let half = (SAMPLE_GRID * 0.5) as i64;
+        let position = |at: [f32; 2], weight: f32| {
+            let at = at.map(|v| (v * SAMPLE_GRID).floor() / SAMPLE_GRID);
+            let (dx, dy) = ((at[0] * SAMPLE_GRID) as i64 - half, (at[1] * SAMPLE_GRID) as i64 - half);
+            Position { at, weight, centre_distance: dx * dx + dy * dy }
+        };
+        offsets
+            .into_iter()
+            .map(|u| {
+                if self.pixel_box {
+                    position(u, 1.0)
+                } else {
+                    let f = self.filter.sample(u);
+                    position([0.5 + f.offset[0], 0.5 + f.offset[1]], f.weight)
+                }
+            })
+            .collect()
+    }
+
+    /// The positions of samples `samples` of pixel (x, y).
+    fn pixel_positions(&self, x: usize, y: usize, samples: Range<u32>) -> Cow<'_, [Position]> {
+        if !self.shared.is_empty() {
+            return Cow::Borrowed(&self.shared[samples.start as usize..samples.end as usize]);
+        }
+        let s = self.frame.sampling;
+        let (x, y) = (x as u32, y as u32);
+        let offsets = open_offsets(s.pattern, s.seed, x, y, samples.clone()).unwrap_or_else(|| {
+            let mut all = sample_offsets(s.pattern, s.spp, s.seed, x, y);
+            all.truncate(samples.end as usize);
+            all.drain(..samples.start as usize);
+            all
+        });
+        Cow::Owned(self.positions(offsets))
+    }
+
+    /// Adds samples `samples` of every pixel of `band` to its sums.
+    fn trace(&self, band: &mut Band, samples: Range<u32>) {
+        let (scene, frame, rays) = (self.scene, self.frame, &self.rays);
+        let (rx, ry) = &self.window;
+        let band_width = band.columns.len();
+        let in_window = band.rows.clone().filter(|y| ry.contains(y)).count() as u64;
+        for x0 in band.columns.clone().step_by(TILE) {
+            if frame.progress.cancelled() {
+                continue; // The render returns Error::Cancelled (render.rs).
+            }
+            let pixels: Vec<(usize, usize)> =
+                band.rows.clone().flat_map(|y| (x0..(x0 + TILE).min(band.columns.end)).map(move |x| (x, y))).collect();
+            let positions: Vec<Cow<[Position]>> =
+                pixels.iter().map(|&(x, y)| self.pixel_positions(x, y, samples.clone())).collect();
+            for (k, s) in samples.clone().enumerate() {
+                // This sample's rays of the tile's pixels.
+                let mut spans = Spans::uniform(0.0, 0.0);
+                let mut tile_rays = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
+                let n = pixels.len();
+                for (p, &(x, y)) in pixels.iter().enumerate() {
+                    let [ox, oy] = positions[p][k].at;
+                    let at = [x as f32 + ox, y as f32 + oy];
+                    let (ray, tmin, tmax) = if rays.has_lens() {
+                        rays.lens_ray(at[0], at[1], self.lens_sample(x as u32, y as u32, s))
+                    } else {
+                        rays.ray(at[0], at[1])
+                    };
+                    (tile_rays[p], spans.tmin[p], spans.tmax[p]) = (ray, tmin, tmax);
+                }
+                let order: [usize; PACKET] = std::array::from_fn(|i| i);
+                let mut hits = [None; PACKET];
+                let traced = self.packets
+                    && scene.intersect_packet(&tile_rays[..n], &order[..n], &spans, &mut hits, &mut band.stats);
+                for (p, &(x, y)) in pixels.iter().enumerate() {
+                    let ray = &tile_rays[p];
+                    let (hit, cost) = if traced {
+                        (hits[p].take(), 0.0)
+                    } else {
+                        let mut primary = TraceStats::default();
+                        let hit = scene.intersect(ray, spans.tmin[p], spans.tmax[p], &mut primary);
+                        band.stats += primary;
+                        (hit, primary.cost() as f32)
+                    };
+                    let pos = positions[p][k];
+                    let differential = rays.differential(x as f32 + pos.at[0], y as f32 + pos.at[1]);
+                    let hit = if self.alpha {
+                        let (texturing, tmax) = (&frame.texturing, spans.tmax[p]);
+                        let h = (hit, tmax);
+                        super::alpha::visible(scene, texturing, ray, &differential, h, false, &mut band.stats)
+                    } else {
+                        hit
+                    };
+                    let mut ctx = SampleContext {
+                        pixel: [x as u32, y as u32],
+                        sample: s,
+                        seed: frame.sampling.seed,
+                        sampler: self.sampler,
+                        stats: &mut band.stats,
+                        differential,
+                    };
+                    let primary = Primary { ray, hit, cost, tmax: spans.tmax[p] };
+                    let smp = primary_sample(self.integrator, scene, frame, &self.view, primary, &mut ctx);
+                    let i = (y - band.rows.start) * band_width + (x - band.columns.start);
+                    band.color[i].add(smp.color, pos.weight);
+                    if self.want_aovs {
+                        band.aov[i].add(&smp, pos.weight, pos.centre_distance);
+                    }
+                }
+            }
+            let columns = (x0..x0 + TILE).filter(|x| rx.contains(x)).count() as u64;
+            let d = columns * in_window * samples.len() as u64;
+            let done = self.done.fetch_add(d, Ordering::Relaxed) + d;
+            frame.progress.advance(done, self.total);
+        }
+    }
+
+    /// The window's pixels of `band`, resolved.
+    fn resolve(&self, band: Band) -> Resolved {
+        let (rx, ry) = &self.window;
+        let band_width = band.columns.len();
+        let mut colors = Vec::with_capacity(rx.len() * TILE);
+        let mut samples = Vec::new();
+        for y in band.rows.clone().filter(|y| ry.contains(y)) {
+            for x in rx.clone() {
+                let i = (y - band.rows.start) * band_width + (x - band.columns.start);
+                let color = band.color[i].resolve();
+                colors.push(color);
+                if self.want_aovs {
+                    samples.push(band.aov[i].resolve(color));
+                }
+            }
+        }
+        Resolved { colors, samples, stats: band.stats }
+    }
+
+    /// The lens point (on the unit disk) of sample `s` of pixel (x, y): the sampler's values
+    /// in dimensions [`dimension::LENS`] (a pure function of the seed, the pixel and the
+    /// sample index; with the default Sobol sampler well stratified over a pixel's samples:
+    /// the notes' jittered lens point), mapped to the disk by the concentric map.
+    fn lens_sample(&self, x: u32, y: u32, s: u32) -> Vec2 {
+        warp::disk(self.sampler.sample_2d(self.frame.sampling.seed, [x, y], s, dimension::LENS))
+    }
+}
+
+impl SampleContext<'_> {
+    /// The sampler's value of this sample in `dimension` (at least
+    /// [`dimension::INTEGRATOR`] for an integrator's own numbers), in [0, 1).
+    #[allow(dead_code, reason = "for sampling integrators (distributed and path tracing)")]
+    pub fn sample_1d(&self, dimension: u32) -> f32 {
+        self.sampler.sample(self.seed, self.pixel, self.sample, dimension)
+    }
+
+    /// The sampler's values of this sample in `dimension` and `dimension + 1`, a point of
+    /// [0, 1)² for a 2-D warp (see [`Sampler::sample_2d`] for the best-stratified pairs).
+    #[allow(dead_code, reason = "for sampling integrators (distributed and path tracing)")]
+    pub fn sample_2d(&self, dimension: u32) -> Vec2 {
+        self.sampler.sample_2d(self.seed, self.pixel, self.sample, dimension)
+    }
 }
 
 /// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
 /// (`raster::edge::SUBPIXEL_BITS` = 8 fractional bits, truncated), so both pipelines
 /// sample exactly the same points.
 pub const SAMPLE_GRID: f32 = 256.0;
-
-/// Sample offsets snapped to [`SAMPLE_GRID`].
-fn snapped(offsets: Vec<[f32; 2]>) -> Vec<[f32; 2]> {
-    offsets.into_iter().map(|o| o.map(|v| (v * SAMPLE_GRID).trunc() / SAMPLE_GRID)).collect()
-}
-
-/// The sample nearest the pixel centre (the one whose depth and ids the pixel reports),
-/// the first of equally near ones, measured on the sample grid as the rasterizer does.
-fn nearest_centre(offsets: &[[f32; 2]]) -> usize {
-    let half = (SAMPLE_GRID * 0.5) as i64;
-    let d = |o: &[f32; 2]| {
-        let (dx, dy) = ((o[0] * SAMPLE_GRID) as i64 - half, (o[1] * SAMPLE_GRID) as i64 - half);
-        dx * dx + dy * dy
-    };
-    (0..offsets.len()).min_by_key(|&s| d(&offsets[s])).unwrap_or(0)
-}
-
-/// The sums of one pixel's samples, and the sample nearest its centre (whose depth and ids
-/// the pixel reports).
-#[derive(Clone, Copy, Default)]
-struct PixelSum {
-    color: Vec3,
-    n_world: Vec3,
-    n_camera: Vec3,
-    albedo: Vec3,
-    cost: f32,
-    rep: Option<PixelSample>,
-}
-
-impl PixelSum {
-    fn add(&mut self, smp: PixelSample, nearest_centre: bool) {
-        self.color += smp.color;
-        self.n_world += smp.n_world;
-        self.n_camera += smp.n_camera;
-        self.albedo += smp.albedo;
-        self.cost += smp.traversal_cost;
-        if nearest_centre {
-            self.rep = Some(smp);
-        }
-    }
-
-    /// The pixel's colour (the mean of `count` samples) and its AOV record: the mean colour,
-    /// normals and albedo, the summed traversal cost, the rest from the central sample.
-    fn resolve(self, count: usize) -> (Vec3, PixelSample) {
-        let inv = 1.0 / count.max(1) as f32;
-        let mut s = self.rep.unwrap_or_else(|| PixelSample::background(Vec3::ZERO));
-        s.color = self.color * inv;
-        s.n_world = self.n_world * inv;
-        s.n_camera = self.n_camera * inv;
-        s.albedo = self.albedo * inv;
-        s.traversal_cost = self.cost;
-        (s.color, s)
-    }
-}
 
 /// The camera's matrices, for the depth outputs.
 struct View {
@@ -342,6 +445,8 @@ fn primary_sample<I: Integrator>(
         depth_precision: f32::INFINITY,
         traversal_cost: cost,
         mip_level,
+        sample_count: 1.0,
+        variance: Vec3::ZERO,
     }
 }
 

@@ -27,6 +27,9 @@ pub struct SampleContext<'a> {
     pub sample: u32,
     /// The render's seed.
     pub seed: u64,
+    /// The generator of the sample values (setting `sampler`); draw them with
+    /// `sample_1d` / `sample_2d` (in `trace/render.rs`).
+    pub sampler: crate::sampling::Sampler,
     /// Traversal counters of this thread.
     pub stats: &'a mut TraceStats,
     /// How the primary ray changes with the pixel position (for texture footprints).
