@@ -95,7 +95,7 @@ fn a_wrong_density_fails_the_chi_square() {
     let total = integral(&gauss, -r, r, false);
     let edge = |i: usize| -r + 2.0 * r * i as f32 / BINS as f32;
     let mass: Vec<f64> = (0..BINS).map(|i| integral(&gauss, edge(i), edge(i + 1), false) / total).collect();
-    let mut observed = vec![0.0f64; BINS];
+    let mut observed = [0.0f64; BINS];
     let mut rng = Rng::new(&[3]);
     for _ in 0..N {
         let x = tent.sample([rng.next_f32(), rng.next_f32()]).offset[0];
