@@ -118,8 +118,7 @@ struct Dims<'c, 'a> {
 impl Dims<'_, '_> {
     #[inline]
     fn get(&self, bounce: u32, k: u32) -> f32 {
-        let d = FIRST_DIMENSION + DIMENSIONS_PER_BOUNCE * bounce + k;
-        crate::sampling::Sampler::Sobol.sample(self.ctx.seed, self.ctx.pixel, self.ctx.sample, d)
+        self.ctx.sample_1d(FIRST_DIMENSION + DIMENSIONS_PER_BOUNCE * bounce + k)
     }
 
     #[inline]

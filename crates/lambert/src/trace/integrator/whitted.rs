@@ -166,6 +166,7 @@ struct RayTree {
     seed: u64,
     pixel: [u32; 2],
     sample: u32,
+    sampler: crate::sampling::Sampler,
 }
 
 impl RayTree {
@@ -173,7 +174,7 @@ impl RayTree {
     #[inline]
     fn u(&self, depth: u32, k: u32) -> f32 {
         let d = crate::sampling::dimension::INTEGRATOR.next_multiple_of(4) + depth * DIMENSIONS_PER_BOUNCE + k;
-        crate::sampling::Sampler::Sobol.sample(self.seed, self.pixel, self.sample, d)
+        self.sampler.sample(self.seed, self.pixel, self.sample, d)
     }
 
     #[inline]
@@ -277,7 +278,13 @@ impl Integrator for Whitted<'_> {
     }
 
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3 {
-        let mut tree = RayTree { rays_left: MAX_TREE_RAYS, seed: ctx.seed, pixel: ctx.pixel, sample: ctx.sample };
+        let mut tree = RayTree {
+            rays_left: MAX_TREE_RAYS,
+            seed: ctx.seed,
+            pixel: ctx.pixel,
+            sample: ctx.sample,
+            sampler: ctx.sampler,
+        };
         self.shade(hit, ray, Branch::primary(ctx.differential), &mut tree, ctx.stats)
     }
 }
