@@ -61,7 +61,7 @@ mod stats;
 pub mod texture;
 mod trace;
 
-pub use camera::{Camera, Intrinsics, PoseConvention, Projection, ThinLens};
+pub use camera::{Camera, Intrinsics, PoseConvention, Projection, Shutter, ThinLens};
 pub use error::{Error, FileLoc, Result};
 pub use film::{Aov, AovImage, Crop, Film, FilmSettings, HeatScale, PixelSample, NO_ID};
 pub use geometry::{Aabb, Mesh, Ray, Shape};
@@ -69,7 +69,7 @@ pub use image::{Image, OutputSettings};
 pub use load::auto::{complete as complete_scene, frame_bounds, DEFAULT_ASPECT};
 pub use load::model::{load_model, load_model_file, load_model_file_with, load_model_with_sources, ModelFile};
 pub use load::{load, load_with, Format, LoadOptions, Loaded};
-pub use math::{Mat3, Mat4, Quat, Transform, Vec2, Vec3, Vec4};
+pub use math::{Keyframe, Mat3, Mat4, Motion, Quat, Transform, Vec2, Vec3, Vec4};
 pub use names::UnknownName;
 pub use prepared::Prepared;
 pub use progress::{Progress, Silent};

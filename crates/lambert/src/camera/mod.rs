@@ -14,19 +14,24 @@
 //! - [`intrinsics`]: pinhole K-matrix cameras (OpenCV or OpenGL poses), both ways.
 //! - [`lens`]: the thin lens of depth of field (the ray tracer's; the rasterizer draws
 //!   through the pinhole).
+//! - [`shutter`]: the shutter interval of motion blur (the ray tracer's; the rasterizer
+//!   draws the shutter's opening), and the camera's own keyframed motion
+//!   ([`Camera::motion`]).
 
 pub mod intrinsics;
 pub mod lens;
 pub mod projection;
+pub mod shutter;
 pub mod viewing;
 pub mod viewport;
 
 pub use intrinsics::{Intrinsics, PoseConvention};
 pub use lens::ThinLens;
 pub use projection::Projection;
+pub use shutter::Shutter;
 pub use viewport::Viewport;
 
-use crate::math::{Mat4, Transform, Vec3};
+use crate::math::{Mat4, Motion, Transform, Vec3};
 use crate::{Error, Result};
 
 /// A camera: where it is (a rigid pose) and how it projects.
@@ -42,6 +47,15 @@ pub struct Camera {
     /// perspective projection.
     #[serde(default)]
     pub lens: Option<ThinLens>,
+    /// The shutter interval of motion blur (the ray tracer's); closed at 0 by default.
+    #[serde(default)]
+    pub shutter: Shutter,
+    /// Keyframes of the camera's pose (world from camera, rigid: unit scale) over time, `None`
+    /// for a still camera. With keys, the pose at time t is `motion.at(t)`
+    /// ([`Camera::world_from_camera_at`], what both renderers use) and loaders set
+    /// [`Camera::world_from_camera`] to the first key's pose.
+    #[serde(default)]
+    pub motion: Option<Motion>,
 }
 
 impl Camera {
@@ -51,7 +65,7 @@ impl Camera {
     /// When eye == look-at, or `up` is parallel to the view direction (see [`viewing::look_at`]).
     pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, projection: Projection) -> Result<Self> {
         let camera_from_world = viewing::look_at(eye, target, up)?;
-        Ok(Self { name: String::new(), world_from_camera: camera_from_world.inverse(), projection, lens: None })
+        Ok(Self { name: String::new(), world_from_camera: camera_from_world.inverse(), projection, lens: None, shutter: Shutter::CLOSED, motion: None })
     }
 
     /// A camera from a world-from-camera pose (OpenGL axes: looking down −z).
@@ -61,7 +75,7 @@ impl Camera {
     pub fn from_pose(world_from_camera: Mat4, projection: Projection) -> Result<Self> {
         let t = Transform::from_matrix(world_from_camera)
             .ok_or_else(|| Error::invalid("camera pose", "matrix is singular or not finite"))?;
-        Ok(Self { name: String::new(), world_from_camera: t, projection, lens: None })
+        Ok(Self { name: String::new(), world_from_camera: t, projection, lens: None, shutter: Shutter::CLOSED, motion: None })
     }
 
     /// Checks the projection and the lens (a lens needs a perspective projection).
@@ -70,6 +84,10 @@ impl Camera {
     /// Names the camera's key.
     pub fn validate(&self) -> Result<()> {
         self.projection.validate()?;
+        self.shutter.validate()?;
+        if let Some(m) = &self.motion {
+            m.validate("camera.motion")?;
+        }
         if let Some(lens) = &self.lens {
             lens.validate()?;
             if !self.projection.is_perspective() {
@@ -77,6 +95,19 @@ impl Camera {
             }
         }
         Ok(())
+    }
+
+    /// World from camera space at `time`: the keyframed pose, or the fixed one.
+    pub fn world_from_camera_at(&self, time: f32) -> Transform {
+        match &self.motion {
+            Some(m) => m.at(time),
+            None => self.world_from_camera,
+        }
+    }
+
+    /// Whether the camera moves during its shutter interval (keys that differ, shutter open).
+    pub fn moves(&self) -> bool {
+        self.shutter.is_open() && self.motion.as_ref().is_some_and(Motion::moves)
     }
 
     /// Eye (camera) space from world space: the viewing matrix V.

@@ -1,4 +1,6 @@
-//! Rays: p(t) = o + t d (notes: "General formula: p = o + td").
+//! Rays: p(t) = o + t d (notes: "General formula: p = o + td"), each at one instant of
+//! the shutter (distributed ray tracing's motion blur: a ray sees every moving object and
+//! the camera where they are at its `time`; secondary rays keep their primary ray's time).
 
 use crate::math::Vec3;
 
@@ -10,12 +12,20 @@ pub struct Ray {
     pub origin: Vec3,
     /// Direction d.
     pub dir: Vec3,
+    /// The instant the ray travels at (the shutter's units, [`crate::camera::Shutter`]);
+    /// moving objects are intersected where they are at this time.
+    pub time: f32,
 }
 
 impl Ray {
-    /// A ray from `origin` along `dir`.
+    /// A ray from `origin` along `dir` at time 0.
     pub fn new(origin: Vec3, dir: Vec3) -> Self {
-        Self { origin, dir }
+        Self { origin, dir, time: 0.0 }
+    }
+
+    /// A ray from `origin` along `dir` at `time`.
+    pub fn with_time(origin: Vec3, dir: Vec3, time: f32) -> Self {
+        Self { origin, dir, time }
     }
 
     /// The point o + t d.

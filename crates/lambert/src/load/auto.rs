@@ -67,6 +67,8 @@ pub fn frame_bounds(bounds: Aabb, aspect: f32) -> Camera {
             world_from_camera: Transform::translate(center + Vec3::Z * distance),
             projection,
             lens: None,
+            shutter: crate::camera::Shutter::CLOSED,
+            motion: None,
         }
     });
     camera.name = "auto".into();

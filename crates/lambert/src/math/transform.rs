@@ -68,6 +68,15 @@ impl Transform {
         Self::from_matrix(Mat4::from_scale_rotation_translation(s, r.normalize(), t))
     }
 
+    /// Translation × rotation × scale with its inverse S⁻¹·R⁻¹·T⁻¹ formed from the parts
+    /// (no matrix inversion: motion blur builds one per ray). `r` must be a unit quaternion
+    /// and no factor of `s` zero.
+    pub fn from_trs_parts(t: Vec3, r: Quat, s: Vec3) -> Self {
+        let m = Mat4::from_scale_rotation_translation(s, r, t);
+        let inv = Mat4::from_scale(s.recip()) * Mat4::from_quat(r.conjugate()) * Mat4::from_translation(-t);
+        Self { m, inv }
+    }
+
     /// The matrix.
     pub fn matrix(&self) -> Mat4 {
         self.m

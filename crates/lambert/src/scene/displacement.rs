@@ -113,6 +113,7 @@ mod tests {
                 geometry: Geometry::Mesh(0),
                 world_from_object: Transform::IDENTITY,
                 material: 0,
+                motion: None,
             });
         }
         s
@@ -172,6 +173,7 @@ mod tests {
                     geometry: Geometry::Mesh(0),
                     world_from_object: Transform::IDENTITY,
                     material: k as u32 + 1,
+                    motion: None,
                 });
             }
             s

@@ -43,10 +43,26 @@ pub struct Object {
     pub name: String,
     /// The geometry (meshes may be shared by many objects).
     pub geometry: Geometry,
-    /// World from object space.
+    /// World from object space (for a moving object: see `motion`).
     pub world_from_object: Transform,
     /// The material.
     pub material: MaterialId,
+    /// Keyframes of world from object space over time (motion blur), `None` for a still
+    /// object. With keys, the transform at time t is `motion.at(t)`
+    /// ([`Object::world_from_object_at`], what both renderers use) and loaders set
+    /// `world_from_object` to the first key's.
+    #[serde(default)]
+    pub motion: Option<crate::math::Motion>,
+}
+
+impl Object {
+    /// World from object space at `time`: the keyframed transform, or the fixed one.
+    pub fn world_from_object_at(&self, time: f32) -> Transform {
+        match &self.motion {
+            Some(m) => m.at(time),
+            None => self.world_from_object,
+        }
+    }
 }
 
 /// A scene.
@@ -134,7 +150,7 @@ impl Scene {
         world_from_object: Transform,
         material: MaterialId,
     ) {
-        self.objects.push(Object { name: name.into(), geometry, world_from_object, material });
+        self.objects.push(Object { name: name.into(), geometry, world_from_object, material, motion: None });
     }
 
     /// The world-space bounding box of all objects (planes count with their drawn square).
@@ -188,6 +204,7 @@ impl Scene {
             }
             o.material += material_offset;
             o.world_from_object = world_from_src * o.world_from_object;
+            o.motion = o.motion.map(|m| m.then(&world_from_src));
             o
         }));
         let direction = |d: crate::math::Vec3| world_from_src.vector(d).normalize_or(d);
@@ -214,6 +231,7 @@ impl Scene {
         }));
         dst.cameras.extend(src.cameras.into_iter().map(|mut c| {
             c.world_from_camera = world_from_src * c.world_from_camera;
+            c.motion = c.motion.take().map(|m| m.then(&world_from_src));
             c
         }));
         first..dst.objects.len()
@@ -241,6 +259,9 @@ impl Scene {
                 }
                 Geometry::Mesh(_) => {}
                 Geometry::Shape(s) => s.validate()?,
+            }
+            if let Some(m) = &o.motion {
+                m.validate(&format!("{name}.motion"))?;
             }
         }
         for m in &self.materials {
@@ -322,11 +343,12 @@ impl Scene {
         let by = |t: Transform| moved(t, -origin);
         for o in &mut s.objects {
             match &mut o.geometry {
-                Geometry::Shape(shape) if o.world_from_object == Transform::IDENTITY => {
+                Geometry::Shape(shape) if o.world_from_object == Transform::IDENTITY && o.motion.is_none() => {
                     *shape = shape.translated(-origin);
                 }
                 _ => o.world_from_object = by(o.world_from_object),
             }
+            o.motion = o.motion.take().map(|m| m.then(&Transform::translate(-origin)));
         }
         for l in &mut s.lights {
             match l {
@@ -336,6 +358,7 @@ impl Scene {
         }
         for c in &mut s.cameras {
             c.world_from_camera = by(c.world_from_camera);
+            c.motion = c.motion.take().map(|m| m.then(&Transform::translate(-origin)));
         }
         s
     }

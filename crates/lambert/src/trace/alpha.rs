@@ -43,7 +43,7 @@ pub fn beyond(scene: &TraceScene, ray: &Ray, hit: &Hit, tmax: f32, stats: &mut T
     let origin = hit.offset_origin(ray.dir);
     let len2 = ray.dir.length_squared();
     let travelled = (origin - ray.origin).dot(ray.dir) / len2;
-    let mut next = scene.intersect(&Ray::new(origin, ray.dir), 0.0, tmax - travelled, stats)?;
+    let mut next = scene.intersect(&Ray::with_time(origin, ray.dir, ray.time), 0.0, tmax - travelled, stats)?;
     next.t = (next.point - ray.origin).dot(ray.dir) / len2;
     Some(next)
 }

@@ -15,14 +15,20 @@
 //! (r − l)/W per pixel and y_e by −(t − b)/H; a perspective ray's direction D = M·(x_e, y_e,
 //! −n) changes by M·(∂x_e/∂x, 0, 0), and its unit direction d̂ = D/‖D‖ by
 //! (∂D − d̂(d̂·∂D))/‖D‖; an orthographic ray's origin moves by as much and its direction stays.
+//!
+//! Motion blur ([`CameraRays::sample`]): each camera sample travels at the time
+//! t = lerp(open, close, u) of the camera's [`crate::camera::Shutter`], u the sample's
+//! Owen-scrambled Sobol value in [`crate::sampling::dimension::TIME`] (a pure function of
+//! the seed, the pixel and the sample index); a moving camera's rays leave from its pose at
+//! t ([`Camera::world_from_camera_at`]). Differentials use the pose at the shutter's opening.
 
-use crate::camera::Camera;
+use crate::camera::{Camera, Shutter};
 use crate::geometry::Ray;
-use crate::math::{Mat4, Vec3};
+use crate::math::{Mat4, Motion, Vec2, Vec3};
 use crate::trace::hit::RayDifferential;
 
 /// Generates primary rays for an image.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct CameraRays {
     world_from_camera: Mat4,
     bounds: [f32; 4],
@@ -32,6 +38,9 @@ pub struct CameraRays {
     width: f32,
     height: f32,
     lens: Option<crate::camera::ThinLens>,
+    shutter: Shutter,
+    /// The camera's keyframes, when it moves while the shutter is open.
+    motion: Option<Motion>,
 }
 
 impl CameraRays {
@@ -40,7 +49,7 @@ impl CameraRays {
         let aspect = width as f32 / height as f32;
         let (near, far) = camera.projection.near_far();
         Self {
-            world_from_camera: camera.world_from_camera.matrix(),
+            world_from_camera: camera.world_from_camera_at(camera.shutter.open).matrix(),
             bounds: camera.projection.bounds(aspect),
             near,
             far,
@@ -48,7 +57,48 @@ impl CameraRays {
             width: width as f32,
             height: height as f32,
             lens: camera.lens.filter(|_| camera.projection.is_perspective()),
+            shutter: camera.shutter,
+            motion: camera.motion.clone().filter(|_| camera.moves()),
         }
+    }
+
+    /// Whether the camera moves while the shutter is open: its rays then leave from
+    /// different points (no frustum packets).
+    pub fn moves(&self) -> bool {
+        self.motion.is_some()
+    }
+
+    /// The time of camera sample `index` of `pixel`: lerp(open, close, u), u the sample's
+    /// Sobol value in dimension [`crate::sampling::dimension::TIME`]; the opening time for
+    /// an instantaneous shutter.
+    #[inline]
+    pub fn time(&self, seed: u64, pixel: [u32; 2], index: u32) -> f32 {
+        if !self.shutter.is_open() {
+            return self.shutter.open;
+        }
+        use crate::sampling::{dimension, Sampler};
+        self.shutter.time(Sampler::Sobol.sample(seed, pixel, index, dimension::TIME))
+    }
+
+    /// Camera sample `index` of `pixel` at window position `at`: the ray at the sample's
+    /// time ([`CameraRays::time`]), from the camera's pose then, through the lens point of
+    /// the sample when the camera has a lens, and its parameter range (near to far plane).
+    #[inline]
+    pub fn sample(&self, seed: u64, pixel: [u32; 2], index: u32, at: [f32; 2]) -> (Ray, f32, f32) {
+        let time = self.time(seed, pixel, index);
+        let moved;
+        let m = match &self.motion {
+            Some(motion) => {
+                moved = motion.at(time).matrix();
+                &moved
+            }
+            None => &self.world_from_camera,
+        };
+        let (ray, tmin, tmax) = match self.lens {
+            Some(_) => self.through_lens(m, at[0], at[1], lens_sample(seed, pixel, index)),
+            None => self.pinhole(m, at[0], at[1]),
+        };
+        (Ray::with_time(ray.origin, ray.dir, time), tmin, tmax)
     }
 
     /// Whether rays leave a lens rather than one point ([`CameraRays::lens_ray`]).
@@ -61,8 +111,14 @@ impl CameraRays {
     /// focal plane ([`crate::camera::lens`]); its range spans the near to the far plane as
     /// [`CameraRays::ray`]'s does. Without a lens, the pinhole ray.
     #[inline]
-    pub fn lens_ray(&self, x: f32, y: f32, disk: crate::math::Vec2) -> (Ray, f32, f32) {
-        let Some(lens) = self.lens else { return self.ray(x, y) };
+    pub fn lens_ray(&self, x: f32, y: f32, disk: Vec2) -> (Ray, f32, f32) {
+        self.through_lens(&self.world_from_camera, x, y, disk)
+    }
+
+    /// [`CameraRays::lens_ray`] from the pose `world_from_camera`.
+    #[inline]
+    fn through_lens(&self, world_from_camera: &Mat4, x: f32, y: f32, disk: Vec2) -> (Ray, f32, f32) {
+        let Some(lens) = self.lens else { return self.pinhole(world_from_camera, x, y) };
         let [l, r, b, t] = self.bounds;
         let xe = ((r - l) * (2.0 * x / self.width - 1.0) + r + l) * 0.5;
         let ye = ((t - b) * (1.0 - 2.0 * y / self.height) + t + b) * 0.5;
@@ -70,12 +126,12 @@ impl CameraRays {
         let focus = Vec3::new(xe, ye, -self.near) * (lens.focal_distance / self.near);
         let at = Vec3::new(disk.x * lens.aperture_radius, disk.y * lens.aperture_radius, 0.0);
         let d = focus - at;
-        let dw = self.world_from_camera.transform_vector3(d);
+        let dw = world_from_camera.transform_vector3(d);
         let len = dw.length();
         // d.z < 0: the parameter of the plane z = −n along d is n/(−d.z), times ‖M d‖ for a
         // unit direction.
         let per_depth = len / -d.z;
-        let origin = self.world_from_camera.transform_point3(at);
+        let origin = world_from_camera.transform_point3(at);
         (Ray::new(origin, dw / len), self.near * per_depth, self.far * per_depth)
     }
 
@@ -83,20 +139,26 @@ impl CameraRays {
     /// (tmin, tmax) between the near and far planes.
     #[inline]
     pub fn ray(&self, x: f32, y: f32) -> (Ray, f32, f32) {
+        self.pinhole(&self.world_from_camera, x, y)
+    }
+
+    /// [`CameraRays::ray`] from the pose `world_from_camera`.
+    #[inline]
+    fn pinhole(&self, world_from_camera: &Mat4, x: f32, y: f32) -> (Ray, f32, f32) {
         let [l, r, b, t] = self.bounds;
         let x_ndc = 2.0 * x / self.width - 1.0;
         let y_ndc = 1.0 - 2.0 * y / self.height;
         let xe = ((r - l) * x_ndc + r + l) * 0.5;
         let ye = ((t - b) * y_ndc + t + b) * 0.5;
         if self.perspective {
-            let d = self.world_from_camera.transform_vector3(Vec3::new(xe, ye, -self.near));
+            let d = world_from_camera.transform_vector3(Vec3::new(xe, ye, -self.near));
             let len = d.length();
-            let origin = self.world_from_camera.transform_point3(Vec3::ZERO);
+            let origin = world_from_camera.transform_point3(Vec3::ZERO);
             (Ray::new(origin, d / len), len, len * self.far / self.near)
         } else {
-            let d = self.world_from_camera.transform_vector3(-Vec3::Z);
+            let d = world_from_camera.transform_vector3(-Vec3::Z);
             let len = d.length();
-            let origin = self.world_from_camera.transform_point3(Vec3::new(xe, ye, 0.0));
+            let origin = world_from_camera.transform_point3(Vec3::new(xe, ye, 0.0));
             (Ray::new(origin, d / len), self.near * len, self.far * len)
         }
     }
@@ -122,6 +184,16 @@ impl CameraRays {
             RayDifferential { dodx: dxe, dddx: Vec3::ZERO, dody: dye, dddy: Vec3::ZERO }
         }
     }
+}
+
+/// The lens point (on the unit disk) of sample `s` of pixel (x, y): the pixel's Owen-scrambled
+/// Sobol points in dimensions [`crate::sampling::dimension::LENS`] (a pure function of the
+/// seed, the pixel and the sample index, and well stratified over a pixel's samples: the
+/// notes' jittered lens point), mapped to the disk by the concentric map.
+#[inline]
+fn lens_sample(seed: u64, pixel: [u32; 2], s: u32) -> Vec2 {
+    use crate::sampling::{warp, Sampler};
+    warp::disk(Sampler::Sobol.sample_2d(seed, pixel, s, crate::sampling::dimension::LENS))
 }
 
 #[cfg(test)]

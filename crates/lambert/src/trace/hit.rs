@@ -57,6 +57,9 @@ pub struct Hit {
     pub material: u32,
     /// The distance scale of the object, for [`Hit::offset_origin`].
     pub scale: f32,
+    /// The time of the ray that found the hit (motion blur): secondary rays from the hit
+    /// travel at it too.
+    pub time: f32,
 }
 
 impl Hit {
@@ -212,6 +215,7 @@ mod tests {
             primitive: 0,
             material: 0,
             scale: 2.0,
+            time: 0.0,
         };
         // the ray through the point turns by 0.01 per pixel: the point moves 0.02.
         let ray = Ray::new(Vec3::ZERO, -Vec3::Z);
@@ -249,6 +253,7 @@ mod tests {
             primitive: 0,
             material: 0,
             scale: 10.0,
+            time: 0.0,
         };
         assert!(hit.offset_origin(Vec3::new(0.3, 1.0, 0.0)).y > 0.0);
         assert!(hit.offset_origin(Vec3::new(0.3, -1.0, 0.0)).y < 0.0);

@@ -65,8 +65,9 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
 
     // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one sample
     // index at a time), unless the traversal-cost output asks for each ray's own cost.
-    // (A lens's rays leave different points: they are traced one by one.)
-    let packets = !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens();
+    // (A lens's rays, and a moving camera's, leave different points: they are traced one
+    // by one.)
+    let packets = !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens() && !rays.moves();
     let offsets_of = |x: usize, y: usize| -> Cow<[[f32; 2]]> {
         if shared {
             Cow::Borrowed(&shared_offsets)
@@ -103,12 +104,7 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
                     for (p, (&(x, y), o)) in pixels.iter().zip(&offsets).enumerate() {
                         if let Some(o) = o.get(s) {
                             let at = [x as f32 + o[0], y as f32 + o[1]];
-                            let (ray, tmin, tmax) = if rays.has_lens() {
-                                let u = lens_sample(sampling.seed, x as u32, y as u32, s as u32);
-                                rays.lens_ray(at[0], at[1], u)
-                            } else {
-                                rays.ray(at[0], at[1])
-                            };
+                            let (ray, tmin, tmax) = rays.sample(sampling.seed, [x as u32, y as u32], s as u32, at);
                             (tile_rays[n], spans.tmin[n], spans.tmax[n], idx[n]) = (ray, tmin, tmax, p);
                             positions[n] = at;
                             n += 1;
@@ -201,15 +197,6 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
     let mut film = Film::new(film_settings, color, aovs);
     film.stats = stats;
     film
-}
-
-/// The lens point (on the unit disk) of sample `s` of pixel (x, y): the pixel's Owen-scrambled
-/// Sobol points in dimensions 0 and 1 (a pure function of the seed, the pixel and the sample
-/// index, and well stratified over a pixel's samples: the notes' jittered lens point),
-/// mapped to the disk by the concentric map.
-fn lens_sample(seed: u64, x: u32, y: u32, s: u32) -> crate::math::Vec2 {
-    use crate::sampling::{warp, Sampler};
-    warp::disk(Sampler::Sobol.sample_2d(seed, [x, y], s, crate::sampling::dimension::LENS))
 }
 
 /// Subdivisions of a pixel that sample positions snap to: the rasterizer's subpixel grid
@@ -378,7 +365,7 @@ pub(crate) fn tex_point(scene: &Scene, hit: &Hit, ray: &Ray, rd: &RayDifferentia
     let d = hit.differentials(ray, rd);
     let mapping = &scene.materials[hit.material as usize].mapping;
     if mapping.generates() {
-        let t = &scene.objects[hit.object as usize].world_from_object;
+        let t = &scene.objects[hit.object as usize].world_from_object_at(hit.time);
         let m = t.inverse_matrix();
         let (uv, footprint) =
             mapping.at(m.transform_point3(hit.point), m.transform_vector3(d.dpdx), m.transform_vector3(d.dpdy));

@@ -10,6 +10,11 @@
 //! - Optionally (setting `bounding_volume`), each object gets a bounding volume
 //!   ([`crate::trace::bounds`]) tested before the object's own intersection; the statistics
 //!   count how many object tests it saved.
+//! - A moving object (one with [`crate::scene::Object::motion`] keys that differ) is
+//!   intersected by mapping each ray into its object space by the transform interpolated at
+//!   the ray's time; its top-level bounds hold its whole motion ([`Motion::bounds`]: every
+//!   key time, so any shutter), and it has no bounding volume. In a frustum packet its rays
+//!   (whose times differ) are intersected one by one. Still objects are traced as before.
 
 use super::accel::packet::{Spans, SIZE as PACKET};
 use super::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
@@ -17,7 +22,7 @@ use super::bounds::{BoundingVolume, BoundingVolumeKind};
 use super::hit::Hit;
 use super::intersect::{intersect_shape, is_bounded, SurfaceHit};
 use crate::geometry::{Aabb, Mesh, Ray, Shape};
-use crate::math::{Mat2, Mat3, Mat4, Vec2, Vec3};
+use crate::math::{Mat2, Mat3, Mat4, Motion, Vec2, Vec3};
 use crate::scene::{Geometry, Scene};
 use std::borrow::Cow;
 use std::f32::consts::PI;
@@ -73,6 +78,8 @@ struct TraceObject {
     volume: Option<BoundingVolume>,
     scale: f32,
     material: u32,
+    /// The keyframes of a moving object (`world_from_object` etc. are then unused).
+    motion: Option<Motion>,
 }
 
 /// The nearest hit before the details are computed.
@@ -169,7 +176,8 @@ impl TraceScene {
             .objects
             .par_iter()
             .map(|o| {
-                let m = o.world_from_object.matrix();
+                let motion = o.motion.clone().filter(Motion::moves);
+                let m = o.world_from_object_at(f32::NEG_INFINITY).matrix();
                 let (geometry, bounded) = match &o.geometry {
                     Geometry::Mesh(id) => (ObjectGeometry::Mesh(*id), true),
                     Geometry::Shape(s) => (ObjectGeometry::Shape(*s), is_bounded(s)),
@@ -181,7 +189,9 @@ impl TraceScene {
                         Geometry::Mesh(id) => Cow::Borrowed(&scene.meshes[*id as usize].positions),
                         Geometry::Shape(s) => Cow::Owned(shape_hull_points(s)),
                     };
-                    if volume_kind == BoundingVolumeKind::None {
+                    if let Some(motion) = &motion {
+                        (Some(motion.bounds(&local_points)), None)
+                    } else if volume_kind == BoundingVolumeKind::None {
                         let b = Aabb::from_points(local_points.iter()).transformed(&o.world_from_object);
                         (Some(b), None)
                     } else {
@@ -194,15 +204,17 @@ impl TraceScene {
                     (_, Geometry::Shape(Shape::Plane { point, .. })) => m.transform_point3(*point).abs().max_element(),
                     _ => 0.0,
                 };
+                let still = o.world_from_object_at(f32::NEG_INFINITY);
                 let obj = TraceObject {
                     geometry,
                     world_from_object: m,
-                    object_from_world: o.world_from_object.inverse_matrix(),
-                    normal_matrix: o.world_from_object.normal_matrix(),
-                    identity: m == Mat4::IDENTITY,
+                    object_from_world: still.inverse_matrix(),
+                    normal_matrix: still.normal_matrix(),
+                    identity: m == Mat4::IDENTITY && motion.is_none(),
                     volume,
                     scale,
                     material: o.material,
+                    motion,
                 };
                 (obj, bounds)
             })
@@ -248,10 +260,15 @@ impl TraceScene {
         if obj.identity {
             *ray
         } else {
-            Ray::new(
-                obj.object_from_world.transform_point3(ray.origin),
-                obj.object_from_world.transform_vector3(ray.dir),
-            )
+            let moved;
+            let m = match &obj.motion {
+                Some(motion) => {
+                    moved = motion.at(ray.time).inverse_matrix();
+                    &moved
+                }
+                None => &obj.object_from_world,
+            };
+            Ray::with_time(m.transform_point3(ray.origin), m.transform_vector3(ray.dir), ray.time)
         }
     }
 
@@ -357,6 +374,17 @@ impl TraceScene {
                 return;
             }
             match &obj.geometry {
+                ObjectGeometry::Mesh(id) if obj.motion.is_some() => {
+                    // A moving instance: each ray in object space at its own time.
+                    let Some(m) = self.meshes[*id as usize].as_ref() else { return };
+                    for k in (0..n).filter(|k| pass & (1 << k) != 0) {
+                        let r = self.object_ray(obj, ray(k));
+                        if let Some(h) = m.accel.intersect(&r, spans.tmin[k], tfar[k], &mut inner.traversal) {
+                            tfar[k] = h.t;
+                            best[k] = Some((o, LocalHit::Triangle(h)));
+                        }
+                    }
+                }
                 ObjectGeometry::Mesh(id) => {
                     let Some(m) = self.meshes[*id as usize].as_ref() else { return };
                     // The rays in object space (one origin still) and their current spans.
@@ -426,15 +454,23 @@ impl TraceScene {
 
     fn hit_details(&self, o: u32, ray: &Ray, h: LocalHit) -> Hit {
         let obj = &self.objects[o as usize];
-        let m = &obj.world_from_object;
-        let world_normal = |n: Vec3, fallback: Vec3| (obj.normal_matrix * n).normalize_or(fallback);
+        // A moving object's transform at the ray's time.
+        let (m, normal_matrix) = match &obj.motion {
+            Some(motion) => {
+                let t = motion.at(ray.time);
+                (t.matrix(), t.normal_matrix())
+            }
+            None => (obj.world_from_object, obj.normal_matrix),
+        };
+        let m = &m;
+        let world_normal = |n: Vec3, fallback: Vec3| (normal_matrix * n).normalize_or(fallback);
         match h {
             LocalHit::Shape(s) => {
                 let gn = world_normal(s.normal, Vec3::Z);
                 // Only the sphere curves: n = (p − c)/r, so ∂n/∂u = (∂p/∂u)/r.
                 let (dndu, dndv) = match obj.geometry {
                     ObjectGeometry::Shape(Shape::Sphere { radius, .. }) if radius > 0.0 => {
-                        (obj.normal_matrix * (s.dpdu / radius), obj.normal_matrix * (s.dpdv / radius))
+                        (normal_matrix * (s.dpdu / radius), normal_matrix * (s.dpdv / radius))
                     }
                     _ => (Vec3::ZERO, Vec3::ZERO),
                 };
@@ -456,6 +492,7 @@ impl TraceScene {
                     primitive: s.face,
                     material: obj.material,
                     scale: obj.scale,
+                    time: ray.time,
                 }
             }
             LocalHit::Triangle(th) => {
@@ -532,6 +569,7 @@ impl TraceScene {
                     primitive: th.prim,
                     material: obj.material,
                     scale: obj.scale,
+                    time: ray.time,
                 }
             }
         }

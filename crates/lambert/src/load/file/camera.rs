@@ -4,12 +4,17 @@
 //! (perspective, frustum, orthographic) or with pinhole `intrinsics` (a K matrix, see
 //! [`crate::camera::intrinsics`]), through a pinhole or a thin lens (`aperture_radius` or
 //! `f_number`, `focal_distance`: the ray tracer's depth of field, [`crate::camera::lens`]).
+//!
+//! Motion blur: `shutter_open`, `shutter_close` (default 0, 0: no blur) and the camera's own
+//! `motion = [{ time = 0, eye = [...], look_at = [...], up = [...] }, ...]` (the pose at each
+//! key time; `up` defaults to the camera's). With `motion`, `eye` and `look_at` may be left
+//! out (the first key's are used); `pose` cannot be combined with it.
 
 use super::schema::At;
-use super::schema::{CameraDef, PoseConventionDef, ProjectionKind};
+use super::schema::{CameraDef, CameraKeyDef, PoseConventionDef, ProjectionKind};
 use super::{finite3, Builder};
-use crate::camera::{Camera, Intrinsics, PoseConvention, Projection, ThinLens};
-use crate::math::{Mat3, Mat4, Vec3, Vec4};
+use crate::camera::{Camera, Intrinsics, PoseConvention, Projection, Shutter, ThinLens};
+use crate::math::{Keyframe, Mat3, Mat4, Motion, Vec3, Vec4};
 use crate::Result;
 
 /// Default vertical field of view, degrees.
@@ -127,8 +132,11 @@ impl Builder<'_> {
                 Camera::from_pose(pose_gl, projection).map_err(|e| err(Some("pose"), e.to_string()))?
             } else {
                 forbid(&[("pose_convention", c.pose_convention.is_some())], "without `pose`")?;
-                let eye = c.eye.ok_or_else(|| err(None, "needs `eye` and `look_at` (or `pose`)".into()))?;
-                let target = c.look_at.ok_or_else(|| err(None, "needs `look_at` (or `pose`)".into()))?;
+                let first = c.motion.as_ref().and_then(|m| m.first());
+                let eye = c.eye.or(first.map(|k| k.eye));
+                let target = c.look_at.or(first.map(|k| k.look_at));
+                let eye = eye.ok_or_else(|| err(None, "needs `eye` and `look_at` (or `pose`)".into()))?;
+                let target = target.ok_or_else(|| err(None, "needs `look_at` (or `pose`)".into()))?;
                 let eye = finite3(ctx, &span, "eye", &label, eye)?;
                 let target = finite3(ctx, &span, "look_at", &label, target)?;
                 let up = finite3(ctx, &span, "up", &label, c.up.unwrap_or([0.0, 1.0, 0.0]))?;
@@ -148,12 +156,53 @@ impl Builder<'_> {
                     err(Some(key), e.to_string())
                 })?
             };
+            if c.motion.is_some() {
+                forbid(&[("pose", c.pose.is_some())], "with `motion` (give `eye`, `look_at` in each key)")?;
+            }
             camera.lens = lens(c, &camera, &err)?;
+            camera.shutter = Shutter { open: c.shutter_open.unwrap_or(0.0), close: c.shutter_close.unwrap_or(0.0) };
+            camera.shutter.validate().map_err(|e| {
+                let key = if e.to_string().contains("shutter_open") { "shutter_open" } else { "shutter_close" };
+                err(Some(key), e.to_string())
+            })?;
+            if let Some(keys) = &c.motion {
+                let up = c.up.unwrap_or([0.0, 1.0, 0.0]);
+                let m = camera_motion(keys, up).map_err(|(i, key, msg)| {
+                    let key_label = format!("{label}.motion[{i}]");
+                    ctx.error(&span, Some(key), &key_label, msg)
+                })?;
+                let m = Motion::new(&format!("{label}.motion"), m).map_err(|e| err(Some("motion"), e.to_string()))?;
+                camera.world_from_camera = m.at(f32::NEG_INFINITY);
+                camera.motion = Some(m);
+            }
             camera.name = c.name.clone().unwrap_or_else(|| format!("camera{i}"));
             self.scene.cameras.push(camera);
         }
         Ok(())
     }
+}
+
+/// The keys of a camera's `motion` (world from camera at each key time); on error the key's
+/// index, the field and the message.
+fn camera_motion(keys: &[CameraKeyDef], up: [f32; 3]) -> std::result::Result<Vec<Keyframe>, (usize, &str, String)> {
+    let mut out = Vec::with_capacity(keys.len());
+    for (i, k) in keys.iter().enumerate() {
+        let finite = |key: &'static str, v: [f32; 3]| {
+            let v = Vec3::from(v);
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err((i, key, format!("{v} is not finite")))
+            }
+        };
+        let eye = finite("eye", k.eye)?;
+        let target = finite("look_at", k.look_at)?;
+        let up = finite("up", k.up.unwrap_or(up))?;
+        let camera_from_world = crate::camera::viewing::look_at(eye, target, up)
+            .map_err(|e| (i, if eye == target { "look_at" } else { "up" }, e.to_string()))?;
+        out.push(Keyframe::from_matrix(k.time, camera_from_world.inverse_matrix()));
+    }
+    Ok(out)
 }
 
 /// Full-frame 35 mm film's height, in metres: the sensor `f_number` assumes when the camera

@@ -6,12 +6,18 @@
 //! world_from_node = world_from_parent · parent_from_node. `rotate_euler_deg = [x, y, z]`
 //! rotates about the fixed world axes x first, then y, then z: R = R_z · R_y · R_x.
 //! A node's `material` applies to it and to descendants that name none.
+//!
+//! Motion blur: a node's `motion = [{ time = 0, translate = [...] }, { time = 1, ... }]`
+//! gives its local transform at each key time (each key takes the transform keys above; the
+//! node's own `translate`, `rotate`, ... then cannot be given). A moving parent moves its
+//! children: world_from_node(t) = world_from_parent(t) · parent_from_node(t), keyed at the
+//! union of the key times ([`crate::math::motion::compose`]).
 
 use super::schema::At;
-use super::schema::{ObjectDef, ShapeKind, Triple};
+use super::schema::{ObjectDef, ObjectKeyDef, ShapeKind, Triple};
 use super::{finite3, Builder};
 use crate::geometry::Shape;
-use crate::math::{Mat4, Quat, Transform, Vec3, Vec4};
+use crate::math::{compose_motion, Keyframe, Mat4, Motion, Quat, Transform, Vec3, Vec4};
 use crate::scene::{Geometry, MaterialId};
 use crate::Result;
 use std::ops::Range;
@@ -46,6 +52,8 @@ struct NodeCtx<'p> {
     path: String,
     /// The parent's world transform.
     world_from_parent: Transform,
+    /// The parent's world motion, when it (or an ancestor) moves.
+    parent_motion: Option<Motion>,
     /// The nearest ancestor's material.
     material: Option<MaterialId>,
     /// The parent's full name (`""` at the top).
@@ -59,6 +67,7 @@ impl Builder<'_> {
             let at = NodeCtx {
                 path: format!("object[{i}]"),
                 world_from_parent: Transform::IDENTITY,
+                parent_motion: None,
                 material: None,
                 parent_name: "",
             };
@@ -81,7 +90,18 @@ impl Builder<'_> {
             Some(n) => format!("{}/{n}", at.parent_name),
             None => at.path.clone(),
         };
-        let world = at.world_from_parent * self.local_transform(o, &span, &label)?;
+        let local_motion = self.local_motion(o, &span, &label)?;
+        let local = match &local_motion {
+            Some(m) => m.at(f32::NEG_INFINITY),
+            None => self.local_transform(o, &span, &label)?,
+        };
+        let motion =
+            compose_motion((at.parent_motion.as_ref(), &at.world_from_parent), (local_motion.as_ref(), &local));
+        // A moving node's still transform: the one at its first key.
+        let world = match &motion {
+            Some(m) => m.at(f32::NEG_INFINITY),
+            None => at.world_from_parent * local,
+        };
         let material = match &o.material {
             Some(m) => match self.materials.get(m) {
                 Some((id, _)) => Some(*id),
@@ -141,13 +161,18 @@ impl Builder<'_> {
                 None => self.default_material(),
             };
             self.scene.add_object(name, Geometry::Shape(shape), world, material);
+            if let Some(last) = self.scene.objects.last_mut() {
+                last.motion = motion;
+            }
         } else if let Some(reference) = &o.mesh {
-            self.mesh_instance(reference, &span, &label, &name, o.name.is_some(), world, material)?;
+            let place = (world, motion);
+            self.mesh_instance(reference, &span, &label, &name, o.name.is_some(), place, material)?;
         } else if let Some(children) = &o.children {
             for (j, child) in children.iter().enumerate() {
                 let at = NodeCtx {
                     path: format!("{}.children[{j}]", at.path),
                     world_from_parent: world,
+                    parent_motion: motion.clone(),
                     material,
                     parent_name: &name,
                 };
@@ -155,6 +180,37 @@ impl Builder<'_> {
             }
         }
         Ok(())
+    }
+
+    /// The node's `motion`: its parent_from_node transform at each key time, or `None`.
+    fn local_motion(&self, o: &ObjectDef, span: &Range<usize>, label: &str) -> Result<Option<Motion>> {
+        let Some(defs) = &o.motion else { return Ok(None) };
+        let ctx = self.ctx;
+        let still = [
+            ("translate", o.translate.is_some()),
+            ("rotate", o.rotate.is_some()),
+            ("rotate_euler_deg", o.rotate_euler_deg.is_some()),
+            ("scale", o.scale.is_some()),
+            ("matrix", o.matrix.is_some()),
+        ];
+        if let Some((k, _)) = still.iter().find(|(_, p)| *p) {
+            let msg = format!("`motion` and `{k}` cannot be combined (give the transform in each key)");
+            return Err(ctx.error(span, Some(k), label, msg));
+        }
+        let mut keys = Vec::with_capacity(defs.len());
+        for (i, k) in defs.iter().enumerate() {
+            let key_label = format!("{label}.motion[{i}]");
+            let time = k.time.ok_or_else(|| ctx.error(span, Some("time"), &key_label, "a key needs a `time`"))?;
+            let ObjectKeyDef { translate, rotate, rotate_euler_deg, scale, matrix, .. } = *k;
+            let def = ObjectDef { translate, rotate, rotate_euler_deg, scale, matrix, ..Default::default() };
+            let t = self.local_transform(&def, span, &key_label)?;
+            keys.push(Keyframe::from_matrix(time, t.matrix()));
+        }
+        let field = format!("{label}.motion");
+        Motion::new(&field, keys).map(Some).map_err(|e| {
+            let msg = e.to_string();
+            ctx.error(span, Some("motion"), label, msg)
+        })
     }
 
     /// The node's parent_from_node transform.
@@ -273,7 +329,7 @@ impl Builder<'_> {
         label: &str,
         name: &str,
         named: bool,
-        world: Transform,
+        (world, motion): (Transform, Option<Motion>),
         material: Option<MaterialId>,
     ) -> Result<()> {
         let ctx = self.ctx;
@@ -287,7 +343,21 @@ impl Builder<'_> {
                 scene
             }
         };
-        let range = self.scene.append(model, world);
+        let range = match &motion {
+            // A moving node: its motion composed onto each object's (still or moving) transform.
+            Some(m) => {
+                let range = self.scene.append(model, Transform::IDENTITY);
+                for object in &mut self.scene.objects[range.clone()] {
+                    object.motion =
+                        compose_motion((Some(m), &world), (object.motion.as_ref(), &object.world_from_object));
+                    if let Some(om) = &object.motion {
+                        object.world_from_object = om.at(f32::NEG_INFINITY);
+                    }
+                }
+                range
+            }
+            None => self.scene.append(model, world),
+        };
         let single = range.len() == 1;
         for object in &mut self.scene.objects[range] {
             if let Some(m) = material {

@@ -225,6 +225,32 @@ pub(super) struct CameraDef {
     pub f_number: Option<f32>,
     pub focal_length: Option<f32>,
     pub focal_distance: Option<f32>,
+    pub shutter_open: Option<f32>,
+    pub shutter_close: Option<f32>,
+    pub motion: Option<Vec<CameraKeyDef>>,
+}
+
+/// A key of a camera's `motion`: its pose at `time`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct CameraKeyDef {
+    pub time: f32,
+    pub eye: V3,
+    pub look_at: V3,
+    #[serde(default)]
+    pub up: Option<V3>,
+}
+
+/// A key of an object's `motion`: its transform (relative to its parent) at `time`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub(super) struct ObjectKeyDef {
+    pub time: Option<f32>,
+    pub translate: Option<V3>,
+    pub rotate: Option<[f32; 4]>,
+    pub rotate_euler_deg: Option<V3>,
+    pub scale: Option<Triple>,
+    pub matrix: Option<Rows4>,
 }
 
 /// `texture_wrap = ...`.
@@ -355,6 +381,7 @@ pub(super) struct ObjectDef {
     pub rotate_euler_deg: Option<V3>,
     pub scale: Option<Triple>,
     pub matrix: Option<Rows4>,
+    pub motion: Option<Vec<ObjectKeyDef>>,
     // Geometry: exactly one of these three.
     pub shape: Option<ShapeKind>,
     pub mesh: Option<String>,

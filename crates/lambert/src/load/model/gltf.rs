@@ -379,7 +379,14 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
                 .validate()
                 .map_err(|e| Error::parse(FileLoc::field(path, format!("cameras[{}]", cam.index())), e.to_string()))?;
             let name = cam.name().map(str::to_string).unwrap_or_else(|| node_name.clone());
-            scene.cameras.push(Camera { name, world_from_camera: world_from_node, projection, lens: None });
+            scene.cameras.push(Camera {
+                name,
+                world_from_camera: world_from_node,
+                projection,
+                lens: None,
+                shutter: crate::camera::Shutter::CLOSED,
+                motion: None,
+            });
         }
         if let Some(light) = node.light() {
             use gltf::khr_lights_punctual::Kind;

@@ -206,7 +206,7 @@ impl Occluder for ShadowRays<'_> {
             (to_light, f32::INFINITY)
         };
         let mut stats = self.stats.get();
-        let ray = Ray::new(origin, dir);
+        let ray = Ray::with_time(origin, dir, self.hit.time);
         let through = match self.alpha {
             Some(texturing) => alpha::transmittance(self.scene, texturing, &ray, tmax, &mut stats),
             None if self.scene.occluded(&ray, 0.0, tmax, &mut stats) => 0.0,
@@ -351,7 +351,7 @@ impl Whitted<'_> {
                     let filter = material.transmission;
                     let branch_weight = weight * trans_weight * filter.max_element();
                     if trans_weight > 0.0 && Self::spawn(branch_weight, tree) {
-                        let r = Ray::new(hit.offset_origin(t_dir), t_dir);
+                        let r = Ray::with_time(hit.offset_origin(t_dir), t_dir, ray.time);
                         let bend = |d: Vec3| refract(d, nf, n1, n2).map(|t| t.normalize_or(t_dir));
                         let differential = RayDifferential {
                             dodx: moves.dpdx,
@@ -368,7 +368,7 @@ impl Whitted<'_> {
         }
         if reflect_weight > 0.0 && Self::spawn(weight * reflect_weight, tree) {
             let r_dir = reflect(ray.dir, nf).normalize_or(-ray.dir);
-            let r = Ray::new(hit.offset_origin(r_dir), r_dir);
+            let r = Ray::with_time(hit.offset_origin(r_dir), r_dir, ray.time);
             // r = d − 2(d·n)n ⇒ ∂r = ∂d − 2[(∂d·n + d·∂n) n + (d·n) ∂n] (pbrt's rule; ∂n from
             // the surface's curvature, turned to the side the normal faces).
             let side = if nf.dot(hit.shading_normal) < 0.0 { -1.0 } else { 1.0 };
