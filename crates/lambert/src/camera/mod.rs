@@ -65,7 +65,14 @@ impl Camera {
     /// When eye == look-at, or `up` is parallel to the view direction (see [`viewing::look_at`]).
     pub fn look_at(eye: Vec3, target: Vec3, up: Vec3, projection: Projection) -> Result<Self> {
         let camera_from_world = viewing::look_at(eye, target, up)?;
-        Ok(Self { name: String::new(), world_from_camera: camera_from_world.inverse(), projection, lens: None, shutter: Shutter::CLOSED, motion: None })
+        Ok(Self {
+            name: String::new(),
+            world_from_camera: camera_from_world.inverse(),
+            projection,
+            lens: None,
+            shutter: Shutter::CLOSED,
+            motion: None,
+        })
     }
 
     /// A camera from a world-from-camera pose (OpenGL axes: looking down −z).
@@ -75,7 +82,14 @@ impl Camera {
     pub fn from_pose(world_from_camera: Mat4, projection: Projection) -> Result<Self> {
         let t = Transform::from_matrix(world_from_camera)
             .ok_or_else(|| Error::invalid("camera pose", "matrix is singular or not finite"))?;
-        Ok(Self { name: String::new(), world_from_camera: t, projection, lens: None, shutter: Shutter::CLOSED, motion: None })
+        Ok(Self {
+            name: String::new(),
+            world_from_camera: t,
+            projection,
+            lens: None,
+            shutter: Shutter::CLOSED,
+            motion: None,
+        })
     }
 
     /// Checks the projection and the lens (a lens needs a perspective projection).

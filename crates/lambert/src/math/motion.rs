@@ -281,8 +281,8 @@ mod tests {
         // A rotating, scaling, translating box: every point at every time is inside.
         let pts: Vec<Vec3> =
             (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, (i >> 2) as f32) * 2.0 - 1.0).collect();
-        let m = Motion::new("m", vec![key(0.0, 0.0, 0.0, 1.0), key(1.0, 3.0, 2.5, 0.5), key(2.0, 3.0, -1.0, 2.0)])
-            .unwrap();
+        let m =
+            Motion::new("m", vec![key(0.0, 0.0, 0.0, 1.0), key(1.0, 3.0, 2.5, 0.5), key(2.0, 3.0, -1.0, 2.0)]).unwrap();
         let b = m.bounds(&pts);
         let mut rng = Rng::new(&[7]);
         for _ in 0..20_000 {
