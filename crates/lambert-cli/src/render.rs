@@ -70,6 +70,11 @@ pub struct RenderArgs {
     /// the scene's centre).
     #[arg(long, value_name = "DEPTH")]
     pub focal_distance: Option<f32>,
+    /// Motion blur (the ray tracer's): the render camera's shutter interval, open and close
+    /// times in the units of the scene's keyframes (`--shutter 0 1`); equal times are an
+    /// instant. See `shutter_open` in docs/scene-format.md.
+    #[arg(long, num_args = 2, value_names = ["OPEN", "CLOSE"], allow_negative_numbers = true)]
+    pub shutter: Option<Vec<f32>>,
     /// A folder whose files the scene may name besides its own folder (repeatable; `/`
     /// allows every file). Without it, textures, models, material libraries and buffers must
     /// lie below the scene file's folder.
@@ -107,6 +112,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
     check_not_inputs(&film_paths(&output, &settings.film.aovs)?, &loaded.sources)?;
     let mut scene = loaded.scene;
     apply_lens(&mut scene, settings.camera, &args)?;
+    apply_shutter(&mut scene, settings.camera, &args)?;
     let scene = about_file(lambert::Prepared::new(scene), "loading", &args.scene)?;
     let loaded_in = started.elapsed();
 
@@ -171,6 +177,16 @@ fn apply_lens(scene: &mut lambert::Scene, camera: usize, args: &RenderArgs) -> R
     lens.validate().map_err(|e| anyhow::anyhow!("--aperture / --focal-distance: {e}"))?;
     cam.lens = Some(lens);
     cam.validate().map_err(|e| anyhow::anyhow!("--aperture: {e}"))?;
+    Ok(())
+}
+
+/// `--shutter OPEN CLOSE` on the render camera.
+fn apply_shutter(scene: &mut lambert::Scene, camera: usize, args: &RenderArgs) -> Result<()> {
+    let Some(times) = &args.shutter else { return Ok(()) };
+    let cam =
+        scene.cameras.get_mut(camera).ok_or_else(|| anyhow::anyhow!("--shutter: the scene has no camera {camera}"))?;
+    cam.shutter = lambert::Shutter { open: times[0], close: times[1] };
+    cam.shutter.validate().map_err(|e| anyhow::anyhow!("--shutter: {e}"))?;
     Ok(())
 }
 

@@ -393,3 +393,45 @@ fn aperture_flags_give_the_camera_a_lens() {
     assert_error(&run(&["--aperture=-1"], "x.png"), 2, &["aperture_radius"]);
     assert!(!dir.path().join("x.png").exists());
 }
+
+#[test]
+fn the_shutter_flag_opens_the_render_camera_shutter() {
+    let dir = workdir();
+    let scene = r#"
+[render]
+width = 48
+height = 24
+renderer = "raytrace"
+spp = 4
+
+[[camera]]
+eye = [0, 0, 6]
+look_at = [0, 0, 0]
+
+[[light]]
+type = "ambient"
+intensity = 1
+
+[[object]]
+shape = "sphere"
+radius = 0.5
+motion = [{ time = 0, translate = [-1, 0, 0] }, { time = 1, translate = [1, 0, 0] }]
+"#;
+    std::fs::write(dir.path().join("m.toml"), scene).unwrap();
+    let run = |extra: &[&str], out: &str| {
+        let mut args = vec!["render", "m.toml", "-q"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["-o", out]);
+        lambert(dir.path(), &args)
+    };
+    for (extra, out) in [(&[][..], "still.png"), (&["--shutter", "0", "1"][..], "blurred.png")] {
+        let o = run(extra, out);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let read = |f: &str| std::fs::read(dir.path().join(f)).unwrap();
+    assert_ne!(read("still.png"), read("blurred.png"), "the open shutter blurs the moving sphere");
+    assert!(run(&["--shutter", "0", "0"], "instant.png").status.success());
+    assert_eq!(read("still.png"), read("instant.png"));
+    assert_error(&run(&["--shutter", "1", "0"], "x.png"), 2, &["--shutter", "shutter_close"]);
+    assert!(!dir.path().join("x.png").exists());
+}

@@ -399,3 +399,34 @@ children = [{ shape = "sphere", translate = [1, 0, 0] }]
     assert!((p(b, 0.5) - Vec3::new(1.0, 0.0, -1.0)).length() < 1e-5, "{}", p(b, 0.5));
     assert_eq!(a.world_from_object, a.world_from_object_at(0.0));
 }
+
+#[test]
+fn motion_blurred_renders_are_deterministic_across_threads_and_crops() {
+    let camera = r#"motion = [{ time = 0, eye = [0, 0, 5], look_at = [0, 0, 0] }, { time = 1, eye = [0.3, 0, 5], look_at = [0.3, 0, 0] }]"#;
+    let loaded = glow(SLIDE, camera);
+    let s = loaded.settings.clone();
+    let one = common::render(&loaded.scene, &lambert::RenderSettings { threads: 1, ..s.clone() }).unwrap();
+    let two = common::render(&loaded.scene, &lambert::RenderSettings { threads: 2, ..s.clone() }).unwrap();
+    common::assert_bit_identical(&one, &two, "1 vs 2 threads");
+    let crop = common::render(&loaded.scene, &s.clone().with("crop", vec![40, 10, 21, 9]).unwrap()).unwrap();
+    for y in 0..9 {
+        for x in 0..21 {
+            assert_eq!(crop.color.get(x, y).to_array(), one.color.get(40 + x, 10 + y).to_array(), "({x}, {y})");
+        }
+    }
+    // Another seed, other sample times.
+    let other = common::render(&loaded.scene, &s.with("seed", 6).unwrap()).unwrap();
+    assert_ne!(other.color.pixels(), one.color.pixels());
+}
+
+#[test]
+fn the_rasterizer_draws_the_shutter_opening() {
+    let mut loaded = glow(SLIDE, STILL_CAMERA);
+    loaded.scene.cameras[0].shutter = lambert::Shutter { open: 1.0, close: 2.0 };
+    let film = common::render(&loaded.scene, &loaded.settings.clone().with("renderer", "raster").unwrap()).unwrap();
+    assert!(film.log.iter().any(|l| l.contains("motion blur") && l.contains("opening")), "{:?}", film.log);
+    // The sphere is drawn where it is at t = 1 (x = 1), not at its first key (x = −2).
+    let img = &film.color;
+    let at = |x: f32| img.get(((x / PIXEL) + W as f32 * 0.5) as u32, H / 2).x;
+    assert!(at(1.0) > 0.5 && at(-2.0) == 0.0, "{} {}", at(1.0), at(-2.0));
+}

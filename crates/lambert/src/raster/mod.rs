@@ -121,7 +121,21 @@ pub(crate) fn render(
     recycled: Vec<Vec3>,
 ) -> Result<Film> {
     let scene = prepared.scene();
-    let camera = frame.camera;
+    // Motion blur is the ray tracer's: the rasterizer draws one instant, the shutter's
+    // opening (the camera and every moving object posed then).
+    let instant = frame.camera.shutter.open;
+    let posed;
+    let camera = match &frame.camera.motion {
+        Some(_) => {
+            posed = crate::camera::Camera {
+                world_from_camera: frame.camera.world_from_camera_at(instant),
+                motion: None,
+                ..frame.camera.clone()
+            };
+            &posed
+        }
+        None => frame.camera,
+    };
     let (film_settings, sampling, progress) = (frame.film, frame.sampling, frame.progress);
     let depth = &settings.depth;
     let mut stats = RenderStats::default();
@@ -165,7 +179,8 @@ pub(crate) fn render(
             let mesh = prepared.mesh(i);
             let material = &scene.materials[o.material as usize];
             let mode = material.shading.unwrap_or(frame.shading.mode);
-            let out = vertex::process(&vctx, mesh, &o.world_from_object);
+            let world_from_object = o.world_from_object_at(instant);
+            let out = vertex::process(&vctx, mesh, &world_from_object);
             let gouraud =
                 (mode == ShadingMode::Gouraud).then(|| vertex::gouraud_colors(&vctx, mesh, material, &out.attr));
             Draw {
@@ -174,10 +189,10 @@ pub(crate) fn render(
                 material,
                 material_id: o.material,
                 mode,
-                front_ccw: !o.world_from_object.swaps_handedness(),
+                front_ccw: !world_from_object.swaps_handedness(),
                 cull_back: settings.cull_backfaces,
                 raster: tile::DrawRaster {
-                    front_ccw: !o.world_from_object.swaps_handedness(),
+                    front_ccw: !world_from_object.swaps_handedness(),
                     depth_bias: [
                         depth.bias_factor + material.depth_bias_factor,
                         depth.bias_units + material.depth_bias_units,
@@ -188,7 +203,7 @@ pub(crate) fn render(
                 outcode: out.outcode,
                 attr: out.attr,
                 gouraud,
-                tangents: material.textures.normal.and_then(|_| vertex::world_tangents(mesh, &o.world_from_object)),
+                tangents: material.textures.normal.and_then(|_| vertex::world_tangents(mesh, &world_from_object)),
             }
         })
         .collect();
@@ -223,6 +238,18 @@ pub(crate) fn render(
              f_number) needs the ray tracer (--renderer raytrace)"
                 .to_string(),
         );
+    }
+    let moving = frame.camera.motion.is_some() || scene.objects.iter().any(|o| o.motion.is_some());
+    if frame.camera.shutter.is_open() && moving {
+        log.push(format!(
+            "motion blur: the rasterizer draws one instant, the shutter's opening (t = {instant}); the blur \
+             needs the ray tracer (--renderer raytrace){}",
+            if matches!(settings.visibility, visibility::Visibility::Bsp(_)) {
+                "; the BSP tree holds moving objects at their first key"
+            } else {
+                ""
+            }
+        ));
     }
     let sequence =
         order::sequence(prepared, &settings.visibility, camera, vp.aspect(), &draws, bsp, &mut stats, &mut log)?;
@@ -371,7 +398,7 @@ fn shadow_maps(
             shadow::Caster {
                 positions: &mesh.positions,
                 indices: &mesh.indices,
-                world_from_object: scene.objects[i].world_from_object.matrix(),
+                world_from_object: scene.objects[i].world_from_object_at(camera.shutter.open).matrix(),
                 cutout: tests[i].as_deref(),
             }
         })
