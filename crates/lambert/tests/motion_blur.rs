@@ -430,3 +430,30 @@ fn the_rasterizer_draws_the_shutter_opening() {
     let at = |x: f32| img.get(((x / PIXEL) + W as f32 * 0.5) as u32, H / 2).x;
     assert!(at(1.0) > 0.5 && at(-2.0) == 0.0, "{} {}", at(1.0), at(-2.0));
 }
+
+#[test]
+fn gltf_animations_import_as_world_keyframes() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/animated.gltf");
+    let model = lambert::load_model_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let o = &model.scene.objects[0];
+    let motion = o.motion.as_ref().expect("the child moves");
+    // Keys at the union of the clip's times, plus the instant before the STEP at 1.5.
+    let times: Vec<f32> = motion.keys().iter().map(|k| k.time).collect();
+    assert_eq!(times, vec![0.0, 1.0, 1.5f32.next_down(), 1.5, 2.0], "{times:?}");
+    // The object-space point (1, 0, 0): parent T(t) + child T + R(t) S(t) (1, 0, 0).
+    for (t, want) in [
+        (0.0, Vec3::new(1.0, 0.0, 1.0)),
+        (0.5, Vec3::new(2.5, 0.0, 1.0)), // between keys: lerp, rotation still stepped off
+        (1.25, Vec3::new(4.25, 0.5, 1.0)), // before the STEP: no rotation yet
+        (1.5, Vec3::new(2.0, 3.5, 1.0)), // the STEP: a quarter turn about z
+        (2.0, Vec3::new(2.0, 5.0, 1.0)),
+        (9.0, Vec3::new(2.0, 5.0, 1.0)), // after the clip: its last pose
+    ] {
+        let p = o.world_from_object_at(t).point(Vec3::X);
+        assert!((p - want).length() < 1e-4, "t = {t}: {p} vs {want}");
+    }
+    assert_eq!(o.world_from_object, o.world_from_object_at(0.0));
+    // The shutter stays closed: the file renders its first pose unless asked.
+    let warnings = model.warnings.join("\n");
+    assert!(warnings.contains("CUBICSPLINE") && warnings.contains("first only"), "{warnings}");
+}

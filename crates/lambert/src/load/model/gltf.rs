@@ -19,6 +19,10 @@
 //!   up): perspective `yfov` (radians → degrees), `znear`, `zfar` (absent = infinite → znear ×
 //!   [`INFINITE_FAR_RATIO`]); orthographic `ymag` → `half_height`. The file's aspect ratio and
 //!   `xmag` are ignored: the render's image size sets the aspect.
+//! - **Animations** ([`super::gltf_anim`]): the first clip's translation, rotation and scale
+//!   channels become keyframed motion ([`crate::scene::Object::motion`],
+//!   [`Camera::motion`]) of the mesh and camera nodes they move (directly or through an
+//!   ancestor); the shutter stays closed unless the scene opens it.
 //! - **Lights** (KHR_lights_punctual): directional, point and spot, pointing down their node's
 //!   −z; colour, intensity and `range` as given, inverse-square attenuation (the extension's
 //!   physical falloff), spot `innerConeAngle`/`outerConeAngle`.
@@ -231,6 +235,7 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
     let gltf::Gltf { document: doc, blob } = gltf::Gltf::from_slice(bytes).map_err(|e| map_gltf_error(path, e))?;
     let buffers = gltf_data::buffers(path, &doc, blob, files)?;
     let images = Images::decode(path, &doc, &buffers, files)?;
+    let animation = super::gltf_anim::Animation::read(path, &doc, &buffers, &mut files.warnings)?;
     let mut ctx = Ctx { path, files, buffers, images, textures: HashMap::new(), used: Default::default() };
     let mut scene = Scene::default();
     let ignored: Vec<&str> = doc.extensions_used().filter(|e| !HONOURED_EXTENSIONS.contains(e)).collect();
@@ -317,8 +322,11 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
             ),
         ));
     }
-    let mut stack: Vec<(gltf::Node, Mat4, usize)> = roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY, 0)).collect();
-    while let Some((node, parent, depth)) = stack.pop() {
+    let mut stack: Vec<(gltf::Node, Mat4, Vec<usize>)> =
+        roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY, Vec::new())).collect();
+    while let Some((node, parent, mut chain)) = stack.pop() {
+        let depth = chain.len();
+        chain.push(node.index());
         if depth > MAX_NODE_DEPTH {
             return Err(Error::parse(
                 FileLoc::field(path, format!("nodes[{}]", node.index())),
@@ -357,11 +365,25 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
             continue;
         };
         let node_name = node.name().map(str::to_string).unwrap_or_else(|| format!("node {}", node.index()));
+        // The node's world motion, when it or an ancestor is animated.
+        let motion = match animation.as_ref().and_then(|a| a.world_keys(&doc, &chain)) {
+            Some(keys) => {
+                let field = format!("nodes[{}] (animated)", node.index());
+                let m = crate::math::Motion::new(&field, keys)
+                    .map_err(|e| Error::parse(FileLoc::field(path, field.clone()), e.to_string()))?;
+                Some(m)
+            }
+            None => None,
+        };
         if let Some(mesh) = node.mesh() {
             let parts = &mesh_parts[mesh.index()];
             for (k, &(id, material)) in parts.iter().enumerate() {
                 let name = if parts.len() == 1 { node_name.clone() } else { format!("{node_name}.{k}") };
-                scene.add_object(name, Geometry::Mesh(id), world_from_node, material);
+                let still = motion.as_ref().map_or(world_from_node, |m| m.at(f32::NEG_INFINITY));
+                scene.add_object(name, Geometry::Mesh(id), still, material);
+                if let Some(o) = scene.objects.last_mut() {
+                    o.motion = motion.clone();
+                }
             }
         }
         if let Some(cam) = node.camera() {
@@ -381,11 +403,11 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
             let name = cam.name().map(str::to_string).unwrap_or_else(|| node_name.clone());
             scene.cameras.push(Camera {
                 name,
-                world_from_camera: world_from_node,
+                world_from_camera: motion.as_ref().map_or(world_from_node, |m| m.at(f32::NEG_INFINITY)),
                 projection,
                 lens: None,
                 shutter: crate::camera::Shutter::CLOSED,
-                motion: None,
+                motion: motion.clone(),
             });
         }
         if let Some(light) = node.light() {
@@ -443,7 +465,7 @@ pub(crate) fn parse(path: &Path, bytes: &[u8], files: &mut Files) -> Result<Scen
             });
         }
         for c in node.children().collect::<Vec<_>>().into_iter().rev() {
-            stack.push((c, world, depth + 1));
+            stack.push((c, world, chain.clone()));
         }
     }
     Ok(scene)

@@ -7,6 +7,7 @@
 //! is returned; zero-area triangles are kept.
 
 pub(crate) mod gltf;
+mod gltf_anim;
 mod gltf_check;
 mod gltf_data;
 mod gltf_material;
