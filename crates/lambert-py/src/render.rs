@@ -56,7 +56,7 @@ enum View {
     /// The scene's camera of the settings' `camera` index.
     Scene,
     /// Any camera.
-    Given(lambert::Camera),
+    Given(Box<lambert::Camera>),
 }
 
 /// Renders ``scene`` and returns a :class:`Result`.
@@ -126,7 +126,7 @@ pub fn render(
         Some(c) if c.is_none() => View::Scene,
         Some(c) => {
             if let Ok(c) = c.downcast::<PyCamera>() {
-                View::Given(c.borrow().camera.clone())
+                View::Given(Box::new(c.borrow().camera.clone()))
             } else if c.extract::<i64>().is_ok() {
                 set("camera", c)?;
                 View::Scene

@@ -134,16 +134,16 @@ impl Animation {
             if times.is_empty() {
                 return Err(err("input", "no key times".into()));
             }
+            if let Some(t) = times.iter().find(|t| !t.is_finite()) {
+                return Err(err("input", format!("key time {t} is not finite")));
+            }
             for (i, w) in times.windows(2).enumerate() {
-                if !(w[1] > w[0]) {
+                if w[1] <= w[0] {
                     return Err(err(
                         "input",
                         format!("key {} at {} is not after the previous key at {}", i + 1, w[1], w[0]),
                     ));
                 }
-            }
-            if let Some(t) = times.iter().find(|t| !t.is_finite()) {
-                return Err(err("input", format!("key time {t} is not finite")));
             }
             let interpolation = sampler.interpolation();
             let per_key = if interpolation == Interpolation::CubicSpline { 3 } else { 1 };
