@@ -33,7 +33,7 @@ use crate::frame::Frame;
 use crate::geometry::Ray;
 use crate::math::{Mat4, Vec2, Vec3};
 use crate::sampling::pattern::open_offsets;
-use crate::sampling::{dimension, sample_offsets, warp, Filter, Sampler};
+use crate::sampling::{sample_offsets, Filter, Sampler};
 use crate::scene::Scene;
 use crate::shading::{TexPoint, Texturing};
 use crate::stats::{RenderStats, Stat};
@@ -76,7 +76,7 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
         // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one
         // sample index at a time), unless the traversal-cost output asks for each ray's own
         // cost. (A lens's rays leave different points: they are traced one by one.)
-        packets: !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens(),
+        packets: !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens() && !rays.moves(),
         rays,
         size: (width, height),
         window: (rx.clone(), ry.clone()),
@@ -271,11 +271,8 @@ impl<I: Integrator> Tracer<'_, I> {
                 for (p, &(x, y)) in pixels.iter().enumerate() {
                     let [ox, oy] = positions[p][k].at;
                     let at = [x as f32 + ox, y as f32 + oy];
-                    let (ray, tmin, tmax) = if rays.has_lens() {
-                        rays.lens_ray(at[0], at[1], self.lens_sample(x as u32, y as u32, s))
-                    } else {
-                        rays.ray(at[0], at[1])
-                    };
+                    let (ray, tmin, tmax) =
+                        rays.sample(self.sampler, self.frame.sampling.seed, [x as u32, y as u32], s, at);
                     (tile_rays[p], spans.tmin[p], spans.tmax[p]) = (ray, tmin, tmax);
                 }
                 let order: [usize; PACKET] = std::array::from_fn(|i| i);
@@ -343,19 +340,11 @@ impl<I: Integrator> Tracer<'_, I> {
         }
         Resolved { colors, samples, stats: band.stats }
     }
-
-    /// The lens point (on the unit disk) of sample `s` of pixel (x, y): the sampler's values
-    /// in dimensions [`dimension::LENS`] (a pure function of the seed, the pixel and the
-    /// sample index; with the default Sobol sampler well stratified over a pixel's samples:
-    /// the notes' jittered lens point), mapped to the disk by the concentric map.
-    fn lens_sample(&self, x: u32, y: u32, s: u32) -> Vec2 {
-        warp::disk(self.sampler.sample_2d(self.frame.sampling.seed, [x, y], s, dimension::LENS))
-    }
 }
 
 impl SampleContext<'_> {
     /// The sampler's value of this sample in `dimension` (at least
-    /// [`dimension::INTEGRATOR`] for an integrator's own numbers), in [0, 1).
+    /// [`crate::sampling::dimension::INTEGRATOR`] for an integrator's own numbers), in [0, 1).
     pub fn sample_1d(&self, dimension: u32) -> f32 {
         self.sampler.sample(self.seed, self.pixel, self.sample, dimension)
     }
@@ -482,7 +471,7 @@ pub(crate) fn tex_point(scene: &Scene, hit: &Hit, ray: &Ray, rd: &RayDifferentia
     let d = hit.differentials(ray, rd);
     let mapping = &scene.materials[hit.material as usize].mapping;
     if mapping.generates() {
-        let t = &scene.objects[hit.object as usize].world_from_object;
+        let t = &scene.objects[hit.object as usize].world_from_object_at(hit.time);
         let m = t.inverse_matrix();
         let (uv, footprint) =
             mapping.at(m.transform_point3(hit.point), m.transform_vector3(d.dpdx), m.transform_vector3(d.dpdy));

@@ -255,7 +255,7 @@ impl Path<'_> {
                 break;
             }
             bounce += 1;
-            ray = Ray::new(h.offset_origin(s.wi), s.wi);
+            ray = Ray::with_time(h.offset_origin(s.wi), s.wi, h.time);
             differential = RayDifferential::default();
             let next = self.scene.intersect(&ray, 0.0, f32::INFINITY, stats);
             hit = self.visible(&ray, next, &differential, stats);
@@ -352,7 +352,7 @@ impl Path<'_> {
         } else {
             (wi, f32::INFINITY)
         };
-        let ray = Ray::new(origin, dir);
+        let ray = Ray::with_time(origin, dir, h.time);
         if self.alpha {
             alpha::transmittance(self.scene, &self.texturing, &ray, tmax, stats)
         } else if self.scene.occluded(&ray, 0.0, tmax, stats) {
