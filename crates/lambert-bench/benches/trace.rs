@@ -6,6 +6,10 @@
 //! - `trace/bvh/sphere_20k/1920x1080/{closest,occluded}`: closest and any-hit queries, ray by
 //!   ray, and `{closest,occluded}_tiles`: the same rays as frustum packets of 4×4 pixels
 //!   (`TriangleAccel::intersect_image_into`)
+//! - `trace/bvh/sphere_20k/incoherent/{closest,occluded}`: the first [`INCOHERENT`] of the
+//!   peers' incoherent rays (`$PEERS_ROOT/inputs/rays_incoherent.f32`, inside-out, random
+//!   directions), ray by ray; when that file is absent, as many rays of the seeded equivalent
+//!   `lambert_bench::incoherent_rays` (same distribution, not the same rays)
 //! - the same for `sphere_1m` (1,310,720 triangles) when `LAMBERT_BENCH_1M=1`
 //!
 //! Run: `cargo bench -p lambert-bench --bench trace` (`-- build` for one group). The figures beside
@@ -13,10 +17,29 @@
 
 use criterion::Criterion;
 use lambert::raycast::{AccelKind, TraversalStats, TriangleAccel};
+use lambert::Ray;
 use lambert_bench::peer_primary_rays;
 use lambert_bench::{displaced_icosphere, SPHERE_1M_SUBDIVISIONS, SPHERE_20K_SUBDIVISIONS};
 use std::hint::black_box;
 use std::time::Duration;
+
+/// Incoherent rays per iteration (an eighth of the peers' 2,073,600).
+const INCOHERENT: usize = 1 << 18;
+
+/// The incoherent rays: the peers' file when present, else the seeded equivalent.
+fn incoherent() -> Vec<Ray> {
+    let path = lambert_bench::peer_incoherent_rays_path();
+    match lambert_bench::read_rays_f32(&path) {
+        Ok(mut rays) if rays.len() >= INCOHERENT => {
+            rays.truncate(INCOHERENT);
+            rays
+        }
+        _ => {
+            eprintln!("trace bench: {} absent: seeded incoherent rays generated in Rust", path.display());
+            lambert_bench::incoherent_rays(INCOHERENT, 1)
+        }
+    }
+}
 
 fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32) {
     let mesh = displaced_icosphere(subdivisions);
@@ -58,6 +81,27 @@ fn bench_mesh(c: &mut Criterion, name: &str, subdivisions: u32) {
         b.iter(|| {
             let mut s = TraversalStats::default();
             accel.occluded_image_into(&rays, 1920, 0.0, f32::INFINITY, &mut occ, &mut s);
+            occ.iter().filter(|&&o| o).count()
+        })
+    });
+    group.finish();
+
+    let rays = incoherent();
+    let mut group = c.benchmark_group(format!("trace/bvh/{name}/incoherent"));
+    group.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(5));
+    let mut hits = vec![None; rays.len()];
+    group.bench_function("closest", |b| {
+        b.iter(|| {
+            let mut s = TraversalStats::default();
+            accel.intersect_into(&rays, 0.0, f32::INFINITY, &mut hits, &mut s);
+            hits.iter().filter(|h| h.is_some()).count()
+        })
+    });
+    let mut occ = vec![false; rays.len()];
+    group.bench_function("occluded", |b| {
+        b.iter(|| {
+            let mut s = TraversalStats::default();
+            accel.occluded_into(&rays, 0.0, f32::INFINITY, &mut occ, &mut s);
             occ.iter().filter(|&&o| o).count()
         })
     });

@@ -7,5 +7,6 @@
 pub mod peers;
 pub mod scenes;
 
-pub use peers::{peer_primary_rays, read_npy_i32, world_triangles};
+pub use peers::{incoherent_rays, peer_incoherent_rays_path, peer_primary_rays, peers_root, read_npy_i32};
+pub use peers::{read_npy_i32_1d, read_rays_f32, world_triangles};
 pub use scenes::*;

@@ -1,6 +1,8 @@
 //! Inputs of the ray-casting benchmark beside Embree and Mitsuba (`../shared/bench/peers/`):
-//! the peers' primary rays, a scene flattened into world-space triangles, and a reader for the
-//! peers' `.npy` reference images.
+//! the peers' primary rays, their incoherent rays ([`read_rays_f32`] reads
+//! `$PEERS_ROOT/inputs/rays_incoherent.f32`; [`incoherent_rays`] is a seeded equivalent made
+//! in Rust for when that file is absent), a scene flattened into world-space triangles, and a
+//! reader for the peers' `.npy` reference arrays.
 //!
 //! [`peer_primary_rays`] reproduces `common.py`'s `primary_rays`: the camera basis
 //! fwd = normalize(target − eye), right = normalize(fwd × up), up' = right × fwd; for pixel
@@ -15,7 +17,7 @@
 
 use crate::scenes::{BENCH_EYE, BENCH_VFOV_DEG};
 use lambert::{Geometry, Ray, Scene, Vec3};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 type D3 = [f64; 3];
 
@@ -51,6 +53,74 @@ pub fn peer_primary_rays(w: u32, h: u32) -> Vec<Ray> {
     rays
 }
 
+/// `$PEERS_ROOT` (default `~/.cache/lambert-peers`), where the peers keep `inputs/` and `out/`
+/// (as `common.py` finds it).
+pub fn peers_root() -> PathBuf {
+    match std::env::var_os("PEERS_ROOT") {
+        Some(root) => PathBuf::from(root),
+        None => PathBuf::from(std::env::var_os("HOME").unwrap_or_default()).join(".cache/lambert-peers"),
+    }
+}
+
+/// The peers' incoherent rays, `$PEERS_ROOT/inputs/rays_incoherent.f32` (written by
+/// `common.incoherent_rays()`).
+pub fn peer_incoherent_rays_path() -> PathBuf {
+    peers_root().join("inputs/rays_incoherent.f32")
+}
+
+/// Rays from a file of little-endian float32 records `ox oy oz dx dy dz` (24 bytes each), the
+/// format of `common.incoherent_rays()`.
+///
+/// # Errors
+/// The file cannot be read, its length is not a multiple of 24, or a value is not finite.
+pub fn read_rays_f32(path: &Path) -> lambert::Result<Vec<Ray>> {
+    let bytes = std::fs::read(path).map_err(|e| lambert::Error::io(path, e))?;
+    let bad = |why: String| lambert::Error::invalid(path.display().to_string(), why);
+    if bytes.len() % 24 != 0 {
+        return Err(bad(format!("{} bytes: not a whole number of 24-byte rays", bytes.len())));
+    }
+    let f = |c: &[u8]| f32::from_le_bytes([c[0], c[1], c[2], c[3]]);
+    let mut rays = Vec::with_capacity(bytes.len() / 24);
+    for (i, r) in bytes.chunks_exact(24).enumerate() {
+        let v: [f32; 6] = std::array::from_fn(|k| f(&r[4 * k..4 * k + 4]));
+        if !v.iter().all(|x| x.is_finite()) {
+            return Err(bad(format!("ray {i} has a non-finite value")));
+        }
+        rays.push(Ray::new(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5])));
+    }
+    Ok(rays)
+}
+
+/// `n` rays with the distribution of `common.incoherent_rays()` (origins uniform in the ball
+/// of radius 0.5 about the origin, directions uniform on the unit sphere), from a SplitMix64
+/// stream seeded with `seed`: not numpy's PCG64, so not the same rays as the peers' file, but
+/// the same workload, for when that file is absent. Deterministic.
+pub fn incoherent_rays(n: usize, seed: u64) -> Vec<Ray> {
+    let mut state = seed;
+    let mut uniform = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let unit = |u: &mut dyn FnMut() -> f64| {
+        let z = 2.0 * u() - 1.0;
+        let phi = std::f64::consts::TAU * u();
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        [s * phi.cos(), s * phi.sin(), z]
+    };
+    (0..n)
+        .map(|_| {
+            let d = unit(&mut uniform);
+            let u = unit(&mut uniform);
+            let r = 0.5 * uniform().cbrt();
+            let v = |a: [f64; 3], s: f64| Vec3::new((a[0] * s) as f32, (a[1] * s) as f32, (a[2] * s) as f32);
+            Ray::new(v(u, r), v(d, 1.0))
+        })
+        .collect()
+}
+
 /// Every mesh object of `scene` as world-space triangles (positions, indices); analytic
 /// shapes are skipped.
 pub fn world_triangles(scene: &Scene) -> (Vec<Vec3>, Vec<[u32; 3]>) {
@@ -72,6 +142,27 @@ pub fn world_triangles(scene: &Scene) -> (Vec<Vec3>, Vec<[u32; 3]>) {
 /// # Errors
 /// The file cannot be read, is not an `.npy` file, or is not a C-order `<i4` 2D array.
 pub fn read_npy_i32(path: &Path) -> lambert::Result<((usize, usize), Vec<i32>)> {
+    let (dims, values) = read_npy_i32_nd(path)?;
+    let [rows, cols] = dims[..] else {
+        return Err(lambert::Error::invalid(path.display().to_string(), "not a 2D array".to_string()));
+    };
+    Ok(((rows, cols), values))
+}
+
+/// A 1D little-endian int32 `.npy` array (as the peers' `embree_<mesh>_incoherent_primid.npy`).
+///
+/// # Errors
+/// As [`read_npy_i32`], for a 1D array.
+pub fn read_npy_i32_1d(path: &Path) -> lambert::Result<Vec<i32>> {
+    let (dims, values) = read_npy_i32_nd(path)?;
+    if dims.len() != 1 {
+        return Err(lambert::Error::invalid(path.display().to_string(), "not a 1D array".to_string()));
+    }
+    Ok(values)
+}
+
+/// A C-order little-endian int32 `.npy` array of any rank: its shape and values.
+fn read_npy_i32_nd(path: &Path) -> lambert::Result<(Vec<usize>, Vec<i32>)> {
     let bytes = std::fs::read(path).map_err(|e| lambert::Error::io(path, e))?;
     let bad = |why: &str| lambert::Error::invalid(path.display().to_string(), why.to_string());
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
@@ -98,16 +189,13 @@ pub fn read_npy_i32(path: &Path) -> lambert::Result<((usize, usize), Vec<i32>)> 
         .filter(|s| !s.is_empty())
         .map(|s| s.parse::<usize>().map_err(|_| bad("shape is not integers")))
         .collect::<lambert::Result<_>>()?;
-    let [rows, cols] = dims[..] else {
-        return Err(bad("not a 2D array"));
-    };
     let data = &bytes[hstart + hlen..];
-    let n = rows.checked_mul(cols).ok_or_else(|| bad("shape overflows"))?;
+    let n = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d)).ok_or_else(|| bad("shape overflows"))?;
     if data.len() != n * 4 {
-        return Err(bad(&format!("{} data bytes for shape ({rows}, {cols})", data.len())));
+        return Err(bad(&format!("{} data bytes for shape {dims:?}", data.len())));
     }
     let values = data.chunks_exact(4).map(|c| i32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
-    Ok(((rows, cols), values))
+    Ok((dims, values))
 }
 
 #[cfg(test)]
@@ -129,6 +217,25 @@ mod tests {
     }
 
     #[test]
+    fn ray_files_round_trip_and_generated_rays_start_inside() {
+        let rays = incoherent_rays(1000, 1);
+        assert_eq!(rays, incoherent_rays(1000, 1));
+        assert!(rays.iter().all(|r| r.origin.length() <= 0.5 + 1e-6 && (r.dir.length() - 1.0).abs() < 1e-5));
+        let mean = rays.iter().fold(Vec3::ZERO, |a, r| a + r.dir) / 1000.0;
+        assert!(mean.length() < 0.1, "directions uniform: mean {mean}");
+        let dir = std::env::temp_dir().join(format!("lambert-rays-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("r.f32");
+        let bytes: Vec<u8> =
+            rays.iter().flat_map(|r| [r.origin, r.dir]).flat_map(|v| v.to_array()).flat_map(f32::to_le_bytes).collect();
+        std::fs::write(&path, &bytes).unwrap();
+        assert_eq!(read_rays_f32(&path).unwrap(), rays);
+        std::fs::write(&path, &bytes[..bytes.len() - 4]).unwrap();
+        assert!(read_rays_f32(&path).unwrap_err().to_string().contains("24-byte"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
     fn npy_reader_reads_int32_and_rejects_others() {
         let dir = std::env::temp_dir().join(format!("lambert-npy-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -146,6 +253,14 @@ mod tests {
         let good = dir.join("a.npy");
         std::fs::write(&good, &bytes).unwrap();
         assert_eq!(read_npy_i32(&good).unwrap(), ((2, 3), vec![-1, 0, 1, 2, 3, 1 << 20]));
+        assert!(read_npy_i32_1d(&good).unwrap_err().to_string().contains("1D"));
+        let flat = bytes.clone();
+        let mut flat = String::from_utf8_lossy(&flat[10..10 + header.len()]).replace("(2, 3)", "(6,)  ").into_bytes();
+        flat.splice(0..0, bytes[..10].iter().copied());
+        flat.extend(&bytes[10 + header.len()..]);
+        let one = dir.join("c.npy");
+        std::fs::write(&one, &flat).unwrap();
+        assert_eq!(read_npy_i32_1d(&one).unwrap(), vec![-1, 0, 1, 2, 3, 1 << 20]);
         let short = dir.join("b.npy");
         std::fs::write(&short, &bytes[..bytes.len() - 2]).unwrap();
         assert!(read_npy_i32(&short).unwrap_err().to_string().contains("b.npy"));

@@ -8,6 +8,17 @@
 //! hit counts, memory per triangle, and the fraction of primitive ids that agree with
 //! Embree's reference `out/embree_<mesh>_primid.npy` when it exists.
 //!
+//! Then the peers' incoherent rays (`$PEERS_ROOT/inputs/rays_incoherent.f32`, written by
+//! `common.incoherent_rays()`: 2,073,600 rays from inside the mesh in random directions, the
+//! diffuse-bounce workload), closest hit and any hit on one thread and on all
+//! (`incoherent_closest_hit_{1t,mt}`, `incoherent_occluded_{1t,mt}`), their primitive ids
+//! against Embree's `out/embree_<mesh>_incoherent_primid.npy`; the rays that disagree are
+//! checked for ties (both triangles touched, their hit distances in f64 within 10⁻⁴
+//! relative: rays through a shared edge or vertex, or nearly). The same rays are also traced
+//! in the order of `TriangleAccel::coherent_order` (`incoherent_*_sorted_*`, the sort
+//! included in the time), which must give the same answers. Skipped,
+//! with a message, when the rays file is absent (`bench_embree.py` writes it).
+//!
 //! ```text
 //! lambert bench-trace --mesh sphere_1m
 //! RESULT lambert trace sphere_1m build_ms 559.8 tris 1310720 bytes 86921600 bytes_per_tri 66.3 accel bvh cpu_ms 870
@@ -46,6 +57,12 @@ pub struct BenchTraceArgs {
     /// PEERS_ROOT defaulting to ~/.cache/lambert-peers); skipped when absent
     #[arg(long)]
     pub reference: Option<PathBuf>,
+    /// Which cases: `primary`, `incoherent`, or both (comma-separated)
+    #[arg(long, default_value = "primary,incoherent")]
+    pub cases: String,
+    /// The incoherent rays (default: $PEERS_ROOT/inputs/rays_incoherent.f32)
+    #[arg(long)]
+    pub rays: Option<PathBuf>,
 }
 
 use crate::bench::{median, ms_since};
@@ -133,10 +150,7 @@ fn time_reps(reps: u32, mut f: impl FnMut()) -> Timing {
 }
 
 fn peers_out() -> PathBuf {
-    match std::env::var_os("PEERS_ROOT") {
-        Some(root) => PathBuf::from(root).join("out"),
-        None => PathBuf::from(std::env::var_os("HOME").unwrap_or_default()).join(".cache/lambert-peers/out"),
-    }
+    lambert_bench::peers_root().join("out")
 }
 
 /// Runs `lambert bench-trace`.
@@ -165,13 +179,14 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
             (label, p, i)
         }
     };
+    let cases: Vec<&str> = args.cases.split(',').map(str::trim).collect();
+    if let Some(c) = cases.iter().find(|c| !["primary", "incoherent"].contains(c)) {
+        bail!("--cases: unknown case {c:?} (primary, incoherent)");
+    }
     let tris = indices.len();
     let threads =
         if args.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { args.threads };
-    let (w, h) = (lambert_bench::BENCH_WIDTH, lambert_bench::BENCH_HEIGHT);
-    let rays = peer_primary_rays(w, h);
-    let nrays = rays.len();
-    eprintln!("bench-trace {label}: {tris} triangles, {w}x{h} = {nrays} rays, accel {kind}, {threads} threads");
+    eprintln!("bench-trace {label}: {tris} triangles, accel {kind}, {threads} threads");
 
     // Build (rayon's pool: all cores, started before the timing, as Embree's device threads are
     // before its commit).
@@ -194,10 +209,27 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
     let bytes = accel.memory_bytes();
     println!(
         "RESULT lambert trace {label} build_ms {best_build:.1} tris {tris} bytes {bytes} bytes_per_tri {:.1} accel {kind} \
-         cpu_ms {build_cpu:.0}",
-        bytes as f64 / tris.max(1) as f64
+         cpu_ms {build_cpu:.0} sah_cost {:.2}",
+        bytes as f64 / tris.max(1) as f64,
+        accel.sah_cost().unwrap_or(0.0)
     );
 
+    if cases.contains(&"primary") {
+        primary(&args, &label, &accel, threads)?;
+    }
+    if cases.contains(&"incoherent") {
+        incoherent(&args, &label, &accel, threads, (&positions, &indices))?;
+    }
+    Ok(())
+}
+
+/// The primary-ray cases: closest and any hit, ray by ray and in frustum packets, and the ids
+/// against Embree's.
+fn primary(args: &BenchTraceArgs, label: &str, accel: &TriangleAccel, threads: usize) -> anyhow::Result<()> {
+    let label = label.to_string();
+    let (w, h) = (lambert_bench::BENCH_WIDTH, lambert_bench::BENCH_HEIGHT);
+    let rays = peer_primary_rays(w, h);
+    let nrays = rays.len();
     // Closest hit.
     let mut hits: Vec<Option<TriangleHit>> = vec![None; nrays];
     let closest = |r: &[Ray], o: &mut [Option<TriangleHit>], s: &mut TraversalStats| {
@@ -284,6 +316,164 @@ pub fn run(args: BenchTraceArgs) -> anyhow::Result<()> {
         eprintln!("bench-trace: no reference {} (run bench_embree.py): ids not compared", reference.display());
     }
     Ok(())
+}
+
+/// The incoherent-ray cases (see the module docs).
+fn incoherent(
+    args: &BenchTraceArgs,
+    label: &str,
+    accel: &TriangleAccel,
+    threads: usize,
+    (positions, indices): (&[lambert::Vec3], &[[u32; 3]]),
+) -> anyhow::Result<()> {
+    let path = args.rays.clone().unwrap_or_else(lambert_bench::peer_incoherent_rays_path);
+    if !path.is_file() {
+        eprintln!(
+            "bench-trace: no incoherent rays {} (run ../shared/bench/peers/bench_embree.py, which writes them): \
+             incoherent cases skipped",
+            path.display()
+        );
+        return Ok(());
+    }
+    let rays = lambert_bench::read_rays_f32(&path).with_context(|| format!("reading {}", path.display()))?;
+    let nrays = rays.len();
+    eprintln!("bench-trace {label}: {nrays} incoherent rays from {}", path.display());
+    let mut hits: Vec<Option<TriangleHit>> = vec![None; nrays];
+    let closest = |r: &[Ray], o: &mut [Option<TriangleHit>], s: &mut TraversalStats| {
+        accel.intersect_into(r, 0.0, f32::INFINITY, o, s);
+    };
+    let mut stats = TraversalStats::default();
+    for (what, n) in [("incoherent_closest_hit_1t", 1), ("incoherent_closest_hit_mt", threads)] {
+        let tm = time_reps(args.reps, || stats = run_queries(&rays, &mut hits, n, CHUNK, closest));
+        let count = hits.iter().filter(|h| h.is_some()).count();
+        report(label, what, n, &tm, nrays, count);
+    }
+    println!(
+        "RESULT lambert trace {label} incoherent_closest_hit_cost nodes_per_ray {:.2} prims_per_ray {:.2}",
+        stats.nodes_visited as f64 / nrays as f64,
+        stats.prims_tested as f64 / nrays as f64
+    );
+    let mut occ = vec![false; nrays];
+    let any = |r: &[Ray], o: &mut [bool], s: &mut TraversalStats| accel.occluded_into(r, 0.0, f32::INFINITY, o, s);
+    for (what, n) in [("incoherent_occluded_1t", 1), ("incoherent_occluded_mt", threads)] {
+        let tm = time_reps(args.reps, || stats = run_queries(&rays, &mut occ, n, CHUNK, any));
+        let count = occ.iter().filter(|&&o| o).count();
+        report(label, what, n, &tm, nrays, count);
+    }
+    println!(
+        "RESULT lambert trace {label} incoherent_occluded_cost nodes_per_ray {:.2} prims_per_ray {:.2}",
+        stats.nodes_visited as f64 / nrays as f64,
+        stats.prims_tested as f64 / nrays as f64
+    );
+    // The same rays reordered for locality (TriangleAccel::coherent_order), the sort and the
+    // scatter back included in the time.
+    let mut sorted_hits: Vec<Option<TriangleHit>> = vec![None; nrays];
+    for (what, n) in [("incoherent_closest_hit_sorted_1t", 1), ("incoherent_closest_hit_sorted_mt", threads)] {
+        let tm = time_reps(args.reps, || {
+            let order = accel.coherent_order(&rays, n > 1);
+            let sorted: Vec<Ray> = order.iter().map(|&i| rays[i as usize]).collect();
+            let mut out = vec![None; nrays];
+            stats = run_queries(&sorted, &mut out, n, CHUNK, closest);
+            for (&i, h) in order.iter().zip(out) {
+                sorted_hits[i as usize] = h;
+            }
+        });
+        let count = sorted_hits.iter().filter(|h| h.is_some()).count();
+        report(label, what, n, &tm, nrays, count);
+    }
+    let differ = hits.iter().zip(&sorted_hits).filter(|(a, b)| a.map(|h| h.prim) != b.map(|h| h.prim)).count();
+    if differ > 0 {
+        bail!("{differ} incoherent rays: the sorted order gives another hit");
+    }
+    let mut sorted_occ = vec![false; nrays];
+    for (what, n) in [("incoherent_occluded_sorted_1t", 1), ("incoherent_occluded_sorted_mt", threads)] {
+        let tm = time_reps(args.reps, || {
+            let order = accel.coherent_order(&rays, n > 1);
+            let sorted: Vec<Ray> = order.iter().map(|&i| rays[i as usize]).collect();
+            let mut out = vec![false; nrays];
+            stats = run_queries(&sorted, &mut out, n, CHUNK, any);
+            for (&i, o) in order.iter().zip(out) {
+                sorted_occ[i as usize] = o;
+            }
+        });
+        let count = sorted_occ.iter().filter(|&&o| o).count();
+        report(label, what, n, &tm, nrays, count);
+    }
+    if sorted_occ != occ {
+        bail!("incoherent rays: the sorted order gives other any-hit answers");
+    }
+    let occ_vs_closest = occ.iter().zip(&hits).filter(|(o, h)| **o != h.is_some()).count();
+    if occ_vs_closest > 0 {
+        bail!("{occ_vs_closest} incoherent rays: occluded disagrees with closest hit");
+    }
+
+    let reference = peers_out().join(format!("embree_{label}_incoherent_primid.npy"));
+    if !reference.is_file() {
+        eprintln!("bench-trace: no reference {} (run bench_embree.py): ids not compared", reference.display());
+        return Ok(());
+    }
+    let ids = lambert_bench::read_npy_i32_1d(&reference).with_context(|| format!("reading {}", reference.display()))?;
+    if ids.len() != nrays {
+        bail!("{}: {} ids for {nrays} rays", reference.display(), ids.len());
+    }
+    let mut agree = 0usize;
+    let (mut ties, mut others) = (0usize, Vec::new());
+    for (i, (h, &e)) in hits.iter().zip(&ids).enumerate() {
+        let mine = h.map_or(-1, |h| h.prim as i32);
+        if mine == e {
+            agree += 1;
+            continue;
+        }
+        // A tie: both triangles are hit, at distances within 1e-4 relative (in f64).
+        let t_of =
+            |p: i32| usize::try_from(p).ok().and_then(|p| hit_distance_f64(&rays[i], positions, indices.get(p)?));
+        match (t_of(mine), t_of(e)) {
+            (Some(a), Some(b)) if (a - b).abs() <= 1e-4 * a.abs().max(b.abs()) => ties += 1,
+            (a, b) => others.push((i, mine, e, a, b)),
+        }
+    }
+    println!(
+        "RESULT lambert trace {label} incoherent_primid_agreement {:.6} differ {} ties {ties} not_ties {} ({})",
+        agree as f64 / nrays as f64,
+        nrays - agree,
+        others.len(),
+        reference.display()
+    );
+    for (i, mine, e, a, b) in others.iter().take(5) {
+        eprintln!("bench-trace: ray {i}: lambert prim {mine} (t {a:?}), embree prim {e} (t {b:?})");
+    }
+    Ok(())
+}
+
+/// The distance along `ray` to triangle `tri` of `positions`, in f64 (Möller–Trumbore), for
+/// telling ties from disagreements: a ray passing within 10⁻⁴ (in barycentric coordinates)
+/// of the triangle's edges counts as touching it, as rays through a shared edge or vertex
+/// (where the two f32 tests may pick either neighbour) do.
+fn hit_distance_f64(ray: &Ray, positions: &[lambert::Vec3], tri: &[u32; 3]) -> Option<f64> {
+    let p = |i: u32| positions.get(i as usize).map(|v| [v.x as f64, v.y as f64, v.z as f64]);
+    let (a, b, c) = (p(tri[0])?, p(tri[1])?, p(tri[2])?);
+    let sub = |x: [f64; 3], y: [f64; 3]| [x[0] - y[0], x[1] - y[1], x[2] - y[2]];
+    let cross =
+        |x: [f64; 3], y: [f64; 3]| [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]];
+    let dot = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    let o = [ray.origin.x as f64, ray.origin.y as f64, ray.origin.z as f64];
+    let d = [ray.dir.x as f64, ray.dir.y as f64, ray.dir.z as f64];
+    let (e1, e2) = (sub(b, a), sub(c, a));
+    let pv = cross(d, e2);
+    let det = dot(e1, pv);
+    if det.abs() < 1e-300 {
+        return None;
+    }
+    let tv = sub(o, a);
+    let u = dot(tv, pv) / det;
+    let qv = cross(tv, e1);
+    let v = dot(d, qv) / det;
+    let eps = 1e-4;
+    if u < -eps || v < -eps || u + v > 1.0 + eps {
+        return None;
+    }
+    let t = dot(e2, qv) / det;
+    (t > 0.0).then_some(t)
 }
 
 fn report(label: &str, what: &str, threads: usize, tm: &Timing, nrays: usize, hits: usize) {

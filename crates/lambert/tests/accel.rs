@@ -1,7 +1,8 @@
 //! The acceleration structures against each other and against brute force:
 //! - list, grid and BVH return the same nearest hit (t within 1e-4 relative; the same
 //!   triangle except for exact ties) and the same `occluded` answer, for random rays on random
-//!   triangle soups and on a closed mesh (proptest, fixed seed);
+//!   triangle soups and on a closed mesh, from around it and inside-out (the peers'
+//!   incoherent rays in small: origins inside, random directions) (proptest, fixed seed);
 //! - the generic [`Accel`] with a caller-supplied box test against brute force;
 //! - watertightness: 10⁶ random rays from points inside the closed displaced icosphere
 //!   (5 subdivisions, 20,480 triangles) all hit, and rays aimed exactly at its vertices and
@@ -169,6 +170,18 @@ proptest! {
             .collect();
         let hits = check_rays(&accels, &rays, f32::INFINITY)?;
         prop_assert!(hits > rays.len() / 2, "{hits} of {} rays hit", rays.len());
+    }
+
+    #[test]
+    fn list_grid_and_bvh_agree_on_inside_out_rays(seed in 0u64..1 << 40) {
+        // The peers' incoherent workload in small: origins in the ball of radius 0.5 inside the
+        // displaced icosphere (3 subdivisions), directions uniform; every ray hits from inside.
+        let m = lambert_bench::displaced_icosphere(3);
+        let accels = all_kinds(&m.positions, &m.indices);
+        let rays = lambert_bench::incoherent_rays(300, seed);
+        let hits = check_rays(&accels, &rays, f32::INFINITY)?;
+        prop_assert_eq!(hits, rays.len());
+        check_rays(&accels, &rays, 0.95)?;
     }
 }
 

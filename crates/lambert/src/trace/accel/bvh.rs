@@ -15,8 +15,11 @@
 //! with the ray's reciprocal direction and per-axis near/far planes chosen by its signs; the
 //! far distance is scaled by 1 + 2γ₃ (Ize, "Robust BVH Ray Traversal", JCGT 2013) so rounding
 //! never culls a box the ray touches. Children hit are visited nearest first; the others go on
-//! a stack with their entry distance, and are skipped on popping once a closer hit is known.
-//! Shadow rays (`any`) stop at the first hit.
+//! a stack with their entry distance, and are skipped on popping once a closer hit is known
+//! (one child hit: no sorting; two: one comparison; three or four: an insertion sort).
+//! Shadow rays (`any`) stop at the first hit, visiting children in lane order (nearest first
+//! was slower on incoherent rays). The stack is sized by the tree's depth (32, 64 or 256
+//! entries).
 
 use super::build::build_wide;
 use super::node::{Node4, LEAF};
@@ -30,6 +33,8 @@ pub(crate) const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3
 const STACK: usize = 256;
 /// The stack of shallow trees (depth ≤ 21), cheaper to set up per ray.
 const SMALL_STACK: usize = 64;
+/// The stack of trees of depth ≤ 10 (up to about a million triangles).
+const TINY_STACK: usize = 32;
 
 /// The 4-wide BVH over primitives known by their boxes.
 #[derive(Clone, Debug, Default)]
@@ -125,6 +130,43 @@ impl Bvh {
         }
     }
 
+    /// The box around everything in the tree (`None` when empty).
+    pub fn bounds(&self) -> Option<Aabb> {
+        let root = self.nodes.first()?;
+        let lo = [0, 1, 2].map(|a| root.b[2 * a].min_element());
+        let hi = [0, 1, 2].map(|a| root.b[2 * a + 1].max_element());
+        let b = Aabb { min: lo.into(), max: hi.into() };
+        (!b.is_empty()).then_some(b)
+    }
+
+    /// The tree's surface-area cost in single-triangle-test units: Σ over 4-wide nodes of
+    /// their area plus Σ over leaves of area · `leaf_cost(count)`, over the root's area
+    /// (the expected cost of a ray through the root box, as the build's heuristic counts it;
+    /// `leaf_cost` is the leaf's cost given its reference's count, e.g. blocks × 4-wide test).
+    pub fn sah_cost(&self, leaf_cost: impl Fn(u32) -> f32) -> f32 {
+        let area = |n: &Node4, slot: usize| {
+            let e = |a: usize| (n.b[2 * a + 1][slot] - n.b[2 * a][slot]).max(0.0);
+            let (x, y, z) = (e(0), e(1), e(2));
+            x * y + y * z + z * x
+        };
+        let Some(b) = self.bounds() else { return 0.0 };
+        let e = b.max - b.min;
+        let root_area = (e.x * e.y + e.y * e.z + e.z * e.x).max(f32::MIN_POSITIVE);
+        let mut cost = 1.0f64; // the root node
+        for n in &self.nodes {
+            for slot in 0..4 {
+                let c = n.child[slot];
+                let a = area(n, slot) as f64 / root_area as f64;
+                if c & LEAF == 0 {
+                    cost += a;
+                } else if c & 15 > 0 {
+                    cost += a * leaf_cost(c & 15) as f64;
+                }
+            }
+        }
+        cost as f32
+    }
+
     /// Heap bytes of the nodes and the order.
     pub fn memory_bytes(&self) -> usize {
         self.nodes.capacity() * std::mem::size_of::<Node4>() + self.order.capacity() * 4
@@ -147,7 +189,9 @@ impl Bvh {
         stats: &mut TraversalStats,
         leaf: impl FnMut(u32, u32, &mut f32),
     ) {
-        if self.depth as usize * 3 < SMALL_STACK {
+        if self.depth as usize * 3 < TINY_STACK {
+            self.closest_n::<TINY_STACK>(ray, tmin, tmax, stats, leaf)
+        } else if self.depth as usize * 3 < SMALL_STACK {
             self.closest_n::<SMALL_STACK>(ray, tmin, tmax, stats, leaf)
         } else {
             self.closest_n::<STACK>(ray, tmin, tmax, stats, leaf)
@@ -177,9 +221,27 @@ impl Bvh {
                 let n = &self.nodes[node as usize];
                 visited += 1;
                 let (mask, tn) = rb.test(n, tmin, t_far);
-                let tn = tn.to_array();
                 if mask != 0 {
-                    // Hit children, sorted nearest first.
+                    let tn = tn.to_array();
+                    let a = mask.trailing_zeros() as usize;
+                    let rest = mask & (mask - 1);
+                    if rest == 0 {
+                        // One child hit (the common case deep in the tree): no sorting.
+                        node = n.child[a];
+                        continue;
+                    }
+                    let b = rest.trailing_zeros() as usize;
+                    if rest & (rest - 1) == 0 {
+                        // Two: the nearer next, the farther on the stack (ties: lane order).
+                        let (near, far) = if tn[b] < tn[a] { (b, a) } else { (a, b) };
+                        if sp < N {
+                            stack[sp] = (n.child[far], tn[far]);
+                            sp += 1;
+                        }
+                        node = n.child[near];
+                        continue;
+                    }
+                    // Three or four: sorted nearest first.
                     let mut kids = [(0u32, 0.0f32); 4];
                     let mut k = 0;
                     for (i, (&t, &c)) in tn.iter().zip(&n.child).enumerate() {
@@ -234,7 +296,9 @@ impl Bvh {
         stats: &mut TraversalStats,
         leaf: impl FnMut(u32, u32) -> bool,
     ) -> bool {
-        if self.depth as usize * 3 < SMALL_STACK {
+        if self.depth as usize * 3 < TINY_STACK {
+            self.any_n::<TINY_STACK>(ray, tmin, tmax, stats, leaf)
+        } else if self.depth as usize * 3 < SMALL_STACK {
             self.any_n::<SMALL_STACK>(ray, tmin, tmax, stats, leaf)
         } else {
             self.any_n::<STACK>(ray, tmin, tmax, stats, leaf)
@@ -265,11 +329,14 @@ impl Bvh {
                 let (mask, _) = rb.test(n, tmin, tmax);
                 let mut m = mask;
                 if m != 0 {
+                    // Lane order (nearest first was slower on the incoherent rays, 2026-12-20:
+                    // more nodes visited for fewer triangles tested).
                     node = n.child[m.trailing_zeros() as usize];
                     m &= m - 1;
                     while m != 0 {
+                        let c = n.child[m.trailing_zeros() as usize];
                         if sp < N {
-                            stack[sp] = n.child[m.trailing_zeros() as usize];
+                            stack[sp] = c;
                             sp += 1;
                         }
                         m &= m - 1;

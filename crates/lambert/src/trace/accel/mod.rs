@@ -16,7 +16,10 @@
 //!   faster as frustum packets ([`packet`]): [`TriangleAccel::intersect_image_into`] traces
 //!   an image's primary rays in 4×4-pixel tiles (about twice the ray-by-ray throughput on
 //!   the benchmark), and [`TriangleAccel::intersect_packets_into`] runs of 16 consecutive
-//!   rays; both give the ray-by-ray results.
+//!   rays; both give the ray-by-ray results. Incoherent rays (diffuse bounces, ambient
+//!   occlusion) go faster traced in the order of [`TriangleAccel::coherent_order`] (sorted by
+//!   where they leave the structure's box): consecutive rays then share nodes and triangles
+//!   in the caches.
 //!
 //! Every query takes a [`TraversalStats`] that it increments (nodes or cells visited,
 //! primitives tested) for the traversal-cost visualisation and the statistics.

@@ -338,6 +338,57 @@ impl TriangleAccel {
         }
     }
 
+    /// The BVH's surface-area cost (see `Bvh::sah_cost`), a leaf's 4-wide blocks costing
+    /// `TRI4_COST` (2) each; `None` for list and grid. For comparing builds.
+    pub fn sah_cost(&self) -> Option<f32> {
+        let Imp::Bvh(b) = &self.imp else { return None };
+        Some(b.sah_cost(|blocks| blocks as f32 * super::build::TRI4_COST))
+    }
+
+    /// An order of `rays` that traces incoherent rays (diffuse bounces, ambient occlusion)
+    /// with better memory locality: the indices `0 .. rays.len()` sorted by the Morton code
+    /// (10 bits per axis) of each ray's exit point from the box around the structure (a
+    /// stand-in for where it ends), so that consecutive rays tend to visit the same nodes and
+    /// triangles. Tracing in this order gives the same results; the caller scatters them back.
+    /// Rays that miss the box get the code of their origin. `parallel` sorts with rayon.
+    pub fn coherent_order(&self, rays: &[Ray], parallel: bool) -> Vec<u32> {
+        use rayon::prelude::*;
+        let bounds = match &self.imp {
+            Imp::Bvh(b) => b.bounds(),
+            _ => None,
+        };
+        let Some(bounds) = bounds.or_else(|| {
+            let pts: Vec<Vec3> = self.tris.iter().flat_map(|t| [t.p0, t.p1, t.p2]).map(Vec3::from).collect();
+            let b = Aabb::from_points(&pts);
+            (!b.is_empty()).then_some(b)
+        }) else {
+            return (0..rays.len() as u32).collect();
+        };
+        let scale = (bounds.max - bounds.min).max(Vec3::splat(f32::MIN_POSITIVE)).recip() * 1023.0;
+        let key = |(i, r): (usize, &Ray)| {
+            // The far slab distance: where the ray leaves the box (origins inside it here).
+            let inv = r.dir.recip();
+            let t1 = (bounds.min - r.origin) * inv;
+            let t2 = (bounds.max - r.origin) * inv;
+            let t_exit = t1.max(t2).min_element();
+            let p = if t_exit.is_finite() && t_exit > 0.0 { r.origin + r.dir * t_exit } else { r.origin };
+            let q = ((p - bounds.min) * scale).clamp(Vec3::ZERO, Vec3::splat(1023.0));
+            let m = morton3(q.x as u32) | morton3(q.y as u32) << 1 | morton3(q.z as u32) << 2;
+            (m as u64) << 32 | i as u64
+        };
+        let mut keys: Vec<u64> = if parallel {
+            rays.par_iter().enumerate().map(key).collect()
+        } else {
+            rays.iter().enumerate().map(key).collect()
+        };
+        if parallel {
+            keys.par_sort_unstable();
+        } else {
+            keys.sort_unstable();
+        }
+        keys.into_iter().map(|k| k as u32).collect()
+    }
+
     /// Heap bytes of the structure, the triangle copies included.
     pub fn memory_bytes(&self) -> usize {
         std::mem::size_of::<Self>()
@@ -345,6 +396,15 @@ impl TriangleAccel {
             + self.blocks.capacity() * std::mem::size_of::<Tri4>()
             + self.imp.memory_bytes()
     }
+}
+
+/// The bits of a 10-bit `v` spread to every third bit (a Morton code's axis).
+fn morton3(v: u32) -> u32 {
+    let mut x = v & 0x3ff;
+    x = (x | x << 16) & 0x0300_00ff;
+    x = (x | x << 8) & 0x0300_f00f;
+    x = (x | x << 4) & 0x030c_30c3;
+    (x | x << 2) & 0x0924_9249
 }
 
 #[cfg(test)]
@@ -371,6 +431,26 @@ mod tests {
             assert!(!a.occluded(&Ray::new(Vec3::new(0.0, 0.1, -3.0), Vec3::Z), 0.0, 2.9, &mut s), "{k}");
             assert!(a.intersect(&Ray::new(Vec3::new(1.5, 0.0, 2.0), Vec3::NEG_Z), 0.0, 10.0, &mut s).is_none(), "{k}");
             assert!(s.prims_tested > 0, "{k}");
+        }
+    }
+
+    #[test]
+    fn coherent_order_is_a_permutation() {
+        let pos = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.5)];
+        let rays: Vec<Ray> = (0..100)
+            .map(|i| {
+                let a = i as f32 * 0.7;
+                Ray::new(Vec3::ZERO, Vec3::new(a.cos(), a.sin(), 0.3 - i as f32 * 0.01).normalize())
+            })
+            .collect();
+        assert_eq!(morton3(0x3ff), 0x0924_9249);
+        for k in AccelKind::ALL {
+            let a = TriangleAccel::build(k, &pos, &[[0, 1, 2]]);
+            for parallel in [false, true] {
+                let mut o = a.coherent_order(&rays, parallel);
+                o.sort_unstable();
+                assert_eq!(o, (0..100).collect::<Vec<u32>>(), "{k}");
+            }
         }
     }
 }
