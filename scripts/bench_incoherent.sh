@@ -7,6 +7,7 @@
 #
 # Each round: Embree (closest + any hit, both meshes, best of REPS), Lambert bench-trace
 # --cases incoherent on both meshes, Mitsuba llvm_ad_rgb incoherent_1m,incoherent_20k.
+# Lambert also traces the rays sorted by TriangleAccel::coherent_order (the sort timed).
 # Wall-clock Mrays/s (best of REPS) and, where the peer reports it, Mrays per CPU second (CPU
 # time stays meaningful while other jobs share the cores). Logs: target/bench/incoherent_*.
 set -euo pipefail
@@ -92,6 +93,9 @@ for mesh, mcase in (("sphere_1m", "incoherent_1m"), ("sphere_20k", "incoherent_2
         ("closest 1 thread vs Embree", ("lambert", mesh, "incoherent_closest_hit_1t"), ("embree", mesh, "incoherent_closest_hit")),
         ("any hit 1 thread vs Embree", ("lambert", mesh, "incoherent_occluded_1t"), ("embree", mesh, "incoherent_any_hit")),
         ("closest all cores vs Mitsuba", ("lambert", mesh, "incoherent_closest_hit_mt"), ("mitsuba", mcase, "")),
+        ("sorted closest 1t vs Embree", ("lambert", mesh, "incoherent_closest_hit_sorted_1t"), ("embree", mesh, "incoherent_closest_hit")),
+        ("sorted any hit 1t vs Embree", ("lambert", mesh, "incoherent_occluded_sorted_1t"), ("embree", mesh, "incoherent_any_hit")),
+        ("sorted closest mt vs Mitsuba", ("lambert", mesh, "incoherent_closest_hit_sorted_mt"), ("mitsuba", mcase, "")),
     ]
     for what, lk, pk in rows:
         for field in ("Mrays_per_s_best", "Mrays_per_cpu_s"):
