@@ -92,6 +92,7 @@ golden!(
     camera_intrinsics,
     camera_orthographic,
     clipping_near,
+    cornell_mitsuba,
     hierarchy,
     light_ambient,
     light_directional,

@@ -271,5 +271,6 @@ fn cornell_box_converges_to_mitsuba() {
         .map(|(a, b)| ((*a - *b) * (*a - *b) / (*b * *b + Vec3::splat(0.01))).element_sum())
         .sum::<f32>()
         / (3 * got.len()) as f32;
+    eprintln!("Cornell vs Mitsuba: mean {m_got} vs {m_ref}, relative MSE {rel_mse}");
     assert!(rel_mse < 0.01, "relative MSE {rel_mse}");
 }

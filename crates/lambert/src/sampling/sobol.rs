@@ -177,6 +177,34 @@ pub fn sobol_sample(seed: u64, pixel: [u32; 2], index: u32, dimension: u32) -> f
     to_unit(owen_scramble(x, hash(&[TAG_SCRAMBLE, seed, p, u64::from(dimension)]) as u32))
 }
 
+/// The per-pixel part of [`sobol_sample`]'s hashing, computed once for the many dimensions
+/// and samples a pixel draws: [`SobolKeys::sample`] equals [`sobol_sample`] bit for bit at a
+/// quarter of the hashing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SobolKeys {
+    shuffle: u64,
+    scramble: u64,
+}
+
+impl SobolKeys {
+    /// The keys of `pixel` under `seed`.
+    #[inline]
+    pub fn new(seed: u64, pixel: [u32; 2]) -> Self {
+        let p = pixel_word(pixel);
+        Self { shuffle: hash(&[TAG_SHUFFLE, seed, p]), scramble: hash(&[TAG_SCRAMBLE, seed, p]) }
+    }
+
+    /// [`sobol_sample`] of this pixel for sample `index` in `dimension`.
+    #[inline]
+    pub fn sample(&self, index: u32, dimension: u32) -> f32 {
+        // hash(&[a, b, c, d]) = mix64(hash(&[a, b, c]) ^ d).
+        let group = dimension / PADDING_DIMENSIONS;
+        let shuffled = owen_scramble(index, mix64(self.shuffle ^ u64::from(group)) as u32);
+        let x = sobol(shuffled, dimension % PADDING_DIMENSIONS);
+        to_unit(owen_scramble(x, mix64(self.scramble ^ u64::from(dimension)) as u32))
+    }
+}
+
 /// Sample `index` of `pixel` in `dimension`: an independent uniform number from PCG32 keyed
 /// by all four (see [`Rng::new`]).
 #[inline]
@@ -292,6 +320,18 @@ impl Sampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn keyed_sobol_equals_sobol_sample() {
+        for (seed, pixel) in [(0u64, [0u32, 0u32]), (7, [13, 900]), (u64::MAX, [4095, 1])] {
+            let keys = SobolKeys::new(seed, pixel);
+            for index in [0u32, 1, 2, 63, 1000, 65535] {
+                for dimension in 0..40 {
+                    assert_eq!(keys.sample(index, dimension), sobol_sample(seed, pixel, index, dimension));
+                }
+            }
+        }
+    }
 
     /// Whether `points` (binary fractions, 2^m of them) have exactly one point in every
     /// elementary interval 2^-a × 2^-b with a + b = m, i.e. form a (0, m, 2)-net.

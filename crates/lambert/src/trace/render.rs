@@ -303,6 +303,7 @@ impl<I: Integrator> Tracer<'_, I> {
                         sample: s,
                         seed: frame.sampling.seed,
                         sampler: self.sampler,
+                        keys: crate::sampling::sobol::SobolKeys::new(frame.sampling.seed, [x as u32, y as u32]),
                         stats: &mut band.stats,
                         differential,
                     };
@@ -345,15 +346,20 @@ impl<I: Integrator> Tracer<'_, I> {
 impl SampleContext<'_> {
     /// The sampler's value of this sample in `dimension` (at least
     /// [`crate::sampling::dimension::INTEGRATOR`] for an integrator's own numbers), in [0, 1).
+    #[inline]
     pub fn sample_1d(&self, dimension: u32) -> f32 {
-        self.sampler.sample(self.seed, self.pixel, self.sample, dimension)
+        match self.sampler {
+            Sampler::Sobol => self.keys.sample(self.sample, dimension),
+            other => other.sample(self.seed, self.pixel, self.sample, dimension),
+        }
     }
 
     /// The sampler's values of this sample in `dimension` and `dimension + 1`, a point of
     /// [0, 1)² for a 2-D warp (see [`Sampler::sample_2d`] for the best-stratified pairs).
     #[allow(dead_code, reason = "for sampling integrators (distributed and path tracing)")]
+    #[inline]
     pub fn sample_2d(&self, dimension: u32) -> Vec2 {
-        self.sampler.sample_2d(self.seed, self.pixel, self.sample, dimension)
+        Vec2::new(self.sample_1d(dimension), self.sample_1d(dimension + 1))
     }
 }
 

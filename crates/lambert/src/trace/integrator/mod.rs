@@ -33,6 +33,9 @@ pub struct SampleContext<'a> {
     /// The generator of the sample values (setting `sampler`); draw them with
     /// `sample_1d` / `sample_2d` (in `trace/render.rs`).
     pub sampler: crate::sampling::Sampler,
+    /// The pixel's Sobol keys (the per-pixel hashing of [`crate::sampling::Sampler::Sobol`],
+    /// done once per sample).
+    pub keys: crate::sampling::sobol::SobolKeys,
     /// Traversal counters of this thread.
     pub stats: &'a mut TraceStats,
     /// How the primary ray changes with the pixel position (for texture footprints).

@@ -167,6 +167,7 @@ struct RayTree {
     pixel: [u32; 2],
     sample: u32,
     sampler: crate::sampling::Sampler,
+    keys: crate::sampling::sobol::SobolKeys,
 }
 
 impl RayTree {
@@ -174,7 +175,10 @@ impl RayTree {
     #[inline]
     fn u(&self, depth: u32, k: u32) -> f32 {
         let d = crate::sampling::dimension::INTEGRATOR.next_multiple_of(4) + depth * DIMENSIONS_PER_BOUNCE + k;
-        self.sampler.sample(self.seed, self.pixel, self.sample, d)
+        match self.sampler {
+            crate::sampling::Sampler::Sobol => self.keys.sample(self.sample, d),
+            other => other.sample(self.seed, self.pixel, self.sample, d),
+        }
     }
 
     #[inline]
@@ -284,6 +288,7 @@ impl Integrator for Whitted<'_> {
             pixel: ctx.pixel,
             sample: ctx.sample,
             sampler: ctx.sampler,
+            keys: ctx.keys,
         };
         self.shade(hit, ray, Branch::primary(ctx.differential), &mut tree, ctx.stats)
     }
