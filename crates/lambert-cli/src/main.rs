@@ -31,7 +31,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Render a scene file (.toml) or a model (.obj, .gltf, .glb, .ply, .ply.gz) to PNG or EXR.
-    Render(render::RenderArgs),
+    Render(Box<render::RenderArgs>),
     /// Print what a scene or model contains: counts, bounds, materials, lights, cameras.
     Info(info::InfoArgs),
     /// Compare two images: MSE, RMSE, PSNR, maximum difference; optionally write |A − B|.
@@ -53,7 +53,7 @@ fn main() -> ExitCode {
     // clap prints usage errors itself and exits with code 2 (0 for --help / --version).
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(args) => render::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Render(args) => render::run(*args).map(|()| ExitCode::SUCCESS),
         Command::Info(args) => info::run(args).map(|()| ExitCode::SUCCESS),
         Command::Diff(args) => diff::run(args),
         Command::Bench(args) => bench::run(args).map(|()| ExitCode::SUCCESS),

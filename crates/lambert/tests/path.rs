@@ -247,9 +247,10 @@ fn mitsuba_reference() -> (u32, u32, Vec<Vec3>) {
 }
 
 /// Mitsuba's Cornell box (its OBJ export and camera: `scenes/cornell_mitsuba.toml`) path
-/// traced converges to Mitsuba 3's own render: the mean colour agrees within 1 % per channel
-/// (no bias in the lights, materials or depth counting) and the relative MSE, Σ (a − b)² /
-/// (b² + 0.01) over pixels and channels, stays within what 256 spp of noise leaves.
+/// traced converges to Mitsuba 3's own render: the mean colour agrees within 0.5 % per channel
+/// (no bias in the lights, materials or depth counting; measured 0.03 %) and the relative MSE,
+/// Σ (a − b)² / (b² + 0.01) over pixels and channels, stays within what 256 spp of noise
+/// leaves (measured 5.4·10⁻⁴; bound 2·10⁻³).
 #[test]
 fn cornell_box_converges_to_mitsuba() {
     let (w, h, reference) = mitsuba_reference();
@@ -263,7 +264,7 @@ fn cornell_box_converges_to_mitsuba() {
     let got = film.color.pixels();
     let (m_got, m_ref) = (mean(got), mean(&reference));
     for c in 0..3 {
-        assert!((m_got[c] / m_ref[c] - 1.0).abs() < 0.01, "channel {c}: mean {} vs Mitsuba's {}", m_got[c], m_ref[c]);
+        assert!((m_got[c] / m_ref[c] - 1.0).abs() < 0.005, "channel {c}: mean {} vs Mitsuba's {}", m_got[c], m_ref[c]);
     }
     let rel_mse = got
         .iter()
@@ -272,5 +273,5 @@ fn cornell_box_converges_to_mitsuba() {
         .sum::<f32>()
         / (3 * got.len()) as f32;
     eprintln!("Cornell vs Mitsuba: mean {m_got} vs {m_ref}, relative MSE {rel_mse}");
-    assert!(rel_mse < 0.01, "relative MSE {rel_mse}");
+    assert!(rel_mse < 2e-3, "relative MSE {rel_mse}");
 }

@@ -197,7 +197,7 @@ impl Bsdf {
                 }
             };
             let pdf = self.pdf(wo, wi);
-            if !(pdf > 0.0) {
+            if pdf.is_nan() || pdf <= 0.0 {
                 return None;
             }
             let f = self.eval(wo, wi);

@@ -319,7 +319,7 @@ impl Whitted<'_> {
                 continue;
             };
             let ndl = sp.normal.dot(s.to_light);
-            if ndl <= 0.0 || s.radiance == Vec3::ZERO || !(s.pdf > 0.0) {
+            if ndl <= 0.0 || s.radiance == Vec3::ZERO || s.pdf.is_nan() || s.pdf <= 0.0 {
                 continue;
             }
             let cell = Cell::new(*stats);
