@@ -176,7 +176,7 @@ impl RenderSettings {
             if self.renderer == Renderer::Raster {
                 return Err(Error::invalid(
                     "time_limit",
-                    "the rasterizer renders all its samples in one pass; time-limited rendering needs renderer = \"raytrace\"",
+                    "the rasterizer renders all its samples in one pass; time-limited rendering needs renderer = \"raytrace\" or \"path\"",
                 ));
             }
             if !s.pattern.is_open_ended() {

@@ -55,3 +55,18 @@ pub trait Integrator: Sync {
     /// environment map's (filtered over the ray's footprint), else the background colour.
     fn background(&self, ray: &Ray, rd: &super::hit::RayDifferential) -> Vec3;
 }
+
+/// What a ray that leaves `scene` sees, whose change per pixel is `rd`: the environment map
+/// (filtered over the ray's footprint), else the background colour.
+#[inline]
+pub(crate) fn background(
+    scene: &Scene,
+    texturing: &crate::shading::Texturing,
+    ray: &Ray,
+    rd: &super::hit::RayDifferential,
+) -> Vec3 {
+    match &scene.environment {
+        Some(env) => texturing.environment(env, ray.dir, rd.dddx, rd.dddy),
+        None => scene.background,
+    }
+}

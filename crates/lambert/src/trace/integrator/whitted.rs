@@ -275,10 +275,7 @@ impl Integrator for Whitted<'_> {
     }
 
     fn background(&self, ray: &Ray, rd: &RayDifferential) -> Vec3 {
-        match &self.scene.scene().environment {
-            Some(env) => self.texturing.environment(env, ray.dir, rd.dddx, rd.dddy),
-            None => self.scene.scene().background,
-        }
+        super::background(self.scene.scene(), &self.texturing, ray, rd)
     }
 
     fn radiance(&self, ray: &Ray, hit: &Hit, ctx: &mut SampleContext) -> Vec3 {
