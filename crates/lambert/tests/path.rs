@@ -275,3 +275,37 @@ fn cornell_box_converges_to_mitsuba() {
     eprintln!("Cornell vs Mitsuba: mean {m_got} vs {m_ref}, relative MSE {rel_mse}");
     assert!(rel_mse < 2e-3, "relative MSE {rel_mse}");
 }
+
+/// A model file rendered on its own lights the scene with its emissive surfaces: the Cornell
+/// box OBJ's `Ke 17 12 4` ceiling quad becomes the one (area) light, instead of the automatic
+/// rig, and every renderer sees the box lit by it.
+#[test]
+fn model_files_make_their_emissive_objects_area_lights() {
+    let path =
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/assets/scenes/cornell-box/mcguire/CornellBox-Original.obj");
+    let loaded = lambert::load(path.as_ref()).unwrap();
+    let areas: Vec<u32> = loaded
+        .scene
+        .lights
+        .iter()
+        .filter_map(|l| if let Light::Area { object } = l { Some(*object) } else { None })
+        .collect();
+    assert_eq!(
+        areas.len(),
+        loaded.scene.lights.len(),
+        "no automatic rig next to the area light: {:?}",
+        loaded.scene.lights
+    );
+    assert_eq!(areas.len(), 1);
+    let light = &loaded.scene.objects[areas[0] as usize];
+    assert_eq!(loaded.scene.materials[light.material as usize].emission, Vec3::new(17.0, 12.0, 4.0));
+    let prepared = lambert::Prepared::new(loaded.scene).unwrap();
+    for renderer in [Renderer::Raster, Renderer::Raytrace, Renderer::Path] {
+        let mut s = loaded.settings.clone();
+        s.renderer = renderer;
+        (s.film.width, s.film.height, s.sampling.spp) = (48, 48, 4);
+        let film = lambert::render(&prepared, &s).unwrap();
+        let lit = film.color.pixels().iter().filter(|c| c.max_element() > 0.05).count();
+        assert!(lit > film.color.pixels().len() / 8, "{renderer:?}: {lit} lit pixels");
+    }
+}
