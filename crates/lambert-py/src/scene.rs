@@ -51,6 +51,39 @@ pub struct PyScene {
 }
 
 impl PyScene {
+    /// ``add_light("area", object=...)``: every object of that name (or under it) whose
+    /// material emits becomes an area light.
+    fn add_area_light(&mut self, keys: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+        let wrong = || {
+            PyValueError::new_err("add_light(\"area\"): give object=\"name\" (an emitting object), and nothing else")
+        };
+        let keys = keys.ok_or_else(wrong)?;
+        if keys.len() != 1 {
+            return Err(wrong());
+        }
+        let name: String = keys.get_item("object")?.ok_or_else(wrong)?.extract()?;
+        let under = format!("{name}/");
+        let scene = self.scene_mut();
+        let found: Vec<usize> = (0..scene.objects.len())
+            .filter(|&k| scene.objects[k].name == name || scene.objects[k].name.starts_with(&under))
+            .collect();
+        if found.is_empty() {
+            return Err(PyValueError::new_err(format!("add_light(\"area\"): no object is named \"{name}\"")));
+        }
+        for k in found {
+            let o = &scene.objects[k];
+            let emits = scene.materials.get(o.material as usize).is_some_and(|m| m.emission.max_element() > 0.0);
+            if !emits {
+                return Err(PyValueError::new_err(format!(
+                    "add_light(\"area\"): object \"{}\" emits nothing (give its material an emission)",
+                    o.name
+                )));
+            }
+            scene.lights.push(lambert::Light::Area { object: k as u32 });
+        }
+        Ok(())
+    }
+
     fn from_loaded(loaded: lambert::Loaded, base: PathBuf) -> Self {
         Self {
             scene: Arc::new(loaded.scene),
@@ -321,8 +354,10 @@ impl PyScene {
     }
 
     /// Adds a light of ``type`` (``"ambient"``, ``"directional"``, ``"point"``,
-    /// ``"spot"``) with the scene file's ``[[light]]`` keys (``color``, ``intensity``,
-    /// ``position``, ``direction``, ...), checked by the scene file's code.
+    /// ``"spot"``, ``"area"``) with the scene file's ``[[light]]`` keys (``color``,
+    /// ``intensity``, ``position``, ``direction``, ...), checked by the scene file's code.
+    /// An area light names an emitting object of the scene (``object="name"``: the meshes
+    /// added under that name, or every object under it).
     ///
     /// >>> s = lambert.Scene()
     /// >>> s.add_light("point", position=[0, 4, 2], intensity=2)
@@ -330,6 +365,9 @@ impl PyScene {
     /// 1
     #[pyo3(signature = (r#type, **keys))]
     fn add_light(&mut self, r#type: String, keys: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+        if r#type == "area" {
+            return self.add_area_light(keys);
+        }
         let mut table = convert::kwargs_table(keys, "light")?;
         table.insert("type".into(), toml::Value::String(r#type));
         let small = self.load_table("light", table)?;

@@ -120,6 +120,25 @@ def test_add_material_and_light_use_the_scene_files_checks():
     assert s.light_count == 1
 
 
+def test_an_area_light_names_an_emitting_mesh_and_the_path_tracer_sees_it():
+    s = lambert.Scene()
+    s.add_material("lamp", diffuse=[0, 0, 0], emission=[5, 5, 5])
+    s.add_material("floor", diffuse=[0.8, 0.8, 0.8])
+    floor_v = np.array([[-1, 0, 1], [1, 0, 1], [1, 0, -1], [-1, 0, -1]], np.float32)
+    s.add_mesh(floor_v, np.array([[0, 1, 2], [0, 2, 3]]), name="floor", material="floor")
+    lamp_v = np.array([[-0.2, 1.0, -0.2], [-0.2, 1.0, 0.2], [0.2, 1.0, 0.2], [0.2, 1.0, -0.2]], np.float32)
+    s.add_mesh(lamp_v, np.array([[0, 2, 1], [0, 3, 2]]), name="lamp", material="lamp")
+    with pytest.raises(ValueError, match="no object"):
+        s.add_light("area", object="nothing")
+    with pytest.raises(ValueError, match="emits nothing"):
+        s.add_light("area", object="floor")
+    s.add_light("area", object="lamp")
+    assert s.light_count == 1
+    s.add_camera(eye=[0, 3, 1], look_at=[0, 0, 0])
+    img = lambert.render(s, renderer="path", width=16, height=16, spp=4).color
+    assert img.mean() > 0.01
+
+
 def test_add_mesh_checks_its_arrays():
     s = lambert.Scene()
     v, f = quad(0, 1, 0, 1)
