@@ -470,8 +470,13 @@ fn wrong_type_names_field_and_line() {
 
 #[test]
 fn light_errors() {
-    let e = err_at("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\n\n[[light]]\ntype = \"area\"\n", 6);
-    assert!(e.contains("area") && e.contains("spot"), "{e}");
+    let e = err_at("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\n\n[[light]]\ntype = \"laser\"\n", 6);
+    assert!(e.contains("laser") && e.contains("spot") && e.contains("area"), "{e}");
+    // An area light names its object, which must exist and emit.
+    let e = err_at("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\n\n[[light]]\ntype = \"area\"\n", 5);
+    assert!(e.contains("object"), "{e}");
+    let e = err_at("[[light]]\ntype = \"area\"\nobject = \"nothing\"\n", 3);
+    assert!(e.contains("no object is named \"nothing\""), "{e}");
     // A field of another light type.
     let e = err_at("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\ninner_angle_deg = 5\n", 4);
     assert!(e.contains("inner_angle_deg") && e.contains("point"), "{e}");
