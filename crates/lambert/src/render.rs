@@ -117,6 +117,11 @@ fn render_view_reusing(
                 let path = crate::trace::integrator::path::Path::new(&ts, settings.shading, settings.trace, texturing);
                 crate::trace::render::render(&ts, &frame, &path)
             }
+            Renderer::LightTrace => {
+                let ts = scene.trace(&settings.trace, &mut stats);
+                let tracer = crate::trace::forward::LightTracer::new(&ts, settings.shading, settings.trace, texturing);
+                crate::trace::forward::render(&ts, &frame, &tracer)
+            }
         };
         // A cancelled render skipped tiles: its film is incomplete, and no result.
         if progress.cancelled() {

@@ -79,6 +79,18 @@ named_enum! {
         VolumeTests = "bounding-volume tests",
         /// Ray tracer: object tests saved by bounding volumes.
         VolumeRejects = "object tests saved by bounding volumes",
+        /// Light tracer: paths traced from the lights.
+        LightPaths = "light paths",
+        /// Light tracer: the fraction of light paths with a vertex the eye sees.
+        LightPathsSeen = "light paths seen by the eye",
+        /// Light tracer: surface vertices of the light paths.
+        LightPathVertices = "light path vertices",
+        /// Light tracer: vertices joined to the eye (seen, inside the image).
+        EyeConnections = "eye connections",
+        /// Light tracer: the expected number of times a light path traced forward without
+        /// connections enters the lens (per path; 0 for a pinhole camera): the notes' "not
+        /// many make it to eyepoint".
+        LensHits = "light paths entering the lens",
     }
 }
 

@@ -176,6 +176,37 @@ impl Emitter {
         }
     }
 
+    /// A point on the emitter by area for the uniform numbers `u` (as light tracing starts
+    /// its paths): the point, the unit front normal there and the density per unit area.
+    /// Uniform for every shape but the ellipsoid, whose density is that of the uniform object
+    /// sphere through the transform's area scale (exact, by Nanson's formula).
+    pub fn sample_position(&self, u: Vec2) -> (Vec3, Vec3, f32) {
+        match self.shape {
+            EmitterShape::Sphere { center, radius } => {
+                let n = warp::sphere(u);
+                (center + n * radius, n, 1.0 / self.area)
+            }
+            EmitterShape::Ellipsoid { world_from_object, normal_matrix, det, center, radius, .. } => {
+                let n_object = warp::sphere(u);
+                let point = world_from_object.transform_point3(center + n_object * radius);
+                let m = normal_matrix * n_object;
+                let pdf_area = 1.0 / (4.0 * std::f32::consts::PI * radius * radius * det * m.length());
+                (point, m.normalize_or(n_object), pdf_area)
+            }
+            EmitterShape::Triangle { p0, e1, e2 } => {
+                let b = warp::triangle(u);
+                (p0 + e1 * b.x + e2 * b.y, e1.cross(e2).normalize_or(Vec3::Z), 1.0 / self.area)
+            }
+            EmitterShape::Parallelogram { corner, eu, ev } => {
+                (corner + eu * u.x + ev * u.y, eu.cross(ev).normalize_or(Vec3::Z), 1.0 / self.area)
+            }
+            EmitterShape::Ellipse { center, a, b } => {
+                let p = warp::disk(u);
+                (center + a * p.x + b * p.y, a.cross(b).normalize_or(Vec3::Z), 1.0 / self.area)
+            }
+        }
+    }
+
     /// An area sample turned into a solid-angle one.
     #[inline]
     fn finish(&self, from: Vec3, point: Vec3, normal: Vec3, pdf_area: f32) -> Option<EmitterSample> {
@@ -319,6 +350,42 @@ mod tests {
             / 4096.0;
         let expected = solid_angle(&sphere, from, 1024);
         assert!((lit - expected).abs() < 0.02 * expected, "{lit} vs {expected}");
+    }
+
+    #[test]
+    fn position_samples_cover_the_area() {
+        // E[1/p_A] is the area, for every shape (the ellipsoid's exactly, not its estimate).
+        let m = Mat4::from_scale(Vec3::new(1.0, 2.0, 3.0));
+        let shapes = [
+            EmitterShape::Sphere { center: Vec3::ONE, radius: 0.5 },
+            EmitterShape::Triangle { p0: Vec3::ZERO, e1: Vec3::X, e2: Vec3::Y * 3.0 },
+            EmitterShape::Parallelogram { corner: Vec3::ZERO, eu: Vec3::X * 2.0, ev: Vec3::new(0.5, 1.0, 0.0) },
+            EmitterShape::Ellipse { center: Vec3::ZERO, a: Vec3::X * 2.0, b: Vec3::Z },
+            EmitterShape::Ellipsoid {
+                world_from_object: m,
+                object_from_world: m.inverse(),
+                normal_matrix: Mat3::from_mat4(m).inverse().transpose(),
+                det: 6.0,
+                center: Vec3::ZERO,
+                radius: 1.0,
+            },
+        ];
+        // The ellipsoid of semi-axes 1, 2, 3: 48.88 (Knud Thomsen's formula is within 1.1 %;
+        // this is the exact value by numerical integration).
+        let exact = [std::f32::consts::PI, 1.5, 2.0, 2.0 * std::f32::consts::PI, 48.8821];
+        for (shape, area) in shapes.into_iter().zip(exact) {
+            let e = Emitter::new(shape, Vec3::ONE, 0);
+            let n = 1 << 14;
+            let sum: f64 = (0..n)
+                .map(|i| {
+                    let (p, normal, pdf) = e.sample_position(Sampler::Sobol.sample_2d(5, [0, 0], i, 0));
+                    assert!((normal.length() - 1.0).abs() < 1e-4 && p.is_finite());
+                    1.0 / f64::from(pdf)
+                })
+                .sum();
+            let got = (sum / f64::from(n)) as f32;
+            assert!((got - area).abs() < 2e-3 * area, "{shape:?}: {got} vs {area}");
+        }
     }
 
     #[test]

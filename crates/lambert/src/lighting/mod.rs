@@ -5,6 +5,7 @@
 //! - [`emitter`]: the surfaces of area lights in world space, with point sampling from a
 //!   shading point and its density per solid angle.
 //! - [`distribution`]: piecewise-constant distributions (choosing a light by power).
+//! - [`emission`]: rays leaving the lights, for forward ray tracing (light tracing).
 //! - [`environment`]: importance sampling of the environment map by luminance.
 //! - [`Lights`]: every emitter of a scene's area lights, the power distribution over them,
 //!   and the map from a hit (object, primitive) back to its emitter, for multiple importance
@@ -16,6 +17,7 @@
 //! front side.
 
 pub mod distribution;
+pub mod emission;
 pub mod emitter;
 pub mod environment;
 

@@ -44,6 +44,8 @@ named_enum! {
         Raytrace = "raytrace",
         /// The path tracer (global illumination).
         Path = "path",
+        /// The light tracer (forward ray tracing: paths from the lights, joined to the eye).
+        LightTrace = "lighttrace",
     }
 }
 
@@ -165,6 +167,12 @@ impl RenderSettings {
     /// does not depend on the sample count).
     fn check_sampling(&self) -> Result<()> {
         let s = &self.sampling;
+        if self.renderer == Renderer::LightTrace && self.film.aovs.contains(&crate::film::Aov::Variance) {
+            return Err(Error::invalid(
+                "aovs",
+                "'variance' is a pixel's own samples' spread; the light tracer's paths land on any pixel (use renderer = \"path\")",
+            ));
+        }
         let max = crate::raster::MAX_MSAA_SPP;
         if self.renderer == Renderer::Raster && s.spp > max {
             return Err(Error::invalid(
@@ -176,7 +184,7 @@ impl RenderSettings {
             if self.renderer == Renderer::Raster {
                 return Err(Error::invalid(
                     "time_limit",
-                    "the rasterizer renders all its samples in one pass; time-limited rendering needs renderer = \"raytrace\" or \"path\"",
+                    "the rasterizer renders all its samples in one pass; time-limited rendering needs renderer = \"raytrace\", \"path\" or \"lighttrace\"",
                 ));
             }
             if !s.pattern.is_open_ended() {

@@ -107,3 +107,23 @@ pub fn transmittance(scene: &TraceScene, texturing: &Texturing, ray: &Ray, tmax:
     }
     through
 }
+
+/// The fraction of light that travels along `ray` from 0 to `tmax`: [`transmittance`] when
+/// the scene has materials with coverage (`alpha`), else 0 or 1 by an occlusion query.
+#[inline]
+pub fn clear(
+    scene: &TraceScene,
+    texturing: &Texturing,
+    alpha: bool,
+    ray: &Ray,
+    tmax: f32,
+    stats: &mut TraceStats,
+) -> f32 {
+    if alpha {
+        transmittance(scene, texturing, ray, tmax, stats)
+    } else if scene.occluded(ray, 0.0, tmax, stats) {
+        0.0
+    } else {
+        1.0
+    }
+}

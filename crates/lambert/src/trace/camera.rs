@@ -32,6 +32,7 @@ use crate::trace::hit::RayDifferential;
 #[derive(Clone, Debug)]
 pub struct CameraRays {
     world_from_camera: Mat4,
+    camera_from_world: Mat4,
     bounds: [f32; 4],
     near: f32,
     far: f32,
@@ -51,6 +52,7 @@ impl CameraRays {
         let (near, far) = camera.projection.near_far();
         Self {
             world_from_camera: camera.world_from_camera_at(camera.shutter.open).matrix(),
+            camera_from_world: camera.world_from_camera_at(camera.shutter.open).inverse_matrix(),
             bounds: camera.projection.bounds(aspect),
             near,
             far,
@@ -186,6 +188,102 @@ impl CameraRays {
     }
 }
 
+/// A point of the scene joined to the eye (light tracing: [`CameraRays::connect`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EyeConnection {
+    /// The window position whose camera ray reaches the point (pixels, y down).
+    pub raster: [f32; 2],
+    /// Unit direction from the point to the eye (the lens point).
+    pub to_eye: Vec3,
+    /// Distance from the point to the eye.
+    pub distance: f32,
+    /// How far from the point towards the eye the view volume reaches (to the near plane):
+    /// the part of the segment that must be clear for the eye to see the point.
+    pub span: f32,
+    /// The camera's importance per unit area at the point, without the point's own cosine:
+    /// a surface point x of outgoing radiance L towards the eye adds
+    /// L |n̂·ω_eye| × `importance` to the mean over one pixel of the window positions that see
+    /// it (n²/(a_pix cos³θ d²) for a perspective camera, 1/a_pix for an orthographic one;
+    /// a_pix a pixel's area on the near plane, n its distance, θ the angle of the ray from the
+    /// axis).
+    pub importance: f32,
+    /// The solid angle the lens subtends at the point (π ρ² cos θ / d² for aperture radius
+    /// ρ, 0 for a pinhole): the chance that a direction drawn with density p there enters the
+    /// lens is p × this, as forward ray tracing without connections would have to find it.
+    pub lens_solid_angle: f32,
+}
+
+impl CameraRays {
+    /// The connection of world point `point` to the eye at time `time`, through the lens at
+    /// `lens_u` (uniform numbers, for a camera with a lens): where its ray lands on the window
+    /// and the camera's importance there; `None` when no camera ray of the window between the
+    /// near and far planes reaches it.
+    ///
+    /// A thin lens's ray from lens point L through the point meets the focal plane at q, and
+    /// the window position is the pinhole projection of q (the inverse of
+    /// [`CameraRays::lens_ray`]). With p the near-plane point of a pixel, dp = n² dω / cos³θ
+    /// for the rays of one lens point, pinhole or not, so the importance has the same form
+    /// (pbrt-v4's `PerspectiveCamera::We` over `PdfWi`).
+    pub fn connect(&self, point: Vec3, time: f32, lens_u: Vec2) -> Option<EyeConnection> {
+        let (m, pc) = match &self.motion {
+            Some(motion) => {
+                let pose = motion.at(time);
+                (pose.matrix(), pose.inverse_matrix().transform_point3(point))
+            }
+            None => (self.world_from_camera, self.camera_from_world.transform_point3(point)),
+        };
+        if !(-pc.z >= self.near && -pc.z <= self.far) {
+            return None;
+        }
+        let [l, r, b, t] = self.bounds;
+        let a_pix = (r - l) * (t - b) / (self.width * self.height);
+        let (xe, ye, eye, depth, importance, lens_solid_angle) = if self.perspective {
+            let (lens_point, focal) = match self.lens {
+                Some(lens) => {
+                    let d = crate::sampling::warp::disk(lens_u) * lens.aperture_radius;
+                    (Vec3::new(d.x, d.y, 0.0), lens.focal_distance)
+                }
+                None => (Vec3::ZERO, self.near),
+            };
+            let dc = pc - lens_point;
+            // The ray from the lens point through the point meets the focal plane z = −F at q.
+            let q = lens_point + dc * (focal / -dc.z);
+            let (xe, ye) = (q.x * self.near / focal, q.y * self.near / focal);
+            let cos = -dc.z / dc.length();
+            let eye = m.transform_point3(lens_point);
+            let d2 = (eye - point).length_squared();
+            let importance = self.near * self.near / (a_pix * cos * cos * cos * d2);
+            let lens = self.lens.map_or(0.0, |lens| std::f32::consts::PI * lens.aperture_radius.powi(2) * cos / d2);
+            (xe, ye, eye, -dc.z, importance, lens)
+        } else {
+            (pc.x, pc.y, m.transform_point3(Vec3::new(pc.x, pc.y, 0.0)), -pc.z, 1.0 / a_pix, 0.0)
+        };
+        let x = ((2.0 * xe - r - l) / (r - l) + 1.0) * 0.5 * self.width;
+        let y = (1.0 - (2.0 * ye - t - b) / (t - b)) * 0.5 * self.height;
+        if !(x >= 0.0 && x < self.width && y >= 0.0 && y < self.height) {
+            return None;
+        }
+        let to = eye - point;
+        let distance = to.length();
+        if !(distance > 0.0 && importance.is_finite()) {
+            return None;
+        }
+        // The near plane is at depth n of the point's depth along the segment.
+        let span = distance * (1.0 - self.near / depth);
+        Some(EyeConnection { raster: [x, y], to_eye: to / distance, distance, span, importance, lens_solid_angle })
+    }
+
+    /// The camera's time for the uniform number `u`: lerp(open, close, u) of its shutter.
+    #[inline]
+    pub fn time_at(&self, u: f32) -> f32 {
+        if self.shutter.is_open() {
+            self.shutter.time(u)
+        } else {
+            self.shutter.open
+        }
+    }
+}
+
 /// The lens point (on the unit disk) of sample `s` of pixel (x, y): the sampler's values in
 /// dimensions [`crate::sampling::dimension::LENS`] (a pure function of the seed, the pixel
 /// and the sample index; with the default Sobol sampler well stratified over a pixel's
@@ -199,6 +297,65 @@ fn lens_sample(sampler: Sampler, seed: u64, pixel: [u32; 2], s: u32) -> Vec2 {
 mod tests {
     use super::*;
     use crate::camera::{Projection, Viewport};
+
+    #[test]
+    fn connections_invert_the_camera_rays() {
+        let lens = crate::camera::ThinLens { aperture_radius: 0.05, focal_distance: 4.0 };
+        for (projection, lens) in [
+            (Projection::Perspective { vfov_deg: 50.0, near: 0.2, far: 30.0 }, None),
+            (Projection::Perspective { vfov_deg: 40.0, near: 0.1, far: 30.0 }, Some(lens)),
+            (Projection::Frustum { left: -0.1, right: 0.3, bottom: -0.05, top: 0.2, near: 0.2, far: 30.0 }, None),
+            (Projection::Orthographic { half_height: 2.0, near: 0.5, far: 30.0 }, None),
+        ] {
+            let mut cam = Camera::look_at(Vec3::new(1.0, 2.0, 6.0), Vec3::ZERO, Vec3::Y, projection).unwrap();
+            cam.lens = lens;
+            let rays = CameraRays::new(&cam, 64, 48);
+            for (px, py) in [(0.5f32, 0.5f32), (31.5, 20.5), (63.5, 47.5), (10.25, 40.75)] {
+                let disk = crate::sampling::warp::disk(Vec2::new(0.3, 0.8));
+                let (ray, tmin, tmax) = rays.lens_ray(px, py, disk);
+                for t in [tmin * 1.01, 0.5 * (tmin + tmax), tmax * 0.99] {
+                    let c = rays.connect(ray.at(t), 0.0, Vec2::new(0.3, 0.8)).expect("seen");
+                    let [x, y] = c.raster;
+                    assert!((x - px).abs() < 3e-3 && (y - py).abs() < 3e-3, "{projection:?}: {x},{y} vs {px},{py}");
+                    assert!((c.to_eye + ray.dir).length() < 1e-3, "{:?} vs {:?}", c.to_eye, ray.dir);
+                }
+            }
+            assert!(rays.connect(Vec3::new(1.0, 2.0, 7.0), 0.0, Vec2::splat(0.5)).is_none(), "behind the eye");
+        }
+    }
+
+    #[test]
+    fn importance_integrates_to_one_over_the_window() {
+        // ∫ W dA over a plane facing the camera, W = importance × cos: the mean over the
+        // pixels of 1 per pixel, so the whole window sums to the pixel count.
+        let cam = Camera::look_at(
+            Vec3::ZERO,
+            -Vec3::Z,
+            Vec3::Y,
+            Projection::Perspective { vfov_deg: 60.0, near: 0.1, far: 100.0 },
+        )
+        .unwrap();
+        let (w, h) = (32u32, 24u32);
+        let rays = CameraRays::new(&cam, w, h);
+        // The plane z = −5, sampled over a square larger than the view.
+        let (half, n) = (10.0f32, 800);
+        let cell = (2.0 * half / n as f32).powi(2);
+        let mut sum = 0.0f64;
+        for i in 0..n {
+            for j in 0..n {
+                let p = Vec3::new(
+                    -half + (i as f32 + 0.5) * 2.0 * half / n as f32,
+                    -half + (j as f32 + 0.5) * 2.0 * half / n as f32,
+                    -5.0,
+                );
+                if let Some(c) = rays.connect(p, 0.0, Vec2::ZERO) {
+                    sum += f64::from(c.importance * c.to_eye.z.abs() * cell);
+                }
+            }
+        }
+        let pixels = f64::from(w * h);
+        assert!((sum / pixels - 1.0).abs() < 0.01, "{}", sum / pixels);
+    }
 
     #[test]
     fn rays_pass_through_the_points_that_project_to_the_pixel() {

@@ -8,12 +8,16 @@
 //! - [`scene`]: the trace-side scene (instancing, per-object bounding volumes);
 //! - [`camera`]: primary rays through the camera model;
 //! - [`render`]: the frame loop every integrator shares (tiles, samples, primary packets);
-//! - [`integrator`]: the integrators: Whitted (shadow rays, reflection, refraction).
+//! - [`integrator`]: the integrators: Whitted (shadow rays, reflection, refraction) and the
+//!   path tracer;
+//! - [`forward`]: forward ray tracing (light tracing), paths from the lights splatted onto
+//!   the film.
 
 pub(crate) mod accel;
 pub(crate) mod alpha;
 pub mod bounds;
 pub(crate) mod camera;
+pub(crate) mod forward;
 pub(crate) mod hit;
 pub(crate) mod integrator;
 pub mod intersect;
