@@ -164,7 +164,7 @@ pub mod raycast {
     pub use crate::trace::accel::packet::{Spans, SIZE as PACKET_SIZE, TILE as PACKET_TILE};
     pub use crate::trace::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
     pub use crate::trace::bounds::{AabbVolume, BoundingSphere, BoundingVolume, BoundingVolumeKind, Kdop, Obb};
-    pub use crate::trace::camera::CameraRays;
+    pub use crate::trace::camera::{CameraRays, EyeConnection};
     pub use crate::trace::intersect;
     pub use crate::trace::{Differentials, Hit, TraceScene, TraceStats};
 }

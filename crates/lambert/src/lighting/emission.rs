@@ -169,7 +169,7 @@ impl Emission {
                     Some(EmissionSample { ray: Ray::new(position, dir), weight: Vec3::ZERO, start })
                 }
                 Light::Spot { position, direction, outer_angle, .. } => {
-                    if !(outer_angle > 0.0) {
+                    if outer_angle.is_nan() || outer_angle <= 0.0 {
                         return None; // (A cone of no width lights nothing.)
                     }
                     let cos_max = outer_angle.min(PI).cos();
@@ -182,7 +182,7 @@ impl Emission {
                 Light::Directional { direction, color, intensity } => {
                     let dir = direction.normalize_or(-Vec3::Y);
                     let weight = color * (intensity * PI * PI * self.radius * self.radius / pmf);
-                    Some(EmissionSample { ray: self.from_outside(dir, u_position), weight, start: Start::Infinite })
+                    Some(EmissionSample { ray: self.ray_into_scene(dir, u_position), weight, start: Start::Infinite })
                 }
                 Light::Ambient { .. } | Light::Area { .. } => None,
             },
@@ -190,18 +190,18 @@ impl Emission {
                 let (env, radiance) = environment?;
                 let (d, pdf) = env.sample(u_direction)?;
                 let pdf = pdf * pmf;
-                if !(pdf > 0.0) {
+                if pdf.is_nan() || pdf <= 0.0 {
                     return None;
                 }
                 let weight = radiance(d) * (PI * self.radius * self.radius / pdf);
-                Some(EmissionSample { ray: self.from_outside(-d, u_position), weight, start: Start::Infinite })
+                Some(EmissionSample { ray: self.ray_into_scene(-d, u_position), weight, start: Start::Infinite })
             }
         }
     }
 
     /// A ray along unit `dir` from a point of the disk of the bounding sphere's radius facing
     /// it, one radius before the centre (all of the scene is ahead of it).
-    fn from_outside(&self, dir: Vec3, u: Vec2) -> Ray {
+    fn ray_into_scene(&self, dir: Vec3, u: Vec2) -> Ray {
         let frame = Frame::from_normal(dir);
         let p = warp::disk(u) * self.radius;
         let origin = self.centre - dir * self.radius + frame.world_from_local(Vec3::new(p.x, p.y, 0.0));

@@ -216,15 +216,16 @@ pub struct EyeConnection {
 impl CameraRays {
     /// The connection of world point `point` to the eye at time `time`, through the lens at
     /// `lens_u` (uniform numbers, for a camera with a lens): where its ray lands on the window
-    /// and the camera's importance there; `None` when no camera ray of the window between the
-    /// near and far planes reaches it.
+    /// and the camera's importance there; `None` when no camera ray between the near and far
+    /// planes of the window, grown by `margin` pixels on every side (a reconstruction filter's
+    /// reach beyond the border pixels), reaches it.
     ///
     /// A thin lens's ray from lens point L through the point meets the focal plane at q, and
     /// the window position is the pinhole projection of q (the inverse of
     /// [`CameraRays::lens_ray`]). With p the near-plane point of a pixel, dp = n² dω / cos³θ
     /// for the rays of one lens point, pinhole or not, so the importance has the same form
     /// (pbrt-v4's `PerspectiveCamera::We` over `PdfWi`).
-    pub fn connect(&self, point: Vec3, time: f32, lens_u: Vec2) -> Option<EyeConnection> {
+    pub fn connect(&self, point: Vec3, time: f32, lens_u: Vec2, margin: f32) -> Option<EyeConnection> {
         let (m, pc) = match &self.motion {
             Some(motion) => {
                 let pose = motion.at(time);
@@ -260,7 +261,7 @@ impl CameraRays {
         };
         let x = ((2.0 * xe - r - l) / (r - l) + 1.0) * 0.5 * self.width;
         let y = (1.0 - (2.0 * ye - t - b) / (t - b)) * 0.5 * self.height;
-        if !(x >= 0.0 && x < self.width && y >= 0.0 && y < self.height) {
+        if !(x >= -margin && x < self.width + margin && y >= -margin && y < self.height + margin) {
             return None;
         }
         let to = eye - point;
@@ -314,13 +315,13 @@ mod tests {
                 let disk = crate::sampling::warp::disk(Vec2::new(0.3, 0.8));
                 let (ray, tmin, tmax) = rays.lens_ray(px, py, disk);
                 for t in [tmin * 1.01, 0.5 * (tmin + tmax), tmax * 0.99] {
-                    let c = rays.connect(ray.at(t), 0.0, Vec2::new(0.3, 0.8)).expect("seen");
+                    let c = rays.connect(ray.at(t), 0.0, Vec2::new(0.3, 0.8), 0.0).expect("seen");
                     let [x, y] = c.raster;
                     assert!((x - px).abs() < 3e-3 && (y - py).abs() < 3e-3, "{projection:?}: {x},{y} vs {px},{py}");
                     assert!((c.to_eye + ray.dir).length() < 1e-3, "{:?} vs {:?}", c.to_eye, ray.dir);
                 }
             }
-            assert!(rays.connect(Vec3::new(1.0, 2.0, 7.0), 0.0, Vec2::splat(0.5)).is_none(), "behind the eye");
+            assert!(rays.connect(Vec3::new(1.0, 2.0, 7.0), 0.0, Vec2::splat(0.5), 0.0).is_none(), "behind the eye");
         }
     }
 
@@ -348,7 +349,7 @@ mod tests {
                     -half + (j as f32 + 0.5) * 2.0 * half / n as f32,
                     -5.0,
                 );
-                if let Some(c) = rays.connect(p, 0.0, Vec2::ZERO) {
+                if let Some(c) = rays.connect(p, 0.0, Vec2::ZERO, 0.0) {
                     sum += f64::from(c.importance * c.to_eye.z.abs() * cell);
                 }
             }

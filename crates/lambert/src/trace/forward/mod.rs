@@ -105,6 +105,13 @@ impl Splatter {
         Self { filter: Some(filter), norm, window }
     }
 
+    /// How far beyond the image a point still weighs on its pixels: the filter's radius
+    /// less the half pixel to the border pixels' centres.
+    #[inline]
+    pub(super) fn margin(&self) -> f32 {
+        self.filter.as_ref().map_or(0.0, |f| (f.radius() - 0.5).max(0.0))
+    }
+
     /// Adds `color` landing at window position `raster` to the pixels it weighs on.
     #[inline]
     pub(super) fn add(&self, raster: [f32; 2], color: Vec3, out: &mut Vec<Splat>) {
@@ -165,6 +172,28 @@ impl Progress for Quiet<'_> {
     fn cancelled(&self) -> bool {
         self.0.cancelled()
     }
+}
+
+/// A note for scenes whose infinite planes directional lights or the environment light: their
+/// rays start on a disk around the scene's bounds (a plane counts with its drawn square), so
+/// beyond it the plane stays dark here, unlike in the backward tracers.
+fn unbounded_note(scene: &Scene) -> Option<String> {
+    let infinite = scene.environment.is_some()
+        || scene.lights.iter().any(|l| matches!(l, crate::scene::Light::Directional { .. }));
+    let plane = scene
+        .objects
+        .iter()
+        .find(|o| matches!(o.geometry, crate::scene::Geometry::Shape(crate::geometry::Shape::Plane { .. })))?;
+    infinite.then(|| {
+        format!(
+            "light tracing: directional lights and the environment reach the scene's bounds only; the infinite plane '{}' is lit by them within its size ({} units) and dark beyond it",
+            plane.name,
+            match plane.geometry {
+                crate::scene::Geometry::Shape(crate::geometry::Shape::Plane { size, .. }) => size,
+                _ => 0.0,
+            }
+        )
+    })
 }
 
 /// Renders one frame of `scene` by light tracing with `tracer`.
@@ -256,6 +285,9 @@ pub(crate) fn render(scene: &TraceScene, frame: &Frame, tracer: &LightTracer) ->
         let aovs = crate::film::AovPlanes::new(&[], region.width, region.height);
         Film::new(film_settings, light, aovs)
     };
+    if let Some(note) = unbounded_note(s) {
+        film.log.push(note);
+    }
     film.stats.set(Stat::TraceShadeMs, clock.elapsed().as_secs_f64() * 1e3);
     film.stats.set(Stat::SamplesPerPixel, f64::from(reached));
     film.stats.set(Stat::LightPaths, counts.paths as f64);

@@ -159,7 +159,7 @@ impl<'a> LightTracer<'a> {
             origin = point
                 + normal
                     * (crate::trace::hit::ORIGIN_OFFSET_REL * point.abs().max_element().max(self.emission.scale()));
-            if let Some(c) = camera.connect(point, time, start2(EMIT_LENS)) {
+            if let Some(c) = camera.connect(point, time, start2(EMIT_LENS), splatter.margin()) {
                 let cos = normal.dot(c.to_eye);
                 if cos > 0.0 {
                     let vis = self.eye_visible(origin, point, &c, time, stats);
@@ -228,7 +228,7 @@ impl<'a> LightTracer<'a> {
             );
             let arriving = n.dot(wo).abs() / ng.dot(wo).abs();
             if bsdf.has_smooth() {
-                if let Some(c) = camera.connect(h.point, time, at2(bounce, LENS)) {
+                if let Some(c) = camera.connect(h.point, time, at2(bounce, LENS), splatter.margin()) {
                     let f = bsdf.eval(c.to_eye, wo);
                     if f != Vec3::ZERO && arriving.is_finite() {
                         let vis = self.eye_visible(h.offset_origin(c.to_eye), h.point, &c, time, stats);
