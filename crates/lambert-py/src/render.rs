@@ -63,8 +63,8 @@ enum View {
 ///
 /// ``camera``: ``None`` (the scene's camera of the setting ``camera``, default 0), an index
 /// or name of a scene camera, or a :class:`Camera`. Settings start from the scene file's
-/// ``[render]`` table; ``width``, ``height``, ``renderer`` (``"raster"`` or
-/// ``"raytrace"``), ``spp``, ``seed``, ``threads``, ``aovs`` (a list of AOV names) and any
+/// ``[render]`` table; ``width``, ``height``, ``renderer`` (``"raster"``, ``"raytrace"``,
+/// ``"path"`` or ``"lighttrace"``), ``spp``, ``seed``, ``threads``, ``aovs`` (a list of AOV names) and any
 /// other ``**settings`` are the keys of ``lambert settings`` / ``--set``, through the same
 /// checks (an unknown key or a bad value raises ``ValueError`` with the CLI's message).
 /// ``progress(done, total)`` is called from worker threads as tiles finish; an exception it

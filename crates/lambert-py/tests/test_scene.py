@@ -135,8 +135,11 @@ def test_an_area_light_names_an_emitting_mesh_and_the_path_tracer_sees_it():
     s.add_light("area", object="lamp")
     assert s.light_count == 1
     s.add_camera(eye=[0, 3, 1], look_at=[0, 0, 0])
-    img = lambert.render(s, renderer="path", width=16, height=16, spp=4).color
+    img = lambert.render(s, renderer="path", width=16, height=16, spp=64).color
     assert img.mean() > 0.01
+    # Forward from the lamp: the same mean (light tracing converges to the path tracer).
+    light = lambert.render(s, renderer="lighttrace", width=16, height=16, spp=256).color
+    assert abs(light.mean() / img.mean() - 1) < 0.05
 
 
 def test_add_mesh_checks_its_arrays():

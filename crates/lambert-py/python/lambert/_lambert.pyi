@@ -135,7 +135,7 @@ def render(
     *,
     width: Optional[int] = None,
     height: Optional[int] = None,
-    renderer: Optional[Literal["raster", "raytrace"]] = None,
+    renderer: Optional[Literal["raster", "raytrace", "path", "lighttrace"]] = None,
     spp: Optional[int] = None,
     seed: Optional[int] = None,
     threads: Optional[int] = None,

@@ -1,5 +1,5 @@
 //! Where light starts: sampling a ray leaving the scene's lights, for forward ray tracing
-//! (the notes' "compute all rays from light source"; [`crate::trace::forward`]).
+//! (the notes' "compute all rays from light source"; `trace/forward/`).
 //!
 //! A light is chosen by its power, then a ray leaving it:
 //! - an area light's emitter (chosen by power among all of them, as the path tracer's light
