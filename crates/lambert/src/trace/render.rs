@@ -400,6 +400,10 @@ fn primary_sample<I: Integrator>(
     };
     let Some(hit) = hit else { return background(ctx) };
     let color = integrator.radiance(ray, &hit, ctx);
+    if frame.film.aovs.is_empty() {
+        // Only the colour is read: skip the outputs' normals, depths and lookups.
+        return PixelSample { color, ..PixelSample::background(Vec3::ZERO) };
+    }
     let blended = integrator.scene().materials[hit.material as usize].alpha_mode == crate::scene::AlphaMode::Blend;
     let hit = if blended && !frame.film.aovs.is_empty() {
         let opaque =
