@@ -183,6 +183,16 @@ fn path_tracer_and_soft_shadows_are_bit_identical_for_1_2_and_8_threads() {
 }
 
 #[test]
+fn the_light_tracer_is_bit_identical_for_1_2_and_8_threads() {
+    // Every output but `variance`, which the light tracer refuses (its paths land anywhere).
+    let aovs: Vec<Aov> = all_aovs().into_iter().filter(|a| *a != Aov::Variance).collect();
+    let mut s = common::rt(64, 64).with("spp", 4).unwrap().with("max_depth", 4).unwrap();
+    s.renderer = Renderer::LightTrace;
+    let film = same_for_every_thread_count(&with_area_light(), &common::with_aovs(&s, &aovs), "light tracer");
+    saw_the_scene(&film, "light tracer");
+}
+
+#[test]
 fn raytrace_bvh_is_bit_identical_for_1_2_and_8_threads() {
     trace_case(AccelKind::Bvh, 96, 96);
 }
@@ -201,7 +211,7 @@ fn raytrace_list_is_bit_identical_for_1_2_and_8_threads() {
 #[test]
 fn every_renderer_setting_is_covered() {
     // A new renderer, visibility method or accelerator needs its test above.
-    assert_eq!(Renderer::ALL.len(), 3);
+    assert_eq!(Renderer::ALL.len(), 4);
     assert_eq!(lambert::VisibilityKind::ALL.len(), 3);
     assert_eq!(AccelKind::ALL.len(), 3);
     assert_eq!(SamplePattern::ALL.len(), 5);

@@ -62,7 +62,8 @@ impl Builder<'_> {
                 ("object", l.object.is_some()),
             ];
             if let Some((k, _)) = present.iter().find(|(k, p)| *p && !allowed.contains(k)) {
-                let msg = format!("a {kind} light has no field `{k}` (it takes {})", allowed.join(", "));
+                let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+                let msg = format!("{article} {kind} light has no field `{k}` (it takes {})", allowed.join(", "));
                 return Err(err(Some(k), msg));
             }
 

@@ -43,6 +43,9 @@ use rayon::prelude::*;
 /// Light paths per parallel work item.
 const CHUNK: usize = 1024;
 
+/// Chunks traced before their splats are added to the film.
+const BATCH: usize = 256;
+
 /// One contribution to one pixel (an index of the window, row-major).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Splat {
@@ -211,39 +214,44 @@ pub(crate) fn render(scene: &TraceScene, frame: &Frame, tracer: &LightTracer) ->
     let total = u64::from(sampling.spp) * ids as u64;
     let sampler = sampling.sampler();
     // The paths of sample index s, added to the sums.
+    let chunks = ids.div_ceil(CHUNK);
     let mut trace_sample = |s: u32| {
-        let parts: Vec<(Vec<Splat>, Counts, TraceStats)> = (0..ids.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let (mut out, mut counts, mut stats) = (Vec::new(), Counts::default(), TraceStats::default());
-                if frame.progress.cancelled() {
-                    return (out, counts, stats); // The render returns Error::Cancelled.
+        // Batches of chunks bound the splats held at once; the order they are added in is the
+        // chunks' whatever the batches are.
+        for batch in (0..chunks).step_by(BATCH) {
+            let parts: Vec<(Vec<Splat>, Counts, TraceStats)> = (batch..(batch + BATCH).min(chunks))
+                .into_par_iter()
+                .map(|c| {
+                    let (mut out, mut counts, mut stats) = (Vec::new(), Counts::default(), TraceStats::default());
+                    if frame.progress.cancelled() {
+                        return (out, counts, stats); // The render returns Error::Cancelled.
+                    }
+                    for j in c * CHUNK..((c + 1) * CHUNK).min(ids) {
+                        let pixel = [(j % width as usize) as u32, (j / width as usize) as u32];
+                        let mut ctx = SampleContext {
+                            pixel,
+                            sample: s,
+                            seed: sampling.seed,
+                            sampler,
+                            keys: crate::sampling::sobol::SobolKeys::new(sampling.seed, pixel),
+                            stats: &mut stats,
+                            differential: super::hit::RayDifferential::default(),
+                        };
+                        tracer.path(&camera, &splatter, &mut ctx, &mut out, &mut counts);
+                    }
+                    (out, counts, stats)
+                })
+                .collect();
+            for (splats, c, t) in parts {
+                for sp in splats {
+                    let sum = &mut sums[sp.pixel as usize];
+                    sum[0] += f64::from(sp.color.x);
+                    sum[1] += f64::from(sp.color.y);
+                    sum[2] += f64::from(sp.color.z);
                 }
-                for j in c * CHUNK..((c + 1) * CHUNK).min(ids) {
-                    let pixel = [(j % width as usize) as u32, (j / width as usize) as u32];
-                    let mut ctx = SampleContext {
-                        pixel,
-                        sample: s,
-                        seed: sampling.seed,
-                        sampler,
-                        keys: crate::sampling::sobol::SobolKeys::new(sampling.seed, pixel),
-                        stats: &mut stats,
-                        differential: super::hit::RayDifferential::default(),
-                    };
-                    tracer.path(&camera, &splatter, &mut ctx, &mut out, &mut counts);
-                }
-                (out, counts, stats)
-            })
-            .collect();
-        for (splats, c, t) in parts {
-            for sp in splats {
-                let sum = &mut sums[sp.pixel as usize];
-                sum[0] += f64::from(sp.color.x);
-                sum[1] += f64::from(sp.color.y);
-                sum[2] += f64::from(sp.color.z);
+                counts += c;
+                stats += t;
             }
-            counts += c;
-            stats += t;
         }
         let done = u64::from(s + 1) * ids as u64;
         frame.progress.advance(done, total);
