@@ -6,13 +6,19 @@
 //! - the generic [`Accel`] with a caller-supplied box test against brute force;
 //! - watertightness: 10⁶ random rays from points inside the closed displaced icosphere
 //!   (5 subdivisions, 20,480 triangles) all hit, and rays aimed exactly at its vertices and
-//!   edge midpoints all hit.
+//!   edge midpoints all hit;
+//! - a scene's flattened still meshes (one world-space structure) against the same scene
+//!   traced object by object: the same object, primitive and t (within 1e-5 relative) and
+//!   the same `occluded` answers, ray by ray and in frustum packets, with every structure;
+//!   and a transformed closed mesh stays watertight when flattened.
 
-use lambert::raycast::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
-use lambert::Vec3;
+use lambert::raycast::{Accel, AccelKind, BoundingVolumeKind, Spans, TraceScene, TraceStats};
+use lambert::raycast::{TraversalStats, TriangleAccel, TriangleHit, PACKET_SIZE};
 use lambert::{Aabb, Ray};
+use lambert::{Geometry, Material, Scene, Shape, Transform, Vec3};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
+use std::sync::Arc;
 
 fn config(cases: u32) -> Config {
     Config { cases, rng_seed: RngSeed::Fixed(0x01a3_be57), failure_persistence: None, ..Config::default() }
@@ -370,4 +376,159 @@ fn frustum_packets_from_inside_a_closed_mesh_all_hit() {
     // The rays went through the frustum traversal: fewer node tests than ray by ray
     // (estimated from every 64th ray).
     assert!(s.nodes_visited < single.nodes_visited * 64 / 2, "{} vs {}", s.nodes_visited, single.nodes_visited * 64);
+}
+
+/// Meshes used once (identity, translated, rotated and scaled, mirrored), a mesh instanced
+/// three times, analytic shapes and an infinite plane.
+fn flattening_scene() -> Scene {
+    let mut s = Scene::default();
+    let m = s.add_material(Material::default());
+    let once = |s: &mut Scene, name: &str, mesh: lambert::Mesh, t: Transform| {
+        let id = s.add_mesh(mesh);
+        s.add_object(name, Geometry::Mesh(id), t, m);
+    };
+    let floor = Shape::Quad {
+        corner: Vec3::new(-5.0, -2.0, 5.0),
+        edge_u: Vec3::new(10.0, 0.0, 0.0),
+        edge_v: Vec3::new(0.0, 0.0, -10.0),
+    };
+    once(&mut s, "floor", floor.tessellate(), Transform::IDENTITY);
+    once(&mut s, "ball", lambert_bench::displaced_icosphere(2), Transform::translate(Vec3::new(-1.5, 0.2, 0.3)));
+    let cube = Shape::Cuboid { min: Vec3::splat(-0.5), max: Vec3::splat(0.5) }.tessellate();
+    let t = Transform::translate(Vec3::new(1.2, -0.4, -1.0))
+        * Transform::rotate_axis(Vec3::new(0.3, 1.0, 0.2), 0.7).unwrap()
+        * Transform::scale(Vec3::new(1.3, 0.6, 0.9)).unwrap();
+    once(&mut s, "box", cube, t);
+    let t = Transform::translate(Vec3::new(0.0, 1.5, -2.0)) * Transform::scale(Vec3::new(-0.8, 0.8, 0.8)).unwrap();
+    once(&mut s, "mirrored", lambert_bench::displaced_icosphere(1), t);
+    let shared = s.add_mesh(Shape::Sphere { center: Vec3::ZERO, radius: 0.35 }.tessellate());
+    for i in 0..3 {
+        let t = Transform::translate(Vec3::new(i as f32 - 1.0, -1.2, 1.5))
+            * Transform::rotate_axis(Vec3::X, 0.4 * i as f32).unwrap();
+        s.add_object(format!("instance {i}"), Geometry::Mesh(shared), t, m);
+    }
+    let shapes = [
+        Shape::Sphere { center: Vec3::new(2.5, 1.0, 1.0), radius: 0.6 },
+        Shape::Cuboid { min: Vec3::new(-3.0, 0.5, -1.0), max: Vec3::new(-2.2, 1.4, 0.2) },
+        Shape::Disk { center: Vec3::new(0.5, 0.0, 2.5), normal: Vec3::new(0.2, 1.0, 0.4), radius: 0.7 },
+        Shape::Plane { point: Vec3::new(0.0, 0.0, -4.5), normal: Vec3::new(0.1, 0.0, 1.0), size: 10.0 },
+    ];
+    for (i, shape) in shapes.into_iter().enumerate() {
+        let t = Transform::rotate_axis(Vec3::Y, 0.2 * i as f32).unwrap();
+        s.add_object(format!("shape {i}"), Geometry::Shape(shape), t, m);
+    }
+    s
+}
+
+/// The hit keys the flat structure must reproduce.
+fn same_scene_hit(a: &Option<lambert::raycast::Hit>, b: &Option<lambert::raycast::Hit>, what: &str) {
+    match (a, b) {
+        (None, None) => {}
+        (Some(a), Some(b)) => {
+            assert_eq!((a.object, a.primitive), (b.object, b.primitive), "{what}");
+            assert!((a.t - b.t).abs() <= 1e-5 * a.t.abs(), "{what}: t {} vs {}", a.t, b.t);
+            assert!((a.point - b.point).abs().max_element() <= 1e-5 * a.point.abs().max_element().max(1.0), "{what}");
+        }
+        _ => panic!("{what}: {a:?} vs {b:?}"),
+    }
+}
+
+#[test]
+fn flattened_scenes_trace_like_object_by_object() {
+    let scene = Arc::new(flattening_scene());
+    let mut rng = Mix(4242);
+    let mut v = |r: f32| Vec3::new(rng.next(), rng.next(), rng.next()) * r;
+    let rays: Vec<Ray> = (0..4000)
+        .filter_map(|_| {
+            let (o, d) = (v(4.5), v(1.0));
+            (d.length() > 1e-3).then(|| Ray::new(o, d.normalize()))
+        })
+        .collect();
+    for kind in AccelKind::ALL {
+        let flat = TraceScene::build(scene.clone(), kind, BoundingVolumeKind::None);
+        let reference = TraceScene::build_with(scene.clone(), kind, BoundingVolumeKind::None, false);
+        assert_eq!((flat.flattened_objects(), reference.flattened_objects()), (4, 0), "{kind}");
+        let (mut s, mut hits) = (TraceStats::default(), 0);
+        for r in &rays {
+            let want = reference.intersect(r, 0.0, f32::INFINITY, &mut s);
+            let got = flat.intersect(r, 0.0, f32::INFINITY, &mut s);
+            same_scene_hit(&want, &got, &format!("{kind} {r:?}"));
+            assert_eq!(
+                reference.occluded(r, 0.0, f32::INFINITY, &mut s),
+                flat.occluded(r, 0.0, f32::INFINITY, &mut s),
+                "{kind} {r:?}"
+            );
+            if let Some(h) = want {
+                hits += 1;
+                // A shadow interval that ends short of the hit.
+                let short = h.t * 0.999;
+                assert_eq!(reference.occluded(r, 0.0, short, &mut s), flat.occluded(r, 0.0, short, &mut s), "{r:?}");
+                // Spans that start past the nearest hit.
+                let beyond = h.t * 1.001;
+                let want = reference.intersect(r, beyond, f32::INFINITY, &mut s);
+                same_scene_hit(&want, &flat.intersect(r, beyond, f32::INFINITY, &mut s), &format!("{kind} {r:?}"));
+            }
+        }
+        assert!(hits > rays.len() / 2, "{kind}: {hits} hits");
+    }
+    // Frustum packets (one origin, one octant of directions) against the single rays.
+    let flat = TraceScene::build(scene.clone(), AccelKind::Bvh, BoundingVolumeKind::None);
+    let reference = TraceScene::build_with(scene, AccelKind::Bvh, BoundingVolumeKind::None, false);
+    let mut s = TraceStats::default();
+    for p in 0..200 {
+        let o = v(4.0);
+        let signs = Vec3::new(
+            if p & 1 == 0 { 1.0 } else { -1.0 },
+            if p & 2 == 0 { 1.0 } else { -1.0 },
+            if p & 4 == 0 { 1.0 } else { -1.0 },
+        );
+        let rays: Vec<Ray> =
+            (0..PACKET_SIZE).map(|_| Ray::new(o, (v(1.0).abs() + Vec3::splat(0.01)).normalize() * signs)).collect();
+        let order: Vec<usize> = (0..PACKET_SIZE).collect();
+        let mut spans = Spans::uniform(0.0, f32::INFINITY);
+        spans.tmax[3] = 2.0;
+        spans.tmin[5] = 1.0;
+        let mut out = vec![None; PACKET_SIZE];
+        assert!(flat.intersect_packet(&rays, &order, &spans, &mut out, &mut s), "packet {p}");
+        for (k, r) in rays.iter().enumerate() {
+            let want = reference.intersect(r, spans.tmin[k], spans.tmax[k], &mut s);
+            same_scene_hit(&want, &out[k], &format!("packet {p} ray {k}"));
+        }
+    }
+}
+
+#[test]
+fn a_flattened_transformed_closed_mesh_is_watertight() {
+    let m = lambert_bench::displaced_icosphere(4);
+    let mut scene = Scene::default();
+    let mat = scene.add_material(Material::default());
+    let id = scene.add_mesh(m);
+    let t = Transform::translate(Vec3::new(0.3, -0.7, 2.0))
+        * Transform::rotate_axis(Vec3::new(1.0, 2.0, 0.5), 1.1).unwrap()
+        * Transform::scale(Vec3::new(1.5, 1.0, 0.7)).unwrap();
+    scene.add_object("sphere", Geometry::Mesh(id), t, mat);
+    let ts = TraceScene::build(Arc::new(scene), AccelKind::Bvh, BoundingVolumeKind::None);
+    assert_eq!(ts.flattened_objects(), 1);
+    let mut rng = Mix(99);
+    let mut s = TraceStats::default();
+    let mut missed = Vec::new();
+    for _ in 0..200_000 {
+        let local = loop {
+            let p = Vec3::new(rng.next(), rng.next(), rng.next());
+            if p.length() < 1.0 {
+                break p * 0.85;
+            }
+        };
+        let d = loop {
+            let d = Vec3::new(rng.next(), rng.next(), rng.next());
+            if d.length() > 1e-3 && d.length() < 1.0 {
+                break d.normalize();
+            }
+        };
+        let r = Ray::new(t.point(local), d);
+        if ts.intersect(&r, 0.0, f32::INFINITY, &mut s).is_none() || !ts.occluded(&r, 0.0, f32::INFINITY, &mut s) {
+            missed.push(r);
+        }
+    }
+    assert!(missed.is_empty(), "{} rays escaped, e.g. {:?}", missed.len(), &missed[..missed.len().min(3)]);
 }

@@ -5,7 +5,8 @@
 //! - [`bounds`]: bounding volumes (sphere, AABB, OBB, k-DOP) with their ray tests;
 //! - [`accel`]: list, uniform grid and BVH, and the watertight triangle test;
 //! - [`hit`]: the hit record;
-//! - [`scene`]: the trace-side scene (instancing, per-object bounding volumes);
+//! - [`scene`]: the trace-side scene (instancing, per-object bounding volumes), and `flat`:
+//!   its still, non-instanced meshes in one world-space structure;
 //! - [`camera`]: primary rays through the camera model;
 //! - [`render`]: the frame loop every integrator shares (tiles, samples, primary packets);
 //! - [`integrator`]: the integrators: Whitted (shadow rays, reflection, refraction).
@@ -14,6 +15,7 @@ pub(crate) mod accel;
 pub(crate) mod alpha;
 pub mod bounds;
 pub(crate) mod camera;
+mod flat;
 pub(crate) mod hit;
 pub(crate) mod integrator;
 pub mod intersect;

@@ -1,10 +1,14 @@
 //! The trace-side scene: what the ray tracer intersects.
 //!
-//! - Every mesh used by an object gets ONE [`TriangleAccel`] in object space, shared by all
-//!   objects (instances) that use it; an instance is intersected by mapping the ray into its
-//!   object space (the direction is not renormalized, so t stays the world ray's parameter).
+//! - Objects that are meshes used by no other object, still and without a bounding volume
+//!   are flattened ([`super::flat`]): their triangles, in world space, share ONE
+//!   [`TriangleAccel`], traversed before the top level.
+//! - Every other mesh used by an object gets ONE [`TriangleAccel`] in object space, shared by
+//!   all objects (instances) that use it; an instance is intersected by mapping the ray into
+//!   its object space (the direction is not renormalized, so t stays the world ray's
+//!   parameter).
 //! - Every analytic shape uses its routine from [`crate::trace::intersect`].
-//! - A top-level [`Accel`] (of the kind of the `accel` setting) over the objects' world
+//! - A top-level [`Accel`] (of the kind of the `accel` setting) over the other objects' world
 //!   bounds finds candidate objects: a BVH of BVHs for instanced meshes. Infinite planes
 //!   have no bounds and are tested for every ray.
 //! - Optionally (setting `bounding_volume`), each object gets a bounding volume
@@ -17,8 +21,10 @@
 //!   (whose times differ) are intersected one by one. Still objects are traced as before.
 
 use super::accel::packet::{Spans, SIZE as PACKET};
+use super::accel::triangle::{PackedTri, RayTri};
 use super::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
 use super::bounds::{BoundingVolume, BoundingVolumeKind};
+use super::flat::{FlatGeometry, FlatPart};
 use super::hit::Hit;
 use super::intersect::{intersect_shape, is_bounded, SurfaceHit};
 use crate::geometry::{Aabb, Mesh, Ray, Shape};
@@ -37,7 +43,8 @@ pub struct TraceStats {
     pub volume_tests: u64,
     /// Object tests the bounding volumes saved (the volume was missed).
     pub volume_rejects: u64,
-    /// Object intersection tests run.
+    /// Object intersection tests run (instances and shapes; flattened meshes are traversed
+    /// as triangles of one structure, their work counted in `traversal` only).
     pub object_tests: u64,
 }
 
@@ -59,7 +66,8 @@ impl TraceStats {
 
 /// A mesh as the ray tracer needs it.
 struct TraceMesh {
-    accel: TriangleAccel,
+    /// Its object-space accelerator; `None` when its one object is flattened.
+    accel: Option<TriangleAccel>,
     /// Computed normals when the mesh has none.
     computed_normals: Option<Vec<Vec3>>,
 }
@@ -80,6 +88,8 @@ struct TraceObject {
     material: u32,
     /// The keyframes of a moving object (`world_from_object` etc. are then unused).
     motion: Option<Motion>,
+    /// Whether its triangles are in the flat structure (not in the top level).
+    flat: bool,
 }
 
 /// The nearest hit before the details are computed.
@@ -104,6 +114,8 @@ pub struct TraceScene {
     scene: Arc<Scene>,
     meshes: Vec<Option<TraceMesh>>,
     objects: Vec<TraceObject>,
+    /// The flattened objects' triangles, when there are any.
+    flat: Option<FlatGeometry>,
     top: Accel,
     /// Top-level primitive → object index.
     top_objects: Vec<u32>,
@@ -143,35 +155,24 @@ fn shape_hull_points(shape: &Shape) -> Vec<Vec3> {
 }
 
 impl TraceScene {
-    /// Builds the meshes' accelerators (in parallel), the objects' bounding volumes and the
-    /// top-level accelerator. The scene must be valid ([`Scene::validate`]).
+    /// Builds the flat structure, the meshes' accelerators (in parallel), the objects'
+    /// bounding volumes and the top-level accelerator. The scene must be valid
+    /// ([`Scene::validate`]).
     pub fn build(scene: Arc<Scene>, accel: AccelKind, volume_kind: BoundingVolumeKind) -> Self {
+        Self::build_with(scene, accel, volume_kind, true)
+    }
+
+    /// [`TraceScene::build`], with `flatten` false keeping every object on the object path
+    /// (instanced, as if every mesh were shared): the reference the flat structure is tested
+    /// against, and the same hits up to rounding.
+    pub fn build_with(scene: Arc<Scene>, accel: AccelKind, volume_kind: BoundingVolumeKind, flatten: bool) -> Self {
         use rayon::prelude::*;
-        let mut used = vec![false; scene.meshes.len()];
+        let mut users = vec![0u32; scene.meshes.len()];
         for o in &scene.objects {
             if let Geometry::Mesh(id) = o.geometry {
-                used[id as usize] = true;
+                users[id as usize] += 1;
             }
         }
-        let meshes: Vec<Option<TraceMesh>> = scene
-            .meshes
-            .par_iter()
-            .zip(used.par_iter())
-            .map(|(mesh, &used)| {
-                used.then(|| {
-                    let computed_normals = mesh.normals.is_none().then(|| {
-                        let mut m = Mesh {
-                            positions: mesh.positions.clone(),
-                            indices: mesh.indices.clone(),
-                            ..Default::default()
-                        };
-                        m.compute_normals();
-                        m.normals.unwrap_or_default()
-                    });
-                    TraceMesh { accel: TriangleAccel::build(accel, &mesh.positions, &mesh.indices), computed_normals }
-                })
-            })
-            .collect();
         let built: Vec<(TraceObject, Option<Aabb>)> = scene
             .objects
             .par_iter()
@@ -205,24 +206,48 @@ impl TraceScene {
                     _ => 0.0,
                 };
                 let still = o.world_from_object_at(f32::NEG_INFINITY);
+                let object_from_world = still.inverse_matrix();
+                // A singular transform leaves the object unhittable on the object path (its
+                // rays in object space are not finite); it stays there.
+                let flat = flatten
+                    && volume_kind == BoundingVolumeKind::None
+                    && motion.is_none()
+                    && matches!(o.geometry, Geometry::Mesh(id) if users[id as usize] == 1)
+                    && object_from_world.is_finite()
+                    && m.determinant() != 0.0;
                 let obj = TraceObject {
                     geometry,
                     world_from_object: m,
-                    object_from_world: still.inverse_matrix(),
+                    object_from_world,
                     normal_matrix: still.normal_matrix(),
                     identity: m == Mat4::IDENTITY && motion.is_none(),
                     volume,
                     scale,
                     material: o.material,
                     motion,
+                    flat,
                 };
                 (obj, bounds)
             })
             .collect();
         let mut objects = Vec::with_capacity(built.len());
         let (mut top_bounds, mut top_objects, mut unbounded) = (Vec::new(), Vec::new(), Vec::new());
-        for (i, (obj, bounds)) in built.into_iter().enumerate() {
+        let mut parts = Vec::new();
+        let (mut flat_triangles, mut flat_vertices) = (0usize, 0usize);
+        for (i, (mut obj, bounds)) in built.into_iter().enumerate() {
+            if let (true, ObjectGeometry::Mesh(id)) = (obj.flat, &obj.geometry) {
+                let mesh = &scene.meshes[*id as usize];
+                flat_triangles += mesh.indices.len();
+                flat_vertices += mesh.positions.len();
+                if flat_triangles.max(flat_vertices) <= FlatGeometry::MAX_TRIANGLES {
+                    let world_from_object = (!obj.identity).then_some(obj.world_from_object);
+                    parts.push(FlatPart { object: i as u32, mesh, world_from_object });
+                } else {
+                    obj.flat = false;
+                }
+            }
             match bounds {
+                _ if obj.flat => {}
                 Some(b) => {
                     top_bounds.push(b);
                     top_objects.push(i as u32);
@@ -231,8 +256,39 @@ impl TraceScene {
             }
             objects.push(obj);
         }
+        // Object-space accelerators for the meshes of the objects left on the object path;
+        // the computed normals for every mesh in use.
+        let mut needs_accel = vec![false; scene.meshes.len()];
+        let mut used = vec![false; scene.meshes.len()];
+        for obj in &objects {
+            if let ObjectGeometry::Mesh(id) = obj.geometry {
+                used[id as usize] = true;
+                needs_accel[id as usize] |= !obj.flat;
+            }
+        }
+        let meshes: Vec<Option<TraceMesh>> = scene
+            .meshes
+            .par_iter()
+            .zip(used.par_iter().zip(needs_accel.par_iter()))
+            .map(|(mesh, (&used, &needs_accel))| {
+                used.then(|| {
+                    let computed_normals = mesh.normals.is_none().then(|| {
+                        let mut m = Mesh {
+                            positions: mesh.positions.clone(),
+                            indices: mesh.indices.clone(),
+                            ..Default::default()
+                        };
+                        m.compute_normals();
+                        m.normals.unwrap_or_default()
+                    });
+                    let accel = needs_accel.then(|| TriangleAccel::build(accel, &mesh.positions, &mesh.indices));
+                    TraceMesh { accel, computed_normals }
+                })
+            })
+            .collect();
+        let flat = (!parts.is_empty()).then(|| FlatGeometry::build(accel, &parts));
         let top = Accel::build(accel, &top_bounds);
-        TraceScene { scene, meshes, objects, top, top_objects, unbounded, accel, volume_kind }
+        TraceScene { scene, meshes, objects, flat, top, top_objects, unbounded, accel, volume_kind }
     }
 
     /// The scene.
@@ -250,9 +306,22 @@ impl TraceScene {
         self.volume_kind
     }
 
-    /// Bytes of all acceleration structures (top level and every mesh's).
+    /// How many objects are flattened into the one world-space structure.
+    pub fn flattened_objects(&self) -> usize {
+        self.objects.iter().filter(|o| o.flat).count()
+    }
+
+    /// Bytes of all acceleration structures (the flat one, the top level and every mesh's).
     pub fn memory_bytes(&self) -> usize {
-        self.top.memory_bytes() + self.meshes.iter().flatten().map(|m| m.accel.memory_bytes()).sum::<usize>()
+        let meshes: usize =
+            self.meshes.iter().flatten().filter_map(|m| m.accel.as_ref()).map(|a| a.memory_bytes()).sum();
+        self.flat.as_ref().map_or(0, FlatGeometry::memory_bytes) + self.top.memory_bytes() + meshes
+    }
+
+    /// The object-space accelerator of mesh `id` (of an object on the object path).
+    #[inline]
+    fn mesh_accel(&self, id: u32) -> Option<&TriangleAccel> {
+        self.meshes[id as usize].as_ref()?.accel.as_ref()
     }
 
     #[inline]
@@ -294,8 +363,7 @@ impl TraceScene {
         let r = self.object_ray(obj, ray);
         match &obj.geometry {
             ObjectGeometry::Mesh(id) => {
-                let m = self.meshes[*id as usize].as_ref()?;
-                m.accel.intersect(&r, tmin, tmax, &mut stats.traversal).map(LocalHit::Triangle)
+                self.mesh_accel(*id)?.intersect(&r, tmin, tmax, &mut stats.traversal).map(LocalHit::Triangle)
             }
             ObjectGeometry::Shape(s) => intersect_shape(s, &r, tmin, tmax).map(LocalHit::Shape),
         }
@@ -308,9 +376,9 @@ impl TraceScene {
         }
         let r = self.object_ray(obj, ray);
         match &obj.geometry {
-            ObjectGeometry::Mesh(id) => self.meshes[*id as usize]
-                .as_ref()
-                .is_some_and(|m| m.accel.occluded(&r, tmin, tmax, &mut stats.traversal)),
+            ObjectGeometry::Mesh(id) => {
+                self.mesh_accel(*id).is_some_and(|a| a.occluded(&r, tmin, tmax, &mut stats.traversal))
+            }
             ObjectGeometry::Shape(s) => intersect_shape(s, &r, tmin, tmax).is_some(),
         }
     }
@@ -325,23 +393,32 @@ impl TraceScene {
                 best = Some((o, h));
             }
         }
-        let mut inner = TraceStats::default();
-        let mut top_best = None;
-        self.top.intersect(ray, tmin, t_far, &mut stats.traversal, |prim, tmax| {
-            let o = self.top_objects[prim as usize];
-            let h = self.intersect_object(o, ray, tmin, tmax, &mut inner)?;
-            top_best = Some((o, h));
-            Some(h.t())
-        });
-        *stats += inner;
-        let (o, h) = top_best.or(best)?;
+        if let Some(flat) = &self.flat {
+            if let Some(h) = flat.accel.intersect(ray, tmin, t_far, &mut stats.traversal) {
+                t_far = h.t;
+                let (o, h) = flat.local(h);
+                best = Some((o, LocalHit::Triangle(h)));
+            }
+        }
+        if !self.top_objects.is_empty() {
+            let mut inner = TraceStats::default();
+            self.top.intersect(ray, tmin, t_far, &mut stats.traversal, |prim, tmax| {
+                let o = self.top_objects[prim as usize];
+                let h = self.intersect_object(o, ray, tmin, tmax, &mut inner)?;
+                best = Some((o, h));
+                Some(h.t())
+            });
+            *stats += inner;
+        }
+        let (o, h) = best?;
         Some(self.hit_details(o, ray, h))
     }
 
     /// The nearest hits of a packet of rays `rays[idx[k]]` (at most [`PACKET`], one origin,
     /// such as a tile of primary rays), each within its span `spans` (by position k), into
-    /// `out[idx[k]]`: the top level and the meshes are traversed as frustum packets
-    /// (`super::accel::packet`), shapes and bounding volumes ray by ray. The hits are those
+    /// `out[idx[k]]`: the flat structure, the top level and the meshes are traversed as
+    /// frustum packets (`super::accel::packet`), shapes and bounding volumes ray by ray. The
+    /// hits are those
     /// of [`TraceScene::intersect`], up to the choice between surfaces hit at exactly the same
     /// t. False (and `out` untouched) when the rays cannot form a packet or the top level is
     /// not a BVH: trace them one by one.
@@ -358,67 +435,97 @@ impl TraceScene {
     ) -> bool {
         let n = idx.len().min(PACKET);
         let mut best: [Option<(u32, LocalHit)>; PACKET] = [None; PACKET];
-        let mut inner = TraceStats::default();
         let ray = |k: usize| &rays[idx[k]];
-        let ok = self.top.packet_closest(rays, &idx[..n], spans, &mut stats.traversal, |prim, lanes, tfar| {
-            let o = self.top_objects[prim as usize];
-            let obj = &self.objects[o as usize];
-            // The bounding volume, ray by ray.
-            let mut pass = 0u32;
-            for k in (0..n).filter(|k| lanes & (1 << k) != 0) {
-                if Self::volume_passes(obj, ray(k), spans.tmin[k], tfar[k], &mut inner) {
-                    pass |= 1 << k;
+        if self.accel != AccelKind::Bvh {
+            return false;
+        }
+        // The flat structure first, as one packet; its hits bound the top level's spans.
+        let mut within = *spans;
+        if let Some(flat) = &self.flat {
+            let local: [Ray; PACKET] =
+                std::array::from_fn(|k| if k < n { *ray(k) } else { Ray::new(Vec3::ZERO, Vec3::Z) });
+            let order: [usize; PACKET] = std::array::from_fn(|i| i);
+            let mut hits = [None; PACKET];
+            if !flat.accel.packet_closest(&local[..n], &order[..n], spans, &mut hits, &mut stats.traversal) {
+                return false;
+            }
+            for (k, h) in hits[..n].iter().enumerate() {
+                if let Some(h) = *h {
+                    within.tmax[k] = h.t;
+                    let (o, h) = flat.local(h);
+                    best[k] = Some((o, LocalHit::Triangle(h)));
                 }
             }
-            if pass == 0 {
-                return;
-            }
-            match &obj.geometry {
-                ObjectGeometry::Mesh(id) if obj.motion.is_some() => {
-                    // A moving instance: each ray in object space at its own time.
-                    let Some(m) = self.meshes[*id as usize].as_ref() else { return };
-                    for k in (0..n).filter(|k| pass & (1 << k) != 0) {
-                        let r = self.object_ray(obj, ray(k));
-                        if let Some(h) = m.accel.intersect(&r, spans.tmin[k], tfar[k], &mut inner.traversal) {
-                            tfar[k] = h.t;
-                            best[k] = Some((o, LocalHit::Triangle(h)));
+        }
+        // (The top level forms the packet the flat structure formed: the same rays.)
+        let mut inner = TraceStats::default();
+        let top_level = self.flat.is_none() || !self.top_objects.is_empty();
+        let ok = !top_level
+            || self.top.packet_closest(rays, &idx[..n], &within, &mut stats.traversal, |prim, lanes, tfar| {
+                let o = self.top_objects[prim as usize];
+                let obj = &self.objects[o as usize];
+                // The bounding volume, ray by ray.
+                let mut pass = 0u32;
+                for k in (0..n).filter(|k| lanes & (1 << k) != 0) {
+                    if Self::volume_passes(obj, ray(k), spans.tmin[k], tfar[k], &mut inner) {
+                        pass |= 1 << k;
+                    }
+                }
+                if pass == 0 {
+                    return;
+                }
+                match &obj.geometry {
+                    ObjectGeometry::Mesh(id) if obj.motion.is_some() => {
+                        // A moving instance: each ray in object space at its own time.
+                        let Some(accel) = self.mesh_accel(*id) else { return };
+                        for k in (0..n).filter(|k| pass & (1 << k) != 0) {
+                            let r = self.object_ray(obj, ray(k));
+                            if let Some(h) = accel.intersect(&r, spans.tmin[k], tfar[k], &mut inner.traversal) {
+                                tfar[k] = h.t;
+                                best[k] = Some((o, LocalHit::Triangle(h)));
+                            }
+                        }
+                    }
+                    ObjectGeometry::Mesh(id) => {
+                        let Some(accel) = self.mesh_accel(*id) else { return };
+                        // The rays in object space (one origin still) and their current spans.
+                        let mut local = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
+                        let mut lanes_of = [0usize; PACKET];
+                        let mut sub = Spans::uniform(0.0, 0.0);
+                        let mut count = 0;
+                        for k in (0..n).filter(|k| pass & (1 << k) != 0) {
+                            local[count] = self.object_ray(obj, ray(k));
+                            lanes_of[count] = k;
+                            (sub.tmin[count], sub.tmax[count]) = (spans.tmin[k], tfar[k]);
+                            count += 1;
+                        }
+                        let order: [usize; PACKET] = std::array::from_fn(|i| i);
+                        let mut hits = [None; PACKET];
+                        accel.closest_of_packet(
+                            &local[..count],
+                            &order[..count],
+                            &sub,
+                            &mut hits,
+                            &mut inner.traversal,
+                        );
+                        for (h, &k) in hits[..count].iter().zip(&lanes_of) {
+                            if let Some(h) = h.filter(|h| h.t < tfar[k]) {
+                                tfar[k] = h.t;
+                                best[k] = Some((o, LocalHit::Triangle(h)));
+                            }
+                        }
+                    }
+                    ObjectGeometry::Shape(shape) => {
+                        for k in (0..n).filter(|k| pass & (1 << k) != 0) {
+                            let r = self.object_ray(obj, ray(k));
+                            if let Some(h) = intersect_shape(shape, &r, spans.tmin[k], tfar[k]) {
+                                tfar[k] = h.t;
+                                best[k] = Some((o, LocalHit::Shape(h)));
+                            }
                         }
                     }
                 }
-                ObjectGeometry::Mesh(id) => {
-                    let Some(m) = self.meshes[*id as usize].as_ref() else { return };
-                    // The rays in object space (one origin still) and their current spans.
-                    let mut local = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
-                    let mut lanes_of = [0usize; PACKET];
-                    let mut sub = Spans::uniform(0.0, 0.0);
-                    let mut count = 0;
-                    for k in (0..n).filter(|k| pass & (1 << k) != 0) {
-                        local[count] = self.object_ray(obj, ray(k));
-                        lanes_of[count] = k;
-                        (sub.tmin[count], sub.tmax[count]) = (spans.tmin[k], tfar[k]);
-                        count += 1;
-                    }
-                    let order: [usize; PACKET] = std::array::from_fn(|i| i);
-                    let mut hits = [None; PACKET];
-                    m.accel.closest_of_packet(&local[..count], &order[..count], &sub, &mut hits, &mut inner.traversal);
-                    for (h, &k) in hits[..count].iter().zip(&lanes_of) {
-                        if let Some(h) = h.filter(|h| h.t < tfar[k]) {
-                            tfar[k] = h.t;
-                            best[k] = Some((o, LocalHit::Triangle(h)));
-                        }
-                    }
-                }
-                ObjectGeometry::Shape(shape) => {
-                    for k in (0..n).filter(|k| pass & (1 << k) != 0) {
-                        let r = self.object_ray(obj, ray(k));
-                        if let Some(h) = intersect_shape(shape, &r, spans.tmin[k], tfar[k]) {
-                            tfar[k] = h.t;
-                            best[k] = Some((o, LocalHit::Shape(h)));
-                        }
-                    }
-                }
-            }
-        });
+            });
         if !ok {
             return false;
         }
@@ -444,12 +551,34 @@ impl TraceScene {
                 return true;
             }
         }
+        if self.flat.as_ref().is_some_and(|f| f.accel.occluded(ray, tmin, tmax, &mut stats.traversal)) {
+            return true;
+        }
+        if self.top_objects.is_empty() {
+            return false;
+        }
         let mut inner = TraceStats::default();
         let found = self.top.occluded(ray, tmin, tmax, &mut stats.traversal, |prim, tmax| {
             self.occludes_object(self.top_objects[prim as usize], ray, tmin, tmax, &mut inner)
         });
         *stats += inner;
         found
+    }
+
+    /// The hit `th` of a flattened object, found on its world-space triangle, as the object
+    /// path finds it: the same triangle tested in object space, so t, the barycentrics and
+    /// everything computed from them do not depend on whether the object was flattened
+    /// (rounding apart, the two tests agree; on the rare ray that grazes an edge and misses
+    /// in object space the world-space hit stands).
+    fn object_space_hit(&self, obj: &TraceObject, mesh: &Mesh, ray: &Ray, th: TriangleHit) -> TriangleHit {
+        let tri = PackedTri::new(&mesh.positions, mesh.indices[th.prim as usize], th.prim);
+        let r = self.object_ray(obj, ray);
+        RayTri::new(&r).intersect(&tri, f32::NEG_INFINITY, f32::INFINITY).map_or(th, |h| TriangleHit {
+            t: h.t,
+            prim: th.prim,
+            b1: h.b1,
+            b2: h.b2,
+        })
     }
 
     fn hit_details(&self, o: u32, ray: &Ray, h: LocalHit) -> Hit {
@@ -499,6 +628,7 @@ impl TraceScene {
                 let ObjectGeometry::Mesh(id) = obj.geometry else { unreachable!("triangle hits come from meshes") };
                 let tm = self.meshes[id as usize].as_ref().expect("a hit mesh was built");
                 let mesh = &self.scene.meshes[id as usize];
+                let th = if obj.flat && !obj.identity { self.object_space_hit(obj, mesh, ray, th) } else { th };
                 let normals = tm.computed_normals.as_deref().or(mesh.normals.as_deref()).unwrap_or_default();
                 let idx = mesh.indices[th.prim as usize].map(|k| k as usize);
                 let b = Vec3::new(1.0 - th.b1 - th.b2, th.b1, th.b2);

@@ -328,14 +328,27 @@ impl TriangleAccel {
         out: &mut [Option<TriangleHit>],
         stats: &mut TraversalStats,
     ) {
-        if let Imp::Bvh(bvh) = &self.imp {
-            if packet::closest(packet::Target { bvh, blocks: &self.blocks }, rays, idx, spans, out, stats) {
-                return;
-            }
+        if self.packet_closest(rays, idx, spans, out, stats) {
+            return;
         }
         for (k, &i) in idx.iter().enumerate() {
             out[i] = self.intersect(&rays[i], spans.tmin[k], spans.tmax[k], stats);
         }
+    }
+
+    /// Closest hits of the rays `rays[idx[k]]` (at most [`packet::SIZE`], within their
+    /// `spans`) into `out[idx[k]]` as one frustum packet; false (`out` and `stats` untouched)
+    /// when the structure is not a BVH or the rays do not share an origin and direction signs.
+    pub(crate) fn packet_closest(
+        &self,
+        rays: &[Ray],
+        idx: &[usize],
+        spans: &packet::Spans,
+        out: &mut [Option<TriangleHit>],
+        stats: &mut TraversalStats,
+    ) -> bool {
+        let Imp::Bvh(bvh) = &self.imp else { return false };
+        packet::closest(packet::Target { bvh, blocks: &self.blocks }, rays, idx, spans, out, stats)
     }
 
     /// The BVH's surface-area cost (see `Bvh::sah_cost`), a leaf's 4-wide blocks costing
