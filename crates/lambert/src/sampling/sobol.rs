@@ -125,15 +125,69 @@ pub fn sobol(index: u32, dimension: u32) -> u32 {
 /// points in one elementary interval stay in one elementary interval of the same shape.
 #[inline]
 pub fn owen_scramble(x: u32, seed: u32) -> u32 {
-    // Reversed, digit k is bit k and the "digits above" are the bits below: each step
-    // changes bit k by a function of the lower bits only (Burley 2020, section 3).
-    let mut x = x.reverse_bits();
+    reversed_scramble(x.reverse_bits(), seed).reverse_bits()
+}
+
+/// [`owen_scramble`] between its two bit reversals: reversed, digit k is bit k and the
+/// "digits above" are the bits below, and each step changes bit k by a function of the lower
+/// bits only (Burley 2020, section 3).
+#[inline(always)]
+fn reversed_scramble(mut x: u32, seed: u32) -> u32 {
     x ^= x.wrapping_mul(0x3d20_adea);
     x = x.wrapping_add(seed);
     x = x.wrapping_mul((seed >> 16) | 1);
     x ^= x.wrapping_mul(0x0552_6c56);
     x ^= x.wrapping_mul(0x53a2_2864);
-    x.reverse_bits()
+    x
+}
+
+/// The padded group's four Sobol dimensions by nibble, bit-reversed on both sides, for the
+/// sampler's hot path: entry `[n][v][d]` is the XOR, over the set bits b of the nibble v, of
+/// the direction number vᵈ,₃₁₋₍₄ₙ₊ᵦ₎ reversed. For a scrambled index j = rev(i) (what the
+/// index shuffle computes before its last reversal), XOR-ing the entries of j's eight
+/// nibbles gives rev(sobol(i, d)) for all four d at once (the point is linear over GF(2) in
+/// the index bits): eight lookups instead of one per set bit and dimension, and the point
+/// arrives reversed, as the dimension's scramble wants it (2 KiB).
+static REVERSED_NIBBLES: [[[u32; 4]; 16]; 8] = reversed_nibbles();
+
+const fn reversed_nibbles() -> [[[u32; 4]; 16]; 8] {
+    let v = direction_numbers();
+    let mut t = [[[0u32; 4]; 16]; 8];
+    let mut n = 0;
+    while n < 8 {
+        let mut nibble = 0;
+        while nibble < 16 {
+            let mut d = 0;
+            while d < PADDING_DIMENSIONS as usize {
+                let mut x = 0u32;
+                let mut b = 0;
+                while b < 4 {
+                    if nibble & (1 << b) != 0 {
+                        x ^= v[d][31 - (4 * n + b)].reverse_bits();
+                    }
+                    b += 1;
+                }
+                t[n][nibble][d] = x;
+                d += 1;
+            }
+            nibble += 1;
+        }
+        n += 1;
+    }
+    t
+}
+
+/// rev(sobol(rev(j), d)) for the padded group's dimensions d = 0 to 3.
+#[inline(always)]
+fn reversed_sobol4(j: u32) -> [u32; 4] {
+    let mut x = [0u32; 4];
+    for (n, table) in REVERSED_NIBBLES.iter().enumerate() {
+        let e = &table[((j >> (4 * n)) & 15) as usize];
+        for (x, e) in x.iter_mut().zip(e) {
+            *x ^= e;
+        }
+    }
+    x
 }
 
 /// A binary fraction as a float in [0, 1): its top 24 bits, exactly representable.
@@ -179,11 +233,43 @@ pub fn sobol_sample(seed: u64, pixel: [u32; 2], index: u32, dimension: u32) -> f
 
 /// The per-pixel part of [`sobol_sample`]'s hashing, computed once for the many dimensions
 /// and samples a pixel draws: [`SobolKeys::sample`] equals [`sobol_sample`] bit for bit at a
-/// quarter of the hashing.
+/// quarter of the hashing, and [`SobolKeys::group`] shares the index shuffle and the Sobol
+/// point among a padded group's four dimensions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SobolKeys {
     shuffle: u64,
     scramble: u64,
+}
+
+/// One sample's padded group of four dimensions ([`SobolKeys::group`]): the shuffled index's
+/// Sobol point in all four, each dimension's own scramble left to [`SobolGroup::sample`], so
+/// a group costs one index shuffle and dimensions that are not read cost nothing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SobolGroup {
+    /// The group's first dimension (a multiple of [`PADDING_DIMENSIONS`]).
+    first: u32,
+    /// The Sobol point in the group's four dimensions, bit-reversed.
+    reversed: [u32; 4],
+    /// The pixel's scramble key.
+    scramble: u64,
+}
+
+impl SobolGroup {
+    /// The group's first dimension.
+    #[inline]
+    pub fn first(&self) -> u32 {
+        self.first
+    }
+
+    /// [`sobol_sample`] of the group's sample in `dimension`, one of the group's four
+    /// (`first() .. first() + 4`).
+    #[inline]
+    pub fn sample(&self, dimension: u32) -> f32 {
+        debug_assert_eq!(dimension - dimension % PADDING_DIMENSIONS, self.first, "a dimension of another group");
+        let lane = (dimension % PADDING_DIMENSIONS) as usize;
+        let seed = mix64(self.scramble ^ u64::from(self.first + lane as u32)) as u32;
+        to_unit(reversed_scramble(self.reversed[lane], seed).reverse_bits())
+    }
 }
 
 impl SobolKeys {
@@ -197,11 +283,17 @@ impl SobolKeys {
     /// [`sobol_sample`] of this pixel for sample `index` in `dimension`.
     #[inline]
     pub fn sample(&self, index: u32, dimension: u32) -> f32 {
-        // hash(&[a, b, c, d]) = mix64(hash(&[a, b, c]) ^ d).
-        let group = dimension / PADDING_DIMENSIONS;
-        let shuffled = owen_scramble(index, mix64(self.shuffle ^ u64::from(group)) as u32);
-        let x = sobol(shuffled, dimension % PADDING_DIMENSIONS);
-        to_unit(owen_scramble(x, mix64(self.scramble ^ u64::from(dimension)) as u32))
+        self.group(index, dimension / PADDING_DIMENSIONS).sample(dimension)
+    }
+
+    /// Padded group `group` (dimensions 4·group to 4·group + 3) of this pixel's sample
+    /// `index`: [`SobolGroup::sample`] of each of its dimensions equals [`sobol_sample`].
+    #[inline]
+    pub fn group(&self, index: u32, group: u32) -> SobolGroup {
+        // hash(&[a, b, c, d]) = mix64(hash(&[a, b, c]) ^ d). The shuffle's last reversal and
+        // the scramble's first cancel: the nibble table reads the reversed shuffled index.
+        let j = reversed_scramble(index.reverse_bits(), mix64(self.shuffle ^ u64::from(group)) as u32);
+        SobolGroup { first: group * PADDING_DIMENSIONS, reversed: reversed_sobol4(j), scramble: self.scramble }
     }
 }
 
@@ -325,10 +417,38 @@ mod tests {
     fn keyed_sobol_equals_sobol_sample() {
         for (seed, pixel) in [(0u64, [0u32, 0u32]), (7, [13, 900]), (u64::MAX, [4095, 1])] {
             let keys = SobolKeys::new(seed, pixel);
-            for index in [0u32, 1, 2, 63, 1000, 65535] {
+            for index in [0u32, 1, 2, 63, 1000, 65535, u32::MAX] {
                 for dimension in 0..40 {
-                    assert_eq!(keys.sample(index, dimension), sobol_sample(seed, pixel, index, dimension));
+                    let want = sobol_sample(seed, pixel, index, dimension);
+                    assert_eq!(keys.sample(index, dimension).to_bits(), want.to_bits());
+                    // The grouped draw, read in any order of the group's dimensions.
+                    let group = keys.group(index, dimension / PADDING_DIMENSIONS);
+                    assert_eq!(group.first(), dimension / 4 * 4);
+                    assert_eq!(group.sample(dimension).to_bits(), want.to_bits());
                 }
+            }
+        }
+        // Many indices and pixels, every lane of the first groups.
+        let mut rng = Rng::new(&[5]);
+        for _ in 0..20_000 {
+            let (seed, pixel, index) =
+                (u64::from(rng.next_u32()), [rng.next_u32() % 4096, rng.next_u32() % 4096], rng.next_u32());
+            let keys = SobolKeys::new(seed, pixel);
+            let g = rng.next_u32() % 16;
+            let group = keys.group(index, g);
+            for dimension in (4 * g..4 * g + 4).rev() {
+                assert_eq!(group.sample(dimension).to_bits(), sobol_sample(seed, pixel, index, dimension).to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn the_reversed_nibble_table_is_the_sobol_point() {
+        let mut rng = Rng::new(&[11]);
+        for i in (0..4096).chain((0..20_000).map(|_| rng.next_u32())).chain([u32::MAX, 1 << 31]) {
+            let x = reversed_sobol4(i.reverse_bits());
+            for (d, x) in x.iter().enumerate() {
+                assert_eq!(x.reverse_bits(), sobol(i, d as u32), "index {i}, dimension {d}");
             }
         }
     }

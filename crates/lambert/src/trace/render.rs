@@ -354,6 +354,21 @@ impl SampleContext<'_> {
         }
     }
 
+    /// With the Sobol sampler, this sample's padded group of four dimensions from `first` (a
+    /// multiple of 4): one index shuffle for the group, and
+    /// [`crate::sampling::sobol::SobolGroup::sample`] of each of its dimensions equals
+    /// [`SampleContext::sample_1d`]. `None` for the other samplers (draw their dimensions one
+    /// by one).
+    #[inline]
+    pub fn sobol_group(&self, first: u32) -> Option<crate::sampling::sobol::SobolGroup> {
+        use crate::sampling::sobol::PADDING_DIMENSIONS;
+        debug_assert!(first.is_multiple_of(PADDING_DIMENSIONS), "groups start at multiples of 4");
+        match self.sampler {
+            Sampler::Sobol => Some(self.keys.group(self.sample, first / PADDING_DIMENSIONS)),
+            _ => None,
+        }
+    }
+
     /// The sampler's values of this sample in `dimension` and `dimension + 1`, a point of
     /// [0, 1)² for a 2-D warp (see [`Sampler::sample_2d`] for the best-stratified pairs).
     #[allow(dead_code, reason = "for sampling integrators (distributed and path tracing)")]

@@ -33,6 +33,7 @@ use crate::geometry::Ray;
 use crate::lighting::environment::EnvironmentLight;
 use crate::lighting::Lights;
 use crate::math::{Vec2, Vec3};
+use crate::sampling::sobol::{SobolGroup, PADDING_DIMENSIONS};
 use crate::scene::{AlphaMode, Light, Scene};
 use crate::shading::bsdf::Bsdf;
 use crate::shading::{illumination::incident, ShadingSettings, SurfaceMaterial, Texturing};
@@ -41,6 +42,7 @@ use crate::trace::hit::{Hit, RayDifferential};
 use crate::trace::render::{lit_normal, tex_point};
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::trace::TraceSettings;
+use std::cell::Cell;
 
 /// Bounces before Russian roulette may end a path.
 pub const RR_DEPTH: u32 = 3;
@@ -61,6 +63,10 @@ const LIGHT_POINT: u32 = 4;
 const LIGHT_CHOICE: u32 = 6;
 const ALPHA: u32 = 7;
 const ENV_DIR: u32 = 8;
+
+// `Dims` keeps a bounce's groups of four apart by position: groups must not straddle them.
+const _: () = assert!(FIRST_DIMENSION.is_multiple_of(PADDING_DIMENSIONS));
+const _: () = assert!(DIMENSIONS_PER_BOUNCE == 3 * PADDING_DIMENSIONS);
 
 /// The path-tracing integrator over a built [`TraceScene`].
 pub struct Path<'a> {
@@ -110,15 +116,35 @@ fn power_heuristic(a: f32, b: f32) -> f32 {
     }
 }
 
-/// The random numbers of one sample.
+/// The random numbers of one sample. With the Sobol sampler each of a bounce's three groups
+/// of four is drawn once, when one of its dimensions is first read (one index shuffle for the
+/// group), and kept for the bounce; every value is [`SampleContext::sample_1d`]'s.
 struct Dims<'c, 'a> {
     ctx: &'c SampleContext<'a>,
+    /// The latest group drawn in each of a bounce's three positions.
+    groups: [Cell<Option<SobolGroup>>; 3],
 }
 
-impl Dims<'_, '_> {
+impl<'c, 'a> Dims<'c, 'a> {
+    fn new(ctx: &'c SampleContext<'a>) -> Self {
+        Self { ctx, groups: Default::default() }
+    }
+
     #[inline]
     fn get(&self, bounce: u32, k: u32) -> f32 {
-        self.ctx.sample_1d(FIRST_DIMENSION + DIMENSIONS_PER_BOUNCE * bounce + k)
+        let d = FIRST_DIMENSION + DIMENSIONS_PER_BOUNCE * bounce + k;
+        let first = d - d % PADDING_DIMENSIONS;
+        let slot = &self.groups[(k / PADDING_DIMENSIONS) as usize];
+        if let Some(g) = slot.get().filter(|g| g.first() == first) {
+            return g.sample(d);
+        }
+        match self.ctx.sobol_group(first) {
+            Some(g) => {
+                slot.set(Some(g));
+                g.sample(d)
+            }
+            None => self.ctx.sample_1d(d),
+        }
     }
 
     #[inline]
@@ -163,7 +189,7 @@ impl Path<'_> {
     /// The radiance along a camera ray `ray` whose first hit is `hit`.
     fn walk(&self, ray: &Ray, hit: Hit, ctx: &SampleContext, stats: &mut TraceStats) -> Vec3 {
         let scene = self.scene.scene();
-        let dims = Dims { ctx };
+        let dims = Dims::new(ctx);
         let mut l = Vec3::ZERO;
         let mut beta = Vec3::ONE;
         let mut ray = *ray;
