@@ -241,17 +241,16 @@ pub struct SobolKeys {
     scramble: u64,
 }
 
-/// One sample's padded group of four dimensions ([`SobolKeys::group`]): the shuffled index's
-/// Sobol point in all four, each dimension's own scramble left to [`SobolGroup::sample`], so
-/// a group costs one index shuffle and dimensions that are not read cost nothing.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// One sample's values in a padded group of four dimensions ([`SobolKeys::group`]), drawn
+/// together: one index shuffle and one table walk for the four, and their four scrambles
+/// independent of each other, so they overlap in the pipeline instead of queueing up as
+/// four dependent chains.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SobolGroup {
     /// The group's first dimension (a multiple of [`PADDING_DIMENSIONS`]).
     first: u32,
-    /// The Sobol point in the group's four dimensions, bit-reversed.
-    reversed: [u32; 4],
-    /// The pixel's scramble key.
-    scramble: u64,
+    /// The values of dimensions `first .. first + 4`.
+    values: [f32; 4],
 }
 
 impl SobolGroup {
@@ -266,9 +265,7 @@ impl SobolGroup {
     #[inline]
     pub fn sample(&self, dimension: u32) -> f32 {
         debug_assert_eq!(dimension - dimension % PADDING_DIMENSIONS, self.first, "a dimension of another group");
-        let lane = (dimension % PADDING_DIMENSIONS) as usize;
-        let seed = mix64(self.scramble ^ u64::from(self.first + lane as u32)) as u32;
-        to_unit(reversed_scramble(self.reversed[lane], seed).reverse_bits())
+        self.values[(dimension % PADDING_DIMENSIONS) as usize]
     }
 }
 
@@ -283,17 +280,35 @@ impl SobolKeys {
     /// [`sobol_sample`] of this pixel for sample `index` in `dimension`.
     #[inline]
     pub fn sample(&self, index: u32, dimension: u32) -> f32 {
-        self.group(index, dimension / PADDING_DIMENSIONS).sample(dimension)
+        let x = self.reversed_point(index, dimension / PADDING_DIMENSIONS)[(dimension % PADDING_DIMENSIONS) as usize];
+        self.scrambled(x, dimension)
     }
 
     /// Padded group `group` (dimensions 4·group to 4·group + 3) of this pixel's sample
     /// `index`: [`SobolGroup::sample`] of each of its dimensions equals [`sobol_sample`].
     #[inline]
     pub fn group(&self, index: u32, group: u32) -> SobolGroup {
+        let x = self.reversed_point(index, group);
+        let first = group * PADDING_DIMENSIONS;
+        SobolGroup { first, values: std::array::from_fn(|lane| self.scrambled(x[lane], first + lane as u32)) }
+    }
+
+    /// The Sobol point of sample `index`'s shuffled index in the four dimensions of padded
+    /// group `group`, bit-reversed.
+    #[inline(always)]
+    fn reversed_point(&self, index: u32, group: u32) -> [u32; 4] {
         // hash(&[a, b, c, d]) = mix64(hash(&[a, b, c]) ^ d). The shuffle's last reversal and
         // the scramble's first cancel: the nibble table reads the reversed shuffled index.
         let j = reversed_scramble(index.reverse_bits(), mix64(self.shuffle ^ u64::from(group)) as u32);
-        SobolGroup { first: group * PADDING_DIMENSIONS, reversed: reversed_sobol4(j), scramble: self.scramble }
+        reversed_sobol4(j)
+    }
+
+    /// The value in `dimension` of the bit-reversed Sobol point coordinate `x`: its
+    /// dimension's scramble, as a float.
+    #[inline(always)]
+    fn scrambled(&self, x: u32, dimension: u32) -> f32 {
+        let seed = mix64(self.scramble ^ u64::from(dimension)) as u32;
+        to_unit(reversed_scramble(x, seed).reverse_bits())
     }
 }
 

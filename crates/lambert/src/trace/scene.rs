@@ -68,8 +68,13 @@ impl TraceStats {
 struct TraceMesh {
     /// Its object-space accelerator; `None` when its one object is flattened.
     accel: Option<TriangleAccel>,
-    /// Computed normals when the mesh has none.
-    computed_normals: Option<Vec<Vec3>>,
+    /// Vertex normals to read instead of the mesh's: computed ones (object space) when it
+    /// has none; for the mesh of a flattened object (which no other object uses) its normals,
+    /// given or computed, carried to world space and normalized once at build as a hit
+    /// carries them (12 bytes a vertex, for three matrix products and square roots a hit).
+    normals: Option<Vec<Vec3>>,
+    /// Whether `normals` are in world space.
+    normals_in_world: bool,
 }
 
 enum ObjectGeometry {
@@ -258,32 +263,35 @@ impl TraceScene {
         }
         // Object-space accelerators for the meshes of the objects left on the object path;
         // the computed normals for every mesh in use.
-        let mut needs_accel = vec![false; scene.meshes.len()];
-        let mut used = vec![false; scene.meshes.len()];
+        // Per mesh in use: the normal matrix of its object when that is flattened.
+        let mut mesh_users: Vec<Option<Option<Mat3>>> = vec![None; scene.meshes.len()];
         for obj in &objects {
             if let ObjectGeometry::Mesh(id) = obj.geometry {
-                used[id as usize] = true;
-                needs_accel[id as usize] |= !obj.flat;
+                mesh_users[id as usize] = Some(obj.flat.then_some(obj.normal_matrix));
             }
         }
         let meshes: Vec<Option<TraceMesh>> = scene
             .meshes
             .par_iter()
-            .zip(used.par_iter().zip(needs_accel.par_iter()))
-            .map(|(mesh, (&used, &needs_accel))| {
-                used.then(|| {
-                    let computed_normals = mesh.normals.is_none().then(|| {
-                        let mut m = Mesh {
-                            positions: mesh.positions.clone(),
-                            indices: mesh.indices.clone(),
-                            ..Default::default()
-                        };
-                        m.compute_normals();
-                        m.normals.unwrap_or_default()
-                    });
-                    let accel = needs_accel.then(|| TriangleAccel::build(accel, &mesh.positions, &mesh.indices));
-                    TraceMesh { accel, computed_normals }
-                })
+            .zip(mesh_users.par_iter())
+            .map(|(mesh, user)| {
+                let flat = (*user)?;
+                let computed = mesh.normals.is_none().then(|| {
+                    let mut m =
+                        Mesh { positions: mesh.positions.clone(), indices: mesh.indices.clone(), ..Default::default() };
+                    m.compute_normals();
+                    m.normals.unwrap_or_default()
+                });
+                let normals = match flat {
+                    Some(nm) => {
+                        // As `hit_details` carries a vertex normal to world space.
+                        let own = computed.as_deref().or(mesh.normals.as_deref()).unwrap_or_default();
+                        Some(own.iter().map(|n| (nm * *n).normalize_or(Vec3::Z)).collect())
+                    }
+                    None => computed,
+                };
+                let accel = flat.is_none().then(|| TriangleAccel::build(accel, &mesh.positions, &mesh.indices));
+                Some(TraceMesh { accel, normals, normals_in_world: flat.is_some() })
             })
             .collect();
         let flat = (!parts.is_empty()).then(|| FlatGeometry::build(accel, &parts));
@@ -629,7 +637,7 @@ impl TraceScene {
                 let tm = self.meshes[id as usize].as_ref().expect("a hit mesh was built");
                 let mesh = &self.scene.meshes[id as usize];
                 let th = if obj.flat && !obj.identity { self.object_space_hit(obj, mesh, ray, th) } else { th };
-                let normals = tm.computed_normals.as_deref().or(mesh.normals.as_deref()).unwrap_or_default();
+                let normals = tm.normals.as_deref().or(mesh.normals.as_deref()).unwrap_or_default();
                 let idx = mesh.indices[th.prim as usize].map(|k| k as usize);
                 let b = Vec3::new(1.0 - th.b1 - th.b2, th.b1, th.b2);
                 let [p0, p1, p2] = idx.map(|k| mesh.positions[k]);
@@ -639,7 +647,11 @@ impl TraceScene {
                 let gn = world_normal(e1.cross(e2), fallback);
                 // As the rasterizer: each vertex normal to world space and normalized, then
                 // interpolated and normalized.
-                let vn = idx.map(|k| world_normal(normals[k], Vec3::Z));
+                let vn = if tm.normals_in_world {
+                    idx.map(|k| normals[k])
+                } else {
+                    idx.map(|k| world_normal(normals[k], Vec3::Z))
+                };
                 let sn = (vn[0] * b.x + vn[1] * b.y + vn[2] * b.z).normalize_or(Vec3::Z);
                 let lerp2 = |a: &[Vec2]| a[idx[0]] * b.x + a[idx[1]] * b.y + a[idx[2]] * b.z;
                 let (uv, dpdu, dpdv, dndu, dndv) = match mesh.uvs.as_deref() {
