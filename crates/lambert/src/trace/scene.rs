@@ -643,8 +643,9 @@ impl TraceScene {
                 let [p0, p1, p2] = idx.map(|k| mesh.positions[k]);
                 let p_obj = p0 * b.x + p1 * b.y + p2 * b.z;
                 let (e1, e2) = (p1 - p0, p2 - p0);
-                let fallback = -ray.dir.normalize_or(Vec3::Z);
-                let gn = world_normal(e1.cross(e2), fallback);
+                // (`normalize_or` with the fallback computed only when it is needed.)
+                let gn =
+                    (normal_matrix * e1.cross(e2)).try_normalize().unwrap_or_else(|| -ray.dir.normalize_or(Vec3::Z));
                 // As the rasterizer: each vertex normal to world space and normalized, then
                 // interpolated and normalized.
                 let vn = if tm.normals_in_world {
