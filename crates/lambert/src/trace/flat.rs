@@ -11,10 +11,13 @@
 //!
 //! The flat structure's triangle ids are its own (the flattened objects' triangles one object
 //! after the other); [`FlatGeometry::local`] maps a hit back to its object and the object's
-//! own triangle, so hits carry the same object, primitive and material as before.
+//! own triangle, so hits carry the same object, primitive and material as before, and
+//! [`object_space_hit`] recomputes a transformed object's hit on that triangle in object
+//! space, so its t and barycentrics are the object path's too.
 
+use super::accel::triangle::{PackedTri, RayTri};
 use super::accel::{AccelKind, TriangleAccel, TriangleHit};
-use crate::geometry::Mesh;
+use crate::geometry::{Mesh, Ray};
 use crate::math::{Mat4, Vec3};
 
 /// One object to flatten: its index, its mesh and its world-from-object matrix (`None` for
@@ -85,4 +88,20 @@ impl FlatGeometry {
     pub fn memory_bytes(&self) -> usize {
         self.accel.memory_bytes() + (self.objects.capacity() + self.starts.capacity()) * std::mem::size_of::<u32>()
     }
+}
+
+/// The hit `th` of a flattened object on its triangle `th.prim` of `mesh`, found in world
+/// space, as the object path finds it: the same triangle tested against `object_ray` (the ray
+/// in the object's space), so t, the barycentrics and everything computed from them do not
+/// depend on whether the object was flattened. Rounding apart the two tests agree; on the
+/// rare ray that grazes an edge and misses in object space the world-space hit stands.
+#[inline]
+pub(super) fn object_space_hit(mesh: &Mesh, object_ray: &Ray, th: TriangleHit) -> TriangleHit {
+    let tri = PackedTri::new(&mesh.positions, mesh.indices[th.prim as usize], th.prim);
+    RayTri::new(object_ray).intersect(&tri, f32::NEG_INFINITY, f32::INFINITY).map_or(th, |h| TriangleHit {
+        t: h.t,
+        prim: th.prim,
+        b1: h.b1,
+        b2: h.b2,
+    })
 }

@@ -21,10 +21,9 @@
 //!   (whose times differ) are intersected one by one. Still objects are traced as before.
 
 use super::accel::packet::{Spans, SIZE as PACKET};
-use super::accel::triangle::{PackedTri, RayTri};
 use super::accel::{Accel, AccelKind, TraversalStats, TriangleAccel, TriangleHit};
 use super::bounds::{BoundingVolume, BoundingVolumeKind};
-use super::flat::{FlatGeometry, FlatPart};
+use super::flat::{object_space_hit, FlatGeometry, FlatPart};
 use super::hit::Hit;
 use super::intersect::{intersect_shape, is_bounded, SurfaceHit};
 use crate::geometry::{Aabb, Mesh, Ray, Shape};
@@ -573,22 +572,6 @@ impl TraceScene {
         found
     }
 
-    /// The hit `th` of a flattened object, found on its world-space triangle, as the object
-    /// path finds it: the same triangle tested in object space, so t, the barycentrics and
-    /// everything computed from them do not depend on whether the object was flattened
-    /// (rounding apart, the two tests agree; on the rare ray that grazes an edge and misses
-    /// in object space the world-space hit stands).
-    fn object_space_hit(&self, obj: &TraceObject, mesh: &Mesh, ray: &Ray, th: TriangleHit) -> TriangleHit {
-        let tri = PackedTri::new(&mesh.positions, mesh.indices[th.prim as usize], th.prim);
-        let r = self.object_ray(obj, ray);
-        RayTri::new(&r).intersect(&tri, f32::NEG_INFINITY, f32::INFINITY).map_or(th, |h| TriangleHit {
-            t: h.t,
-            prim: th.prim,
-            b1: h.b1,
-            b2: h.b2,
-        })
-    }
-
     fn hit_details(&self, o: u32, ray: &Ray, h: LocalHit) -> Hit {
         let obj = &self.objects[o as usize];
         // A moving object's transform at the ray's time.
@@ -636,7 +619,8 @@ impl TraceScene {
                 let ObjectGeometry::Mesh(id) = obj.geometry else { unreachable!("triangle hits come from meshes") };
                 let tm = self.meshes[id as usize].as_ref().expect("a hit mesh was built");
                 let mesh = &self.scene.meshes[id as usize];
-                let th = if obj.flat && !obj.identity { self.object_space_hit(obj, mesh, ray, th) } else { th };
+                let th =
+                    if obj.flat && !obj.identity { object_space_hit(mesh, &self.object_ray(obj, ray), th) } else { th };
                 let normals = tm.normals.as_deref().or(mesh.normals.as_deref()).unwrap_or_default();
                 let idx = mesh.indices[th.prim as usize].map(|k| k as usize);
                 let b = Vec3::new(1.0 - th.b1 - th.b2, th.b1, th.b2);
