@@ -260,9 +260,8 @@ impl TraceScene {
             }
             objects.push(obj);
         }
-        // Object-space accelerators for the meshes of the objects left on the object path;
-        // the computed normals for every mesh in use.
-        // Per mesh in use: the normal matrix of its object when that is flattened.
+        // Per mesh in use: an object-space accelerator when its objects are on the object
+        // path, else (its one object flattened) that object's normal matrix for its normals.
         let mut mesh_users: Vec<Option<Option<Mat3>>> = vec![None; scene.meshes.len()];
         for obj in &objects {
             if let ObjectGeometry::Mesh(id) = obj.geometry {
