@@ -33,6 +33,7 @@ use crate::frame::Frame;
 use crate::geometry::Ray;
 use crate::math::{Mat4, Vec2, Vec3};
 use crate::sampling::pattern::open_offsets;
+use crate::sampling::sobol::SobolKeys;
 use crate::sampling::{sample_offsets, Filter, Sampler};
 use crate::scene::Scene;
 use crate::shading::{TexPoint, Texturing};
@@ -263,6 +264,10 @@ impl<I: Integrator> Tracer<'_, I> {
                 band.rows.clone().flat_map(|y| (x0..(x0 + TILE).min(band.columns.end)).map(move |x| (x, y))).collect();
             let positions: Vec<Cow<[Position]>> =
                 pixels.iter().map(|&(x, y)| self.pixel_positions(x, y, samples.clone())).collect();
+            // The pixels' Sobol keys (they do not depend on the sample index).
+            let seed = frame.sampling.seed;
+            let keys: Vec<SobolKeys> =
+                pixels.iter().map(|&(x, y)| SobolKeys::new(seed, [x as u32, y as u32])).collect();
             for (k, s) in samples.clone().enumerate() {
                 // This sample's rays of the tile's pixels.
                 let mut spans = Spans::uniform(0.0, 0.0);
@@ -303,7 +308,7 @@ impl<I: Integrator> Tracer<'_, I> {
                         sample: s,
                         seed: frame.sampling.seed,
                         sampler: self.sampler,
-                        keys: crate::sampling::sobol::SobolKeys::new(frame.sampling.seed, [x as u32, y as u32]),
+                        keys: keys[p],
                         stats: &mut band.stats,
                         differential,
                     };

@@ -212,11 +212,13 @@ impl<'a> LightTracer<'a> {
             let n = lit_normal(scene, &self.texturing, self.shading.mode, &h, &ray, tex.as_ref());
             let ng = if back { -h.geometric_normal } else { h.geometric_normal };
             let n = if n.dot(ng) < 0.0 { ng } else { n };
-            let (n1, n2, inside) = if back {
+            // The indices on both sides; the stack after passing through is made only when
+            // a refraction takes it.
+            let (n1, n2, left) = if back {
                 let (entry, rest) = media.left(h.object);
-                (entry.unwrap_or(material.ior), rest.current(), rest)
+                (entry.unwrap_or(material.ior), rest.current(), Some(rest))
             } else {
-                (media.current(), material.ior, media.entered(h.object, material.ior))
+                (media.current(), material.ior, None)
             };
             let bsdf = Bsdf::new(
                 &sm,
@@ -255,7 +257,7 @@ impl<'a> LightTracer<'a> {
             beta *= w;
             relative *= w;
             if s.transmitted {
-                media = inside;
+                media = left.unwrap_or_else(|| media.entered(h.object, material.ior));
             }
             if bounce >= RR_DEPTH {
                 let q = relative.max_element().min(1.0);

@@ -244,11 +244,13 @@ impl Path<'_> {
             let n = lit_normal(scene, &self.texturing, self.shading.mode, &h, &ray, at.as_ref());
             let ng = if back { -h.geometric_normal } else { h.geometric_normal };
             let n = if n.dot(ng) < 0.0 { ng } else { n };
-            let (n1, n2, inside) = if back {
+            // The indices on both sides; the stack after passing through is made only when
+            // a refraction takes it.
+            let (n1, n2, left) = if back {
                 let (entry, rest) = media.left(h.object);
-                (entry.unwrap_or(material.ior), rest.current(), rest)
+                (entry.unwrap_or(material.ior), rest.current(), Some(rest))
             } else {
-                (media.current(), material.ior, media.entered(h.object, material.ior))
+                (media.current(), material.ior, None)
             };
             let bsdf = Bsdf::new(
                 &sm,
@@ -264,7 +266,7 @@ impl Path<'_> {
             let Some(s) = bsdf.sample(wo, dims.get(bounce, LOBE), dims.get2(bounce, BSDF_DIR)) else { break };
             beta *= s.weight;
             if s.transmitted {
-                media = inside;
+                media = left.unwrap_or_else(|| media.entered(h.object, material.ior));
             }
             prev = Previous { point: h.point, pdf: s.pdf, delta: s.delta };
             if bounce >= RR_DEPTH {
