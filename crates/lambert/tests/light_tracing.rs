@@ -54,23 +54,13 @@ fn rel_mse(a: &[Vec3], b: &[Vec3]) -> f32 {
     s / (3 * a.len()) as f32
 }
 
-/// Mitsuba's converged Cornell box (`tests/path.rs` has the reference's story).
-fn mitsuba_reference() -> (u32, u32, Vec<Vec3>) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell/mitsuba_ref_128.f32");
-    let bytes = std::fs::read(path).unwrap();
-    let word = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
-    let (w, h) = (word(8), word(12));
-    let floats: Vec<f32> = bytes[16..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
-    (w, h, floats.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect())
-}
-
 /// Light tracing Mitsuba's Cornell box converges to Mitsuba's own backward render: mean
 /// colour within 0.5 % per channel, and the relative MSE of 4 × 4-pixel blocks within a
 /// bound (each light path lands on one pixel, so per-pixel noise is larger than the path
 /// tracer's at equal spp; the blocks compare the converged images).
 #[test]
 fn cornell_box_converges_to_mitsuba() {
-    let (w, h, reference) = mitsuba_reference();
+    let (w, h, reference) = common::mitsuba_cornell_reference();
     let loaded =
         lambert::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cornell_mitsuba.toml").as_ref()).unwrap();
     let mut s = loaded.settings.clone();
@@ -110,6 +100,17 @@ fn point_light_in_a_diffuse_sphere_gives_radiance_one() {
     let film = render(&scene, &light_trace(40, 30, 16, 64)).unwrap();
     let got = mean(film.color.pixels()).x;
     assert!((got - 1.0).abs() < 0.025, "mean radiance {got}");
+}
+
+/// The still life's point light, up and to the right.
+fn lamp() -> Vec<Light> {
+    vec![Light::Point {
+        position: Vec3::new(1.0, 3.0, 2.0),
+        color: Vec3::ONE,
+        intensity: 6.0,
+        attenuation: Attenuation::INVERSE_SQUARE,
+        range: f32::INFINITY,
+    }]
 }
 
 /// A smooth-shaded sphere mesh (shading normals differ from the facets'), a floor and a box,
@@ -208,13 +209,7 @@ radius = 0.6
 /// a path traced forward enters the lens grows with its area.
 #[test]
 fn a_thin_lens_blurs_as_in_the_path_tracer_and_is_hit_in_proportion_to_its_area() {
-    let lights = vec![Light::Point {
-        position: Vec3::new(1.0, 3.0, 2.0),
-        color: Vec3::ONE,
-        intensity: 6.0,
-        attenuation: Attenuation::INVERSE_SQUARE,
-        range: f32::INFINITY,
-    }];
+    let lights = lamp();
     let mut scene = still_life(lights);
     let (w, h) = (64, 48);
     let hits = |scene: &mut Scene, radius: f32| {
@@ -232,13 +227,7 @@ fn a_thin_lens_blurs_as_in_the_path_tracer_and_is_hit_in_proportion_to_its_area(
 /// image agrees with the path tracer's filtered one.
 #[test]
 fn filters_spread_splats_as_the_path_tracer_weighs_samples() {
-    let lights = vec![Light::Point {
-        position: Vec3::new(1.0, 3.0, 2.0),
-        color: Vec3::ONE,
-        intensity: 6.0,
-        attenuation: Attenuation::INVERSE_SQUARE,
-        range: f32::INFINITY,
-    }];
+    let lights = lamp();
     let scene = still_life(lights);
     let (w, h) = (64, 48);
     let (mut lt, mut pt) = (light_trace(w, h, 128, 1), path(w, h, 256, 1));
@@ -253,13 +242,7 @@ fn filters_spread_splats_as_the_path_tracer_weighs_samples() {
 /// than colour are the camera rays' (as the path tracer's); `variance` is refused.
 #[test]
 fn threads_crops_and_passes_do_not_change_the_image() {
-    let lights = vec![Light::Point {
-        position: Vec3::new(1.0, 3.0, 2.0),
-        color: Vec3::ONE,
-        intensity: 6.0,
-        attenuation: Attenuation::INVERSE_SQUARE,
-        range: f32::INFINITY,
-    }];
+    let lights = lamp();
     let mut scene = still_life(lights);
     scene.background = Vec3::new(0.1, 0.2, 0.3);
     let (w, h) = (48, 32);

@@ -233,19 +233,6 @@ fn glossiness_tends_to_the_whitted_mirror() {
     assert!(far > 0.02, "glossiness 0.3 must blur visibly: {far}");
 }
 
-/// The reference of the Cornell test: Mitsuba 3's own render of its `cornell_box()` at
-/// 128 × 128, 16384 spp, `path` max_depth 8, box filter (`scripts/make_cornell_reference.py`).
-fn mitsuba_reference() -> (u32, u32, Vec<Vec3>) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell/mitsuba_ref_128.f32");
-    let bytes = std::fs::read(path).unwrap();
-    assert_eq!(&bytes[..8], b"LMBREF1\n");
-    let word = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
-    let (w, h) = (word(8), word(12));
-    let floats: Vec<f32> = bytes[16..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
-    assert_eq!(floats.len(), (w * h * 3) as usize);
-    (w, h, floats.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect())
-}
-
 /// Mitsuba's Cornell box (its OBJ export and camera: `scenes/cornell_mitsuba.toml`) path
 /// traced converges to Mitsuba 3's own render: the mean colour agrees within 0.5 % per channel
 /// (no bias in the lights, materials or depth counting; measured 0.03 %) and the relative MSE,
@@ -253,7 +240,7 @@ fn mitsuba_reference() -> (u32, u32, Vec<Vec3>) {
 /// leaves (measured 5.4·10⁻⁴; bound 2·10⁻³).
 #[test]
 fn cornell_box_converges_to_mitsuba() {
-    let (w, h, reference) = mitsuba_reference();
+    let (w, h, reference) = common::mitsuba_cornell_reference();
     let loaded =
         lambert::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/cornell_mitsuba.toml").as_ref()).unwrap();
     let mut s = loaded.settings.clone();

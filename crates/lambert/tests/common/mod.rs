@@ -263,3 +263,16 @@ pub fn model_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
         }
     }
 }
+
+/// The reference of the Cornell tests: Mitsuba 3's own render of its `cornell_box()` at
+/// 128 × 128, 16384 spp, `path` max_depth 8, box filter (`scripts/make_cornell_reference.py`).
+pub fn mitsuba_cornell_reference() -> (u32, u32, Vec<Vec3>) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell/mitsuba_ref_128.f32");
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"LMBREF1\n");
+    let word = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
+    let (w, h) = (word(8), word(12));
+    let floats: Vec<f32> = bytes[16..].chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
+    assert_eq!(floats.len(), (w * h * 3) as usize);
+    (w, h, floats.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect())
+}

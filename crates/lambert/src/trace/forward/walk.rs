@@ -31,15 +31,14 @@ use crate::lighting::environment::EnvironmentLight;
 use crate::lighting::Lights;
 use crate::math::{Vec2, Vec3};
 use crate::scene::AlphaMode;
-use crate::shading::bsdf::Bsdf;
-use crate::shading::{ShadingSettings, SurfaceMaterial, Texturing};
+use crate::shading::{ShadingSettings, Texturing};
 use crate::trace::alpha;
 use crate::trace::camera::{CameraRays, EyeConnection};
 use crate::trace::hit::{Hit, RayDifferential};
 use crate::trace::integrator::path::RR_DEPTH;
+use crate::trace::integrator::surface::{bsdf_at, material_at};
 use crate::trace::integrator::whitted::Media;
 use crate::trace::integrator::SampleContext;
-use crate::trace::render::{lit_normal, tex_point};
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::trace::TraceSettings;
 use std::f32::consts::PI;
@@ -203,31 +202,9 @@ impl<'a> LightTracer<'a> {
             counts.vertices += 1;
             // The BSDF, with normals facing the side the light came from.
             let wo = -ray.dir;
-            let back = h.is_back_face(ray.dir);
-            let tex = Texturing::reads(material).then(|| tex_point(scene, &h, &ray, &none));
-            let sm = match &tex {
-                Some(at) => self.texturing.surface(material, h.vertex_color, at),
-                None => SurfaceMaterial::new(material, h.vertex_color),
-            };
-            let n = lit_normal(scene, &self.texturing, self.shading.mode, &h, &ray, tex.as_ref());
-            let ng = if back { -h.geometric_normal } else { h.geometric_normal };
-            let n = if n.dot(ng) < 0.0 { ng } else { n };
-            // The indices on both sides; the stack after passing through is made only when
-            // a refraction takes it.
-            let (n1, n2, left) = if back {
-                let (entry, rest) = media.left(h.object);
-                (entry.unwrap_or(material.ior), rest.current(), Some(rest))
-            } else {
-                (media.current(), material.ior, None)
-            };
-            let bsdf = Bsdf::new(
-                &sm,
-                self.shading.specular,
-                (material.reflectivity, material.transparency, material.transmission),
-                n,
-                ng,
-                (n1, n2),
-            );
+            let surface = material_at(scene, &self.texturing, &h, &ray, &none);
+            let here = bsdf_at(scene, &self.texturing, &self.shading, &h, &ray, &surface, &media);
+            let (bsdf, n, ng) = (here.bsdf, here.n, here.ng);
             let arriving = n.dot(wo).abs() / ng.dot(wo).abs();
             if bsdf.has_smooth() {
                 if let Some(c) = camera.connect(h.point, time, at2(bounce, LENS), splatter.margin()) {
@@ -257,7 +234,7 @@ impl<'a> LightTracer<'a> {
             beta *= w;
             relative *= w;
             if s.transmitted {
-                media = left.unwrap_or_else(|| media.entered(h.object, material.ior));
+                media = here.through(&media, &h, material.ior);
             }
             if bounce >= RR_DEPTH {
                 let q = relative.max_element().min(1.0);

@@ -6,8 +6,10 @@
 //!   refraction with Fresnel weights).
 //! - [`path`]: path tracing with next-event estimation, multiple importance sampling and
 //!   Russian roulette.
+//! - [`surface`]: the material and BSDF at a hit, for the path tracer and the light tracer.
 
 pub mod path;
+pub(crate) mod surface;
 pub mod whitted;
 
 use super::hit::Hit;

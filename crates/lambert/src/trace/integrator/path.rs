@@ -27,6 +27,7 @@
 //! pixel is a pure function of the seed, the pixel and the sample index. Dielectrics track the
 //! media a path is in as the Whitted tracer does ([`super::whitted::Media`]).
 
+use super::surface::{bsdf_at, material_at};
 use super::whitted::Media;
 use super::{Integrator, SampleContext};
 use crate::geometry::Ray;
@@ -36,10 +37,9 @@ use crate::math::{Vec2, Vec3};
 use crate::sampling::sobol::{SobolGroup, PADDING_DIMENSIONS};
 use crate::scene::{AlphaMode, Light, Scene};
 use crate::shading::bsdf::Bsdf;
-use crate::shading::{illumination::incident, ShadingSettings, SurfaceMaterial, Texturing};
+use crate::shading::{illumination::incident, ShadingSettings, Texturing};
 use crate::trace::alpha;
 use crate::trace::hit::{Hit, RayDifferential};
-use crate::trace::render::{lit_normal, tex_point};
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::trace::TraceSettings;
 use std::cell::Cell;
@@ -220,12 +220,9 @@ impl Path<'_> {
             let wo = -ray.dir;
             let back = h.is_back_face(ray.dir);
             // Emission (front side only, as the lights are sampled).
-            let at = Texturing::reads(material).then(|| tex_point(scene, &h, &ray, &differential));
-            let sm = match &at {
-                Some(at) => self.texturing.surface(material, h.vertex_color, at),
-                None => SurfaceMaterial::new(material, h.vertex_color),
-            };
-            if !back && sm.emission != Vec3::ZERO {
+            let surface = material_at(scene, &self.texturing, &h, &ray, &differential);
+            let emission = surface.material.emission;
+            if !back && emission != Vec3::ZERO {
                 let weight = match (prev.delta, self.lights.emitter_of(h.object, h.primitive)) {
                     (false, Some(e)) => {
                         let light_pdf = self.lights.pdf(e, prev.point, h.point, h.geometric_normal);
@@ -233,7 +230,7 @@ impl Path<'_> {
                     }
                     _ => 1.0,
                 };
-                l += beta * sm.emission * weight;
+                l += beta * emission * weight;
             }
             // Past the last bounce only the emission found by the BSDF's direction counts (with
             // next-event estimation at the vertex before, the direct light of that vertex).
@@ -241,32 +238,15 @@ impl Path<'_> {
                 break;
             }
             // The BSDF at the hit, with normals facing the incoming ray.
-            let n = lit_normal(scene, &self.texturing, self.shading.mode, &h, &ray, at.as_ref());
-            let ng = if back { -h.geometric_normal } else { h.geometric_normal };
-            let n = if n.dot(ng) < 0.0 { ng } else { n };
-            // The indices on both sides; the stack after passing through is made only when
-            // a refraction takes it.
-            let (n1, n2, left) = if back {
-                let (entry, rest) = media.left(h.object);
-                (entry.unwrap_or(material.ior), rest.current(), Some(rest))
-            } else {
-                (media.current(), material.ior, None)
-            };
-            let bsdf = Bsdf::new(
-                &sm,
-                self.shading.specular,
-                (material.reflectivity, material.transparency, material.transmission),
-                n,
-                ng,
-                (n1, n2),
-            );
+            let at = bsdf_at(scene, &self.texturing, &self.shading, &h, &ray, &surface, &media);
+            let bsdf = at.bsdf;
             if bsdf.has_smooth() {
                 l += beta * self.direct(&h, wo, &bsdf, &dims, bounce, stats);
             }
             let Some(s) = bsdf.sample(wo, dims.get(bounce, LOBE), dims.get2(bounce, BSDF_DIR)) else { break };
             beta *= s.weight;
             if s.transmitted {
-                media = left.unwrap_or_else(|| media.entered(h.object, material.ior));
+                media = at.through(&media, &h, material.ior);
             }
             prev = Previous { point: h.point, pdf: s.pdf, delta: s.delta };
             if bounce >= RR_DEPTH {
