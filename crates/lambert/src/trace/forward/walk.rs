@@ -64,6 +64,11 @@ const ROULETTE: u32 = 3;
 const LENS: u32 = 4;
 const ALPHA: u32 = 6;
 
+// The start and every bounce are whole groups of four (drawn a group at a time).
+const _: () = assert!(FIRST_DIMENSION.is_multiple_of(crate::sampling::sobol::PADDING_DIMENSIONS));
+const _: () = assert!(START_DIMENSIONS.is_multiple_of(crate::sampling::sobol::PADDING_DIMENSIONS));
+const _: () = assert!(DIMENSIONS_PER_BOUNCE.is_multiple_of(crate::sampling::sobol::PADDING_DIMENSIONS));
+
 /// The light-tracing integrator over a built [`TraceScene`].
 pub struct LightTracer<'a> {
     /// The geometry (and through it the scene's materials and lights).
@@ -127,11 +132,11 @@ impl<'a> LightTracer<'a> {
         stats: &mut TraceStats,
     ) {
         let scene = self.scene.scene();
-        let start = |k: u32| ctx.sample_1d(FIRST_DIMENSION + k);
+        let dims = crate::trace::integrator::GroupedDims::new(ctx);
+        let start = |k: u32| dims.get(FIRST_DIMENSION + k);
         let start2 = |k: u32| Vec2::new(start(k), start(k + 1));
-        let at = |bounce: u32, k: u32| {
-            ctx.sample_1d(FIRST_DIMENSION + START_DIMENSIONS + DIMENSIONS_PER_BOUNCE * bounce + k)
-        };
+        let at =
+            |bounce: u32, k: u32| dims.get(FIRST_DIMENSION + START_DIMENSIONS + DIMENSIONS_PER_BOUNCE * bounce + k);
         let at2 = |bounce: u32, k: u32| Vec2::new(at(bounce, k), at(bounce, k + 1));
         counts.paths += 1;
         let time = camera.time_at(start(TIME));

@@ -72,3 +72,37 @@ pub(crate) fn background(
         None => scene.background,
     }
 }
+
+/// A sample's random numbers drawn by group: with the Sobol sampler each padded group of four
+/// dimensions is drawn once ([`SampleContext::sobol_group`], one index shuffle for the four)
+/// and kept while the walk reads its dimensions; the last three groups are kept (group g in
+/// slot g mod 3, so any three consecutive groups stay). Every value is
+/// [`SampleContext::sample_1d`]'s.
+pub(crate) struct GroupedDims<'c, 'a> {
+    ctx: &'c SampleContext<'a>,
+    groups: [std::cell::Cell<Option<crate::sampling::sobol::SobolGroup>>; 3],
+}
+
+impl<'c, 'a> GroupedDims<'c, 'a> {
+    pub(crate) fn new(ctx: &'c SampleContext<'a>) -> Self {
+        Self { ctx, groups: Default::default() }
+    }
+
+    /// The sample's value in dimension `d`.
+    #[inline]
+    pub(crate) fn get(&self, d: u32) -> f32 {
+        use crate::sampling::sobol::PADDING_DIMENSIONS;
+        let first = d - d % PADDING_DIMENSIONS;
+        let slot = &self.groups[(d / PADDING_DIMENSIONS % 3) as usize];
+        if let Some(g) = slot.get().filter(|g| g.first() == first) {
+            return g.sample(d);
+        }
+        match self.ctx.sobol_group(first) {
+            Some(g) => {
+                slot.set(Some(g));
+                g.sample(d)
+            }
+            None => self.ctx.sample_1d(d),
+        }
+    }
+}

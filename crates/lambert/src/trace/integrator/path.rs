@@ -34,7 +34,7 @@ use crate::geometry::Ray;
 use crate::lighting::environment::EnvironmentLight;
 use crate::lighting::Lights;
 use crate::math::{Vec2, Vec3};
-use crate::sampling::sobol::{SobolGroup, PADDING_DIMENSIONS};
+use crate::sampling::sobol::PADDING_DIMENSIONS;
 use crate::scene::{AlphaMode, Light, Scene};
 use crate::shading::bsdf::Bsdf;
 use crate::shading::{illumination::incident, ShadingSettings, Texturing};
@@ -42,7 +42,6 @@ use crate::trace::alpha;
 use crate::trace::hit::{Hit, RayDifferential};
 use crate::trace::scene::{TraceScene, TraceStats};
 use crate::trace::TraceSettings;
-use std::cell::Cell;
 
 /// Bounces before Russian roulette may end a path.
 pub const RR_DEPTH: u32 = 3;
@@ -64,7 +63,7 @@ const LIGHT_CHOICE: u32 = 6;
 const ALPHA: u32 = 7;
 const ENV_DIR: u32 = 8;
 
-// `Dims` keeps a bounce's groups of four apart by position: groups must not straddle them.
+// A bounce's dimensions are whole groups of four (drawn a group at a time by `GroupedDims`).
 const _: () = assert!(FIRST_DIMENSION.is_multiple_of(PADDING_DIMENSIONS));
 const _: () = assert!(DIMENSIONS_PER_BOUNCE == 3 * PADDING_DIMENSIONS);
 
@@ -116,35 +115,20 @@ fn power_heuristic(a: f32, b: f32) -> f32 {
     }
 }
 
-/// The random numbers of one sample. With the Sobol sampler each of a bounce's three groups
-/// of four is drawn once, when one of its dimensions is first read (one index shuffle for the
-/// group), and kept for the bounce; every value is [`SampleContext::sample_1d`]'s.
+/// The random numbers of one sample, by bounce ([`super::GroupedDims`]: a bounce's three
+/// groups of four are drawn once each).
 struct Dims<'c, 'a> {
-    ctx: &'c SampleContext<'a>,
-    /// The latest group drawn in each of a bounce's three positions.
-    groups: [Cell<Option<SobolGroup>>; 3],
+    grouped: super::GroupedDims<'c, 'a>,
 }
 
 impl<'c, 'a> Dims<'c, 'a> {
     fn new(ctx: &'c SampleContext<'a>) -> Self {
-        Self { ctx, groups: Default::default() }
+        Self { grouped: super::GroupedDims::new(ctx) }
     }
 
     #[inline]
     fn get(&self, bounce: u32, k: u32) -> f32 {
-        let d = FIRST_DIMENSION + DIMENSIONS_PER_BOUNCE * bounce + k;
-        let first = d - d % PADDING_DIMENSIONS;
-        let slot = &self.groups[(k / PADDING_DIMENSIONS) as usize];
-        if let Some(g) = slot.get().filter(|g| g.first() == first) {
-            return g.sample(d);
-        }
-        match self.ctx.sobol_group(first) {
-            Some(g) => {
-                slot.set(Some(g));
-                g.sample(d)
-            }
-            None => self.ctx.sample_1d(d),
-        }
+        self.grouped.get(FIRST_DIMENSION + DIMENSIONS_PER_BOUNCE * bounce + k)
     }
 
     #[inline]
