@@ -99,10 +99,7 @@ impl<'a> LightTracer<'a> {
     ) -> Self {
         let s = scene.scene();
         let lights = Lights::new(s);
-        let environment = s.environment.as_ref().map(|env| {
-            let t = &texturing;
-            EnvironmentLight::new(|d| t.environment(env, d, Vec3::ZERO, Vec3::ZERO))
-        });
+        let environment = crate::trace::integrator::environment_light(s, &texturing);
         let emission = Emission::new(s, &lights, environment.as_ref());
         Self { scene, shading, settings, texturing, lights, environment, emission, alpha: alpha::any(s) }
     }

@@ -73,6 +73,16 @@ pub(crate) fn background(
     }
 }
 
+/// The environment of `scene` as a light to sample (importance by luminance, through the
+/// lookup the renderers shade with), when it has an environment map.
+pub(crate) fn environment_light(
+    scene: &Scene,
+    texturing: &crate::shading::Texturing,
+) -> Option<crate::lighting::environment::EnvironmentLight> {
+    let env = scene.environment.as_ref()?;
+    Some(crate::lighting::environment::EnvironmentLight::new(|d| texturing.environment(env, d, Vec3::ZERO, Vec3::ZERO)))
+}
+
 /// A sample's random numbers drawn by group: with the Sobol sampler each padded group of four
 /// dimensions is drawn once ([`SampleContext::sobol_group`], one index shuffle for the four)
 /// and kept while the walk reads its dimensions; the last three groups are kept (group g in

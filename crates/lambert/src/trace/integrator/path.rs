@@ -94,10 +94,7 @@ impl<'a> Path<'a> {
         texturing: Texturing<'a>,
     ) -> Self {
         let s = scene.scene();
-        let environment = s.environment.as_ref().map(|env| {
-            let t = &texturing;
-            EnvironmentLight::new(|d| t.environment(env, d, Vec3::ZERO, Vec3::ZERO))
-        });
+        let environment = super::environment_light(s, &texturing);
         Self { scene, shading, settings, texturing, lights: Lights::new(s), environment, alpha: alpha::any(s) }
     }
 }
@@ -342,12 +339,6 @@ impl Path<'_> {
             (wi, f32::INFINITY)
         };
         let ray = Ray::with_time(origin, dir, h.time);
-        if self.alpha {
-            alpha::transmittance(self.scene, &self.texturing, &ray, tmax, stats)
-        } else if self.scene.occluded(&ray, 0.0, tmax, stats) {
-            0.0
-        } else {
-            1.0
-        }
+        alpha::clear(self.scene, &self.texturing, self.alpha, &ray, tmax, stats)
     }
 }
