@@ -1,11 +1,13 @@
 //! Binned SAH construction (Wald, "On fast Construction of SAH-based Bounding Volume
-//! Hierarchies", 2007) of the 4-wide BVH of [`super::bvh`] (its nodes laid out as in
-//! [`super::node`]), multi-threaded with rayon.
+//! Hierarchies", 2007) of the 4-wide BVH of [`super::bvh`] and the 8-wide one of
+//! [`super::bvh8`] (nodes laid out as in [`super::node`]), multi-threaded with rayon.
 //!
-//! The tree is a binary SAH tree collapsed to four children per node, built in place: a node's
-//! children are the two sides of its split, then repeatedly the side of largest surface area
-//! that splits again replaced by its own two sides, up to four; nodes are written root first,
-//! each child's subtree after it in slot order (depth first), straight into the node array.
+//! The tree is a binary SAH tree collapsed to W = 4 or 8 children per node, built in place: a
+//! node's children are the two sides of its split, then repeatedly the side of largest
+//! surface area that splits again replaced by its own two sides, up to W (the binary splits
+//! do not depend on W, so both widths have the same leaves in the same order); nodes are
+//! written root first, each child's subtree after it in slot order (depth first), straight
+//! into the node array.
 //!
 //! At each node ([`sah`]) the primitive centroids are binned into [`BINS`] equal bins (16
 //! for nodes of at most 64 primitives, 8 for at most 16) along each of the three axes; every
@@ -35,7 +37,9 @@
 
 mod sah;
 
-use super::node::{leaf_ref, set_child, Bx, Node4, EMPTY_NODE, LEAF};
+#[cfg(test)]
+use super::node::Node4;
+use super::node::{leaf_ref, Bx, WideNode, LEAF};
 use crate::geometry::Aabb;
 use crate::math::{Vec3A, Vec4};
 
@@ -63,7 +67,7 @@ const BOUND_CHUNK: usize = 1 << 15;
 /// first and the rest depth first, and the primitive order its leaves index (`order[i]` =
 /// primitive id). Primitives with empty or non-finite boxes are left out (no ray can hit
 /// them). `None` when no primitive is left. The boxes are gathered in parallel.
-pub(crate) fn build_wide(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Option<(Vec<Node4>, Vec<u32>)> {
+pub(crate) fn build_wide<N: WideNode>(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Option<(Vec<N>, Vec<u32>)> {
     use rayon::prelude::*;
     let usable = |b: &Aabb| !b.is_empty() && b.min.is_finite() && b.max.is_finite();
     // Unusable boxes become an empty PrimRef, dropped after.
@@ -81,8 +85,8 @@ pub(crate) fn build_wide(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Opti
     let mut nodes = Vec::with_capacity(refs.len() / 8);
     match Ctx.decide(&mut refs, 0, bounds, cb) {
         None => {
-            let mut root = EMPTY_NODE;
-            set_child(&mut root, 0, bounds, leaf_ref(0, refs.len() as u32));
+            let mut root = N::EMPTY;
+            root.set_child(0, bounds, leaf_ref(0, refs.len() as u32));
             nodes.push(root);
         }
         Some(split) => {
@@ -256,12 +260,13 @@ impl Ctx {
     /// its own two sides, up to four (a binary SAH tree collapsed, built in place). Big
     /// nodes build their children's subtrees in parallel into vectors of their own, appended
     /// in slot order with their indices shifted: the layout of one depth-first pass.
-    fn wide(&self, idx: &mut [PrimRef], first: u32, depth: u32, split: Split, nodes: &mut Vec<Node4>) -> u32 {
+    fn wide<N: WideNode>(&self, idx: &mut [PrimRef], first: u32, depth: u32, split: Split, nodes: &mut Vec<N>) -> u32 {
         let n = idx.len();
-        let mut parts = [None; 4];
+        let mut parts = [None; 8];
+        let parts = &mut parts[..N::WIDTH];
         let (l, r) = self.sides(idx, 0, n, split, depth + 1);
         (parts[0], parts[1]) = (Some(l), Some(r));
-        for len in 2..4 {
+        for len in 2..N::WIDTH {
             let mut widest = None;
             let mut area = f32::NEG_INFINITY;
             for (i, p) in parts[..len].iter().enumerate() {
@@ -278,7 +283,7 @@ impl Ctx {
             (parts[i], parts[len]) = (Some(l), Some(r));
         }
         let me = nodes.len() as u32;
-        nodes.push(EMPTY_NODE);
+        nodes.push(N::EMPTY);
         let leaf = |p: &Part| leaf_ref(first + p.start as u32, p.len as u32);
         if n >= PARALLEL_MIN {
             use rayon::prelude::*;
@@ -299,7 +304,7 @@ impl Ctx {
                 at = p.start + p.len;
                 jobs.push((slot, p, mine));
             }
-            let mut subs: Vec<(usize, Vec<Node4>)> = jobs
+            let mut subs: Vec<(usize, Vec<N>)> = jobs
                 .into_par_iter()
                 .map(|(slot, p, mine)| {
                     let mut sub = Vec::new();
@@ -316,7 +321,7 @@ impl Ctx {
                     Some((_, sub)) => {
                         let off = nodes.len() as u32;
                         nodes.extend(sub.into_iter().map(|mut node| {
-                            for c in node.child.iter_mut().filter(|c| **c & LEAF == 0) {
+                            for c in node.children_mut().iter_mut().filter(|c| **c & LEAF == 0) {
                                 *c += off;
                             }
                             node
@@ -325,7 +330,7 @@ impl Ctx {
                     }
                     None => leaf(p),
                 };
-                set_child(&mut nodes[me as usize], slot, p.bounds, child);
+                nodes[me as usize].set_child(slot, p.bounds, child);
             }
         } else {
             for (slot, p) in parts.iter().enumerate() {
@@ -337,7 +342,7 @@ impl Ctx {
                         self.wide(range, first + p.start as u32, p.depth, s, nodes)
                     }
                 };
-                set_child(&mut nodes[me as usize], slot, p.bounds, child);
+                nodes[me as usize].set_child(slot, p.bounds, child);
             }
         }
         me
@@ -384,13 +389,49 @@ mod tests {
             })
             .chain([Aabb::EMPTY])
             .collect();
-        let (nodes, order) = build_wide(boxes.len(), |i| boxes[i]).unwrap();
+        let (nodes, order) = build_wide::<Node4>(boxes.len(), |i| boxes[i]).unwrap();
         assert_eq!(order.len(), 10_000, "the empty box is left out");
         let mut seen = Vec::new();
         let all = Bx { lo: Vec3A::splat(f32::NEG_INFINITY), hi: Vec3A::splat(f32::INFINITY) };
         count_leaves(&nodes, 0, all, &mut seen, &order);
         seen.sort_unstable();
         assert_eq!(seen, (0..10_000).collect::<Vec<u32>>());
-        assert!(build_wide(1, |_| Aabb::EMPTY).is_none());
+        assert!(build_wide::<Node4>(1, |_| Aabb::EMPTY).is_none());
+    }
+
+    /// The leaves' ranges of a tree, in primitive-order order.
+    fn leaf_ranges<N: WideNode>(nodes: &[N]) -> Vec<(u32, u32)> {
+        let mut out: Vec<(u32, u32)> = nodes
+            .iter()
+            .flat_map(|n| n.children().to_vec())
+            .filter(|&c| c & LEAF != 0 && c & 15 > 0)
+            .map(|c| ((c & !LEAF) >> 4, c & 15))
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    #[test]
+    fn both_widths_have_the_same_leaves_in_the_same_order() {
+        // Boxes scattered over a sphere shell and a slab (above PARALLEL_MIN, so the parallel
+        // build is exercised): the 8-wide tree has fewer, fuller nodes over the same leaves.
+        let boxes: Vec<Aabb> = (0..20_000u32)
+            .map(|i| {
+                let (a, b) = (i as f32 * 2.399_963, (i % 97) as f32 / 97.0);
+                let c = if i % 3 == 0 {
+                    Vec3::new(a.cos() * (1.0 - b * b).sqrt(), a.sin() * (1.0 - b * b).sqrt(), b) * 10.0
+                } else {
+                    Vec3::new((i % 211) as f32 * 0.1, 0.0, (i / 211) as f32 * 0.1)
+                };
+                Aabb { min: c - 0.05, max: c + 0.05 }
+            })
+            .collect();
+        let (n4, o4) = build_wide::<Node4>(boxes.len(), |i| boxes[i]).unwrap();
+        let (n8, o8) = build_wide::<super::super::node::Node8>(boxes.len(), |i| boxes[i]).unwrap();
+        assert_eq!(o4, o8);
+        assert_eq!(leaf_ranges(&n4), leaf_ranges(&n8));
+        assert!(n8.len() * 3 < n4.len() * 2, "{} 8-wide nodes vs {} 4-wide", n8.len(), n4.len());
+        use super::super::node::tree_depth;
+        assert!(tree_depth(&n8) < tree_depth(&n4));
     }
 }

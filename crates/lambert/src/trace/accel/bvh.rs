@@ -5,8 +5,10 @@
 //!
 //! Collapsing: starting from a binary node's two children, the inner child of largest surface
 //! area is repeatedly replaced by its own two children until there are four (or only leaves).
-//! (An 8-wide tree with AVX tests visits a third fewer nodes but was slower on the Zen 1
-//! machines we measure on, which split 256-bit operations in two.)
+//! This tree serves any primitives known by their boxes (the top level over instances and
+//! shapes); triangle meshes use the same splits collapsed 8 wide ([`super::bvh8`]), which
+//! visits a third fewer nodes and is faster where 256-bit operations run at full width
+//! (Zen 3, Intel; on Zen 1, which splits them in two, it measured slower).
 //!
 //! A child reference is a node index or, with the top bit set ([`LEAF`]), a range of the
 //! primitive order (the encoding is in [`super::node`]).
@@ -22,7 +24,7 @@
 //! entries).
 
 use super::build::build_wide;
-use super::node::{Node4, LEAF};
+use super::node::{tree_depth, Node4, LEAF};
 use super::TraversalStats;
 use crate::geometry::{Aabb, Ray};
 use crate::math::Vec4;
@@ -94,11 +96,11 @@ impl Bvh {
     /// Builds the tree over primitives `0 .. n` whose boxes `bound(i)` gives (called once
     /// per primitive, in parallel).
     pub fn build_with(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Self {
-        let Some((mut nodes, order)) = build_wide(n, bound) else {
+        let Some((mut nodes, order)) = build_wide::<Node4>(n, bound) else {
             return Self::default();
         };
         nodes.shrink_to_fit();
-        let depth = depth_of(&nodes);
+        let depth = tree_depth(&nodes);
         Self { nodes, depth, order }
     }
 
@@ -110,61 +112,6 @@ impl Bvh {
     /// Leaf order → primitive id.
     pub fn order(&self) -> &[u32] {
         &self.order
-    }
-
-    /// Drops the leaf order (when the caller has reordered its primitives to match it).
-    pub fn forget_order(&mut self) {
-        self.order = Vec::new();
-    }
-
-    /// Rewrites every non-empty leaf `(first, count)` to `f(first, count)` (which must return a
-    /// count of 1 ..= 15 and a first below 2²⁷), e.g. to index blocks of primitives instead.
-    pub(crate) fn remap_leaves(&mut self, mut f: impl FnMut(u32, u32) -> (u32, u32)) {
-        for n in &mut self.nodes {
-            for c in &mut n.child {
-                if *c & LEAF != 0 && *c & 15 > 0 {
-                    let (first, count) = f((*c & !LEAF) >> 4, *c & 15);
-                    *c = LEAF | (first << 4) | count.min(15);
-                }
-            }
-        }
-    }
-
-    /// The box around everything in the tree (`None` when empty).
-    pub fn bounds(&self) -> Option<Aabb> {
-        let root = self.nodes.first()?;
-        let lo = [0, 1, 2].map(|a| root.b[2 * a].min_element());
-        let hi = [0, 1, 2].map(|a| root.b[2 * a + 1].max_element());
-        let b = Aabb { min: lo.into(), max: hi.into() };
-        (!b.is_empty()).then_some(b)
-    }
-
-    /// The tree's surface-area cost in single-triangle-test units: Σ over 4-wide nodes of
-    /// their area plus Σ over leaves of area · `leaf_cost(count)`, over the root's area
-    /// (the expected cost of a ray through the root box, as the build's heuristic counts it;
-    /// `leaf_cost` is the leaf's cost given its reference's count, e.g. blocks × 4-wide test).
-    pub fn sah_cost(&self, leaf_cost: impl Fn(u32) -> f32) -> f32 {
-        let area = |n: &Node4, slot: usize| {
-            let e = |a: usize| (n.b[2 * a + 1][slot] - n.b[2 * a][slot]).max(0.0);
-            let (x, y, z) = (e(0), e(1), e(2));
-            x * y + y * z + z * x
-        };
-        let Some(b) = self.bounds() else { return 0.0 };
-        let e = b.max - b.min;
-        let root_area = (e.x * e.y + e.y * e.z + e.z * e.x).max(f32::MIN_POSITIVE);
-        let mut cost = 1.0f64; // the root node
-        for n in &self.nodes {
-            for slot in 0..4 {
-                let c = n.child[slot];
-                let a = area(n, slot) as f64 / root_area as f64;
-                if c & LEAF == 0 {
-                    cost += a;
-                } else if c & 15 > 0 {
-                    cost += a * leaf_cost(c & 15) as f64;
-                }
-            }
-        }
-        cost as f32
     }
 
     /// Heap bytes of the nodes and the order.
@@ -358,24 +305,6 @@ impl Bvh {
         stats.nodes_visited += visited;
         found
     }
-}
-
-/// The number of node levels (0 for an empty tree).
-fn depth_of(nodes: &[Node4]) -> u32 {
-    if nodes.is_empty() {
-        return 0;
-    }
-    let mut deepest = 0;
-    let mut todo = vec![(0u32, 1u32)];
-    while let Some((n, d)) = todo.pop() {
-        deepest = deepest.max(d);
-        for &c in &nodes[n as usize].child {
-            if c & LEAF == 0 {
-                todo.push((c, d + 1));
-            }
-        }
-    }
-    deepest
 }
 
 /// A BVH-wide check for tests: every primitive is reachable exactly once.

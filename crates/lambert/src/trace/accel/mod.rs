@@ -4,7 +4,9 @@
 //! - [`list`]: brute force, every primitive tested (the reference);
 //! - [`grid`]: a uniform grid with 3D-DDA traversal and mailboxing;
 //! - [`bvh`]: a binned-SAH bounding volume hierarchy ([`build`]), multi-threaded build,
-//!   collapsed into a flat 4-wide tree ([`node`]) traversed nearest child first.
+//!   collapsed into a flat 4-wide tree ([`node`]) traversed nearest child first; triangle
+//!   meshes get the same tree 8 wide ([`bvh8`]), on 2 MiB pages where the system has them
+//!   ([`pages`]).
 //!
 //! Two front ends share them:
 //! - [`Accel`]: any set of primitives known by their boxes; the caller supplies the
@@ -26,10 +28,12 @@
 
 pub mod build;
 pub mod bvh;
+pub mod bvh8;
 pub mod grid;
 pub mod list;
 pub mod node;
 pub mod packet;
+mod pages;
 pub mod triangle;
 mod triangle_accel;
 
@@ -47,7 +51,7 @@ crate::names::named_enum! {
         List = "list",
         /// Uniform grid with 3D-DDA traversal.
         Grid = "grid",
-        /// Bounding volume hierarchy (binned SAH, 4-wide).
+        /// Bounding volume hierarchy (binned SAH; 8-wide over triangles, 4-wide otherwise).
         #[default]
         Bvh = "bvh",
     }

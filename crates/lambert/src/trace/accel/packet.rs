@@ -1,6 +1,6 @@
 //! Coherent ray packets: up to [`SIZE`] rays with one origin (the primary rays of neighbouring
-//! pixels of a pinhole camera, or of one pixel's samples) traced together through the 4-wide
-//! BVH as a frustum, so the inner nodes are fetched and tested once for the whole packet
+//! pixels of a pinhole camera, or of one pixel's samples) traced together through the 8-wide
+//! BVH of triangle meshes (or the 4-wide one of other primitives) as a frustum, so the inner nodes are fetched and tested once for the whole packet
 //! instead of once per ray.
 //!
 //! **Inner nodes: interval arithmetic.** The rays share the origin o and the sign of each
@@ -28,11 +28,13 @@
 //! Packets whose rays do not share an origin and direction signs are traced ray by ray.
 
 use super::bvh::{Bvh, ROBUST};
-use super::node::{Node4, LEAF};
+use super::bvh8::Bvh8;
+use super::node::{Node4, Node8, LEAF};
 use super::triangle::{RayTri, Tri4};
 use super::{TraversalStats, TriangleHit};
 use crate::geometry::Ray;
 use crate::math::Vec4;
+use wide::f32x8;
 
 /// Side of the square image tiles of [`super::TriangleAccel::intersect_image_into`].
 pub const TILE: usize = 4;
@@ -40,12 +42,12 @@ pub const TILE: usize = 4;
 pub const SIZE: usize = TILE * TILE;
 /// Groups of four rays per packet (the leaf box tests run four rays at a time).
 const GROUPS: usize = SIZE / 4;
-/// Traversal stack sizes: a tree of depth d needs 3d + 1 entries; the smaller stack is
-/// cheaper to set up per packet.
+/// Traversal stack sizes: a 4-wide tree of depth d needs 3d + 1 entries, an 8-wide one
+/// 7d + 1; the smaller stack is cheaper to set up per packet.
 const SMALL_STACK: usize = 64;
-const STACK: usize = 256;
+const STACK: usize = 512;
 
-/// A traversal stack entry: a child reference, its parent node and slot (`parent << 2 | slot`,
+/// A traversal stack entry: a child reference, its parent node and slot (`parent << 3 | slot`,
 /// to find a leaf's box), and the packet's entry distance.
 #[derive(Clone, Copy)]
 struct Entry {
@@ -88,7 +90,7 @@ impl Spans {
 /// The triangles packets are traced against: the BVH and its leaves' blocks.
 #[derive(Clone, Copy)]
 pub(crate) struct Target<'a> {
-    pub bvh: &'a Bvh,
+    pub bvh: &'a Bvh8,
     pub blocks: &'a [Tri4],
 }
 
@@ -150,6 +152,10 @@ struct Frustum {
     near: [usize; 3],
     /// The rays' reciprocal directions, four rays per group (unused lanes repeat ray 0).
     inv4: [[Vec4; 3]; GROUPS],
+    /// `org`, `inv_lo` and `inv_hi` in eight lanes, for 8-wide nodes.
+    org8: [f32x8; 3],
+    inv_lo8: [f32x8; 3],
+    inv_hi8: [f32x8; 3],
 }
 
 impl Frustum {
@@ -187,30 +193,18 @@ impl Frustum {
             hi[a] = Vec4::splat(h.max_element());
         }
         let o = o.to_array();
-        Some(Self { n: idx.len().min(SIZE), org: o.map(Vec4::splat), inv_lo: lo, inv_hi: hi, near, inv4 })
-    }
-
-    /// The packet's test of a node's four children for t in [tmin, tmax]: the children some
-    /// ray may enter and the packet's entry distances.
-    #[inline(always)]
-    fn test_node(&self, n: &Node4, tmin: f32, tmax: f32) -> (u32, Vec4) {
-        let (mut tn, mut tf) = (Vec4::splat(tmin), Vec4::splat(tmax));
-        for a in 0..3 {
-            let dn = n.b[self.near[a]] - self.org[a];
-            let df = n.b[self.near[a] ^ 1] - self.org[a];
-            tn = tn.max((dn * self.inv_lo[a]).min(dn * self.inv_hi[a]));
-            tf = tf.min((df * self.inv_lo[a]).max(df * self.inv_hi[a]));
-        }
-        (tn.cmple(tf * ROBUST).bitmask(), tn)
-    }
-
-    /// Child `slot` of node `n` as distances from the origin to its planes, splatted, in the
-    /// order near x, far x, near y, far y, near z, far z: the per-leaf half of the slab test.
-    #[inline(always)]
-    fn leaf_planes(&self, n: &Node4, slot: usize) -> [Vec4; 6] {
-        let [nx, ny, nz] = self.near;
-        let d = |row: usize, a: usize| Vec4::splat(n.b[row][slot] - self.org[a][0]);
-        [d(nx, 0), d(nx ^ 1, 0), d(ny, 1), d(ny ^ 1, 1), d(nz, 2), d(nz ^ 1, 2)]
+        let eight = |v: [Vec4; 3]| v.map(|v| f32x8::splat(v.x));
+        Some(Self {
+            n: idx.len().min(SIZE),
+            org: o.map(Vec4::splat),
+            inv_lo: lo,
+            inv_hi: hi,
+            near,
+            inv4,
+            org8: o.map(f32x8::splat),
+            inv_lo8: eight(lo),
+            inv_hi8: eight(hi),
+        })
     }
 
     /// The rays of group `g` that enter the box of `planes` within (tmin, their own hit
@@ -224,34 +218,137 @@ impl Frustum {
     }
 }
 
+/// A node of either width as the packet traversal reads it.
+trait PacketNode {
+    /// log₂ of the children per node (the slot's bits in [`Entry::parent`]).
+    const SLOT_BITS: u32;
+    /// The packet's test of the node's children for t in [tmin, tmax]: the children some ray
+    /// may enter and the packet's entry distances (lanes beyond the width unused).
+    fn test(&self, f: &Frustum, tmin: f32, tmax: f32) -> (u32, [f32; 8]);
+    /// Plane `row` (as `Node4::b`) of child `slot`.
+    fn plane(&self, row: usize, slot: usize) -> f32;
+    /// Child reference `slot`.
+    fn child(&self, slot: usize) -> u32;
+}
+
+impl PacketNode for Node4 {
+    const SLOT_BITS: u32 = 2;
+    #[inline(always)]
+    fn test(&self, f: &Frustum, tmin: f32, tmax: f32) -> (u32, [f32; 8]) {
+        let (mut tn, mut tf) = (Vec4::splat(tmin), Vec4::splat(tmax));
+        for a in 0..3 {
+            let dn = self.b[f.near[a]] - f.org[a];
+            let df = self.b[f.near[a] ^ 1] - f.org[a];
+            tn = tn.max((dn * f.inv_lo[a]).min(dn * f.inv_hi[a]));
+            tf = tf.min((df * f.inv_lo[a]).max(df * f.inv_hi[a]));
+        }
+        let t = tn.to_array();
+        (tn.cmple(tf * ROBUST).bitmask(), [t[0], t[1], t[2], t[3], 0.0, 0.0, 0.0, 0.0])
+    }
+    #[inline(always)]
+    fn plane(&self, row: usize, slot: usize) -> f32 {
+        self.b[row][slot]
+    }
+    #[inline(always)]
+    fn child(&self, slot: usize) -> u32 {
+        self.child[slot]
+    }
+}
+
+impl PacketNode for Node8 {
+    const SLOT_BITS: u32 = 3;
+    #[inline(always)]
+    fn test(&self, f: &Frustum, tmin: f32, tmax: f32) -> (u32, [f32; 8]) {
+        let (mut tn, mut tf) = (f32x8::splat(tmin), f32x8::splat(tmax));
+        for a in 0..3 {
+            let dn = f32x8::from(self.b[f.near[a]]) - f.org8[a];
+            let df = f32x8::from(self.b[f.near[a] ^ 1]) - f.org8[a];
+            tn = tn.fast_max((dn * f.inv_lo8[a]).fast_min(dn * f.inv_hi8[a]));
+            tf = tf.fast_min((df * f.inv_lo8[a]).fast_max(df * f.inv_hi8[a]));
+        }
+        (tn.simd_le(tf * f32x8::splat(ROBUST)).to_bitmask(), tn.to_array())
+    }
+    #[inline(always)]
+    fn plane(&self, row: usize, slot: usize) -> f32 {
+        self.b[row][slot]
+    }
+    #[inline(always)]
+    fn child(&self, slot: usize) -> u32 {
+        self.child[slot]
+    }
+}
+
+/// A tree the packets traverse: its nodes and depth.
+trait PacketTree {
+    /// The node type.
+    type Node: PacketNode;
+    /// The nodes, root first.
+    fn nodes(&self) -> &[Self::Node];
+    /// The most entries a traversal stack can hold at once, plus one.
+    fn stack_need(&self) -> usize;
+}
+
+impl PacketTree for Bvh {
+    type Node = Node4;
+    fn nodes(&self) -> &[Node4] {
+        &self.nodes
+    }
+    fn stack_need(&self) -> usize {
+        self.depth() as usize * 3 + 1
+    }
+}
+
+impl PacketTree for Bvh8 {
+    type Node = Node8;
+    fn nodes(&self) -> &[Node8] {
+        &self.nodes
+    }
+    fn stack_need(&self) -> usize {
+        self.depth() as usize * 7 + 1
+    }
+}
+
+impl Frustum {
+    /// Child `slot` of node `n` as distances from the origin to its planes, splatted, in the
+    /// order near x, far x, near y, far y, near z, far z: the per-leaf half of the slab test.
+    #[inline(always)]
+    fn leaf_planes(&self, n: &impl PacketNode, slot: usize) -> [Vec4; 6] {
+        let [nx, ny, nz] = self.near;
+        let d = |row: usize, a: usize| Vec4::splat(n.plane(row, slot) - self.org[a][0]);
+        [d(nx, 0), d(nx ^ 1, 0), d(ny, 1), d(ny ^ 1, 1), d(nz, 2), d(nz ^ 1, 2)]
+    }
+}
+
 /// The traversal shared by closest and any hit: `leaf(first, count, parent, slot, tfar)`
 /// handles a leaf (blocks `first .. first + count`) and returns false to end the traversal;
 /// `tfar` holds each ray's current hit distance (−∞ for a ray that is done).
 #[inline(always)]
-fn traverse(
-    bvh: &Bvh,
+fn traverse<T: PacketTree>(
+    bvh: &T,
     f: &Frustum,
     tmin: f32,
     tfar: &mut [Vec4; GROUPS],
     stats: &mut TraversalStats,
-    leaf: impl FnMut(&Frustum, &Node4, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
+    leaf: impl FnMut(&Frustum, &T::Node, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
 ) {
-    if bvh.depth() as usize * 3 < SMALL_STACK {
-        traverse_n::<SMALL_STACK>(bvh, f, tmin, tfar, stats, leaf)
+    if bvh.stack_need() <= SMALL_STACK {
+        traverse_n::<SMALL_STACK, T>(bvh, f, tmin, tfar, stats, leaf)
     } else {
-        traverse_n::<STACK>(bvh, f, tmin, tfar, stats, leaf)
+        traverse_n::<STACK, T>(bvh, f, tmin, tfar, stats, leaf)
     }
 }
 
 #[inline(always)]
-fn traverse_n<const STACK: usize>(
-    bvh: &Bvh,
+fn traverse_n<const STACK: usize, T: PacketTree>(
+    bvh: &T,
     f: &Frustum,
     tmin: f32,
     tfar: &mut [Vec4; GROUPS],
     stats: &mut TraversalStats,
-    mut leaf: impl FnMut(&Frustum, &Node4, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
+    mut leaf: impl FnMut(&Frustum, &T::Node, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
 ) {
+    let nodes = bvh.nodes();
+    let bits = T::Node::SLOT_BITS;
     let far_of = |tfar: &[Vec4; GROUPS]| tfar.iter().fold(f32::NEG_INFINITY, |m, v| m.max(v.max_element()));
     let mut far = far_of(tfar);
     let mut stack = [Entry { r: 0, parent: 0, t: 0.0 }; STACK];
@@ -260,16 +357,15 @@ fn traverse_n<const STACK: usize>(
     let mut visited = 0u64;
     loop {
         if cur.r & LEAF == 0 {
-            let n = &bvh.nodes[cur.r as usize];
+            let n = &nodes[cur.r as usize];
             visited += 1;
-            let (mask, tn) = f.test_node(n, tmin, far);
+            let (mask, tn) = n.test(f, tmin, far);
             if mask != 0 {
-                let tn = tn.to_array();
-                let mut kids = [cur; 4];
+                let mut kids = [cur; 8];
                 let mut k = 0;
                 for (i, &t) in tn.iter().enumerate() {
                     if mask & (1 << i) != 0 {
-                        let e = Entry { r: n.child[i], parent: cur.r << 2 | i as u32, t };
+                        let e = Entry { r: n.child(i), parent: cur.r << bits | i as u32, t };
                         let mut j = k;
                         while j > 0 && kids[j - 1].t > e.t {
                             kids[j] = kids[j - 1];
@@ -289,9 +385,9 @@ fn traverse_n<const STACK: usize>(
                 continue;
             }
         } else if cur.r & 15 > 0 {
-            let n = &bvh.nodes[(cur.parent >> 2) as usize];
+            let n = &nodes[(cur.parent >> bits) as usize];
             let (first, count) = ((cur.r & !LEAF) >> 4, cur.r & 15);
-            if !leaf(f, n, (cur.parent & 3) as usize, first, count, tfar) {
+            if !leaf(f, n, (cur.parent & ((1 << bits) - 1)) as usize, first, count, tfar) {
                 break;
             }
             far = far_of(tfar);

@@ -8,10 +8,12 @@
 //! in runs of consecutive rays ([`TriangleAccel::intersect_packets_into`]) or in square
 //! tiles of an image ([`TriangleAccel::intersect_image_into`]), with the ray-by-ray results.
 
-use super::bvh::Bvh;
+use super::bvh8::Bvh8;
+use super::grid::Grid;
+use super::list::List;
 use super::packet;
 use super::triangle::{PackedTri, RayTri, Tri4};
-use super::{AccelKind, Imp, TraversalStats, TriangleHit};
+use super::{AccelKind, TraversalStats, TriangleHit};
 use crate::geometry::{Aabb, Ray};
 use crate::math::Vec3;
 
@@ -25,6 +27,15 @@ pub struct TriangleAccel {
     imp: Imp,
 }
 
+/// The structure: list and grid over `tris`, or the 8-wide BVH over `blocks` (its leaves
+/// index blocks).
+#[derive(Clone, Debug)]
+enum Imp {
+    List(List),
+    Grid(Grid),
+    Bvh(Bvh8),
+}
+
 impl TriangleAccel {
     /// Builds the structure over the triangles `indices` of `positions`. Triangles with an
     /// index out of range become degenerate (never hit).
@@ -35,12 +46,16 @@ impl TriangleAccel {
         if kind != AccelKind::Bvh {
             let tris: Vec<PackedTri> = (0..indices.len()).into_par_iter().map(tri).collect();
             let bounds: Vec<Aabb> = tris.par_iter().map(bound).collect();
-            return TriangleAccel { imp: Imp::build(kind, &bounds), tris, blocks: Vec::new() };
+            let imp = match kind {
+                AccelKind::List => Imp::List(List::new(bounds.len())),
+                _ => Imp::Grid(Grid::build(&bounds)),
+            };
+            return TriangleAccel { imp, tris, blocks: Vec::new() };
         }
         // The BVH reads the triangles straight from the mesh, and copies them into its leaf
         // order four to a block: each leaf's blocks are listed in node order, then filled in
         // parallel.
-        let mut b = Bvh::build_with(indices.len(), |i| bound(&tri(i)));
+        let mut b = Bvh8::build_with(indices.len(), |i| bound(&tri(i)));
         let mut src: Vec<(u32, u32)> = Vec::with_capacity(indices.len() / 3);
         b.remap_leaves(|first, count| {
             let start = src.len() as u32;
@@ -58,6 +73,8 @@ impl TriangleAccel {
             })
             .collect();
         b.forget_order();
+        let blocks = super::pages::on_huge_pages(blocks);
+        b.nodes = super::pages::on_huge_pages(std::mem::take(&mut b.nodes));
         TriangleAccel { tris: Vec::new(), blocks, imp: Imp::Bvh(b) }
     }
 
@@ -351,7 +368,7 @@ impl TriangleAccel {
         packet::closest(packet::Target { bvh, blocks: &self.blocks }, rays, idx, spans, out, stats)
     }
 
-    /// The BVH's surface-area cost (see `Bvh::sah_cost`), a leaf's 4-wide blocks costing
+    /// The BVH's surface-area cost (see `Bvh8::sah_cost`), a leaf's 4-wide blocks costing
     /// `TRI4_COST` (2) each; `None` for list and grid. For comparing builds.
     pub fn sah_cost(&self) -> Option<f32> {
         let Imp::Bvh(b) = &self.imp else { return None };
@@ -407,7 +424,11 @@ impl TriangleAccel {
         std::mem::size_of::<Self>()
             + self.tris.capacity() * std::mem::size_of::<PackedTri>()
             + self.blocks.capacity() * std::mem::size_of::<Tri4>()
-            + self.imp.memory_bytes()
+            + match &self.imp {
+                Imp::List(_) => 0,
+                Imp::Grid(g) => g.memory_bytes(),
+                Imp::Bvh(b) => b.memory_bytes(),
+            }
     }
 }
 
