@@ -1,6 +1,6 @@
 //! Binned SAH construction (Wald, "On fast Construction of SAH-based Bounding Volume
 //! Hierarchies", 2007) of the 4-wide BVH of [`super::bvh`] and the 8-wide one of
-//! [`super::bvh8`] (nodes laid out as in [`super::node`]), multi-threaded with rayon.
+//! [`super::bvh::Bvh8`] (nodes laid out as in [`super::node`]), multi-threaded with rayon.
 //!
 //! The tree is a binary SAH tree collapsed to W = 4 or 8 children per node, built in place: a
 //! node's children are the two sides of its split, then repeatedly the side of largest

@@ -1,102 +1,165 @@
-//! The bounding volume hierarchy: a binned-SAH binary tree collapsed into a 4-wide tree (built
-//! in place by [`super::build`]), stored as one flat array of [`Node4`] (laid out in
-//! [`super::node`]: 128 bytes, one aligned pair of cache lines: the four child boxes in
-//! structure-of-arrays form and four u32 child references).
+//! The bounding volume hierarchy: a binned-SAH binary tree collapsed into a W-wide tree (built
+//! in place by [`super::build`]), stored as one flat array of nodes laid out in
+//! [`super::node`]: [`Node4`] (128 bytes, one aligned pair of cache lines: the four child
+//! boxes in structure-of-arrays form and four u32 child references) or [`Node8`] (the same
+//! for eight children, 256 bytes).
 //!
 //! Collapsing: starting from a binary node's two children, the inner child of largest surface
-//! area is repeatedly replaced by its own two children until there are four (or only leaves).
-//! This tree serves any primitives known by their boxes (the top level over instances and
-//! shapes); triangle meshes use the same splits collapsed 8 wide ([`super::bvh8`]), which
-//! visits a third fewer nodes and is faster where 256-bit operations run at full width
-//! (Zen 3, Intel; on Zen 1, which splits them in two, it measured slower).
+//! area is repeatedly replaced by its own two children until there are W (or only leaves).
+//! The 4-wide tree ([`Bvh`]) serves any primitives known by their boxes (the top level over
+//! instances and shapes); triangle meshes ([`super::TriangleAccel`]) use the same splits
+//! collapsed 8 wide ([`Bvh8`]): with 256-bit lanes (`wide::f32x8`, one AVX instruction per
+//! operation on x86-64-v3) eight slab tests cost what four do, and a ray visits about a third
+//! fewer nodes, each a dependent load. Measured on a Zen 3 against the 4-wide tree, one
+//! thread, the peers' incoherent rays: 1.3M triangles 14.4 → 9.4 nodes per ray; 20k triangles
+//! closest hit 13 % and any hit 15 % faster; frustum packets of primary rays
+//! ([`super::packet`], which traverse either width) about 10 % faster. (On Zen 1, which splits
+//! 256-bit operations in two, the 8-wide tree measured slower.)
 //!
 //! A child reference is a node index or, with the top bit set ([`LEAF`]), a range of the
 //! primitive order (the encoding is in [`super::node`]).
 //!
-//! Traversal: the four slab tests of a node run together (the loops over the lanes vectorize),
-//! with the ray's reciprocal direction and per-axis near/far planes chosen by its signs; the
-//! far distance is scaled by 1 + 2γ₃ (Ize, "Robust BVH Ray Traversal", JCGT 2013) so rounding
-//! never culls a box the ray touches. Children hit are visited nearest first; the others go on
-//! a stack with their entry distance, and are skipped on popping once a closer hit is known
-//! (one child hit: no sorting; two: one comparison; three or four: an insertion sort).
-//! Shadow rays (`any`) stop at the first hit, visiting children in lane order (nearest first
-//! was slower on incoherent rays). The stack is sized by the tree's depth (32, 64 or 256
-//! entries).
+//! Traversal: the slab tests of a node's children run together in SIMD lanes, with the ray's
+//! reciprocal direction and per-axis near/far planes chosen by its signs; the far distance is
+//! scaled by 1 + 2γ₃ (Ize, "Robust BVH Ray Traversal", JCGT 2013) so rounding never culls a
+//! box the ray touches. Children hit are visited nearest first; the others go on a stack with
+//! their entry distance, and are skipped on popping once a closer hit is known (one child
+//! hit: no sorting; two: one comparison; more: an insertion sort on the stack's top; ties in
+//! lane order). Shadow rays (`any`) stop at the first hit, visiting children in lane order
+//! (nearest first was slower on incoherent rays). The stack is sized by the tree's depth
+//! (W − 1 entries per level, plus one: 32, 64, 128 or 512 entries).
 
 use super::build::build_wide;
-use super::node::{tree_depth, Node4, LEAF};
+use super::node::{remap_leaves, tree_bounds, tree_depth, tree_sah_cost, Node4, Node8, WideNode, LEAF};
 use super::TraversalStats;
 use crate::geometry::{Aabb, Ray};
 use crate::math::Vec4;
+use wide::f32x8;
 
 /// The far-distance scale 1 + 2γ₃ of robust traversal.
 pub(crate) const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
-/// Traversal stack depth (the build bounds the tree depth well below it).
-const STACK: usize = 256;
-/// The stack of shallow trees (depth ≤ 21), cheaper to set up per ray.
-const SMALL_STACK: usize = 64;
-/// The stack of trees of depth ≤ 10 (up to about a million triangles).
-const TINY_STACK: usize = 32;
 
-/// The 4-wide BVH over primitives known by their boxes.
-#[derive(Clone, Debug, Default)]
-pub struct Bvh {
-    pub(crate) nodes: Vec<Node4>,
-    /// Levels of 4-wide nodes (a traversal stack needs at most 3 per level, plus one).
+/// A W-wide BVH over primitives known by their boxes: 4-wide by default, [`Bvh8`] for
+/// triangle meshes.
+#[derive(Clone, Debug)]
+pub struct Bvh<N = Node4> {
+    pub(crate) nodes: Vec<N>,
+    /// Levels of nodes (a traversal stack needs at most W − 1 per level, plus one).
     depth: u32,
     /// Leaf order → primitive id.
     order: Vec<u32>,
 }
 
-/// The per-ray constants of the box test.
+/// The 8-wide BVH of triangle meshes.
+pub type Bvh8 = Bvh<Node8>;
+
+impl<N> Default for Bvh<N> {
+    fn default() -> Self {
+        Self { nodes: Vec::new(), depth: 0, order: Vec::new() }
+    }
+}
+
+/// The per-ray constants of the box test, splatted for either width.
 #[derive(Clone, Copy, Debug)]
 pub struct RayBox {
-    org: [Vec4; 3],
-    inv: [Vec4; 3],
-    /// Index into `Node4::b` of the near plane per axis (0/2/4 for +d, 1/3/5 for −d).
+    org4: [Vec4; 3],
+    inv4: [Vec4; 3],
+    org8: [f32x8; 3],
+    inv8: [f32x8; 3],
+    /// Index into the node's planes of the near plane per axis (0/2/4 for +d, 1/3/5 for −d).
     near: [usize; 3],
 }
 
 impl RayBox {
     /// The constants for `ray`; zero direction components become ±1e-30 so the reciprocals
     /// stay finite.
-    #[inline]
+    #[inline(always)]
     pub fn new(ray: &Ray) -> Self {
         let d = ray.dir.to_array();
         let inv = d.map(|c| 1.0 / if c.abs() < 1e-30 { 1e-30f32.copysign(c) } else { c });
         let near = [0, 1, 2].map(|a| 2 * a + (inv[a] < 0.0) as usize);
         let o = ray.origin.to_array();
-        Self { org: o.map(Vec4::splat), inv: inv.map(Vec4::splat), near }
-    }
-
-    /// The slab tests of a node's four boxes for t in [tmin, tmax]: a bit mask of the boxes hit
-    /// and their entry distances.
-    #[inline(always)]
-    fn test(&self, n: &Node4, tmin: f32, tmax: f32) -> (u32, Vec4) {
-        let [nx, ny, nz] = self.near;
-        let x0 = (n.b[nx] - self.org[0]) * self.inv[0];
-        let x1 = (n.b[nx ^ 1] - self.org[0]) * self.inv[0];
-        let y0 = (n.b[ny] - self.org[1]) * self.inv[1];
-        let y1 = (n.b[ny ^ 1] - self.org[1]) * self.inv[1];
-        let z0 = (n.b[nz] - self.org[2]) * self.inv[2];
-        let z1 = (n.b[nz ^ 1] - self.org[2]) * self.inv[2];
-        let tn = x0.max(y0).max(z0.max(Vec4::splat(tmin)));
-        let tf = x1.min(y1).min(z1.min(Vec4::splat(tmax))) * ROBUST;
-        (tn.cmple(tf).bitmask(), tn)
+        Self {
+            org4: o.map(Vec4::splat),
+            inv4: inv.map(Vec4::splat),
+            org8: o.map(f32x8::splat),
+            inv8: inv.map(f32x8::splat),
+            near,
+        }
     }
 }
 
+/// A node the single-ray traversal tests: its children's slab tests for t in [tmin, tmax],
+/// a bit mask of the boxes hit and their entry distances (lanes beyond the width unused).
+pub(crate) trait Slab: WideNode {
+    fn slab(&self, rb: &RayBox, tmin: f32, tmax: f32) -> (u32, [f32; 8]);
+}
+
+impl Slab for Node4 {
+    #[inline(always)]
+    fn slab(&self, rb: &RayBox, tmin: f32, tmax: f32) -> (u32, [f32; 8]) {
+        let [nx, ny, nz] = rb.near;
+        let (o, i) = (&rb.org4, &rb.inv4);
+        let x0 = (self.b[nx] - o[0]) * i[0];
+        let x1 = (self.b[nx ^ 1] - o[0]) * i[0];
+        let y0 = (self.b[ny] - o[1]) * i[1];
+        let y1 = (self.b[ny ^ 1] - o[1]) * i[1];
+        let z0 = (self.b[nz] - o[2]) * i[2];
+        let z1 = (self.b[nz ^ 1] - o[2]) * i[2];
+        let tn = x0.max(y0).max(z0.max(Vec4::splat(tmin)));
+        let tf = x1.min(y1).min(z1.min(Vec4::splat(tmax))) * ROBUST;
+        let t = tn.to_array();
+        (tn.cmple(tf).bitmask(), [t[0], t[1], t[2], t[3], 0.0, 0.0, 0.0, 0.0])
+    }
+}
+
+impl Slab for Node8 {
+    #[inline(always)]
+    fn slab(&self, rb: &RayBox, tmin: f32, tmax: f32) -> (u32, [f32; 8]) {
+        let [nx, ny, nz] = rb.near;
+        let (o, i) = (&rb.org8, &rb.inv8);
+        let row = |r: usize| f32x8::from(self.b[r]);
+        let x0 = (row(nx) - o[0]) * i[0];
+        let x1 = (row(nx ^ 1) - o[0]) * i[0];
+        let y0 = (row(ny) - o[1]) * i[1];
+        let y1 = (row(ny ^ 1) - o[1]) * i[1];
+        let z0 = (row(nz) - o[2]) * i[2];
+        let z1 = (row(nz ^ 1) - o[2]) * i[2];
+        let tn = x0.fast_max(y0).fast_max(z0.fast_max(f32x8::splat(tmin)));
+        let tf = x1.fast_min(y1).fast_min(z1.fast_min(f32x8::splat(tmax))) * f32x8::splat(ROBUST);
+        (tn.simd_le(tf).to_bitmask(), tn.to_array())
+    }
+}
+
+/// Dispatches `$call::<STACK>` on the smallest stack the tree's depth needs.
+macro_rules! with_stack {
+    ($self:ident, $call:ident($($arg:expr),*)) => {{
+        let need = $self.depth as usize * (N::WIDTH - 1) + 1;
+        if need <= 32 {
+            $self.$call::<32>($($arg),*)
+        } else if need <= 64 {
+            $self.$call::<64>($($arg),*)
+        } else if need <= 128 {
+            $self.$call::<128>($($arg),*)
+        } else {
+            $self.$call::<512>($($arg),*)
+        }
+    }};
+}
+
 impl Bvh {
-    /// Builds the tree over `bounds` (primitive i has box `bounds[i]`; empty boxes are left
-    /// out).
+    /// Builds the 4-wide tree over `bounds` (primitive i has box `bounds[i]`; empty boxes are
+    /// left out).
     pub fn build(bounds: &[Aabb]) -> Self {
         Self::build_with(bounds.len(), |i| bounds[i])
     }
+}
 
+impl<N: Slab> Bvh<N> {
     /// Builds the tree over primitives `0 .. n` whose boxes `bound(i)` gives (called once
     /// per primitive, in parallel).
     pub fn build_with(n: usize, bound: impl Fn(usize) -> Aabb + Sync) -> Self {
-        let Some((mut nodes, order)) = build_wide::<Node4>(n, bound) else {
+        let Some((mut nodes, order)) = build_wide::<N>(n, bound) else {
             return Self::default();
         };
         nodes.shrink_to_fit();
@@ -104,7 +167,7 @@ impl Bvh {
         Self { nodes, depth, order }
     }
 
-    /// Levels of 4-wide nodes (0 for an empty tree).
+    /// Levels of nodes (0 for an empty tree).
     pub fn depth(&self) -> u32 {
         self.depth
     }
@@ -114,12 +177,33 @@ impl Bvh {
         &self.order
     }
 
-    /// Heap bytes of the nodes and the order.
-    pub fn memory_bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<Node4>() + self.order.capacity() * 4
+    /// Drops the leaf order (when the caller has reordered its primitives to match it).
+    pub fn forget_order(&mut self) {
+        self.order = Vec::new();
     }
 
-    /// The number of 4-wide nodes.
+    /// Rewrites every non-empty leaf `(first, count)` to `f(first, count)` (see
+    /// [`remap_leaves`]).
+    pub(crate) fn remap_leaves(&mut self, f: impl FnMut(u32, u32) -> (u32, u32)) {
+        remap_leaves(&mut self.nodes, f)
+    }
+
+    /// The box around everything in the tree (`None` when empty).
+    pub fn bounds(&self) -> Option<Aabb> {
+        tree_bounds(&self.nodes)
+    }
+
+    /// The tree's surface-area cost (see [`tree_sah_cost`]).
+    pub fn sah_cost(&self, leaf_cost: impl Fn(u32) -> f32) -> f32 {
+        tree_sah_cost(&self.nodes, leaf_cost)
+    }
+
+    /// Heap bytes of the nodes and the order.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<N>() + self.order.capacity() * 4
+    }
+
+    /// The number of nodes.
     #[cfg(test)]
     pub fn node_count(&self) -> usize {
         self.nodes.len()
@@ -136,17 +220,11 @@ impl Bvh {
         stats: &mut TraversalStats,
         leaf: impl FnMut(u32, u32, &mut f32),
     ) {
-        if self.depth as usize * 3 < TINY_STACK {
-            self.closest_n::<TINY_STACK>(ray, tmin, tmax, stats, leaf)
-        } else if self.depth as usize * 3 < SMALL_STACK {
-            self.closest_n::<SMALL_STACK>(ray, tmin, tmax, stats, leaf)
-        } else {
-            self.closest_n::<STACK>(ray, tmin, tmax, stats, leaf)
-        }
+        with_stack!(self, closest_n(ray, tmin, tmax, stats, leaf))
     }
 
     #[inline(always)]
-    fn closest_n<const N: usize>(
+    fn closest_n<const S: usize>(
         &self,
         ray: &Ray,
         tmin: f32,
@@ -159,7 +237,7 @@ impl Bvh {
         }
         let rb = RayBox::new(ray);
         let mut t_far = tmax;
-        let mut stack = [(0u32, 0.0f32); N];
+        let mut stack = [(0u32, 0.0f32); S];
         let mut sp = 0usize;
         let mut node = 0u32;
         let mut visited = 0u64;
@@ -167,48 +245,45 @@ impl Bvh {
             if node & LEAF == 0 {
                 let n = &self.nodes[node as usize];
                 visited += 1;
-                let (mask, tn) = rb.test(n, tmin, t_far);
+                let (mask, tn) = n.slab(&rb, tmin, t_far);
                 if mask != 0 {
-                    let tn = tn.to_array();
+                    let child = n.children();
                     let a = mask.trailing_zeros() as usize;
                     let rest = mask & (mask - 1);
                     if rest == 0 {
                         // One child hit (the common case deep in the tree): no sorting.
-                        node = n.child[a];
+                        node = child[a];
                         continue;
                     }
                     let b = rest.trailing_zeros() as usize;
                     if rest & (rest - 1) == 0 {
                         // Two: the nearer next, the farther on the stack (ties: lane order).
                         let (near, far) = if tn[b] < tn[a] { (b, a) } else { (a, b) };
-                        if sp < N {
-                            stack[sp] = (n.child[far], tn[far]);
+                        if sp < S {
+                            stack[sp] = (child[far], tn[far]);
                             sp += 1;
                         }
-                        node = n.child[near];
+                        node = child[near];
                         continue;
                     }
-                    // Three or four: sorted nearest first.
-                    let mut kids = [(0u32, 0.0f32); 4];
-                    let mut k = 0;
-                    for (i, (&t, &c)) in tn.iter().zip(&n.child).enumerate() {
-                        if mask & (1 << i) != 0 {
-                            let mut j = k;
-                            while j > 0 && kids[j - 1].1 > t {
-                                kids[j] = kids[j - 1];
-                                j -= 1;
-                            }
-                            kids[j] = (c, t);
-                            k += 1;
+                    // More: pushed farthest lowest (an insertion sort on the stack's top; ties
+                    // keep the earlier lane above), the nearest popped straight back.
+                    let base = sp;
+                    let mut m = mask;
+                    while m != 0 && sp < S {
+                        let i = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        let t = tn[i];
+                        let mut j = sp;
+                        while j > base && stack[j - 1].1 <= t {
+                            stack[j] = stack[j - 1];
+                            j -= 1;
                         }
+                        stack[j] = (child[i], t);
+                        sp += 1;
                     }
-                    for &kid in kids[1..k].iter().rev() {
-                        if sp < N {
-                            stack[sp] = kid;
-                            sp += 1;
-                        }
-                    }
-                    node = kids[0].0;
+                    sp -= 1;
+                    node = stack[sp].0;
                     continue;
                 }
             } else {
@@ -243,17 +318,11 @@ impl Bvh {
         stats: &mut TraversalStats,
         leaf: impl FnMut(u32, u32) -> bool,
     ) -> bool {
-        if self.depth as usize * 3 < TINY_STACK {
-            self.any_n::<TINY_STACK>(ray, tmin, tmax, stats, leaf)
-        } else if self.depth as usize * 3 < SMALL_STACK {
-            self.any_n::<SMALL_STACK>(ray, tmin, tmax, stats, leaf)
-        } else {
-            self.any_n::<STACK>(ray, tmin, tmax, stats, leaf)
-        }
+        with_stack!(self, any_n(ray, tmin, tmax, stats, leaf))
     }
 
     #[inline(always)]
-    fn any_n<const N: usize>(
+    fn any_n<const S: usize>(
         &self,
         ray: &Ray,
         tmin: f32,
@@ -265,7 +334,7 @@ impl Bvh {
             return false;
         }
         let rb = RayBox::new(ray);
-        let mut stack = [0u32; N];
+        let mut stack = [0u32; S];
         let mut sp = 0usize;
         let mut node = 0u32;
         let mut visited = 0u64;
@@ -273,17 +342,16 @@ impl Bvh {
             if node & LEAF == 0 {
                 let n = &self.nodes[node as usize];
                 visited += 1;
-                let (mask, _) = rb.test(n, tmin, tmax);
-                let mut m = mask;
+                let (mut m, _) = n.slab(&rb, tmin, tmax);
                 if m != 0 {
                     // Lane order (nearest first was slower on the incoherent rays, 2026-12-20:
                     // more nodes visited for fewer triangles tested).
-                    node = n.child[m.trailing_zeros() as usize];
+                    let child = n.children();
+                    node = child[m.trailing_zeros() as usize];
                     m &= m - 1;
                     while m != 0 {
-                        let c = n.child[m.trailing_zeros() as usize];
-                        if sp < N {
-                            stack[sp] = c;
+                        if sp < S {
+                            stack[sp] = child[m.trailing_zeros() as usize];
                             sp += 1;
                         }
                         m &= m - 1;

@@ -5,7 +5,7 @@
 //! - [`grid`]: a uniform grid with 3D-DDA traversal and mailboxing;
 //! - [`bvh`]: a binned-SAH bounding volume hierarchy ([`build`]), multi-threaded build,
 //!   collapsed into a flat 4-wide tree ([`node`]) traversed nearest child first; triangle
-//!   meshes get the same tree 8 wide ([`bvh8`]), on 2 MiB pages where the system has them
+//!   meshes get the same tree 8 wide ([`bvh::Bvh8`]), on 2 MiB pages where the system has them
 //!   ([`pages`]).
 //!
 //! Two front ends share them:
@@ -28,7 +28,6 @@
 
 pub mod build;
 pub mod bvh;
-pub mod bvh8;
 pub mod grid;
 pub mod list;
 pub mod node;

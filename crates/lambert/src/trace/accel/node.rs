@@ -1,5 +1,5 @@
 //! The layout of the 4- and 8-wide BVH nodes, shared by the builder ([`super::build`]) and the
-//! traversals ([`super::bvh`], [`super::bvh8`], [`super::packet`]): [`Node4`] (128 bytes, one
+//! traversals ([`super::bvh`], [`super::bvh::Bvh8`], [`super::packet`]): [`Node4`] (128 bytes, one
 //! aligned pair of cache lines: the four child boxes in structure-of-arrays form and four u32
 //! child references) and [`Node8`] (the same for eight, 256 bytes), the child references,
 //! the box ([`Bx`]) a child slot is written from, and what the builder and the statistics
@@ -152,57 +152,50 @@ pub(crate) fn tree_sah_cost<N: WideNode>(nodes: &[N], leaf_cost: impl Fn(u32) ->
     cost as f32
 }
 
-impl WideNode for Node4 {
-    const WIDTH: usize = 4;
-    const EMPTY: Self = EMPTY_NODE;
-    fn set_child(&mut self, slot: usize, bx: Bx, child: u32) {
-        let lanes = [bx.lo.x, bx.hi.x, bx.lo.y, bx.hi.y, bx.lo.z, bx.hi.z];
-        for (row, v) in self.b.iter_mut().zip(lanes) {
-            row[slot] = v;
+/// The builder's view of a node type of `$w` lanes whose planes are `b[row][slot]`.
+macro_rules! wide_node {
+    ($node:ident, $w:literal, $empty:expr) => {
+        impl WideNode for $node {
+            const WIDTH: usize = $w;
+            const EMPTY: Self = $empty;
+            fn set_child(&mut self, slot: usize, bx: Bx, child: u32) {
+                let lanes = [bx.lo.x, bx.hi.x, bx.lo.y, bx.hi.y, bx.lo.z, bx.hi.z];
+                for (row, v) in self.b.iter_mut().zip(lanes) {
+                    row[slot] = v;
+                }
+                self.child[slot] = child;
+            }
+            #[inline(always)]
+            fn children(&self) -> &[u32] {
+                &self.child
+            }
+            fn children_mut(&mut self) -> &mut [u32] {
+                &mut self.child
+            }
+            #[inline(always)]
+            fn plane(&self, row: usize, slot: usize) -> f32 {
+                self.b[row][slot]
+            }
         }
-        self.child[slot] = child;
-    }
-    fn children(&self) -> &[u32] {
-        &self.child
-    }
-    fn children_mut(&mut self) -> &mut [u32] {
-        &mut self.child
-    }
-    fn plane(&self, row: usize, slot: usize) -> f32 {
-        self.b[row][slot]
-    }
+    };
 }
 
-impl WideNode for Node8 {
-    const WIDTH: usize = 8;
-    const EMPTY: Self = Node8 {
+wide_node!(Node4, 4, EMPTY_NODE);
+wide_node!(
+    Node8,
+    8,
+    Node8 {
         b: [
             [f32::INFINITY; 8],
             [f32::NEG_INFINITY; 8],
             [f32::INFINITY; 8],
             [f32::NEG_INFINITY; 8],
             [f32::INFINITY; 8],
-            [f32::NEG_INFINITY; 8],
+            [f32::NEG_INFINITY; 8]
         ],
         child: [EMPTY_CHILD; 8],
-    };
-    fn set_child(&mut self, slot: usize, bx: Bx, child: u32) {
-        let lanes = [bx.lo.x, bx.hi.x, bx.lo.y, bx.hi.y, bx.lo.z, bx.hi.z];
-        for (row, v) in self.b.iter_mut().zip(lanes) {
-            row[slot] = v;
-        }
-        self.child[slot] = child;
     }
-    fn children(&self) -> &[u32] {
-        &self.child
-    }
-    fn children_mut(&mut self) -> &mut [u32] {
-        &mut self.child
-    }
-    fn plane(&self, row: usize, slot: usize) -> f32 {
-        self.b[row][slot]
-    }
-}
+);
 
 /// The reference of a binary leaf.
 pub(crate) fn leaf_ref(first: u32, count: u32) -> u32 {

@@ -27,9 +27,8 @@
 //!
 //! Packets whose rays do not share an origin and direction signs are traced ray by ray.
 
-use super::bvh::{Bvh, ROBUST};
-use super::bvh8::Bvh8;
-use super::node::{Node4, Node8, LEAF};
+use super::bvh::{Bvh, Bvh8, Slab, ROBUST};
+use super::node::{Node4, Node8, WideNode, LEAF};
 use super::triangle::{RayTri, Tri4};
 use super::{TraversalStats, TriangleHit};
 use crate::geometry::Ray;
@@ -218,21 +217,14 @@ impl Frustum {
     }
 }
 
-/// A node of either width as the packet traversal reads it.
+/// A node of either width as the packet traversal tests it.
 trait PacketNode {
-    /// log₂ of the children per node (the slot's bits in [`Entry::parent`]).
-    const SLOT_BITS: u32;
     /// The packet's test of the node's children for t in [tmin, tmax]: the children some ray
     /// may enter and the packet's entry distances (lanes beyond the width unused).
     fn test(&self, f: &Frustum, tmin: f32, tmax: f32) -> (u32, [f32; 8]);
-    /// Plane `row` (as `Node4::b`) of child `slot`.
-    fn plane(&self, row: usize, slot: usize) -> f32;
-    /// Child reference `slot`.
-    fn child(&self, slot: usize) -> u32;
 }
 
 impl PacketNode for Node4 {
-    const SLOT_BITS: u32 = 2;
     #[inline(always)]
     fn test(&self, f: &Frustum, tmin: f32, tmax: f32) -> (u32, [f32; 8]) {
         let (mut tn, mut tf) = (Vec4::splat(tmin), Vec4::splat(tmax));
@@ -245,18 +237,9 @@ impl PacketNode for Node4 {
         let t = tn.to_array();
         (tn.cmple(tf * ROBUST).bitmask(), [t[0], t[1], t[2], t[3], 0.0, 0.0, 0.0, 0.0])
     }
-    #[inline(always)]
-    fn plane(&self, row: usize, slot: usize) -> f32 {
-        self.b[row][slot]
-    }
-    #[inline(always)]
-    fn child(&self, slot: usize) -> u32 {
-        self.child[slot]
-    }
 }
 
 impl PacketNode for Node8 {
-    const SLOT_BITS: u32 = 3;
     #[inline(always)]
     fn test(&self, f: &Frustum, tmin: f32, tmax: f32) -> (u32, [f32; 8]) {
         let (mut tn, mut tf) = (f32x8::splat(tmin), f32x8::splat(tmax));
@@ -268,51 +251,13 @@ impl PacketNode for Node8 {
         }
         (tn.simd_le(tf * f32x8::splat(ROBUST)).to_bitmask(), tn.to_array())
     }
-    #[inline(always)]
-    fn plane(&self, row: usize, slot: usize) -> f32 {
-        self.b[row][slot]
-    }
-    #[inline(always)]
-    fn child(&self, slot: usize) -> u32 {
-        self.child[slot]
-    }
-}
-
-/// A tree the packets traverse: its nodes and depth.
-trait PacketTree {
-    /// The node type.
-    type Node: PacketNode;
-    /// The nodes, root first.
-    fn nodes(&self) -> &[Self::Node];
-    /// The most entries a traversal stack can hold at once, plus one.
-    fn stack_need(&self) -> usize;
-}
-
-impl PacketTree for Bvh {
-    type Node = Node4;
-    fn nodes(&self) -> &[Node4] {
-        &self.nodes
-    }
-    fn stack_need(&self) -> usize {
-        self.depth() as usize * 3 + 1
-    }
-}
-
-impl PacketTree for Bvh8 {
-    type Node = Node8;
-    fn nodes(&self) -> &[Node8] {
-        &self.nodes
-    }
-    fn stack_need(&self) -> usize {
-        self.depth() as usize * 7 + 1
-    }
 }
 
 impl Frustum {
     /// Child `slot` of node `n` as distances from the origin to its planes, splatted, in the
     /// order near x, far x, near y, far y, near z, far z: the per-leaf half of the slab test.
     #[inline(always)]
-    fn leaf_planes(&self, n: &impl PacketNode, slot: usize) -> [Vec4; 6] {
+    fn leaf_planes(&self, n: &impl WideNode, slot: usize) -> [Vec4; 6] {
         let [nx, ny, nz] = self.near;
         let d = |row: usize, a: usize| Vec4::splat(n.plane(row, slot) - self.org[a][0]);
         [d(nx, 0), d(nx ^ 1, 0), d(ny, 1), d(ny ^ 1, 1), d(nz, 2), d(nz ^ 1, 2)]
@@ -323,32 +268,32 @@ impl Frustum {
 /// handles a leaf (blocks `first .. first + count`) and returns false to end the traversal;
 /// `tfar` holds each ray's current hit distance (−∞ for a ray that is done).
 #[inline(always)]
-fn traverse<T: PacketTree>(
-    bvh: &T,
+fn traverse<N: PacketNode + Slab>(
+    bvh: &Bvh<N>,
     f: &Frustum,
     tmin: f32,
     tfar: &mut [Vec4; GROUPS],
     stats: &mut TraversalStats,
-    leaf: impl FnMut(&Frustum, &T::Node, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
+    leaf: impl FnMut(&Frustum, &N, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
 ) {
-    if bvh.stack_need() <= SMALL_STACK {
-        traverse_n::<SMALL_STACK, T>(bvh, f, tmin, tfar, stats, leaf)
+    if bvh.depth() as usize * (N::WIDTH - 1) < SMALL_STACK {
+        traverse_n::<SMALL_STACK, N>(bvh, f, tmin, tfar, stats, leaf)
     } else {
-        traverse_n::<STACK, T>(bvh, f, tmin, tfar, stats, leaf)
+        traverse_n::<STACK, N>(bvh, f, tmin, tfar, stats, leaf)
     }
 }
 
 #[inline(always)]
-fn traverse_n<const STACK: usize, T: PacketTree>(
-    bvh: &T,
+fn traverse_n<const STACK: usize, N: PacketNode + Slab>(
+    bvh: &Bvh<N>,
     f: &Frustum,
     tmin: f32,
     tfar: &mut [Vec4; GROUPS],
     stats: &mut TraversalStats,
-    mut leaf: impl FnMut(&Frustum, &T::Node, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
+    mut leaf: impl FnMut(&Frustum, &N, usize, u32, u32, &mut [Vec4; GROUPS]) -> bool,
 ) {
-    let nodes = bvh.nodes();
-    let bits = T::Node::SLOT_BITS;
+    let nodes = &bvh.nodes;
+    let bits = N::WIDTH.trailing_zeros();
     let far_of = |tfar: &[Vec4; GROUPS]| tfar.iter().fold(f32::NEG_INFINITY, |m, v| m.max(v.max_element()));
     let mut far = far_of(tfar);
     let mut stack = [Entry { r: 0, parent: 0, t: 0.0 }; STACK];
@@ -365,7 +310,7 @@ fn traverse_n<const STACK: usize, T: PacketTree>(
                 let mut k = 0;
                 for (i, &t) in tn.iter().enumerate() {
                     if mask & (1 << i) != 0 {
-                        let e = Entry { r: n.child(i), parent: cur.r << bits | i as u32, t };
+                        let e = Entry { r: n.children()[i], parent: cur.r << bits | i as u32, t };
                         let mut j = k;
                         while j > 0 && kids[j - 1].t > e.t {
                             kids[j] = kids[j - 1];

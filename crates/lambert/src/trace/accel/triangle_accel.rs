@@ -8,7 +8,7 @@
 //! in runs of consecutive rays ([`TriangleAccel::intersect_packets_into`]) or in square
 //! tiles of an image ([`TriangleAccel::intersect_image_into`]), with the ray-by-ray results.
 
-use super::bvh8::Bvh8;
+use super::bvh::Bvh8;
 use super::grid::Grid;
 use super::list::List;
 use super::packet;
