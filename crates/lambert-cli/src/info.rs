@@ -199,6 +199,10 @@ fn describe_projection(p: &Projection) -> String {
         Projection::Orthographic { half_height, near, far } => {
             format!("orthographic half-height {half_height} near {near} far {far}")
         }
+        Projection::Spherical { near, far } => format!("spherical (equirectangular 360°×180°) near {near} far {far}"),
+        Projection::Cylindrical { hfov_deg, near, far } => {
+            format!("cylindrical hfov {hfov_deg}° near {near} far {far}")
+        }
     }
 }
 

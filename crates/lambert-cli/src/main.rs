@@ -1,7 +1,8 @@
 //! `lambert`: the command-line front end of the Lambert renderer.
 //!
 //! Subcommands: `render` (a scene file or a bare model to PNG/EXR), `info` (what a scene
-//! contains), `diff` (image metrics and a difference image) and `bench` (timed renders of the
+//! contains), `diff` (image metrics and a difference image), `panorama` (capture, stitch,
+//! view) and `bench` (timed renders of the
 //! benchmark scenes). The binary holds no algorithms: it parses arguments, calls the library
 //! and reports.
 //!
@@ -14,6 +15,7 @@ mod bench_trace;
 mod bsp2d;
 mod diff;
 mod info;
+mod panorama;
 mod progress;
 mod render;
 
@@ -40,6 +42,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Time ray casting (BVH build, closest and any hit) on the peers' benchmark meshes or a model.
     BenchTrace(bench_trace::BenchTraceArgs),
+    /// Panoramas (image-based rendering): capture, stitch with known rotations, view.
+    Panorama(panorama::PanoramaArgs),
     /// Build a 2D BSP tree over line segments (a file or random ones) and draw it as SVG.
     Bsp2d(bsp2d::Bsp2dArgs),
     /// List every render setting (the keys of `[render]` and `--set`): values, default, meaning.
@@ -57,6 +61,7 @@ fn main() -> ExitCode {
         Command::Info(args) => info::run(args).map(|()| ExitCode::SUCCESS),
         Command::Diff(args) => diff::run(args),
         Command::Bench(args) => bench::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Panorama(args) => panorama::run(args).map(|()| ExitCode::SUCCESS),
         Command::Bsp2d(args) => bsp2d::run(args).map(|()| ExitCode::SUCCESS),
         Command::BenchTrace(args) => bench_trace::run(args).map(|()| ExitCode::SUCCESS),
         Command::Settings => {

@@ -13,10 +13,13 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
 /// A camera: where it is (a world-from-camera pose; it looks down its −z axis) and how it
-/// projects (perspective, frustum, orthographic).
+/// projects (perspective, frustum, orthographic; or the panoramas ``"spherical"`` and
+/// ``"cylindrical"`` (with ``hfov_deg``), which the ray tracers render and no matrix
+/// expresses: :meth:`project`, :meth:`unproject` and :meth:`clip_from_world` raise
+/// ``ValueError`` for them).
 ///
 /// ``Camera(**keys)`` takes the scene file's ``[[camera]]`` keys: ``eye``, ``look_at``,
-/// ``up``, ``fov_deg`` (vertical), ``projection``, ``near``, ``far``, ``half_height``,
+/// ``up``, ``fov_deg`` (vertical), ``projection``, ``near``, ``far``, ``half_height``, ``hfov_deg``,
 /// ``intrinsics``, ``pose`` + ``pose_convention``, ``name``.
 ///
 /// >>> cam = lambert.Camera(eye=[0, 0, 5], look_at=[0, 0, 0], fov_deg=90)
@@ -32,6 +35,15 @@ pub struct PyCamera {
 }
 
 impl PyCamera {
+    /// `ValueError` for a panoramic camera, which no clip-space matrix expresses.
+    fn planar(&self) -> PyResult<()> {
+        if self.camera.projection.is_panoramic() {
+            let name = self.camera.projection.name();
+            return Err(PyValueError::new_err(format!("a {name} camera has no projection matrix")));
+        }
+        Ok(())
+    }
+
     /// A camera from `[[camera]]` keys, built by the scene file's camera builder.
     pub fn from_keys(keys: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let entry = convert::kwargs_table(keys, "camera")?;
@@ -134,6 +146,7 @@ impl PyCamera {
         width: u32,
         height: u32,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        self.planar()?;
         let points = convert::float_rows::<3>(points, "points")?;
         let viewport = Viewport::new(width.max(1), height.max(1));
         let clip_from_world = self.camera.clip_from_world(viewport.aspect());
@@ -160,6 +173,7 @@ impl PyCamera {
         width: u32,
         height: u32,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        self.planar()?;
         let window = convert::float_rows::<3>(window, "window")?;
         let viewport = Viewport::new(width.max(1), height.max(1));
         let world_from_clip = self.camera.clip_from_world(viewport.aspect()).inverse();
@@ -193,8 +207,9 @@ impl PyCamera {
 
     /// The 4 × 4 clip-from-world matrix P V for an image of aspect ``width / height``
     /// (OpenGL clip space, w = −z_eye).
-    fn clip_from_world<'py>(&self, py: Python<'py>, aspect: f32) -> Bound<'py, PyArray2<f32>> {
-        array4(py, self.camera.clip_from_world(aspect))
+    fn clip_from_world<'py>(&self, py: Python<'py>, aspect: f32) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        self.planar()?;
+        Ok(array4(py, self.camera.clip_from_world(aspect)))
     }
 
     /// Pickling (cameras are sent to Ray workers with the frames they render).

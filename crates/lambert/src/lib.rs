@@ -42,6 +42,7 @@ mod error;
 mod film;
 mod frame;
 mod geometry;
+pub mod ibr;
 pub mod image;
 pub mod lighting;
 pub mod limits;

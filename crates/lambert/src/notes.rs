@@ -47,8 +47,8 @@
 //! | Distributed Ray Tracing: soft shadows | area lights ([`crate::scene::Light::Area`]: spheres, disks, quads, boxes, emissive meshes), one jittered point per light and pixel sample ([`crate::lighting::Lights`]), the visible fraction attenuating the light | [`crate::lighting`], `trace/integrator/whitted.rs` |
 //! | Distributed Ray Tracing: glossy reflection, translucency | reflected and refracted rays drawn from a Phong lobe about the ideal direction, set by the material's glossiness | `trace/integrator/whitted.rs` |
 //! | (beyond the notes) path tracing | the diffuse interreflection the notes leave out: next-event estimation, multiple importance sampling, Russian roulette, an energy-conserving form of the empirical material ([`crate::shading::bsdf`]) | `trace/integrator/path.rs` |
+//! | Image-Based Rendering: Panoramas Created by stitching together multiple images | a spherical (equirectangular) and cylindrical camera in the ray tracers ([`crate::Projection::Spherical`], [`crate::camera::panoramic`]); cube-map and equirectangular capture with either renderer; N perspective views with known rotations warped and blended (feathering, multi-band); any view re-projected bilinearly (`docs/image-based-rendering.md`) | [`crate::ibr`] (`ibr/capture.rs`, `ibr/stitch.rs`, `ibr/view.rs`) |
 //! | Displacement Mapping | tessellation (uniform, or edge-length-driven red-green refinement) and vertices moved along their normals by the height map, before either renderer sees the mesh | `geometry/displace.rs`, `scene/displacement.rs` |
 //!
-//! The notes' remaining headings — distributed ray
-//! tracing and Image-Based Rendering — are the subject of the issues that follow; this page
-//! grows with them.
+//! The notes' remaining headings — Image-Based Rendering's light fields and light-stage
+//! relighting — are the subject of the issues that follow; this page grows with them.

@@ -93,6 +93,7 @@ fn render_view_reusing(
         };
         let mut film = match settings.renderer {
             Renderer::Raster => {
+                crate::raster::check_camera(camera)?;
                 let meshes = scene.raster(&mut stats);
                 let bsp = match &settings.raster.visibility {
                     Visibility::Bsp(b) => Some(scene.bsp(&meshes, b, settings.raster.bsp_max_growth, &mut stats)?),

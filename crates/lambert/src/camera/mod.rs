@@ -9,7 +9,8 @@
 //! half-integers, and window depth z_w = (z_ndc + 1) / 2 ∈ [0, 1] (OpenGL's default depth range).
 //!
 //! - [`viewing`]: look-at R_v and V = R_v T(−eye).
-//! - [`projection`]: perspective (field of view or general frustum) and orthographic matrices.
+//! - [`projection`]: perspective (field of view or general frustum) and orthographic matrices,
+//!   and the panoramic projections (spherical, cylindrical) of [`panoramic`].
 //! - [`viewport`]: NDC to window coordinates.
 //! - [`intrinsics`]: pinhole K-matrix cameras (OpenCV or OpenGL poses), both ways.
 //! - [`lens`]: the thin lens of depth of field (the ray tracer's; the rasterizer draws
@@ -20,6 +21,7 @@
 
 pub mod intrinsics;
 pub mod lens;
+pub mod panoramic;
 pub mod projection;
 pub mod shutter;
 pub mod viewing;
@@ -27,6 +29,7 @@ pub mod viewport;
 
 pub use intrinsics::{Intrinsics, PoseConvention};
 pub use lens::ThinLens;
+pub use panoramic::Panorama;
 pub use projection::Projection;
 pub use shutter::Shutter;
 pub use viewport::Viewport;

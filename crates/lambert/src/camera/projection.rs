@@ -17,6 +17,10 @@
 //! With d = −z_eye > 0 the distance in front of the camera, the resulting NDC depth is the
 //! notes' z' = (d(f+n) − 2fn) / (d(f−n)): −1 at the near plane, +1 at the far plane,
 //! non-linear in d (see [`ndc_depth`]).
+//!
+//! The panoramic projections ([`Projection::Spherical`], [`Projection::Cylindrical`]) are
+//! not linear maps of the homogeneous point and have no such matrix: their mapping is in
+//! [`crate::camera::panoramic`]; the ray tracers render them and the rasterizer refuses them.
 
 use crate::math::{Mat4, Vec4};
 use crate::{Error, Result};
@@ -59,11 +63,47 @@ pub enum Projection {
         /// Far plane distance (> near).
         far: f32,
     },
+    /// The full 360° × 180° latitude–longitude (equirectangular) panorama about the eye:
+    /// longitude 0 along the view direction and growing to the right, latitude +90° at the
+    /// top row ([`crate::camera::panoramic`]). Ray tracers only.
+    ///
+    /// | field | type | default | meaning |
+    /// | --- | --- | --- | --- |
+    /// | `near` | float > 0 | 0.1 | nearest distance along a ray |
+    /// | `far` | float > near | 1000 | farthest distance along a ray |
+    ///
+    /// Python: `lambert.Camera(eye=[0, 1, 0], look_at=[0, 1, -1], projection="spherical")`.
+    Spherical {
+        /// Nearest distance along a ray (> 0).
+        near: f32,
+        /// Farthest distance along a ray (> near).
+        far: f32,
+    },
+    /// A (partial) cylindrical panorama: `hfov_deg` about the camera's y axis, unrolled from
+    /// the unit cylinder with square pixels, so the vertical extent follows from the aspect
+    /// ratio ([`crate::camera::panoramic`]). Ray tracers only.
+    ///
+    /// | field | type | default | meaning |
+    /// | --- | --- | --- | --- |
+    /// | `hfov_deg` | float in (0, 360] | 360 | horizontal field of view, degrees |
+    /// | `near` | float > 0 | 0.1 | nearest distance along a ray |
+    /// | `far` | float > near | 1000 | farthest distance along a ray |
+    ///
+    /// Python: `lambert.Camera(eye=[0, 1, 0], look_at=[0, 1, -1], projection="cylindrical", hfov_deg=180)`.
+    Cylindrical {
+        /// Horizontal field of view, degrees, in (0, 360].
+        hfov_deg: f32,
+        /// Nearest distance along a ray (> 0).
+        near: f32,
+        /// Farthest distance along a ray (> near).
+        far: f32,
+    },
 }
 
 impl Projection {
-    /// Checks the parameters: finite, near < far, positive near for perspective, a
-    /// non-empty frustum, a field of view in (0°, 180°).
+    /// Checks the parameters: finite, near < far, positive near for perspective and
+    /// panoramas, a non-empty frustum, a field of view in (0°, 180°) (a cylinder's horizontal
+    /// one in (0°, 360°]).
     ///
     /// # Errors
     /// Names the offending parameter.
@@ -110,11 +150,19 @@ impl Projection {
                 }
                 return Ok(());
             }
+            Projection::Spherical { near, far } => (near, far),
+            Projection::Cylindrical { hfov_deg, near, far } => {
+                finite("hfov_deg", hfov_deg)?;
+                if !(hfov_deg > 0.0 && hfov_deg <= 360.0) {
+                    return Err(Error::invalid("camera.hfov_deg", format!("{hfov_deg} is not in (0, 360]")));
+                }
+                (near, far)
+            }
         };
         finite("near", near)?;
         finite("far", far)?;
         if near <= 0.0 {
-            return Err(Error::invalid("camera.near", format!("{near} is not > 0 for a perspective camera")));
+            return Err(Error::invalid("camera.near", format!("{near} is not > 0 for a {} camera", self.name())));
         }
         if far <= near {
             return Err(Error::invalid("camera.far", format!("far {far} is not > near {near}")));
@@ -127,7 +175,9 @@ impl Projection {
         match *self {
             Projection::Perspective { near, far, .. }
             | Projection::Frustum { near, far, .. }
-            | Projection::Orthographic { near, far, .. } => (near, far),
+            | Projection::Orthographic { near, far, .. }
+            | Projection::Spherical { near, far }
+            | Projection::Cylindrical { near, far, .. } => (near, far),
         }
     }
 
@@ -135,7 +185,23 @@ impl Projection {
     pub fn is_perspective(&self) -> bool {
         match self {
             Projection::Perspective { .. } | Projection::Frustum { .. } => true,
-            Projection::Orthographic { .. } => false,
+            Projection::Orthographic { .. } | Projection::Spherical { .. } | Projection::Cylindrical { .. } => false,
+        }
+    }
+
+    /// True for the panoramic variants (spherical, cylindrical), which have no matrix.
+    pub fn is_panoramic(&self) -> bool {
+        matches!(self, Projection::Spherical { .. } | Projection::Cylindrical { .. })
+    }
+
+    /// The projection's name in scene files (`projection = "..."`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Projection::Perspective { .. } => "perspective",
+            Projection::Frustum { .. } => "frustum",
+            Projection::Orthographic { .. } => "orthographic",
+            Projection::Spherical { .. } => "spherical",
+            Projection::Cylindrical { .. } => "cylindrical",
         }
     }
 
@@ -159,11 +225,17 @@ impl Projection {
             Projection::Orthographic { half_height, .. } => {
                 Projection::Orthographic { half_height, near: new_near, far: new_far }
             }
+            Projection::Spherical { .. } => Projection::Spherical { near: new_near, far: new_far },
+            Projection::Cylindrical { hfov_deg, .. } => {
+                Projection::Cylindrical { hfov_deg, near: new_near, far: new_far }
+            }
         }
     }
 
     /// The bounds (left, right, bottom, top) at the near plane (perspective) or of the view
-    /// box (orthographic), for an image of the given aspect.
+    /// box (orthographic), for an image of the given aspect. For a panorama, the angular
+    /// extent: longitude and latitude (radians) of a spherical image, the angle about the
+    /// axis and the height on the unit cylinder of a cylindrical one.
     pub fn bounds(&self, aspect: f32) -> [f32; 4] {
         match *self {
             Projection::Perspective { vfov_deg, near, .. } => {
@@ -176,13 +248,29 @@ impl Projection {
                 let hw = half_height * aspect;
                 [-hw, hw, -half_height, half_height]
             }
+            Projection::Spherical { .. } => {
+                let (pi, half_pi) = (std::f32::consts::PI, std::f32::consts::FRAC_PI_2);
+                [-pi, pi, -half_pi, half_pi]
+            }
+            Projection::Cylindrical { hfov_deg, .. } => {
+                let half = 0.5 * hfov_deg.to_radians();
+                [-half, half, -half / aspect, half / aspect]
+            }
         }
     }
 
     /// The clip-from-camera matrix for an image of the given aspect (width / height).
+    ///
+    /// A panoramic projection has none (see the module docs); for one, this is the matrix of
+    /// the 90° square perspective view along its axis (the central cube face), whose depth
+    /// z_ndc of a point is the one the panorama's depth output gives at the same distance
+    /// on the axis. Check [`Projection::is_panoramic`] before projecting points with it.
     pub fn matrix(&self, aspect: f32) -> Mat4 {
-        let [l, r, b, t] = self.bounds(aspect);
         let (n, f) = self.near_far();
+        if self.is_panoramic() {
+            return frustum_matrix(-n, n, -n, n, n, f);
+        }
+        let [l, r, b, t] = self.bounds(aspect);
         if self.is_perspective() {
             frustum_matrix(l, r, b, t, n, f)
         } else {

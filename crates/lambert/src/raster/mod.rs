@@ -114,13 +114,36 @@ impl Default for RasterSettings {
     }
 }
 
+/// Checks that the rasterizer can draw through `camera`: a panoramic projection
+/// (spherical, cylindrical) maps straight lines to curves, so no clip-space matrix and no
+/// edge equation draws it.
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] (`camera.projection`) naming the projection and what
+/// renders it instead.
+pub(crate) fn check_camera(camera: &crate::camera::Camera) -> Result<()> {
+    if camera.projection.is_panoramic() {
+        return Err(crate::Error::invalid(
+            "camera.projection",
+            format!(
+                "the rasterizer cannot render projection \"{}\" (a panorama has no projection matrix); \
+                 render it with the ray tracer (renderer = \"raytrace\" or \"path\"), or capture a cube map of six \
+                 perspective views (`lambert panorama capture --format cube`)",
+                camera.projection.name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Renders one frame of a prepared scene; `bsp` is the scene's tree, required when the
 /// visibility method is BSP (built once by the prepared scene and reused for every view:
 /// notes, "BSP Tree works best for moving viewpoints: just change traversal order of tree").
 ///
 /// # Errors
 /// When BSP visibility is asked for without a tree, or the camera's near and far planes are
-/// too far apart for the z-buffer ([`zbuffer::check_planes`]).
+/// too far apart for the z-buffer ([`zbuffer::check_planes`]), or the camera is panoramic
+/// ([`check_camera`]).
 pub(crate) fn render(
     prepared: &RasterScene,
     frame: &Frame,
@@ -128,6 +151,7 @@ pub(crate) fn render(
     bsp: Option<&SceneBsp>,
     recycled: Vec<Vec3>,
 ) -> Result<Film> {
+    check_camera(frame.camera)?;
     let scene = prepared.scene();
     // Motion blur is the ray tracer's: the rasterizer draws one instant, the shutter's
     // opening (the camera and every moving object posed then).

@@ -21,8 +21,15 @@
 //! Owen-scrambled Sobol value in [`crate::sampling::dimension::TIME`] (a pure function of
 //! the seed, the pixel and the sample index); a moving camera's rays leave from its pose at
 //! t ([`Camera::world_from_camera_at`]). Differentials use the pose at the shutter's opening.
+//!
+//! Panoramic cameras ([`crate::camera::panoramic`]): the ray through window position (x, y)
+//! leaves the eye along the panorama's direction at (u, v) = (x/W, y/H), its range the near
+//! to the far distance along the ray; its differentials are the mapping's derivatives over
+//! W and H. [`CameraRays::connect`] inverts the mapping, and the importance there is
+//! W·H / (dω/du dv · d²): one pixel's share of the window over the solid angle the pixel
+//! subtends, per unit area at distance d.
 
-use crate::camera::{Camera, Shutter};
+use crate::camera::{Camera, Panorama, Shutter};
 use crate::geometry::Ray;
 use crate::math::{Mat4, Motion, Vec2, Vec3};
 use crate::sampling::Sampler;
@@ -37,6 +44,8 @@ pub struct CameraRays {
     near: f32,
     far: f32,
     perspective: bool,
+    /// The mapping of a panoramic camera (then `bounds` and `perspective` are unused).
+    panorama: Option<Panorama>,
     width: f32,
     height: f32,
     lens: Option<crate::camera::ThinLens>,
@@ -57,6 +66,7 @@ impl CameraRays {
             near,
             far,
             perspective: camera.projection.is_perspective(),
+            panorama: Panorama::new(&camera.projection, aspect),
             width: width as f32,
             height: height as f32,
             lens: camera.lens.filter(|_| camera.projection.is_perspective()),
@@ -103,6 +113,11 @@ impl CameraRays {
         (Ray::with_time(ray.origin, ray.dir, time), tmin, tmax)
     }
 
+    /// Whether the camera is panoramic (its rays fan over more than a frustum: no packets).
+    pub fn is_panoramic(&self) -> bool {
+        self.panorama.is_some()
+    }
+
     /// Whether rays leave a lens rather than one point ([`CameraRays::lens_ray`]).
     pub fn has_lens(&self) -> bool {
         self.lens.is_some()
@@ -147,6 +162,12 @@ impl CameraRays {
     /// [`CameraRays::ray`] from the pose `world_from_camera`.
     #[inline]
     fn pinhole(&self, world_from_camera: &Mat4, x: f32, y: f32) -> (Ray, f32, f32) {
+        if let Some(p) = self.panorama {
+            let d = world_from_camera.transform_vector3(p.direction(x / self.width, y / self.height));
+            let len = d.length();
+            let origin = world_from_camera.transform_point3(Vec3::ZERO);
+            return (Ray::new(origin, d / len), self.near * len, self.far * len);
+        }
         let [l, r, b, t] = self.bounds;
         let x_ndc = 2.0 * x / self.width - 1.0;
         let y_ndc = 1.0 - 2.0 * y / self.height;
@@ -169,6 +190,12 @@ impl CameraRays {
     /// (x, y) with respect to x and y.
     #[inline]
     pub fn differential(&self, x: f32, y: f32) -> RayDifferential {
+        if let Some(p) = self.panorama {
+            let (du, dv) = p.derivatives(x / self.width, y / self.height);
+            let m = &self.world_from_camera;
+            let (dddx, dddy) = (m.transform_vector3(du / self.width), m.transform_vector3(dv / self.height));
+            return RayDifferential { dodx: Vec3::ZERO, dddx, dody: Vec3::ZERO, dddy };
+        }
         let [l, r, b, t] = self.bounds;
         let dxe = self.world_from_camera.transform_vector3(Vec3::new((r - l) / self.width, 0.0, 0.0));
         let dye = self.world_from_camera.transform_vector3(Vec3::new(0.0, -(t - b) / self.height, 0.0));
@@ -224,7 +251,9 @@ impl CameraRays {
     /// the window position is the pinhole projection of q (the inverse of
     /// [`CameraRays::lens_ray`]). With p the near-plane point of a pixel, dp = n² dω / cos³θ
     /// for the rays of one lens point, pinhole or not, so the importance has the same form
-    /// (pbrt-v4's `PerspectiveCamera::We` over `PdfWi`).
+    /// (pbrt-v4's `PerspectiveCamera::We` over `PdfWi`). A panoramic camera's window
+    /// position is its mapping's inverse, and its importance W·H / (dω/du dv · d²) (the
+    /// module docs).
     pub fn connect(&self, point: Vec3, time: f32, lens_u: Vec2, margin: f32) -> Option<EyeConnection> {
         let (m, pc) = match &self.motion {
             Some(motion) => {
@@ -233,6 +262,9 @@ impl CameraRays {
             }
             None => (self.world_from_camera, self.camera_from_world.transform_point3(point)),
         };
+        if let Some(p) = self.panorama {
+            return self.connect_panorama(p, &m, point, pc, margin);
+        }
         if !(-pc.z >= self.near && -pc.z <= self.far) {
             return None;
         }
@@ -272,6 +304,28 @@ impl CameraRays {
         // The near plane is at depth n of the point's depth along the segment.
         let span = distance * (1.0 - self.near / depth);
         Some(EyeConnection { raster: [x, y], to_eye: to / distance, distance, span, importance, lens_solid_angle })
+    }
+
+    /// [`CameraRays::connect`] for a panoramic camera, `pc` the point in camera space.
+    fn connect_panorama(&self, p: Panorama, m: &Mat4, point: Vec3, pc: Vec3, margin: f32) -> Option<EyeConnection> {
+        let range = pc.length();
+        if !(range >= self.near && range <= self.far) {
+            return None;
+        }
+        let [u, v] = p.window(pc)?;
+        let (x, y) = (u * self.width, v * self.height);
+        if !(x >= -margin && x < self.width + margin && y >= -margin && y < self.height + margin) {
+            return None;
+        }
+        let eye = m.transform_point3(Vec3::ZERO);
+        let to = eye - point;
+        let distance = to.length();
+        let importance = self.width * self.height / (p.solid_angle_density(pc / range) * distance * distance);
+        if !(distance > 0.0 && importance.is_finite()) {
+            return None;
+        }
+        let span = distance * (1.0 - self.near / range);
+        Some(EyeConnection { raster: [x, y], to_eye: to / distance, distance, span, importance, lens_solid_angle: 0.0 })
     }
 
     /// The camera's time for the uniform number `u`: lerp(open, close, u) of its shutter.
@@ -323,6 +377,54 @@ mod tests {
             }
             assert!(rays.connect(Vec3::new(1.0, 2.0, 7.0), 0.0, Vec2::splat(0.5), 0.0).is_none(), "behind the eye");
         }
+    }
+
+    #[test]
+    fn connections_invert_the_panoramic_rays() {
+        for projection in [
+            Projection::Spherical { near: 0.2, far: 30.0 },
+            Projection::Cylindrical { hfov_deg: 360.0, near: 0.2, far: 30.0 },
+            Projection::Cylindrical { hfov_deg: 150.0, near: 0.2, far: 30.0 },
+        ] {
+            let cam = Camera::look_at(Vec3::new(1.0, 2.0, 6.0), Vec3::ZERO, Vec3::Y, projection).unwrap();
+            let rays = CameraRays::new(&cam, 64, 32);
+            for (px, py) in [(0.5f32, 0.5f32), (31.5, 20.5), (63.5, 31.5), (10.25, 2.75), (47.0, 16.0)] {
+                let (ray, tmin, tmax) = rays.ray(px, py);
+                assert!((tmin - 0.2).abs() < 1e-5 && (tmax - 30.0).abs() < 1e-3);
+                for t in [tmin * 1.01, 0.5 * (tmin + tmax), tmax * 0.99] {
+                    let c = rays.connect(ray.at(t), 0.0, Vec2::ZERO, 0.0).expect("seen");
+                    let [x, y] = c.raster;
+                    assert!((x - px).abs() < 3e-3 && (y - py).abs() < 3e-3, "{projection:?}: {x},{y} vs {px},{py}");
+                    assert!((c.to_eye + ray.dir).length() < 1e-3);
+                    assert!((c.span - (t - tmin)).abs() < 1e-3 * t, "{} vs {}", c.span, t - tmin);
+                }
+            }
+            assert!(rays.connect(Vec3::new(1.0, 2.0, 6.1), 0.0, Vec2::ZERO, 0.0).is_none(), "nearer than near");
+        }
+    }
+
+    #[test]
+    fn spherical_importance_integrates_to_the_pixel_count() {
+        // ∫ W cos dA over a sphere about the eye (cos = 1): every pixel's window mean is
+        // 1, so the whole window sums to W·H. Points spread evenly (a Fibonacci lattice),
+        // independent of the equirectangular mapping.
+        let cam =
+            Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, Projection::Spherical { near: 0.1, far: 100.0 }).unwrap();
+        let (w, h) = (40u32, 20u32);
+        let rays = CameraRays::new(&cam, w, h);
+        let (n, radius) = (200_000, 3.0f32);
+        let cell = 4.0 * std::f64::consts::PI * f64::from(radius * radius) / n as f64;
+        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        let mut sum = 0.0f64;
+        for i in 0..n {
+            let z = 1.0 - (i as f64 + 0.5) * 2.0 / n as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = golden * i as f64;
+            let p = Vec3::new((r * phi.cos()) as f32, z as f32, (r * phi.sin()) as f32) * radius;
+            let c = rays.connect(p, 0.0, Vec2::ZERO, 0.0).expect("every direction is seen");
+            sum += f64::from(c.importance) * cell;
+        }
+        assert!((sum / f64::from(w * h) - 1.0).abs() < 1e-3, "{}", sum / f64::from(w * h));
     }
 
     #[test]

@@ -73,11 +73,16 @@ pub(crate) fn render<I: Integrator>(scene: &TraceScene, frame: &Frame, integrato
         view: View {
             clip_from_world: camera.clip_from_world(film_settings.aspect()),
             camera_from_world: camera.camera_from_world().matrix(),
+            panoramic: camera.projection.is_panoramic().then(|| camera.projection.near_far()),
         },
         // Primary rays go through the scene as frustum packets of 4×4-pixel tiles (one
         // sample index at a time), unless the traversal-cost output asks for each ray's own
-        // cost. (A lens's rays leave different points: they are traced one by one.)
-        packets: !film_settings.aovs.contains(&Aov::TraversalCost) && !rays.has_lens() && !rays.moves(),
+        // cost. (A lens's rays leave different points, and a panorama's fan over more than a
+        // frustum: they are traced one by one.)
+        packets: !film_settings.aovs.contains(&Aov::TraversalCost)
+            && !rays.has_lens()
+            && !rays.moves()
+            && !rays.is_panoramic(),
         rays,
         size: (width, height),
         window: (rx.clone(), ry.clone()),
@@ -392,6 +397,9 @@ pub const SAMPLE_GRID: f32 = 256.0;
 struct View {
     clip_from_world: Mat4,
     camera_from_world: Mat4,
+    /// A panoramic camera's (near, far): its depth is the NDC depth of the distance along
+    /// the ray (`camera::projection::ndc_depth`), as a perspective camera's on its axis.
+    panoramic: Option<(f32, f32)>,
 }
 
 /// A primary ray, its nearest visible hit (past masked-out surfaces), the traversal cost of
@@ -448,9 +456,13 @@ fn primary_sample<I: Integrator>(
     };
     let clip = view.clip_from_world * hit.point.extend(1.0);
     let p_eye = view.camera_from_world.transform_point3(hit.point);
+    let z_ndc = match view.panoramic {
+        Some((near, far)) => crate::camera::projection::ndc_depth(p_eye.length(), near, far),
+        None => clip.z / clip.w,
+    };
     PixelSample {
         color,
-        depth: (clip.z / clip.w + 1.0) * 0.5,
+        depth: (z_ndc + 1.0) * 0.5,
         z_eye: p_eye.z,
         distance: p_eye.length(),
         n_world: n,

@@ -1,7 +1,8 @@
 //! `[[camera]]` tables. A camera is *placed* either by `eye`, `look_at`, `up` (the notes'
 //! viewing transformation, [`crate::camera::viewing`]) or by a world-from-camera `pose`
 //! matrix in OpenCV or OpenGL axes, and *projects* either with a `projection`
-//! (perspective, frustum, orthographic) or with pinhole `intrinsics` (a K matrix, see
+//! (perspective, frustum, orthographic, and the panoramas spherical and cylindrical, which
+//! only the ray tracers render: [`crate::camera::panoramic`]) or with pinhole `intrinsics` (a K matrix, see
 //! [`crate::camera::intrinsics`]), through a pinhole or a thin lens (`aperture_radius` or
 //! `f_number`, `focal_distance`: the ray tracer's depth of field, [`crate::camera::lens`]).
 //!
@@ -23,6 +24,8 @@ pub(super) const DEFAULT_FOV_DEG: f32 = 45.0;
 pub(super) const DEFAULT_NEAR: f32 = 0.1;
 /// Default far plane distance.
 pub(super) const DEFAULT_FAR: f32 = 1000.0;
+/// Default horizontal field of view of a cylindrical panorama, degrees (all the way round).
+pub(super) const DEFAULT_HFOV_DEG: f32 = 360.0;
 /// Default orthographic half height.
 pub(super) const DEFAULT_HALF_HEIGHT: f32 = 1.0;
 /// How far a pose's 3×3 part may be from a rotation (|RᵀR − I| per entry): loose enough for
@@ -64,6 +67,7 @@ impl Builder<'_> {
                     "with `intrinsics`",
                 )?;
                 forbid(&frustum_keys, "with `intrinsics`")?;
+                forbid(&[("hfov_deg", c.hfov_deg.is_some())], "with `intrinsics`")?;
                 let intr =
                     Intrinsics::from_k([[k.fx, 0.0, k.cx], [0.0, k.fy, k.cy], [0.0, 0.0, 1.0]], k.width, k.height)
                         .map_err(|e| err(Some("intrinsics"), e.to_string()))?;
@@ -71,7 +75,11 @@ impl Builder<'_> {
                     .map_err(|e| err(Some("intrinsics"), e.to_string()))?
                     .projection
             } else {
-                match c.projection.unwrap_or(ProjectionKind::Perspective) {
+                let kind = c.projection.unwrap_or(ProjectionKind::Perspective);
+                if kind != ProjectionKind::Cylindrical {
+                    forbid(&[("hfov_deg", c.hfov_deg.is_some())], "without projection \"cylindrical\"")?;
+                }
+                match kind {
                     ProjectionKind::Perspective => {
                         forbid(&frustum_keys, "with projection \"perspective\"")?;
                         forbid(&[("half_height", c.half_height.is_some())], "with projection \"perspective\"")?;
@@ -103,12 +111,26 @@ impl Builder<'_> {
                             far,
                         }
                     }
+                    ProjectionKind::Spherical | ProjectionKind::Cylindrical => {
+                        let why = if kind == ProjectionKind::Spherical {
+                            "with projection \"spherical\""
+                        } else {
+                            "with projection \"cylindrical\" (its vertical extent follows from the aspect ratio)"
+                        };
+                        forbid(&frustum_keys, why)?;
+                        forbid(&[("fov_deg", c.fov_deg.is_some()), ("half_height", c.half_height.is_some())], why)?;
+                        if kind == ProjectionKind::Spherical {
+                            Projection::Spherical { near, far }
+                        } else {
+                            Projection::Cylindrical { hfov_deg: c.hfov_deg.unwrap_or(DEFAULT_HFOV_DEG), near, far }
+                        }
+                    }
                 }
             };
             projection.validate().map_err(|e| {
                 // The projection names its parameter as `camera.<key>`.
                 let msg = e.to_string();
-                let key = ["fov_deg", "near", "far", "half_height", "left", "right", "bottom", "top"]
+                let key = ["hfov_deg", "fov_deg", "near", "far", "half_height", "left", "right", "bottom", "top"]
                     .into_iter()
                     .find(|k| msg.contains(&format!("camera.{k}")));
                 err(key.or(Some("projection")), msg)

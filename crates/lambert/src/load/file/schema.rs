@@ -177,6 +177,10 @@ pub(super) enum ProjectionKind {
     Frustum,
     /// Parallel, `half_height`.
     Orthographic,
+    /// Latitude–longitude, 360° × 180°.
+    Spherical,
+    /// A cylindrical panorama, `hfov_deg`.
+    Cylindrical,
 }
 
 /// `pose_convention = ...`.
@@ -213,6 +217,7 @@ pub(super) struct CameraDef {
     pub pose_convention: Option<PoseConventionDef>,
     pub projection: Option<ProjectionKind>,
     pub fov_deg: Option<f32>,
+    pub hfov_deg: Option<f32>,
     pub left: Option<f32>,
     pub right: Option<f32>,
     pub bottom: Option<f32>,
