@@ -8,9 +8,9 @@
 //!   the ray tracers' panoramic camera ([`crate::Projection::Spherical`],
 //!   [`crate::Projection::Cylindrical`]), or, with the rasterizer (which cannot draw a
 //!   panorama), assembled from a cube capture whose faces have the panorama's resolution at
-//!   the equator (S = ⌈W/4⌉ for a full turn).
+//!   the equator: S = ⌈W (π/2) / Θ⌉ for a horizontal extent Θ (⌈W/4⌉ for a full turn).
 //! - [`capture_views`]: overlapping perspective views of a camera rotating about its centre
-//!   with known rotations, the input of [`super::stitch`].
+//!   with known rotations, the input of [`super::stitch()`].
 
 use super::cube::{face_camera, CubeMap};
 use super::stitch::StitchInput;
@@ -25,6 +25,17 @@ use crate::{Error, Result};
 
 /// The near distance of captures from a camera whose own is not positive (orthographic).
 const FALLBACK_NEAR: f32 = 0.01;
+
+/// The face size of a cube with the angular resolution of a `width`-pixel panorama under
+/// `mapping` at its equator (see the module docs), at most the largest image side.
+fn cube_size(mapping: Panorama, width: u32) -> u32 {
+    let turn = match mapping {
+        Panorama::Spherical => std::f32::consts::TAU,
+        Panorama::Cylindrical { hfov, .. } => hfov,
+    };
+    let s = (width as f32 * std::f32::consts::FRAC_PI_2 / turn).ceil();
+    (s as u32).clamp(1, crate::image::MAX_DIMENSION)
+}
 
 /// `camera`'s eye and frame turned by `pano_from_view`, projecting with `projection`.
 fn turned(camera: &Camera, pano_from_view: Mat3, projection: Projection) -> Result<Camera> {
@@ -93,7 +104,7 @@ pub fn capture_panorama(
     };
     let settings = sized(settings, width, height)?;
     if settings.renderer == Renderer::Raster {
-        let cube = capture_cube(scene, &settings, camera, width.div_ceil(4).max(1))?;
+        let cube = capture_cube(scene, &settings, camera, cube_size(mapping, width))?;
         return Ok(Unrolled::from_fn(width, height, mapping, |d| Some(cube.sample(d))));
     }
     let image = shoot(scene, &settings, &turned(camera, Mat3::IDENTITY, projection)?)?;

@@ -14,7 +14,7 @@
 //! - [`capture`]: renders a cube map, an equirectangular or cylindrical panorama (directly
 //!   with the ray tracer's panoramic camera, or through a cube with the rasterizer) and the
 //!   overlapping views of a rotating camera.
-//! - [`stitch`]: N perspective images with known rotations warped into one panorama and
+//! - [`mod@stitch`]: N perspective images with known rotations warped into one panorama and
 //!   blended by feathering or multi-band ([`pyramid`]), and the manifest that names them.
 //! - [`view`]: any view direction and field of view from the capture point, re-projected.
 //!

@@ -4,7 +4,7 @@
 //!
 //! The pixel centre (x + ½, y + ½) of a W × H perspective view of vertical field of view
 //! α looks along d_view = (x_e, y_e, −1) with x_e = (2(x + ½)/W − 1) tan(α/2) W/H and
-//! y_e = (1 − 2(y + ½)/H) tan(α/2), the pinhole rays of [`crate::trace`]'s camera; the
+//! y_e = (1 − 2(y + ½)/H) tan(α/2), the pinhole rays of the ray tracer's camera; the
 //! view's rotation turns it into panorama space, d = R d_view, where the panorama is looked
 //! up bilinearly ([`super::Source::sample`]: longitude seam wrapped, poles clamped, cube
 //! edges continued).
