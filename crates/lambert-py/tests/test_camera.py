@@ -68,3 +68,18 @@ def test_project_matches_the_render_and_unproject_inverts_it():
     assert abs(p[2]) < 1e-3
     # A point behind the camera has no window position.
     assert np.isnan(cam.project([[0.2, -0.1, 3]], 40, 30)).all()
+
+
+def test_panoramic_cameras_render_with_the_ray_tracer_and_have_no_matrix():
+    s = two_quads(cover=False)
+    cam = lambert.Camera(eye=[0, 0, 1], look_at=[0, 0, 0], projection="spherical")
+    r = lambert.render(s, cam, width=32, height=16, renderer="raytrace", aovs=["object_id"])
+    # The quads in front of the eye fill the middle of the equirect (longitude 0 is the view).
+    assert r.object_id[8, 16] != lambert.NO_ID and r.object_id[0, 0] == lambert.NO_ID
+    with pytest.raises(ValueError, match="spherical"):
+        cam.project([[0, 0, 0]], 32, 16)
+    with pytest.raises(ValueError, match="rasterizer cannot render projection \"spherical\""):
+        lambert.render(s, cam, width=32, height=16, renderer="raster")
+    cyl = lambert.Camera(eye=[0, 0, 1], look_at=[0, 0, 0], projection="cylindrical", hfov_deg=120)
+    with pytest.raises(ValueError, match="cylindrical"):
+        cyl.clip_from_world(2.0)

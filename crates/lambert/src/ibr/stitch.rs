@@ -222,6 +222,29 @@ mod tests {
     }
 
     #[test]
+    fn views_stitch_into_a_cylinder() {
+        let source = Source::Unrolled(Unrolled::from_fn(128, 64, Panorama::Spherical, |d| Some(sky(d))));
+        let inputs: Vec<StitchInput> = Orientation::ring(5, 0.0)
+            .iter()
+            .map(|o| {
+                let r = o.pano_from_view();
+                StitchInput::new(reproject(&source, r, 90.0, 64, 48).unwrap(), 90.0, r).unwrap()
+            })
+            .collect();
+        let cylinder = Unrolled::cylinder(Image::new(120, 30, Vec3::ZERO), 360.0).unwrap();
+        let s = stitch(&inputs, cylinder.mapping, 120, 30, Blend::MultiBand { levels: 3 }).unwrap();
+        // A 360° cylinder at 4:1 reaches ±38° at its top and bottom rows: all covered.
+        assert_eq!(s.coverage, 1.0);
+        for y in 0..30 {
+            for x in 0..120 {
+                let truth = sky(s.panorama.direction(x as f32 + 0.5, y as f32 + 0.5));
+                let got = *s.panorama.image.get(x, y);
+                assert!((got - truth).abs().max_element() < 0.02, "{x},{y}: {got} vs {truth}");
+            }
+        }
+    }
+
+    #[test]
     fn feather_weights_vanish_at_the_borders() {
         let input = StitchInput::new(Image::new(40, 20, Vec3::ONE), 60.0, Mat3::IDENTITY).unwrap();
         let ([x, y], w) = input.window(-Vec3::Z).unwrap();
