@@ -223,6 +223,32 @@ fn the_light_tracer_sees_through_the_spherical_camera_as_the_path_tracer() {
 }
 
 #[test]
+fn the_light_tracer_wraps_its_filter_across_the_spherical_seam() {
+    // With a Gaussian filter wider than the pixel, the columns at the seam (longitude ±180°)
+    // gather splats from both edges, as the path tracer's filter samples wrap there.
+    let mut scene = room();
+    scene.lights.retain(|l| !matches!(l, Light::Ambient { .. }));
+    scene.cameras[0] = eye(Projection::Spherical { near: 0.05, far: 50.0 });
+    let (w, h) = (64, 32);
+    let mut lt = settings(Renderer::LightTrace, 64);
+    let mut pt = settings(Renderer::Path, 64);
+    for s in [&mut lt, &mut pt] {
+        (s.film.width, s.film.height, s.trace.max_depth) = (w, h, 2);
+        s.set("filter", "gaussian").unwrap();
+        s.set("filter_radius", 2.0).unwrap();
+    }
+    let (a, b) = (render(&scene, &lt).unwrap(), render(&scene, &pt).unwrap());
+    let column = |im: &Image<Vec3>, x: u32| (0..h).map(|y| *im.get(x, y)).sum::<Vec3>();
+    for x in [0, 1, w - 2, w - 1] {
+        let (p, q) = (column(&a.color, x), column(&b.color, x));
+        eprintln!("seam column {x}: light tracer {p}, path tracer {q}");
+        for c in 0..3 {
+            assert!((p[c] / q[c] - 1.0).abs() < 0.08, "column {x} channel {c}: {} vs {}", p[c], q[c]);
+        }
+    }
+}
+
+#[test]
 fn the_rasterizer_refuses_panoramic_cameras() {
     let mut scene = room();
     scene.cameras[0] = eye(Projection::Cylindrical { hfov_deg: 180.0, near: 0.1, far: 10.0 });

@@ -30,6 +30,7 @@ pub use walk::LightTracer;
 use super::camera::CameraRays;
 use super::integrator::{Integrator, SampleContext};
 use super::scene::{TraceScene, TraceStats};
+use crate::camera::Projection;
 use crate::film::Film;
 use crate::frame::Frame;
 use crate::geometry::Ray;
@@ -86,14 +87,23 @@ pub(super) struct Splatter {
     norm: f32,
     /// The window: columns, rows.
     window: (std::ops::Range<u32>, std::ops::Range<u32>),
+    /// The image width when its left and right edges meet (a spherical camera, or a
+    /// cylindrical one of 360°): a filter's pixels beyond one edge are those at the other, as
+    /// the camera samples drawn there by the other renderers land.
+    wrap: Option<i64>,
 }
 
 impl Splatter {
     fn new(frame: &Frame) -> Self {
         let region = frame.film.region();
         let window = (region.x..region.x1(), region.y..region.y1());
+        let wrap = match frame.camera.projection {
+            Projection::Spherical { .. } => Some(i64::from(frame.film.width)),
+            Projection::Cylindrical { hfov_deg, .. } if hfov_deg >= 360.0 => Some(i64::from(frame.film.width)),
+            _ => None,
+        };
         if frame.sampling.filter.is_pixel_box() {
-            return Self { filter: None, norm: 1.0, window };
+            return Self { filter: None, norm: 1.0, window, wrap };
         }
         let filter = Filter::new(&frame.sampling.filter);
         // ∫ f by the midpoint rule over its square (f is smooth, or a box).
@@ -105,7 +115,7 @@ impl Splatter {
             .sum();
         let integral = (sum * f64::from(h * h)) as f32;
         let norm = if integral > 0.0 { 1.0 / integral } else { 0.0 };
-        Self { filter: Some(filter), norm, window }
+        Self { filter: Some(filter), norm, window, wrap }
     }
 
     /// How far beyond the image a point still weighs on its pixels: the filter's radius
@@ -122,7 +132,9 @@ impl Splatter {
             return;
         }
         let (wx, wy) = &self.window;
+        let wrap = self.wrap;
         let mut push = |x: i64, y: i64, c: Vec3| {
+            let x = wrap.map_or(x, |w| x.rem_euclid(w.max(1)));
             if x >= i64::from(wx.start) && x < i64::from(wx.end) && y >= i64::from(wy.start) && y < i64::from(wy.end) {
                 let i = (y - i64::from(wy.start)) * i64::from(wx.len() as u32) + (x - i64::from(wx.start));
                 out.push(Splat { pixel: i as u32, color: c });
